@@ -1,0 +1,1 @@
+"""One module per lecture, each defining ``EXERCISES`` (see :mod:`labkit.grading.registry`)."""

@@ -1,0 +1,131 @@
+"""The report a student sees after ``labkit.check``: rich HTML in Jupyter, text elsewhere."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from labkit.grading.judge import Outcome
+
+__all__ = ["Report"]
+
+_ICONS = {"passed": "✔", "failed": "✘", "error": "⚠", "not attempted": "…"}
+_COLOURS = {"passed": "#1b7f3b", "failed": "#b3261e", "error": "#b3261e",
+            "not attempted": "#6b6b6b"}
+
+
+def _short(value: object, limit: int = 300) -> str:
+    if isinstance(value, np.ndarray):
+        with np.printoptions(precision=4, suppress=True, threshold=24, edgeitems=3):
+            text = repr(value) if value.size <= 24 else (
+                f"array of shape {value.shape}, dtype {value.dtype}:\n{value!r}")
+    else:
+        text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _png_data_uri(image: np.ndarray) -> str:
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    Image.fromarray(image).save(buffer, format="PNG")
+    return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+@dataclass
+class Report:
+    """What ``check`` found: one :class:`Outcome` per case, and a summary."""
+
+    exercise_id: str
+    outcomes: list[Outcome] = field(default_factory=list)
+    points: float = 0.0
+    max_points: float = 0.0
+    note: str = ""
+
+    @property
+    def status(self) -> str:
+        statuses = {o.status for o in self.outcomes}
+        if not self.outcomes or "not attempted" in statuses:
+            return "not attempted"
+        if statuses == {"passed"}:
+            return "passed"
+        if "passed" in statuses:
+            return "partial"
+        return "error" if "error" in statuses else "failed"
+
+    @property
+    def passed(self) -> bool:
+        return self.status == "passed"
+
+    def _inputs(self, outcome: Outcome) -> str:
+        case = outcome.case
+        parts = [_short(a, 120) for a in case.args]
+        parts += [f"{k}={_short(v, 120)}" for k, v in case.kwargs.items()]
+        return ", ".join(parts)
+
+    def summary(self) -> str:
+        passed = sum(o.passed for o in self.outcomes)
+        return (f"{self.exercise_id}: {self.status} — {passed}/{len(self.outcomes)} cases "
+                f"passed")
+
+    def __str__(self) -> str:
+        lines = [self.summary()]
+        if self.note:
+            lines.append(self.note)
+        for outcome in self.outcomes:
+            label = outcome.case.label(outcome.index)
+            lines.append(f"  {_ICONS[outcome.status]} {label}: {outcome.status}"
+                         + (f" — {outcome.message}" if outcome.message else ""))
+            if outcome.status in ("failed", "error") and not outcome.case.hidden:
+                lines.append(f"      input:    {self._inputs(outcome)}")
+                if outcome.expected is not None:
+                    lines.append(f"      expected: {_short(outcome.expected)}")
+                if outcome.got is not None:
+                    lines.append(f"      got:      {_short(outcome.got)}")
+                if outcome.case.hint:
+                    lines.append(f"      hint:     {outcome.case.hint}")
+            if outcome.status == "not attempted":
+                break
+        return "\n".join(lines)
+
+    __repr__ = __str__
+
+    def _repr_html_(self) -> str:
+        status = self.status
+        colour = _COLOURS.get(status, "#b3261e")
+        rows = []
+        for outcome in self.outcomes:
+            label = html.escape(outcome.case.label(outcome.index))
+            detail = html.escape(outcome.message)
+            extra = ""
+            if outcome.status in ("failed", "error") and not outcome.case.hidden:
+                extra += f"<div><b>input</b> <code>{html.escape(self._inputs(outcome))}</code></div>"
+                if outcome.expected is not None:
+                    extra += (f"<div><b>expected</b> <pre>{html.escape(_short(outcome.expected))}"
+                              "</pre></div>")
+                if outcome.got is not None:
+                    extra += (f"<div><b>got</b> <pre>{html.escape(_short(outcome.got))}</pre>"
+                              "</div>")
+                if outcome.case.hint:
+                    extra += f"<div><b>hint</b> {html.escape(outcome.case.hint)}</div>"
+                if outcome.diff_image is not None:
+                    extra += ("<div><b>difference</b> (red: beyond tolerance)<br>"
+                              f"<img class='labkit-diff' src='{_png_data_uri(outcome.diff_image)}'"
+                              " style='image-rendering:pixelated;max-width:256px'></div>")
+            rows.append(
+                f"<li class='labkit-case {outcome.status.replace(' ', '-')}' "
+                f"style='color:{_COLOURS[outcome.status]}'>{_ICONS[outcome.status]} "
+                f"<b>{label}</b>: {html.escape(outcome.status)}"
+                f"{' — ' + detail if detail else ''}"
+                f"<div style='color:#222;margin-left:1.5em'>{extra}</div></li>")
+            if outcome.status == "not attempted":
+                break
+        note = f"<p>{html.escape(self.note)}</p>" if self.note else ""
+        return (f"<div class='labkit-feedback {status.replace(' ', '-')}' "
+                f"style='border-left:4px solid {colour};padding:4px 10px'>"
+                f"<b style='color:{colour}'>{html.escape(self.summary())}</b>{note}"
+                f"<ul style='list-style:none;padding-left:0.5em'>{''.join(rows)}</ul></div>")

@@ -1,0 +1,76 @@
+"""Controls as data: what a scene can be steered by, without importing ipywidgets.
+
+:class:`labkit.widgets.LiveView` turns these into widgets; tests and benchmarks read
+their ranges and drive scenes directly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["TOGGLE", "Button", "Control", "Dropdown", "Play", "Slider", "Toggle"]
+
+#: A Button whose ``value`` is TOGGLE flips its boolean parameter instead of setting it.
+TOGGLE = object()
+
+
+@dataclass(frozen=True)
+class Slider:
+    """A number in ``[min, max]``; an int slider when min, max, step and value are ints."""
+
+    name: str
+    min: float
+    max: float
+    value: float
+    step: float | None = None
+    description: str = ""
+    log: bool = False  # a logarithmic slider (for sizes that span decades)
+
+    @property
+    def is_int(self) -> bool:
+        values = (self.min, self.max, self.value, self.step if self.step is not None else 1)
+        return all(isinstance(v, int) and not isinstance(v, bool) for v in values)
+
+
+@dataclass(frozen=True)
+class Toggle:
+    """A boolean parameter shown as a check box."""
+
+    name: str
+    value: bool
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Dropdown:
+    """One of `options` (a sequence of values, or of ``(label, value)`` pairs)."""
+
+    name: str
+    options: tuple[Any, ...]
+    value: Any
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Button:
+    """A push button that sets parameter `name` to `value` (or flips it, with TOGGLE)."""
+
+    description: str
+    name: str
+    value: Any = TOGGLE
+
+
+@dataclass(frozen=True)
+class Play:
+    """A play control: an integer frame counter that advances every `interval_ms`."""
+
+    name: str = "frame"
+    min: int = 0
+    max: int = 10_000
+    value: int = 0
+    interval_ms: int = 50
+    description: str = "play"
+
+
+Control = Slider | Toggle | Dropdown | Button | Play

@@ -1,0 +1,153 @@
+"""GLSL effects on VTK actors: shader replacements from ``.glsl`` files, uniforms, textures.
+
+VTK builds each actor's shaders from templates with tags such as ``//VTK::Light::Impl``;
+a replacement swaps a tag for our code. The facts that bite (see DESIGN.md):
+
+* custom uniforms are declared by VTK from the values we set; declaring them again in
+  the GLSL fails to compile;
+* ``normalMC`` and ``MCVCMatrix`` exist only when the scene has lights;
+* a cube-map texture set on the actor is the sampler ``actortexture``;
+* a replacement that arrives after VTK consumed its tag silently does nothing, so
+  replacements are added with ``replace_first`` on by default.
+
+Compile and link failures are reported by :func:`labkit.render.grab` as a
+:class:`~labkit.ShaderError` quoting the offending lines.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["SHADER_DIR", "GLSLEffect", "read_shader"]
+
+SHADER_DIR = Path(__file__).with_name("shaders")
+
+
+def read_shader(name: str | Path) -> str:
+    """Read a shader kept beside the code: ``read_shader("mandelbrot.frag")`` reads
+    ``labkit/render/shaders/mandelbrot.frag.glsl``; a path is read as it is.
+    """
+    path = Path(name)
+    if not path.suffix == ".glsl":
+        path = SHADER_DIR / f"{name}.glsl"
+    if not path.is_file():
+        known = ", ".join(sorted(p.name[:-5] for p in SHADER_DIR.glob("*.glsl")))
+        raise FileNotFoundError(f"no shader {str(name)!r} in {SHADER_DIR}; known: {known}")
+    return path.read_text(encoding="utf-8")
+
+
+_STAGES = ("vertex", "fragment", "geometry")
+
+
+class GLSLEffect:
+    """Shader replacements, uniforms and textures attached to one VTK actor.
+
+    Parameters
+    ----------
+    actor : vtkActor
+        Usually what ``plotter.add_mesh`` returned.
+    vertex, fragment : str, optional
+        Whole shaders replacing VTK's templates: a shader name under
+        ``labkit/render/shaders`` (``"envmap_reflect.frag"``) or GLSL source (anything
+        containing a newline).
+    replacements : sequence of dict, optional
+        Tag replacements, each ``dict(stage=..., tag=..., code=..., before=False,
+        replace_all=False)``; ``code`` may be a shader name too.
+    uniforms : mapping, optional
+        Initial uniform values, see :meth:`set_uniforms`.
+
+    Examples
+    --------
+    Replace the fragment colour with a uniform (needs a renderer):
+
+    >>> import pyvista as pv                                   # doctest: +SKIP
+    >>> actor = plotter.add_mesh(pv.Sphere())                  # doctest: +SKIP
+    >>> fx = GLSLEffect(actor, replacements=[dict(             # doctest: +SKIP
+    ...     stage="fragment", tag="//VTK::Light::Impl",
+    ...     code="//VTK::Light::Impl\\n fragOutput0 = vec4(tint, 1.0);")],
+    ...     uniforms={"tint": (1.0, 0.5, 0.0)})
+    """
+
+    def __init__(self, actor: Any, *, vertex: str | None = None, fragment: str | None = None,
+                 replacements: tuple[Mapping[str, Any], ...] | list[Mapping[str, Any]] = (),
+                 uniforms: Mapping[str, Any] | None = None) -> None:
+        self.actor = actor
+        self.shader_property = actor.GetShaderProperty()
+        if vertex is not None:
+            self.shader_property.SetVertexShaderCode(self._source(vertex))
+        if fragment is not None:
+            self.shader_property.SetFragmentShaderCode(self._source(fragment))
+        for replacement in replacements:
+            self.replace(**replacement)
+        if uniforms:
+            self.set_uniforms(**uniforms)
+
+    @staticmethod
+    def _source(code_or_name: str) -> str:
+        return code_or_name if "\n" in code_or_name else read_shader(code_or_name)
+
+    def replace(self, *, stage: str, tag: str, code: str, before: bool = False,
+                replace_all: bool = False) -> GLSLEffect:
+        """Replace `tag` in the `stage` shader by `code` (``before`` runs it before VTK's
+        own replacement of the tag, which is what makes it take effect)."""
+        if stage not in _STAGES:
+            raise ValueError(f"stage must be one of {', '.join(_STAGES)}; got {stage!r}")
+        if not tag.startswith("//VTK::"):
+            raise ValueError(f"tag must be a VTK shader tag like '//VTK::Light::Impl'; got {tag!r}")
+        add = getattr(self.shader_property, f"Add{stage.capitalize()}ShaderReplacement")
+        add(tag, not before, self._source(code), replace_all)
+        return self
+
+    def _uniform_block(self, stage: str) -> Any:
+        return getattr(self.shader_property, f"Get{stage.capitalize()}CustomUniforms")()
+
+    def set_uniforms(self, *, stage: str = "fragment", **values: Any) -> GLSLEffect:
+        """Set uniforms by name: a float, an int, a 2-/3-/4-vector, a 3×3 or 4×4 matrix.
+
+        VTK declares them in the shader; do not declare them in the GLSL yourself.
+        Python ``int`` and ``bool`` set ``int`` uniforms; everything else is float.
+        """
+        if stage not in ("vertex", "fragment", "both"):
+            raise ValueError(f"stage must be 'vertex', 'fragment' or 'both'; got {stage!r}")
+        blocks = [self._uniform_block(s) for s in
+                  (("vertex", "fragment") if stage == "both" else (stage,))]
+        for name, value in values.items():
+            for block in blocks:
+                _set_uniform(block, name, value)
+        self.actor.Modified()
+        return self
+
+    def set_texture(self, name: str, texture: Any) -> GLSLEffect:
+        """Bind a ``vtkTexture`` (or ``pyvista.Texture``) as the sampler `name`.
+
+        A cube map used as the actor's own texture is instead the sampler
+        ``actortexture``: use ``actor.SetTexture`` for that.
+        """
+        self.actor.GetProperty().SetTexture(name, texture)
+        return self
+
+
+def _set_uniform(block: Any, name: str, value: Any) -> None:
+    if isinstance(value, (bool, int, np.integer)):
+        block.SetUniformi(name, int(value))
+        return
+    if isinstance(value, (float, np.floating)):
+        block.SetUniformf(name, float(value))
+        return
+    array = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(array)):
+        raise ValueError(f"uniform {name} must be finite; got {value!r}")
+    setters = {(2,): "SetUniform2f", (3,): "SetUniform3f", (4,): "SetUniform4f"}
+    if array.shape in setters:
+        getattr(block, setters[array.shape])(name, array.tolist())
+    elif array.shape == (3, 3):
+        block.SetUniformMatrix3x3(name, array.ravel().tolist())
+    elif array.shape == (4, 4):
+        block.SetUniformMatrix4x4(name, array.ravel().tolist())
+    else:
+        raise ValueError(f"uniform {name} must be a number, a 2-, 3- or 4-vector, or a 3×3 or "
+                         f"4×4 matrix; got shape {array.shape}")

@@ -1,0 +1,92 @@
+"""The gallery: every lecture's key figures, rendered headless to PNG.
+
+A lecture registers a figure with the :func:`figure` decorator in a module under
+:mod:`labkit.render.scenes`; the function returns the image as an ``(H, W, 3|4)`` uint8
+array. ``labkit gallery OUTDIR`` renders them all.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Figure", "figure", "figures", "render_gallery"]
+
+
+@dataclass(frozen=True)
+class Figure:
+    filename: str
+    lecture: str
+    make: Callable[[], np.ndarray]
+    description: str = ""
+
+
+_REGISTRY: dict[str, Figure] = {}
+
+
+def figure(filename: str, *, lecture: str, description: str = ""
+           ) -> Callable[[Callable[[], np.ndarray]], Callable[[], np.ndarray]]:
+    """Register a gallery figure: ``@figure("envmap_sphere.png", lecture="01")``."""
+    if not filename.endswith(".png"):
+        raise ValueError(f"filename must end in .png; got {filename!r}")
+
+    def register(make: Callable[[], np.ndarray]) -> Callable[[], np.ndarray]:
+        existing = _REGISTRY.get(filename)
+        if existing is not None and existing.make.__qualname__ != make.__qualname__:
+            raise ValueError(f"two gallery figures are named {filename!r}")
+        _REGISTRY[filename] = Figure(filename, lecture, make, description)
+        return make
+
+    return register
+
+
+def figures() -> dict[str, Figure]:
+    """All registered figures, importing every module under ``labkit.render.scenes``."""
+    import labkit.render.scenes as package
+
+    for info in pkgutil.walk_packages(package.__path__, prefix=package.__name__ + "."):
+        importlib.import_module(info.name)
+    return dict(sorted(_REGISTRY.items(), key=lambda item: (item[1].lecture, item[0])))
+
+
+def _check_image(name: str, image: np.ndarray) -> np.ndarray:
+    image = np.asarray(image)
+    if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] not in (3, 4):
+        raise ValueError(f"gallery figure {name} must be an (H, W, 3|4) uint8 array; got "
+                         f"{image.dtype} of shape {image.shape}")
+    if int(image[..., :3].max()) == int(image[..., :3].min()):
+        raise ValueError(f"gallery figure {name} is blank (every pixel is "
+                         f"{image[0, 0, :3].tolist()})")
+    return image
+
+
+def render_gallery(outdir: str | Path, *, only: list[str] | None = None,
+                   log: Callable[[str], None] | None = print) -> list[Path]:
+    """Render figures (all, or those whose file name or lecture is in `only`) to PNG."""
+    from PIL import Image
+
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    chosen = [f for f in figures().values()
+              if only is None or f.filename in only or f.lecture in only]
+    if only is not None and not chosen:
+        known = ", ".join(figures())
+        raise ValueError(f"only must name figures or lectures; none of {only} is known. "
+                         f"Figures: {known}")
+    written = []
+    for fig in chosen:
+        start = time.perf_counter()
+        image = _check_image(fig.filename, fig.make())
+        path = out / fig.filename
+        Image.fromarray(image).save(path)
+        written.append(path)
+        if log is not None:
+            log(f"  {fig.filename:40s} {image.shape[1]}×{image.shape[0]}  "
+                f"{time.perf_counter() - start:5.2f} s")
+    return written

@@ -1,0 +1,124 @@
+"""The one place labkit makes off-screen plotters and reads their pixels back."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit._errors import RenderError
+from labkit.render._backend import configure
+from labkit.render._shaderlog import raise_for_shader_errors
+from labkit.render._vtklog import drain, errors
+
+__all__ = ["course_theme", "grab", "make_plotter"]
+
+_ANTI_ALIASING = (False, "msaa", "ssaa", "fxaa")
+
+
+def course_theme() -> Any:
+    """A fixed PyVista theme, so renders do not depend on a user's global theme."""
+    import pyvista as pv
+
+    theme = pv.themes.DocumentTheme()
+    theme.multi_samples = 0
+    theme.anti_aliasing = None
+    theme.smooth_shading = False
+    theme.lighting = True
+    theme.show_scalar_bar = False
+    theme.background = "white"
+    theme.color = "lightgrey"
+    theme.font.family = "arial"
+    return theme
+
+
+def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white",
+                 anti_aliasing: bool | str = False, lighting: str | None = "light kit") -> Any:
+    """An off-screen ``pyvista.Plotter`` with the course's settings.
+
+    Parameters
+    ----------
+    size : (int, int), default: (512, 512)
+        Window width and height in pixels.
+    background : color, default: "white"
+    anti_aliasing : {False, "msaa", "ssaa", "fxaa"}, default: False
+        Off unless asked: multisampling breaks depth peeling (see DESIGN.md) and costs
+        three times the frame time in software.
+    lighting : {"light kit", "three lights", None}, default: "light kit"
+        ``None`` leaves the scene unlit (then VTK's shaders lack ``normalMC``).
+
+    Raises
+    ------
+    labkit.RenderError
+        When no OpenGL library for off-screen rendering can be loaded.
+    """
+    if anti_aliasing is True:
+        anti_aliasing = "msaa"
+    if anti_aliasing not in _ANTI_ALIASING:
+        raise ValueError(f"anti_aliasing must be one of {_ANTI_ALIASING}; got {anti_aliasing!r}")
+    width, height = (int(v) for v in size)
+    if width < 1 or height < 1:
+        raise ValueError(f"size must be two positive integers; got {size!r}")
+    configure()
+    import pyvista as pv
+
+    theme = course_theme()
+    if anti_aliasing == "msaa":
+        theme.multi_samples = 8
+    plotter = pv.Plotter(off_screen=True, window_size=[width, height], theme=theme,
+                         lighting=lighting)
+    plotter.set_background(background)
+    if anti_aliasing in ("ssaa", "fxaa"):
+        plotter.enable_anti_aliasing(anti_aliasing)
+    plotter._labkit_reader = None
+    return plotter
+
+
+def _check(context: str) -> None:
+    text = drain()
+    raise_for_shader_errors(text, context=context)
+    for file, body in errors(text):
+        if "RenderWindow" in file or "OpenGLContext" in file or "Context" in body[:200]:
+            raise RenderError(f"VTK could not create an OpenGL context ({file}): "
+                              f"{body.strip()[:400]}. Run `labkit doctor` for the fix.")
+
+
+def grab(plotter: Any, *, alpha: bool = False, context: str = "") -> np.ndarray:
+    """Render `plotter` and return its pixels, ``(H, W, 3)`` (or 4 with `alpha`) uint8,
+    top row first.
+
+    Raises
+    ------
+    labkit.ShaderError
+        When a shader of the scene failed to compile or link (the message quotes the
+        offending lines), instead of returning a blank image.
+    """
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    window = plotter.ren_win
+    if window is None:
+        raise RuntimeError("the plotter is closed; make a new one with make_plotter()")
+    drain()
+    if plotter._first_time:
+        # PyVista's first show() makes the window current and places an unset camera;
+        # until then plotter.render() does nothing and reading pixels would crash VTK.
+        plotter.show(auto_close=False)
+    else:
+        window.Render()
+    _check(context or type(plotter).__name__)
+    reader = getattr(plotter, "_labkit_reader", None)
+    if reader is None:
+        from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
+        reader = vtkWindowToImageFilter()
+        reader.SetInput(window)
+        reader.SetInputBufferTypeToRGBA()
+        reader.ReadFrontBufferOff()
+        reader.ShouldRerenderOff()
+        plotter._labkit_reader = reader
+    reader.Modified()
+    reader.Update()
+    image = reader.GetOutput()
+    width, height, _ = image.GetDimensions()
+    pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(height, width, 4)[::-1]
+    return np.ascontiguousarray(pixels if alpha else pixels[..., :3])

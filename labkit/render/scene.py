@@ -1,0 +1,102 @@
+"""A scene: actors in one reused off-screen plotter, steered by named parameters.
+
+Each lecture's renders are :class:`Scene` subclasses. The same object serves the live
+view (:class:`labkit.widgets.LiveView`), the gallery, the tests and the benchmarks::
+
+    class Spinning(Scene):
+        def controls(self):
+            return [Slider("angle", 0, 360, 0, step=1, description="angle")]
+        def build(self, plotter):
+            self.actor = plotter.add_mesh(pyvista.Cube(), color="tomato")
+        def update(self, *, angle, **_):
+            self.actor.orientation = (0, angle, 0)
+
+    image = Spinning().render(angle=30)      # (512, 512, 3) uint8
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit.render.controls import Button, Control
+
+__all__ = ["Scene"]
+
+
+class Scene:
+    """Base class of every labkit scene.
+
+    Subclasses set `size`, `background`, `anti_aliasing`, `lighting` as class attributes,
+    and override :meth:`controls`, :meth:`build` and :meth:`update`.
+    """
+
+    size: tuple[int, int] = (512, 512)
+    background: Any = "white"
+    anti_aliasing: bool | str = False
+    lighting: str | None = "light kit"
+
+    def __init__(self, **params: Any) -> None:
+        self.plotter: Any = None
+        self.params: dict[str, Any] = {
+            c.name: c.value for c in self.controls() if not isinstance(c, Button)}
+        self.set(**params)
+
+    # -- to override ---------------------------------------------------------------
+    def controls(self) -> list[Control]:
+        """The controls a live view shows; their values are the scene's parameters."""
+        return []
+
+    def build(self, plotter: Any) -> None:
+        """Add actors, textures, shaders and the camera to a fresh plotter."""
+        raise NotImplementedError
+
+    def update(self, **params: Any) -> None:
+        """Change actors and uniforms to match `params` (all parameters, every time)."""
+
+    # -- provided --------------------------------------------------------------------
+    def set(self, **changes: Any) -> None:
+        """Change parameters (unknown names are an error listing the known ones)."""
+        unknown = set(changes) - set(self.params)
+        if unknown and self.params:
+            known = ", ".join(sorted(self.params))
+            raise TypeError(f"{type(self).__name__} has no parameter "
+                            f"{', '.join(sorted(unknown))}; its parameters are {known}")
+        self.params.update(changes)
+
+    def open(self) -> Any:
+        """Make the plotter and build the scene (once); return the plotter."""
+        if self.plotter is None:
+            from labkit.render.plotter import make_plotter
+
+            plotter = make_plotter(self.size, background=self.background,
+                                   anti_aliasing=self.anti_aliasing, lighting=self.lighting)
+            try:
+                self.build(plotter)
+            except BaseException:
+                plotter.close()
+                raise
+            self.plotter = plotter
+        return self.plotter
+
+    def render(self, **changes: Any) -> np.ndarray:
+        """Apply `changes`, update the scene and return the frame, ``(H, W, 3)`` uint8."""
+        from labkit.render.plotter import grab
+
+        self.set(**changes)
+        plotter = self.open()
+        self.update(**self.params)
+        return grab(plotter, context=type(self).__name__)
+
+    def close(self) -> None:
+        """Close the plotter and free its memory (about 20 MB a window)."""
+        if self.plotter is not None:
+            self.plotter.close()
+            self.plotter = None
+
+    def __enter__(self) -> Scene:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

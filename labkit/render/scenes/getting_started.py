@@ -1,0 +1,70 @@
+"""The scene of ``00_getting_started``: a lit, rotatable object under a moving light."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit.render.controls import Button, Control, Play, Slider, Toggle
+from labkit.render.gallery import figure
+from labkit.render.scene import Scene
+
+__all__ = ["LitScene"]
+
+
+class LitScene(Scene):
+    """A cube and a sphere lit by one white light, seen through a perspective camera.
+
+    Parameters: ``rotation`` (degrees about the vertical axis), ``light_angle``
+    (degrees of the light around the scene), ``spinning`` and ``frame`` (the play
+    control turns the objects 2° a frame while spinning).
+    """
+
+    def controls(self) -> list[Control]:
+        return [
+            Slider("rotation", 0, 360, 30, step=1, description="rotation (°)"),
+            Slider("light_angle", -180, 180, 45, step=1, description="light angle (°)"),
+            Toggle("spinning", False, description="spin while playing"),
+            Play("frame", 0, 10_000, 0, interval_ms=60),
+            Button("Toggle spinning", "spinning"),
+        ]
+
+    def build(self, plotter: Any) -> None:
+        import pyvista as pv
+
+        plotter.remove_all_lights()
+        self.light = pv.Light(light_type="scene light", intensity=1.0)
+        plotter.add_light(self.light)
+        self.cube = plotter.add_mesh(pv.Cube(center=(-0.8, 0, 0), x_length=1, y_length=1,
+                                             z_length=1), color=(0.9, 0.45, 0.2),
+                                     ambient=0.15, diffuse=0.85)
+        self.sphere = plotter.add_mesh(pv.Sphere(radius=0.55, center=(0.8, 0, 0),
+                                                 theta_resolution=48, phi_resolution=48),
+                                       color=(0.25, 0.5, 0.9), ambient=0.15, diffuse=0.7,
+                                       specular=0.4, specular_power=30, smooth_shading=True)
+        plotter.camera.position = (0.0, 1.6, 4.5)
+        plotter.camera.focal_point = (0.0, 0.0, 0.0)
+        plotter.camera.up = (0.0, 1.0, 0.0)
+        plotter.camera.view_angle = 35.0
+        self._frame_seen = 0
+        self._spin = 0.0
+
+    def update(self, *, rotation: float, light_angle: float, spinning: bool, frame: int,
+               **_: Any) -> None:
+        if spinning:
+            self._spin += 2.0 * max(0, frame - self._frame_seen)
+        self._frame_seen = frame
+        angle = rotation + self._spin
+        self.cube.orientation = (0.0, angle, 0.0)
+        self.sphere.orientation = (0.0, angle, 0.0)
+        theta = np.radians(light_angle)
+        self.light.position = (4.0 * np.sin(theta), 3.0, 4.0 * np.cos(theta))
+        self.light.focal_point = (0.0, 0.0, 0.0)
+
+
+@figure("getting_started_scene.png", lecture="00",
+        description="the 00 notebook's lit scene at its default sliders")
+def _getting_started_scene() -> np.ndarray:
+    with LitScene() as scene:
+        return scene.render()

@@ -1,0 +1,243 @@
+"""``LiveView``: a scene in a notebook, re-rendered as its controls move.
+
+One off-screen plotter per view, reused for every frame. Control events only record
+the newest parameters; a worker thread renders whenever the scene is behind, so a fast
+drag costs one render per frame the machine can make, never a queue of stale ones.
+"""
+
+from __future__ import annotations
+
+import html
+import threading
+import time
+from typing import Any
+
+import numpy as np
+
+from labkit.render.controls import TOGGLE, Button, Dropdown, Play, Slider, Toggle
+from labkit.render.scene import Scene
+from labkit.widgets._encode import encode
+
+__all__ = ["LiveView"]
+
+
+def _make_widget(control: Any) -> Any:
+    import ipywidgets as w
+
+    label = control.description or getattr(control, "name", "")
+    style = {"description_width": "initial"}
+    if isinstance(control, Slider):
+        if control.log:
+            return w.FloatLogSlider(value=control.value, min=np.log10(control.min),
+                                    max=np.log10(control.max), step=control.step or 0.01,
+                                    description=label, style=style, continuous_update=True)
+        kind = w.IntSlider if control.is_int else w.FloatSlider
+        extra = {"step": control.step} if control.step is not None else {}
+        return kind(value=control.value, min=control.min, max=control.max, description=label,
+                    style=style, continuous_update=True, **extra)
+    if isinstance(control, Toggle):
+        return w.Checkbox(value=control.value, description=label, style=style, indent=False)
+    if isinstance(control, Dropdown):
+        return w.Dropdown(options=list(control.options), value=control.value, description=label,
+                          style=style)
+    if isinstance(control, Play):
+        return w.Play(value=control.value, min=control.min, max=control.max,
+                      interval=control.interval_ms, description=label)
+    if isinstance(control, Button):
+        return w.Button(description=control.description)
+    raise TypeError(f"unknown control {control!r}")
+
+
+class LiveView:
+    """Show `scene` with its controls; every change re-renders it.
+
+    Parameters
+    ----------
+    scene : labkit.render.Scene
+    threaded : bool, default: True
+        Render in a worker thread, coalescing rapid changes. ``False`` renders inside
+        each change (useful in tests that count renders).
+    format : {"jpeg", "png"}, default: "jpeg"
+    orbit : bool, default: True
+        Drag on the image to orbit the camera (needs the optional ``ipyevents``).
+
+    Examples
+    --------
+    >>> view = LiveView(MyScene())          # doctest: +SKIP
+    >>> view                                # shows the image and its sliders  # doctest: +SKIP
+    >>> view.set(theta=30); view.frame().shape  # doctest: +SKIP
+    (512, 512, 3)
+    """
+
+    def __init__(self, scene: Scene, *, threaded: bool = True, format: str = "jpeg",
+                 quality: int = 85, orbit: bool = True) -> None:
+        import ipywidgets as w
+
+        if not isinstance(scene, Scene):
+            raise TypeError(f"scene must be a labkit.render.Scene; got {type(scene).__name__}")
+        self.scene = scene
+        self.format = format
+        self.quality = quality
+        self.threaded = threaded
+        self.renders = 0
+        self.last_render_s = 0.0
+        self._lock = threading.RLock()
+        self._wake = threading.Condition(self._lock)
+        self._wanted = 0  # version of the newest parameters
+        self._shown = -1  # version of the frame on screen
+        self._frame: np.ndarray | None = None
+        self._error: BaseException | None = None
+        self._closed = False
+        self._worker: threading.Thread | None = None
+
+        width, height = scene.size
+        self.image = w.Image(format=format, width=width, height=height)
+        self.image.add_class("labkit-live-image")
+        self.status = w.HTML()
+        self.controls: dict[str, Any] = {}
+        buttons = []
+        for control in scene.controls():
+            widget = _make_widget(control)
+            if isinstance(control, Button):
+                widget.on_click(lambda _b, c=control: self._press(c))
+                buttons.append(widget)
+            else:
+                widget.observe(lambda change, n=control.name: self._changed(n, change["new"]),
+                               names="value")
+                self.controls[control.name] = widget
+        rows = [w.HBox(buttons)] if buttons else []
+        self.widget = w.VBox([self.image, *self.controls.values(), *rows, self.status])
+        self.widget.add_class("labkit-live-view")
+        self._orbit = self._attach_orbit() if orbit else None
+        self._render_now()
+
+    # -- events -----------------------------------------------------------------------
+    def _changed(self, name: str, value: Any) -> None:
+        with self._lock:
+            self.scene.set(**{name: value})
+            self._request()
+
+    def _press(self, control: Button) -> None:
+        with self._lock:
+            current = self.scene.params.get(control.name)
+            value = (not current) if control.value is TOGGLE else control.value
+            widget = self.controls.get(control.name)
+            if widget is not None:
+                widget.value = value  # its observer requests the render
+                return
+            self.scene.set(**{control.name: value})
+            self._request()
+
+    def _attach_orbit(self) -> Any:
+        try:
+            from ipyevents import Event
+        except ImportError:
+            return None
+        event = Event(source=self.image, watched_events=["mousedown", "mouseup", "mousemove"],
+                      prevent_default_action=True)
+        state: dict[str, Any] = {"down": None}
+
+        def handle(e: dict) -> None:
+            if e["type"] == "mousedown":
+                state["down"] = (e["relativeX"], e["relativeY"])
+            elif e["type"] == "mouseup":
+                state["down"] = None
+            elif e["type"] == "mousemove" and state["down"] is not None:
+                x0, y0 = state["down"]
+                state["down"] = (e["relativeX"], e["relativeY"])
+                self.orbit(e["relativeX"] - x0, e["relativeY"] - y0)
+
+        event.on_dom_event(handle)
+        return event
+
+    def orbit(self, dx: float, dy: float) -> None:
+        """Turn the camera by a mouse drag of (dx, dy) pixels (0.5° a pixel)."""
+        with self._lock:
+            plotter = self.scene.open()
+            camera = plotter.camera
+            camera.Azimuth(-0.5 * dx)
+            camera.Elevation(0.5 * dy)
+            camera.OrthogonalizeViewUp()
+            self._request()
+
+    # -- rendering --------------------------------------------------------------------
+    def _request(self) -> None:
+        self._wanted += 1
+        if not self.threaded:
+            self._render_now()
+            return
+        if self._worker is None or not self._worker.is_alive():
+            self._worker = threading.Thread(target=self._work, name="labkit-live-view",
+                                            daemon=True)
+            self._worker.start()
+        self._wake.notify_all()
+
+    def _work(self) -> None:
+        with self._lock:
+            while not self._closed:
+                if self._shown >= self._wanted:
+                    if not self._wake.wait(timeout=5.0) and self._shown >= self._wanted:
+                        return  # idle: let the thread end; the next change starts another
+                    continue
+                self._render_now()
+
+    def _render_now(self) -> None:
+        with self._lock:
+            if self._closed:
+                return
+            version = self._wanted
+            start = time.perf_counter()
+            try:
+                frame = self.scene.render()
+            except Exception as exc:  # shown under the image; frame() re-raises it
+                self._error = exc
+                self._shown = version
+                self.status.value = (f"<pre class='labkit-error' style='color:#b3261e'>"
+                                     f"{html.escape(type(exc).__name__)}: "
+                                     f"{html.escape(str(exc))}</pre>")
+                return
+            self._error = None
+            self._frame = frame
+            self.image.value = encode(frame, format=self.format, quality=self.quality)
+            self.renders += 1
+            self._shown = version
+            self.last_render_s = time.perf_counter() - start
+            if self.status.value:
+                self.status.value = ""
+
+    def set(self, **values: Any) -> None:
+        """Move controls as a student would (names as in the scene's controls)."""
+        for name, value in values.items():
+            if name in self.controls:
+                self.controls[name].value = value
+            else:
+                self._changed(name, value)
+
+    def frame(self) -> np.ndarray:
+        """The image for the current parameters, ``(H, W, 3)`` uint8 (renders if behind).
+
+        Raises the error of the last render, if it failed (a shader that does not
+        compile, say).
+        """
+        with self._lock:
+            if self._shown < self._wanted:
+                self._render_now()
+            if self._error is not None:
+                raise self._error
+            assert self._frame is not None
+            return self._frame.copy()
+
+    def close(self) -> None:
+        """Close the plotter and the widgets."""
+        with self._lock:
+            self._closed = True
+            self._wake.notify_all()
+            self.scene.close()
+        if self._orbit is not None:
+            self._orbit.close()
+        self.widget.close()
+        for widget in (self.image, self.status, *self.controls.values()):
+            widget.close()
+
+    def _repr_mimebundle_(self, **kwargs: Any) -> Any:
+        return self.widget._repr_mimebundle_(**kwargs)

@@ -1,0 +1,73 @@
+"""Shared fixtures: image regression against reference PNGs, and rendering guards."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+IMAGES = Path(__file__).with_name("images")
+FAILED = Path(__file__).with_name("_failed_images")
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--regenerate-images", action="store_true", default=False,
+                     help="rewrite the reference PNGs under tests/images from this run")
+
+
+class ImageRegression:
+    """Compare a render with ``tests/images/<name>.png``.
+
+    A pixel matches when every channel is within `tolerance` (0–255); the image passes
+    when at least `fraction` of its pixels match. On failure the render, the reference
+    and a difference picture (red where off) go to ``tests/_failed_images/``.
+    """
+
+    def __init__(self, regenerate: bool) -> None:
+        self.regenerate = regenerate
+
+    def __call__(self, name: str, image: np.ndarray, *, tolerance: int = 8,
+                 fraction: float = 0.99) -> None:
+        from PIL import Image
+
+        image = np.asarray(image)
+        assert image.dtype == np.uint8 and image.ndim == 3, (image.dtype, image.shape)
+        reference_path = IMAGES / f"{name}.png"
+        if self.regenerate or not reference_path.exists():
+            if not self.regenerate and os.environ.get("CI"):
+                pytest.fail(f"no reference image {reference_path}; run pytest with "
+                            "--regenerate-images and commit it")
+            IMAGES.mkdir(exist_ok=True)
+            Image.fromarray(image).save(reference_path)
+            return
+        reference = np.asarray(Image.open(reference_path).convert(
+            "RGBA" if image.shape[2] == 4 else "RGB"))
+        if reference.shape != image.shape:
+            self._save_failure(name, image, reference, None)
+            pytest.fail(f"{name}: render is {image.shape}, reference {reference.shape}")
+        difference = np.abs(image.astype(int) - reference.astype(int)).max(axis=-1)
+        matching = float((difference <= tolerance).mean())
+        if matching < fraction:
+            self._save_failure(name, image, reference, difference > tolerance)
+            pytest.fail(f"{name}: {100 * matching:.2f}% of pixels within {tolerance}/255 of "
+                        f"the reference, need {100 * fraction:.1f}%; see {FAILED}")
+
+    @staticmethod
+    def _save_failure(name: str, image: np.ndarray, reference: np.ndarray,
+                      off: np.ndarray | None) -> None:
+        from PIL import Image
+
+        FAILED.mkdir(exist_ok=True)
+        Image.fromarray(image).save(FAILED / f"{name}.actual.png")
+        Image.fromarray(reference).save(FAILED / f"{name}.expected.png")
+        if off is not None:
+            picture = np.zeros((*off.shape, 3), np.uint8)
+            picture[off] = (255, 0, 0)
+            Image.fromarray(picture).save(FAILED / f"{name}.diff.png")
+
+
+@pytest.fixture
+def image_regression(request: pytest.FixtureRequest) -> ImageRegression:
+    return ImageRegression(request.config.getoption("--regenerate-images"))
