@@ -9,7 +9,7 @@ import importlib
 from typing import Any
 
 __all__ = ["GLSLEffect", "Scene", "course_theme", "figure", "grab", "make_plotter",
-           "read_shader", "render_gallery"]
+           "read_shader", "render_gallery", "window_class"]
 
 _WHERE = {
     "GLSLEffect": "labkit.render.effects",
@@ -21,6 +21,14 @@ _WHERE = {
     "figure": "labkit.render.gallery",
     "render_gallery": "labkit.render.gallery",
 }
+
+
+def window_class() -> str:
+    """The VTK window class labkit renders with here (e.g. ``vtkOSOpenGLRenderWindow``);
+    raises :class:`labkit.RenderError` with the fix when nothing can render."""
+    from labkit.render._backend import choose_backend
+
+    return choose_backend().window_class
 
 
 def __getattr__(name: str) -> Any:

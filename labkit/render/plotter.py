@@ -100,11 +100,12 @@ def grab(plotter: Any, *, alpha: bool = False, context: str = "") -> np.ndarray:
         raise RuntimeError("the plotter is closed; make a new one with make_plotter()")
     drain()
     if plotter._first_time:
-        # PyVista's first show() makes the window current and places an unset camera;
-        # until then plotter.render() does nothing and reading pixels would crash VTK.
-        plotter.show(auto_close=False)
-    else:
-        window.Render()
+        # Until PyVista's first render request, plotter.render() does nothing (and reading
+        # pixels of the never-drawn window crashes VTK); the request also places a camera
+        # the scene left unset. show() would do it too, but it displays a static image
+        # when it runs inside Jupyter.
+        plotter._on_first_render_request()
+    plotter.render()
     _check(context or type(plotter).__name__)
     reader = getattr(plotter, "_labkit_reader", None)
     if reader is None:

@@ -36,14 +36,17 @@ class LitScene(Scene):
         plotter.remove_all_lights()
         self.light = pv.Light(light_type="scene light", intensity=1.0)
         plotter.add_light(self.light)
-        self.cube = plotter.add_mesh(pv.Cube(center=(-0.8, 0, 0), x_length=1, y_length=1,
-                                             z_length=1), color=(0.9, 0.45, 0.2),
+        self.cube = plotter.add_mesh(pv.Cube(x_length=0.9, y_length=0.9, z_length=0.9), color=(0.9, 0.45, 0.2),
                                      ambient=0.15, diffuse=0.85)
-        self.sphere = plotter.add_mesh(pv.Sphere(radius=0.55, center=(0.8, 0, 0),
+        self.sphere = plotter.add_mesh(pv.Sphere(radius=0.55,
                                                  theta_resolution=48, phi_resolution=48),
                                        color=(0.25, 0.5, 0.9), ambient=0.15, diffuse=0.7,
                                        specular=0.4, specular_power=30, smooth_shading=True)
-        plotter.camera.position = (0.0, 1.6, 4.5)
+        # Each object turns about its own centre: the meshes sit at the origin and the
+        # actors are moved into place.
+        self.cube.position = (-0.85, 0.0, 0.0)
+        self.sphere.position = (0.85, 0.0, 0.0)
+        plotter.camera.position = (0.0, 2.0, 5.5)
         plotter.camera.focal_point = (0.0, 0.0, 0.0)
         plotter.camera.up = (0.0, 1.0, 0.0)
         plotter.camera.view_angle = 35.0
