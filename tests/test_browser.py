@@ -1,0 +1,172 @@
+"""The course in a real browser: student copies in JupyterLab, driven by headless Chromium.
+
+Each test generates the student copies with ``labkit assign``, serves them from a
+JupyterLab on 127.0.0.1 (free port, random token), opens one notebook in Debian's
+Chromium through playwright, runs every cell, drags a live view's slider and checks
+that the picture's pixels change within 2 s, then writes a wrong answer into an
+exercise and checks that the feedback panel shows the failure. Screenshots and timings
+go to ``tests/_artifacts/<test>/``.
+
+Outside CI (``CI`` unset) a missing Chromium or playwright skips these tests with the
+reason; in CI it fails them. No browser is ever downloaded.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).with_name("browser")))
+import harness
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
+
+NOTEBOOKS = harness.REPO / "notebooks"
+SLIDER_LATENCY_S = 2.0
+
+
+@pytest.fixture(scope="module")
+def chromium_path() -> str:
+    path, reason = harness.chromium_path()
+    if path is None:
+        if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
+            pytest.fail(f"CI needs a browser for the browser tests: {reason}")
+        pytest.skip(reason)
+    return path
+
+
+@pytest.fixture(scope="module")
+def student(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """The student copies of notebooks/ and how they were made."""
+    return harness.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
+
+
+@pytest.fixture(scope="module")
+def lab(student: tuple[Path, str], tmp_path_factory: pytest.TempPathFactory,
+        chromium_path: str):
+    with harness.jupyter_lab(student[0], tmp_path_factory.mktemp("lab")) as server:
+        yield server
+
+
+@pytest.fixture(scope="module")
+def browser(chromium_path: str):
+    with harness.chromium(chromium_path, harness.ARTIFACTS) as context:
+        yield context
+
+
+def _artifacts(name: str) -> Path:
+    folder = harness.ARTIFACTS / name
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def _wrong(source: str, body: str) -> str:
+    """The solution cell with its stub replaced by a wrong `body` (indented to match)."""
+    stub = re.search(r"^([ \t]*)raise NotImplementedError.*$", source, re.MULTILINE)
+    assert stub, f"no 'raise NotImplementedError' stub in the student's cell:\n{source}"
+    indent = stub.group(1)
+    lines = "\n".join(indent + line for line in body.strip("\n").splitlines())
+    return source[: stub.start()] + lines + source[stub.end():]
+
+
+def drive_notebook(lab: harness.Server, browser, name: str, *, slider: str, to: float,
+                   exercise: str, wrong_body: str, artifacts: Path) -> dict:
+    """The whole student session on notebook `name`; returns the timings measured."""
+    timings: dict[str, float | str] = {}
+    page = browser.new_page()
+    try:
+        nb = harness.LabPage(page, lab, name)
+        timings["open_s"] = nb.open()
+        start = time.perf_counter()
+        cells = nb.run_all()
+        timings["run_all_s"] = time.perf_counter() - start
+        assert any(c["type"] == "code" for c in cells)
+
+        # The live view; a notebook that closes its views at the end gets the first view
+        # cell run again, as a student scrolling back up would.
+        try:
+            view = harness.live_view(page, slider, timeout=5)
+        except Exception:
+            makers = [c for c in cells if c["type"] == "code" and "LiveView(" in c["source"]]
+            assert makers, f"{name} has no cell that makes a LiveView"
+            for cell in makers:
+                nb.run_cell(cell["index"])
+                try:
+                    view = harness.live_view(page, slider, timeout=10)
+                    timings["view_rerun_cell"] = cell["index"]
+                    break
+                except Exception:
+                    continue
+            else:
+                raise AssertionError(f"no live view with a slider described {slider!r}")
+        image = view.locator("img.labkit-live-image").first
+        harness.keep_image(image)
+        view.screenshot(path=str(artifacts / "view_before.png"))
+        moved = time.perf_counter()
+        readout = harness.drag_slider(view, slider, to)
+        released = time.perf_counter()
+        latency, fraction = harness.wait_image_change(image, within=SLIDER_LATENCY_S + 3,
+                                                      since=released)
+        timings["drag_s"] = released - moved
+        timings["slider_to_new_pixels_s"] = latency
+        timings["pixels_changed"] = fraction
+        timings["slider_readout"] = readout
+        time.sleep(0.5)  # let the last frame land before the picture is kept
+        view.screenshot(path=str(artifacts / "view_after.png"))
+        assert fraction > 0, (f"{name}: moving {slider!r} to {readout} changed no pixel "
+                              f"within {SLIDER_LATENCY_S + 3:.0f} s")
+        assert latency <= SLIDER_LATENCY_S, (
+            f"{name}: the picture changed {latency:.2f} s after the slider moved "
+            f"(target ≤ {SLIDER_LATENCY_S} s)")
+
+        # A wrong answer: the check cell must say so.
+        solution = nb.find_cell(exercise)
+        check = nb.find_cell(f"{exercise}.check")
+        panel = nb.cell_locator(check["index"]).locator(".labkit-feedback")
+        assert "not-attempted" in (panel.first.get_attribute("class") or ""), (
+            "before any answer the feedback should say 'not attempted'")
+        nb.set_source(solution["index"], _wrong(solution["source"], wrong_body))
+        start = time.perf_counter()
+        ran = nb.run_cell(solution["index"])
+        assert not ran["errors"], ran["errors"]
+        nb.run_cell(check["index"])
+        failed = nb.cell_locator(check["index"]).locator(".labkit-feedback.failed")
+        failed.wait_for(state="visible", timeout=20_000)
+        timings["wrong_answer_to_feedback_s"] = time.perf_counter() - start
+        failed.scroll_into_view_if_needed()
+        nb.cell_locator(check["index"]).screenshot(path=str(artifacts / "feedback.png"))
+        text = failed.inner_text()
+        assert "failed" in text and "expected" in text and "got" in text, text
+        page.screenshot(path=str(artifacts / "page.png"), full_page=False)
+        return timings
+    except Exception:
+        page.screenshot(path=str(artifacts / "failure.png"), full_page=False)
+        raise
+    finally:
+        (artifacts / "timings.json").write_text(json.dumps(timings, indent=2))
+        page.close()
+
+
+def _need(name: str, student: tuple[Path, str]) -> None:
+    if not (NOTEBOOKS / name).exists():
+        pytest.skip(f"notebooks/{name} is not in the repository yet")
+    assert (student[0] / name).exists(), f"{student[1]} wrote no student copy of {name}"
+
+
+def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
+    """00: the lit scene's rotation slider re-renders; a halved Lambert term fails."""
+    name = "00_getting_started.ipynb"
+    _need(name, student)
+    timings = drive_notebook(
+        lab, browser, name, slider="rotation (°)", to=0.8, exercise="basics.lambert",
+        wrong_body="return 0.5 * np.sum(np.asarray(N, float) * np.asarray(L, float), axis=-1)",
+        artifacts=_artifacts("00_lab"))
+    timings["student_copies"] = student[1]
+    record_property("timings", timings)
+    print(json.dumps(timings))
