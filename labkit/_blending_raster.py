@@ -1,0 +1,293 @@
+"""Coverage antialiasing and a CPU ground truth for translucent polygons (lecture 3).
+
+Public through :mod:`labkit.blending`. Pixel ``(row i, column j)`` covers the square
+``[j, j+1] × [i, i+1]`` of pixel coordinates (x to the right, y down); the polygons of
+:func:`composite_polygons` are in OpenGL normalised device coordinates instead (x, y in
+[−1, 1] with y up, smaller z nearer), the space the lecture's ``cubet`` draws in.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from labkit._validation import as_finite_array, check_choice, check_int, check_positive
+
+__all__ = ["COMPOSITE_MODES", "back_to_front", "composite_polygons", "coverage_union",
+           "line_coverage", "polygon_coverage"]
+
+#: How :func:`composite_polygons` treats depth: the correct per-pixel sort, or what a
+#: GPU does with the polygons in draw order.
+COMPOSITE_MODES = ("sorted", "depth test", "depth read-only", "no depth test")
+
+
+def _shape(shape: Sequence[int]) -> tuple[int, int]:
+    if len(tuple(shape)) != 2:
+        raise ValueError(f"shape must be (height, width); got {shape!r}")
+    return (check_int("shape[0]", shape[0], minimum=1), check_int("shape[1]", shape[1], minimum=1))
+
+
+def _convex_ccw(name: str, vertices: ArrayLike) -> NDArray[np.float64]:
+    """A convex polygon ``(K, 2)``, returned counter-clockwise in a y-up sense."""
+    v = as_finite_array(name, vertices, ndim=2)
+    if v.shape[0] < 3 or v.shape[1] != 2:
+        raise ValueError(f"{name} must have shape (K, 2) with K >= 3; got {v.shape}")
+    edges = np.roll(v, -1, axis=0) - v
+    cross = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(
+        edges, -1, axis=0)[:, 0]
+    if np.any(cross > 1e-12) and np.any(cross < -1e-12):
+        raise ValueError(f"{name} must be a convex polygon; its turns change direction")
+    return v[::-1].copy() if cross.sum() < 0 else v
+
+
+def _clip_area(poly: NDArray, x0: float, y0: float) -> float:
+    """Area of convex `poly` (counter-clockwise) inside the unit square at (x0, y0)."""
+    points = [tuple(p) for p in poly]
+    for axis, bound, keep_less in ((0, x0, False), (0, x0 + 1, True),
+                                   (1, y0, False), (1, y0 + 1, True)):
+        out = []
+        for k, p in enumerate(points):
+            q = points[(k + 1) % len(points)]
+            p_in = p[axis] <= bound if keep_less else p[axis] >= bound
+            q_in = q[axis] <= bound if keep_less else q[axis] >= bound
+            if p_in:
+                out.append(p)
+            if p_in != q_in:
+                t = (bound - p[axis]) / (q[axis] - p[axis])
+                out.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+        points = out
+        if len(points) < 3:
+            return 0.0
+    xs, ys = np.array(points).T
+    return float(0.5 * abs(np.dot(xs, np.roll(ys, -1)) - np.dot(ys, np.roll(xs, -1))))
+
+
+def polygon_coverage(vertices: ArrayLike, shape: Sequence[int]) -> NDArray[np.float64]:
+    """The exact fraction of each pixel covered by a convex polygon.
+
+    This is the α of coverage antialiasing: a pixel gets that fraction of the polygon's
+    colour.
+
+    Parameters
+    ----------
+    vertices : (K, 2) array_like
+        The polygon's corners ``(x, y)`` in pixel coordinates, in either winding.
+    shape : (int, int)
+        ``(height, width)`` of the image.
+
+    Returns
+    -------
+    (height, width) ndarray
+        Coverage in [0, 1].
+
+    Examples
+    --------
+    Half of each of the two pixels the triangle's hypotenuse crosses:
+
+    >>> polygon_coverage([[0, 0], [2, 0], [0, 2]], (2, 2))
+    array([[1. , 0.5],
+           [0.5, 0. ]])
+    """
+    height, width = _shape(shape)
+    poly = _convex_ccw("vertices", vertices)
+    cover = np.zeros((height, width))
+    j0, i0 = np.floor(poly.min(axis=0)).astype(int)
+    j1, i1 = np.ceil(poly.max(axis=0)).astype(int)
+    j0, i0, j1, i1 = max(j0, 0), max(i0, 0), min(j1, width), min(i1, height)
+    if j0 >= j1 or i0 >= i1:
+        return cover
+    jj, ii = np.meshgrid(np.arange(j0, j1), np.arange(i0, i1))
+    corners = np.stack([np.stack([jj + dx, ii + dy], -1) for dx in (0, 1) for dy in (0, 1)])
+    # Signed distance of each pixel corner to each edge's line (> 0: inside).
+    a, b = poly, np.roll(poly, -1, axis=0)
+    normal = np.stack([-(b - a)[:, 1], (b - a)[:, 0]], -1)
+    side = np.einsum("cijd,ed->ceij", corners, normal) - np.einsum("ed,ed->e", a, normal)[
+        None, :, None, None]
+    inside = np.all(side >= 0, axis=(0, 1))
+    outside = np.any(np.all(side <= 0, axis=0), axis=0)
+    block = np.where(inside, 1.0, 0.0)
+    for i, j in zip(*np.nonzero(~inside & ~outside), strict=True):
+        block[i, j] = _clip_area(poly, float(j + j0), float(i + i0))
+    cover[i0:i1, j0:j1] = block
+    return cover
+
+
+def line_coverage(p0: ArrayLike, p1: ArrayLike, shape: Sequence[int], *, width: float = 1.0
+                  ) -> NDArray[np.float64]:
+    """Coverage of a line segment drawn `width` pixels wide (a thin rectangle).
+
+    Examples
+    --------
+    A horizontal line one pixel wide along a pixel centre row covers that row:
+
+    >>> line_coverage([0, 1.5], [3, 1.5], (3, 3))
+    array([[0., 0., 0.],
+           [1., 1., 1.],
+           [0., 0., 0.]])
+    """
+    a, b = as_finite_array("p0", p0), as_finite_array("p1", p1)
+    if a.shape != (2,) or b.shape != (2,):
+        raise ValueError(f"p0 and p1 must be points (x, y); got shapes {a.shape}, {b.shape}")
+    half = check_positive("width", width) / 2
+    direction = b - a
+    length = float(np.hypot(*direction))
+    if length == 0:
+        raise ValueError("p0 and p1 must differ; a line needs a direction")
+    n = np.array([-direction[1], direction[0]]) / length * half
+    return polygon_coverage(np.array([a + n, b + n, b - n, a - n]), shape)
+
+
+def coverage_union(alpha1: ArrayLike, alpha2: ArrayLike) -> NDArray[np.float64]:
+    """Area averaging: the coverage of two fragments overlapping at random, α₁ + α₂ − α₁α₂.
+
+    Examples
+    --------
+    >>> coverage_union(0.5, 0.5)
+    array(0.75)
+    """
+    a1, a2 = as_finite_array("alpha1", alpha1), as_finite_array("alpha2", alpha2)
+    for name, a in (("alpha1", a1), ("alpha2", a2)):
+        if a.size and (a.min() < 0 or a.max() > 1):
+            raise ValueError(f"{name} must lie in [0, 1]; got values from {a.min():g} to "
+                             f"{a.max():g}")
+    return np.asarray(a1 + a2 - a1 * a2)
+
+
+def _polygons3(polygons: Sequence[ArrayLike]) -> list[NDArray[np.float64]]:
+    if isinstance(polygons, np.ndarray) and polygons.ndim == 3:
+        polygons = list(polygons)
+    out = []
+    for k, poly in enumerate(polygons):
+        p = as_finite_array(f"polygons[{k}]", poly, ndim=2)
+        if p.shape[0] < 3 or p.shape[1] != 3:
+            raise ValueError(f"polygons[{k}] must have shape (K, 3) with K >= 3; got {p.shape}")
+        out.append(p)
+    return out
+
+
+def back_to_front(polygons: Sequence[ArrayLike]) -> NDArray[np.int64]:
+    """The drawing order that paints far polygons first: indices by decreasing mean z.
+
+    In OpenGL's normalised device coordinates the eye looks along +z, so a larger z is
+    farther. Polygons at equal depth keep their order (a stable sort).
+
+    Parameters
+    ----------
+    polygons : sequence of (K, 3) array_like
+        Each polygon's vertices (polygons may have different K).
+
+    Examples
+    --------
+    >>> back_to_front([[[0, 0, 0.1], [1, 0, 0.1], [0, 1, 0.1]],
+    ...                [[0, 0, 0.9], [1, 0, 0.9], [0, 1, 0.9]]])
+    array([1, 0])
+    """
+    depth = np.array([p[:, 2].mean() for p in _polygons3(polygons)])
+    return np.argsort(-depth, kind="stable").astype(np.int64)
+
+
+def _fragments(poly: NDArray, height: int, width: int) -> tuple[NDArray, NDArray]:
+    """Coverage of pixel centres (bool) and the plane's depth there, for one polygon."""
+    x = (np.arange(width) + 0.5) / width * 2 - 1
+    y = 1 - (np.arange(height) + 0.5) / height * 2
+    xx, yy = np.meshgrid(x, y)
+    # Newell's normal: robust for any planar polygon.
+    nxt = np.roll(poly, -1, axis=0)
+    normal = np.array([np.sum((poly[:, 1] - nxt[:, 1]) * (poly[:, 2] + nxt[:, 2])),
+                       np.sum((poly[:, 2] - nxt[:, 2]) * (poly[:, 0] + nxt[:, 0])),
+                       np.sum((poly[:, 0] - nxt[:, 0]) * (poly[:, 1] + nxt[:, 1]))])
+    if abs(normal[2]) < 1e-12 * max(1.0, float(np.abs(normal).max())):
+        return np.zeros((height, width), bool), np.zeros((height, width))  # edge-on
+    p2 = poly[:, :2] if normal[2] > 0 else poly[::-1, :2]
+    inside = np.ones((height, width), bool)
+    for a, b in zip(p2, np.roll(p2, -1, axis=0), strict=True):
+        inside &= (b[0] - a[0]) * (yy - a[1]) - (b[1] - a[1]) * (xx - a[0]) >= 0
+    centre = poly.mean(axis=0)
+    depth = centre[2] - (normal[0] * (xx - centre[0]) + normal[1] * (yy - centre[1])) / normal[2]
+    return inside, depth
+
+
+def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: Sequence[int],
+                       *, background: ArrayLike = (1.0, 1.0, 1.0), mode: str = "sorted"
+                       ) -> NDArray[np.float64]:
+    """Render convex polygons with straight-alpha colours onto an opaque background.
+
+    ``mode="sorted"`` is the ground truth: at every pixel centre the fragments are sorted
+    by depth and composited far to near with *over*. The other modes replay the GPU's
+    draw-order pipeline with ``blendFunc(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)``:
+    ``"depth test"`` (test and write depth, the lecture's cubet), ``"depth read-only"``
+    (opaque polygons first, writing depth; translucent ones tested but not written, the
+    slide's ``gl.depthMask(false)``) and ``"no depth test"``.
+
+    Parameters
+    ----------
+    polygons : sequence of (K, 3) array_like
+        Planar convex polygons in normalised device coordinates, in draw order.
+    colors : (P, 4) array_like
+        One straight RGBA colour per polygon; α = 1 is opaque.
+    shape : (int, int)
+        ``(height, width)``.
+    background : (3,) array_like, default: white
+    mode : {"sorted", "depth test", "depth read-only", "no depth test"}
+
+    Returns
+    -------
+    (height, width, 3) ndarray
+        Colours in [0, 1].
+
+    Examples
+    --------
+    Blue (nearer) over red over white, either draw order:
+
+    >>> red = [[-1, -1, 0.2], [1, -1, 0.2], [1, 1, 0.2], [-1, 1, 0.2]]
+    >>> blue = [[-1, -1, -0.2], [1, -1, -0.2], [1, 1, -0.2], [-1, 1, -0.2]]
+    >>> image = composite_polygons([blue, red], [[0, 0, 1, .5], [1, 0, 0, .5]], (1, 1))
+    >>> np.round(image[0, 0] * 255)
+    array([128.,  64., 191.])
+    """
+    polys = _polygons3(polygons)
+    rgba = as_finite_array("colors", colors, ndim=2)
+    if rgba.shape != (len(polys), 4):
+        raise ValueError(f"colors must have shape ({len(polys)}, 4), one RGBA per polygon; got "
+                         f"{rgba.shape}")
+    if rgba.size and (rgba.min() < 0 or rgba.max() > 1):
+        raise ValueError("colors must lie in [0, 1]")
+    check_choice("mode", mode, COMPOSITE_MODES)
+    height, width = _shape(shape)
+    bg = as_finite_array("background", background)
+    if bg.shape != (3,):
+        raise ValueError(f"background must be one RGB colour of shape (3,); got {bg.shape}")
+    image = np.broadcast_to(bg, (height, width, 3)).copy()
+    frags = [_fragments(p, height, width) for p in polys]
+
+    def paint(k: int, where: NDArray) -> None:
+        alpha = rgba[k, 3]
+        image[where] = alpha * rgba[k, :3] + (1 - alpha) * image[where]
+
+    if mode == "sorted":
+        if not frags:
+            return image
+        depth = np.stack([np.where(inside, z, -np.inf) for inside, z in frags])
+        order = np.argsort(-depth, axis=0, kind="stable")       # far first, empty last
+        ranked = np.take_along_axis(depth, order, axis=0)
+        for layer, k in zip(ranked, order, strict=True):
+            valid = np.isfinite(layer)[..., None]
+            src = rgba[k]                                        # (H, W, 4)
+            mixed = src[..., 3:] * src[..., :3] + (1 - src[..., 3:]) * image
+            image = np.where(valid, mixed, image)
+        return image
+    zbuf = np.full((height, width), np.inf)
+    passes = [range(len(polys))]
+    if mode == "depth read-only":
+        opaque = [k for k in range(len(polys)) if rgba[k, 3] >= 1.0]
+        passes = [opaque, [k for k in range(len(polys)) if k not in opaque]]
+    for number, chosen in enumerate(passes):
+        for k in chosen:
+            inside, z = frags[k]
+            where = inside if mode == "no depth test" else inside & (z < zbuf)
+            paint(k, where)
+            if mode == "depth test" or (mode == "depth read-only" and number == 0):
+                zbuf[where] = z[where]
+    return image

@@ -1,0 +1,116 @@
+"""The exercises of ``03_compositing_blending``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from labkit import blending
+from labkit.grading.exercise import Case, Exercise
+
+__all__ = ["EXERCISES"]
+
+_GREY = [0.5, 0.5, 0.5, 1.0]
+_RED_HALF = [1.0, 0.0, 0.0, 0.5]
+
+
+def _quad(z: float, shift: float = 0.0) -> list[list[float]]:
+    return [[-0.5 + shift, -0.5, z], [0.5 + shift, -0.5, z], [0.5 + shift, 0.5, z],
+            [-0.5 + shift, 0.5, z]]
+
+
+EXERCISES = [
+    Exercise(
+        "blending.blend",
+        reference=blending.blend,
+        points=3.0,
+        hint="C' = S*src + D*dst per component, each factor a 4-vector built from src, dst "
+             "or constants; clamp the result to [0, 1].",
+        cases=(
+            Case((_RED_HALF, _GREY, "SRC_ALPHA", "ONE_MINUS_SRC_ALPHA"),
+                 name="the lecture's red over grey",
+                 hint="Alpha is blended with the same factors: 0.5·0.5 + 0.5·1 = 0.75."),
+            Case(([0.6, 0.2, 0.9, 1.0], [0.7, 0.1, 0.3, 1.0], "ONE", "ONE"),
+                 name="adding clamps at 1", hint="The frame buffer cannot hold more than 1."),
+            Case(([0.5, 0.8, 1.0, 1.0], [0.4, 0.5, 0.2, 1.0], "DST_COLOR", "ZERO"),
+                 name="multiply", hint="DST_COLOR is the destination's four components."),
+            Case(([0.2, 0.4, 0.6, 0.25], [1.0, 1.0, 1.0, 0.5], "ONE_MINUS_DST_ALPHA",
+                  "DST_ALPHA"), name="destination alpha factors"),
+            Case(([1.0, 1.0, 0.0, 0.8], [0.0, 0.0, 1.0, 0.4], "SRC_ALPHA_SATURATE", "ONE"),
+                 name="SRC_ALPHA_SATURATE",
+                 hint="Its RGB factor is min(As, 1 − Ad) and its alpha factor is 1."),
+            Case((np.array([[1.0, 0.0, 0.0, 0.5], [0.0, 1.0, 0.0, 0.25]]), _GREY,
+                  "SRC_COLOR", "ONE_MINUS_SRC_COLOR"), name="two fragments at once",
+                 hint="Work on the last axis so (..., 4) arrays broadcast."),
+            Case((_RED_HALF, _GREY, "SRC_ALPA", "ONE"), name="misspelt factor",
+                 raises="ValueError", hint="An unknown factor name is a ValueError."),
+            Case(([1.2, 0.0, 0.0, 0.5], _GREY, "ONE", "ZERO"), name="colour above 1",
+                 raises="ValueError", hint="Colours outside [0, 1] are a ValueError."),
+            Case(([1.0, 0.0, 0.0], _GREY, "ONE", "ZERO"), name="RGB without alpha",
+                 raises="ValueError", hint="Colours must have 4 components."),
+        ),
+    ),
+    Exercise(
+        "blending.over_premultiplied",
+        reference=blending.over_premultiplied,
+        points=1.0,
+        hint="Premultiplied over is src + (1 − α_src)·dst for all four components.",
+        cases=(
+            Case(([0.5, 0.0, 0.0, 0.5], [0.0, 0.0, 1.0, 1.0]), name="half red over blue"),
+            Case(([0.0, 0.0, 0.0, 0.0], [0.2, 0.4, 0.6, 0.8]), name="nothing over something"),
+            Case(([0.1, 0.2, 0.3, 1.0], [0.9, 0.9, 0.9, 1.0]), name="opaque source"),
+            Case((np.array([[0.25, 0.25, 0.0, 0.5], [0.0, 0.1, 0.0, 0.1]]),
+                  np.array([0.5, 0.5, 0.5, 0.5])), name="arrays broadcast"),
+            Case(([0.5, 0.0, 0.0, 1.5], [0.0, 0.0, 0.0, 1.0]), name="alpha above 1",
+                 raises="ValueError"),
+        ),
+    ),
+    Exercise(
+        "blending.fog_factor",
+        reference=blending.fog_factor,
+        points=2.0,
+        hint="linear (end − z)/(end − start), exp e^(−density·z), exp2 e^(−(density·z)²), "
+             "all clamped to [0, 1].",
+        cases=(
+            Case((np.array([0.0, 1.0, 2.5, 4.0, 6.0]), "linear"),
+                 {"start": 1.0, "end": 4.0}, name="linear, with clamping",
+                 hint="Before start f is 1, after end it is 0."),
+            Case((np.array([0.0, 0.5, 2.0]), "exp"), {"density": 0.7}, name="exp"),
+            Case((np.array([0.0, 0.5, 2.0]), "exp2"), {"density": 0.7}, name="exp2",
+                 hint="exp2 squares density·z, not z alone."),
+            Case((3.0, "linear"), {"start": 2.0, "end": 10.0}, name="one distance"),
+            Case((1.0, "fog"), name="unknown mode", raises="ValueError"),
+            Case((1.0, "linear"), {"start": 2.0, "end": 2.0}, name="start equals end",
+                 raises="ValueError", hint="Linear fog needs end != start."),
+        ),
+    ),
+    Exercise(
+        "blending.coverage_union",
+        reference=blending.coverage_union,
+        points=1.0,
+        hint="Two fragments covering α₁ and α₂ of a pixel, placed independently, cover "
+             "α₁ + α₂ − α₁α₂ together.",
+        cases=(
+            Case((0.5, 0.5), name="two halves"),
+            Case((0.0, 0.3), name="nothing and something"),
+            Case((1.0, 0.4), name="full coverage"),
+            Case((np.array([0.1, 0.2, 0.9]), np.array([0.3, 0.2, 0.5])), name="arrays"),
+            Case((1.5, 0.2), name="coverage above 1", raises="ValueError"),
+        ),
+    ),
+    Exercise(
+        "blending.back_to_front",
+        reference=blending.back_to_front,
+        points=2.0,
+        compare="exact",
+        hint="Sort by each polygon's mean z, largest (farthest) first; keep the draw order "
+             "of polygons at equal depth (a stable sort).",
+        cases=(
+            Case(([_quad(-0.2), _quad(0.3)],), name="two quads"),
+            Case(([_quad(0.1), _quad(0.5), _quad(-0.4), _quad(0.2)],), name="four quads"),
+            Case(([_quad(0.0), _quad(0.0, 0.5), _quad(0.3)],), name="a tie keeps draw order",
+                 hint="Use a stable sort (np.argsort(..., kind='stable') on −z)."),
+            Case(([[[0, 0, 0.9], [1, 0, 0.1], [0, 1, 0.2]], _quad(0.3)],),
+                 name="a tilted triangle and a quad", hint="Average all the vertices' z."),
+        ),
+    ),
+]
