@@ -1,0 +1,344 @@
+"""``labkit assign``: student copies and the autograder bundle from master notebooks.
+
+``labkit assign notebooks/ OUT/`` reads every master ``*.ipynb`` and writes
+
+* ``OUT/student/<name>.ipynb`` — each solution region (``### BEGIN SOLUTION`` ...
+  ``### END SOLUTION``) replaced by a stub that raises ``NotImplementedError``, the
+  hidden-tests cells removed, outputs cleared, nbgrader metadata kept;
+* ``OUT/autograder/manifest.json`` — per notebook its exercises (id, function, points,
+  the grade_id and cell id of the solution cell, the hidden-tests cell's source) and the
+  sha256 of every locked cell of the student copy, which ``labkit grade`` reads.
+
+A malformed master raises :class:`labkit.AssignError` naming the notebook and the cell.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import sys
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from labkit._errors import AssignError
+from labkit.grading.exercise import Exercise
+from labkit.grading.notebook import (
+    BEGIN_HIDDEN,
+    BEGIN_SOLUTION,
+    END_HIDDEN,
+    END_SOLUTION,
+    NotebookFormatError,
+    cell_checksum,
+    cell_role,
+    cell_source,
+    collect_hidden_cases,
+    defines_function,
+    grade_id,
+    has_marker,
+    marker_regions,
+    nbgrader_meta,
+    read_notebook_json,
+    stub_solution,
+)
+
+__all__ = ["MANIFEST_FORMAT", "assign", "assign_notebook", "main"]
+
+#: The ``format`` field of ``manifest.json``; ``labkit grade`` refuses other formats.
+MANIFEST_FORMAT = "labkit-autograder/1"
+
+#: Fewer hidden cases than this earns a warning (the course asks for at least 3).
+_MIN_HIDDEN_CASES = 3
+
+
+def _where(notebook: str, index: int, cell: Mapping[str, Any]) -> str:
+    cell_id = cell.get("id")
+    name = grade_id(cell)
+    label = f"cell {index}"
+    if cell_id:
+        label += f" (id {cell_id}"
+        label += f", grade_id {name!r})" if name else ")"
+    elif name:
+        label += f" (grade_id {name!r})"
+    return f"{notebook}: {label}"
+
+
+def _check_markers(notebook: str, index: int, cell: Mapping[str, Any], role: str) -> None:
+    source = cell_source(cell)
+    where = _where(notebook, index, cell)
+    if role != "solution":
+        marker = has_marker(source, BEGIN_SOLUTION, END_SOLUTION)
+        if marker:
+            raise AssignError(f"{where}: {marker!r} outside a solution cell (its nbgrader "
+                              "metadata must say solution: true)")
+    if role != "hidden":
+        marker = has_marker(source, BEGIN_HIDDEN, END_HIDDEN)
+        if marker:
+            raise AssignError(f"{where}: {marker!r} outside a hidden-tests cell (grade: true, "
+                              "locked: true, grade_id '<exercise id>.hidden')")
+
+
+def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
+                   known: Mapping[str, Exercise]) -> tuple[Exercise, str]:
+    """Validate a solution cell; return its exercise and the stubbed source."""
+    where = _where(notebook, index, cell)
+    name = grade_id(cell)
+    if name is None:
+        raise AssignError(f"{where}: a solution cell needs an nbgrader grade_id naming its "
+                          "exercise (e.g. 'envmap.reflect')")
+    if name not in known:
+        module = name.partition(".")[0]
+        same = sorted(k for k in known if k.partition(".")[0] == module)
+        hint = f"; known in module {module!r}: {', '.join(same)}" if same else ""
+        raise AssignError(f"{where}: grade_id {name!r} is not a known exercise (define it in "
+                          f"labkit/grading/exercises/{module}.py){hint}")
+    exercise = known[name]
+    source = cell_source(cell)
+    try:
+        regions = marker_regions(source, BEGIN_SOLUTION, END_SOLUTION)
+    except ValueError as exc:
+        raise AssignError(f"{where}: unbalanced solution markers: {exc}") from None
+    if not regions:
+        raise AssignError(f"{where}: a solution cell must mark its solution with "
+                          f"{BEGIN_SOLUTION!r} ... {END_SOLUTION!r}")
+    if not defines_function(source, exercise.function):
+        raise AssignError(f"{where}: the solution cell of {name!r} must define "
+                          f"'def {exercise.function}(...)'")
+    return exercise, stub_solution(source, exercise.function)
+
+
+def _hidden_cell(notebook: str, index: int, cell: Mapping[str, Any],
+                 exercises: Mapping[str, dict[str, Any]], known: Mapping[str, Exercise]
+                 ) -> tuple[str, int]:
+    """Validate a hidden-tests cell; return its exercise id and its number of cases."""
+    where = _where(notebook, index, cell)
+    name = grade_id(cell) or ""
+    exercise_id = name.removesuffix(".hidden")
+    if exercise_id not in exercises:
+        raise AssignError(f"{where}: hidden tests for {exercise_id!r}, but no solution cell "
+                          f"of that exercise comes before it in this notebook")
+    if exercises[exercise_id]["hidden"] is not None:
+        raise AssignError(f"{where}: a second hidden-tests cell for {exercise_id!r}")
+    source = cell_source(cell)
+    try:
+        regions = marker_regions(source, BEGIN_HIDDEN, END_HIDDEN)
+    except ValueError as exc:
+        raise AssignError(f"{where}: unbalanced hidden-tests markers: {exc}") from None
+    if not regions:
+        raise AssignError(f"{where}: a hidden-tests cell must wrap its tests in "
+                          f"{BEGIN_HIDDEN!r} ... {END_HIDDEN!r}")
+    exercise = known[exercise_id]
+    points = nbgrader_meta(cell).get("points")
+    if points is not None and float(points) != float(exercise.points):
+        raise AssignError(f"{where}: nbgrader points {points!r} differ from the exercise's "
+                          f"points {exercise.points:g} (labkit/grading/exercises/"
+                          f"{exercise.module}.py)")
+    try:
+        cases = collect_hidden_cases(source, exercise_id, exercise.function)
+    except ValueError as exc:
+        raise AssignError(f"{where}: {exc}") from None
+    return exercise_id, len(cases)
+
+
+def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = None,
+                    warn: Any = None) -> tuple[Any, dict[str, Any]]:
+    """Turn one master notebook into its student copy and its manifest entry.
+
+    Parameters
+    ----------
+    path : path
+        The master ``.ipynb``.
+    known : mapping of str to Exercise, optional
+        The exercises a solution cell may name; default: every registered exercise.
+    warn : callable, optional
+        Called with a message for problems that are not errors (too few hidden cases).
+
+    Returns
+    -------
+    student : nbformat.NotebookNode
+    entry : dict
+        ``{"name", "file", "exercises": [...], "locked_cells": [...], "total_points"}``.
+
+    Raises
+    ------
+    labkit.AssignError
+        Naming the notebook and the cell: unbalanced markers, duplicate ids, a marker
+        outside a solution or hidden-tests cell, an unknown exercise.
+    """
+    import nbformat
+
+    from labkit.grading.registry import all_exercises
+
+    path = Path(path)
+    notebook = path.name
+    known = all_exercises() if known is None else known
+    try:
+        # Read the JSON as it is: nbformat.read would silently renumber duplicate ids.
+        nb = nbformat.from_dict(read_notebook_json(path))
+    except (OSError, NotebookFormatError) as exc:
+        raise AssignError(f"{notebook}: not a readable notebook: {exc}") from None
+    seen_grade_ids: dict[str, int] = {}
+    seen_cell_ids: dict[str, int] = {}
+    exercises: dict[str, dict[str, Any]] = {}
+    locked: list[dict[str, Any]] = []
+    kept = []
+    for index, cell in enumerate(nb.cells):
+        where = _where(notebook, index, cell)
+        role = cell_role(cell)
+        name = grade_id(cell)
+        if name is not None:
+            if name in seen_grade_ids:
+                raise AssignError(f"{where}: duplicate grade_id {name!r} (also cell "
+                                  f"{seen_grade_ids[name]})")
+            seen_grade_ids[name] = index
+        cell_id = cell.get("id")
+        if cell_id:
+            if cell_id in seen_cell_ids:
+                raise AssignError(f"{where}: duplicate cell id {cell_id!r} (also cell "
+                                  f"{seen_cell_ids[cell_id]})")
+            seen_cell_ids[cell_id] = index
+        _check_markers(notebook, index, cell, role)
+        if role == "hidden":
+            exercise_id, count = _hidden_cell(notebook, index, cell, exercises, known)
+            exercises[exercise_id]["hidden"] = {
+                "grade_id": name, "cell_id": cell_id, "source": cell_source(cell),
+                "cases": count}
+            if count < _MIN_HIDDEN_CASES and warn is not None:
+                warn(f"{where}: only {count} hidden case(s); the course asks for at least "
+                     f"{_MIN_HIDDEN_CASES}")
+            continue  # hidden tests never reach the student copy
+        student_cell = nbformat.from_dict(json.loads(json.dumps(cell)))
+        if student_cell.cell_type == "code":
+            student_cell.outputs = []
+            student_cell.execution_count = None
+        if role == "solution":
+            exercise, stubbed = _solution_cell(notebook, index, cell, known)
+            if exercise.id in exercises:
+                raise AssignError(f"{where}: a second solution cell for {exercise.id!r}")
+            student_cell.source = stubbed
+            exercises[exercise.id] = {
+                "id": exercise.id, "function": exercise.function,
+                "points": float(exercise.points), "solution_cell": name,
+                "cell_id": cell_id, "hidden": None}
+        elif role in ("check", "locked"):
+            locked.append({"grade_id": name, "cell_id": cell_id, "role": role,
+                           "sha256": cell_checksum(cell_source(cell))})
+        kept.append(student_cell)
+    for exercise_id, entry in exercises.items():
+        if entry["hidden"] is None and warn is not None:
+            warn(f"{notebook}: exercise {exercise_id!r} has no hidden-tests cell; only its "
+                 "public cases will be graded")
+    nb.cells = kept
+    entry = {"name": path.stem, "file": notebook, "exercises": list(exercises.values()),
+             "locked_cells": locked,
+             "total_points": float(sum(e["points"] for e in exercises.values()))}
+    return nb, entry
+
+
+def _masters(sources: Sequence[str | Path]) -> list[Path]:
+    found: list[Path] = []
+    for source in map(Path, sources):
+        if source.is_dir():
+            found.extend(sorted(p for p in source.glob("*.ipynb") if p.is_file()))
+        elif source.is_file() and source.suffix == ".ipynb":
+            found.append(source)
+        else:
+            raise FileNotFoundError(f"{source} is not a folder or an .ipynb file")
+    names = [p.name for p in found]
+    for name in names:
+        if names.count(name) > 1:
+            raise AssignError(f"two master notebooks are both named {name!r}")
+    return found
+
+
+def _replace_dir(staged: Path, target: Path) -> None:
+    if target.exists():
+        old = target.with_name(f".{target.name}.old")
+        if old.exists():
+            shutil.rmtree(old)
+        target.rename(old)
+        staged.rename(target)
+        shutil.rmtree(old)
+    else:
+        staged.rename(target)
+
+
+def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
+           known: Mapping[str, Exercise] | None = None, warn: Any = None) -> dict[str, Any]:
+    """Write ``out/student/`` and ``out/autograder/manifest.json`` from master notebooks.
+
+    Everything is checked before anything is written; the two folders are then
+    replaced whole, so a failed run leaves an earlier bundle as it was.
+
+    Parameters
+    ----------
+    sources : path or sequence of paths
+        Folders of masters (their ``*.ipynb``) and/or master notebooks.
+    out : path
+        Where ``student/`` and ``autograder/`` go (created when missing).
+
+    Returns
+    -------
+    dict
+        The manifest.
+    """
+    import nbformat
+
+    sources = [sources] if isinstance(sources, (str, Path)) else list(sources)
+    masters = _masters(sources)
+    results = [assign_notebook(path, known=known, warn=warn) for path in masters]
+    manifest = {"format": MANIFEST_FORMAT, "notebooks": [entry for _, entry in results]}
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".assign-", dir=out))
+    try:
+        student = staging / "student"
+        autograder = staging / "autograder"
+        student.mkdir()
+        autograder.mkdir()
+        for (nb, entry) in results:
+            with open(student / entry["file"], "w", encoding="utf-8", newline="\n") as f:
+                nbformat.write(nb, f)
+        text = json.dumps(manifest, indent=1, sort_keys=True, ensure_ascii=False) + "\n"
+        (autograder / "manifest.json").write_text(text, encoding="utf-8")
+        _replace_dir(student, out / "student")
+        _replace_dir(autograder, out / "autograder")
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return manifest
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``labkit assign SOURCE... OUT``; returns the exit status."""
+    parser = argparse.ArgumentParser(
+        prog="labkit assign",
+        description="Write student copies (OUT/student) and the autograder bundle "
+                    "(OUT/autograder) from master notebooks.")
+    parser.add_argument("sources", nargs="+", metavar="SOURCE",
+                        help="a folder of master notebooks, or master .ipynb files")
+    parser.add_argument("out", metavar="OUT", help="output folder")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print only errors")
+    args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+
+    def warn(message: str) -> None:
+        print(f"labkit assign: warning: {message}", file=sys.stderr)
+
+    try:
+        manifest = assign(args.sources, args.out, warn=warn)
+    except FileNotFoundError as exc:
+        print(f"labkit assign: error: {exc}", file=sys.stderr)
+        return 2
+    except AssignError as exc:
+        print(f"labkit assign: error: {exc}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        notebooks = manifest["notebooks"]
+        count = sum(len(n["exercises"]) for n in notebooks)
+        points = sum(n["total_points"] for n in notebooks)
+        out = os.fspath(args.out)
+        print(f"labkit assign: {len(notebooks)} notebook(s) -> {out}/student; "
+              f"{count} exercise(s), {points:g} points -> {out}/autograder/manifest.json")
+    return 0
