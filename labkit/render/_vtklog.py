@@ -15,6 +15,9 @@ def install() -> None:
     global _window
     if _window is not None:
         return
+    # PyVista routes VTK's messages to Python logging when it is imported; import it
+    # first so that our buffer is the instance that stays.
+    import pyvista  # noqa: F401
     from vtkmodules.vtkCommonCore import vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 
     vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)

@@ -108,6 +108,9 @@ class GLSLEffect:
     def set_uniforms(self, *, stage: str = "fragment", **values: Any) -> GLSLEffect:
         """Set uniforms by name: a float, an int, a 2-/3-/4-vector, a 3×3 or 4×4 matrix.
 
+        Matrices are given as numpy writes them, ``m[row, col]``: GLSL's ``m * v`` then
+        equals numpy's ``m @ v``.
+
         VTK declares them in the shader; do not declare them in the GLSL yourself.
         Python ``int`` and ``bool`` set ``int`` uniforms; everything else is float.
         """
@@ -144,10 +147,11 @@ def _set_uniform(block: Any, name: str, value: Any) -> None:
     setters = {(2,): "SetUniform2f", (3,): "SetUniform3f", (4,): "SetUniform4f"}
     if array.shape in setters:
         getattr(block, setters[array.shape])(name, array.tolist())
-    elif array.shape == (3, 3):
-        block.SetUniformMatrix3x3(name, array.ravel().tolist())
-    elif array.shape == (4, 4):
-        block.SetUniformMatrix4x4(name, array.ravel().tolist())
+    elif array.shape in ((3, 3), (4, 4)):
+        # GLSL reads matrices column by column; numpy's m[row, col] must stay m[row, col]
+        # there, so that GLSL's m * v is numpy's m @ v.
+        setter = block.SetUniformMatrix3x3 if array.shape == (3, 3) else block.SetUniformMatrix4x4
+        setter(name, array.T.ravel().tolist())
     else:
         raise ValueError(f"uniform {name} must be a number, a 2-, 3- or 4-vector, or a 3×3 or "
                          f"4×4 matrix; got shape {array.shape}")

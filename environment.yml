@@ -1,0 +1,30 @@
+# conda users: conda env create -f environment.yml && conda activate labkit
+# The same packages and lower bounds as pyproject.toml (tests/test_environment.py checks it).
+# VTK comes as conda-forge's OSMesa build, which renders headless with no system GL at all.
+name: labkit
+channels:
+  - conda-forge
+  - nodefaults
+dependencies:
+  - python >=3.10
+  - numpy >=1.24
+  - vtk-base >=9.4 *osmesa*
+  - pyvista >=0.44
+  - ipywidgets >=8,<9
+  - scikit-image >=0.22
+  - pillow >=10
+  - nbformat >=5.9
+  - nbclient >=0.8
+  - ipykernel >=6.25
+  - matplotlib-base >=3.7
+  # [dev]
+  - pytest >=8
+  - nbmake >=1.5
+  - ruff >=0.4
+  - jupyterlab >=4
+  - ipyevents >=2
+  - playwright >=1.40
+  - voila >=0.5
+  - pip
+  - pip:
+      - --no-deps -e .

@@ -1,0 +1,169 @@
+"""The live view: frames, controls, coalescing, errors, memory."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import labkit
+from labkit.render.controls import TOGGLE, Button, Dropdown, Slider, Toggle
+from labkit.render.scene import Scene
+from labkit.render.scenes.getting_started import LitScene
+from labkit.widgets import LiveView
+
+pytestmark = pytest.mark.render
+
+
+class Counting(Scene):
+    """A quad whose grey level is the slider's value; counts its renders."""
+
+    size = (64, 64)
+    lighting = None
+
+    def controls(self):
+        return [Slider("level", 0, 255, 0, step=1, description="level"),
+                Toggle("red", False, description="red"),
+                Dropdown("shape", ("square", "none"), "square"),
+                Button("Toggle red", "red", TOGGLE), Button("Black", "level", 0)]
+
+    def build(self, plotter):
+        import pyvista as pv
+
+        self.updates = 0
+        self.actor = plotter.add_mesh(pv.Plane(i_size=4, j_size=4), color="white",
+                                      lighting=False)
+        plotter.camera_position = [(0, 0, 5), (0, 0, 0), (0, 1, 0)]
+
+    def update(self, *, level, red, shape, **_):
+        self.updates += 1
+        grey = level / 255
+        self.actor.prop.color = (grey, 0, 0) if red else (grey, grey, grey)
+        self.actor.visibility = shape == "square"
+
+
+def test_frame_follows_the_controls() -> None:
+    view = LiveView(Counting(), threaded=False)
+    try:
+        assert tuple(view.frame()[32, 32]) == (0, 0, 0)
+        view.set(level=200)
+        assert tuple(view.frame()[32, 32]) == (200, 200, 200)
+        view.controls["red"].value = True  # as a click in the browser would
+        assert tuple(view.frame()[32, 32]) == (200, 0, 0)
+        assert view.image.value[:2] == b"\xff\xd8"  # JPEG
+    finally:
+        view.close()
+
+
+def test_buttons_set_or_toggle_their_parameter() -> None:
+    view = LiveView(Counting(), threaded=False)
+    try:
+        view.set(level=100)
+        toggle, black = (w for w in view.widget.children[-2].children)
+        toggle.click()
+        assert view.scene.params["red"] is True and view.controls["red"].value is True
+        toggle.click()
+        assert view.scene.params["red"] is False
+        black.click()
+        assert view.scene.params["level"] == 0
+        assert tuple(view.frame()[32, 32]) == (0, 0, 0)
+    finally:
+        view.close()
+
+
+def test_rapid_changes_coalesce_into_few_renders() -> None:
+    scene = Counting()
+    view = LiveView(scene, threaded=True)
+    try:
+        for level in range(1, 201):
+            view.set(level=level)
+        frame = view.frame()
+        assert tuple(frame[32, 32]) == (200, 200, 200)  # the newest value wins
+        assert view.renders < 100, f"{view.renders} renders for 200 changes: a backlog"
+    finally:
+        view.close()
+
+
+def test_worker_renders_without_being_asked_for_a_frame() -> None:
+    view = LiveView(Counting(), threaded=True)
+    try:
+        before = view.image.value
+        view.set(level=255)
+        deadline = time.monotonic() + 5
+        while view.image.value == before and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert view.image.value != before
+    finally:
+        view.close()
+
+
+class Broken(Counting):
+    def update(self, *, level, **params):
+        if level > 100:
+            raise labkit.ShaderError("the fragment shader failed to compile: boom")
+        super().update(level=level, **params)
+
+
+def test_a_failing_render_is_shown_and_raised_not_swallowed() -> None:
+    view = LiveView(Broken(), threaded=False)
+    try:
+        view.set(level=150)
+        assert "ShaderError" in view.status.value and "boom" in view.status.value
+        with pytest.raises(labkit.ShaderError, match="boom"):
+            view.frame()
+        view.set(level=50)
+        assert view.status.value == ""
+        assert tuple(view.frame()[32, 32]) == (50, 50, 50)
+    finally:
+        view.close()
+
+
+def test_unknown_parameters_are_named() -> None:
+    with pytest.raises(TypeError, match="Counting has no parameter levle; its parameters are "
+                                        "level, red, shape"):
+        Counting(levle=3)
+
+
+def test_close_closes_the_plotter() -> None:
+    scene = Counting()
+    view = LiveView(scene)
+    view.close()
+    assert scene.plotter is None
+
+
+def test_orbit_turns_the_camera() -> None:
+    view = LiveView(LitScene(), threaded=False)
+    try:
+        before = view.frame()
+        view.orbit(40, 0)
+        assert np.abs(view.frame().astype(int) - before).max() > 50
+    finally:
+        view.close()
+
+
+def _rss_mb() -> float:
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+    raise RuntimeError("no VmRSS")
+
+
+@pytest.mark.slow
+def test_two_hundred_updates_and_reopening_do_not_leak() -> None:
+    view = LiveView(LitScene(), threaded=False)
+    for i in range(20):  # warm up caches, JPEG encoder, shader compilation
+        view.set(rotation=i)
+    start = _rss_mb()
+    for i in range(200):
+        view.set(rotation=i % 360, light_angle=(3 * i) % 360 - 180)
+    view.close()
+    for _ in range(5):  # views opened and closed again
+        other = LiveView(LitScene(), threaded=False)
+        other.set(rotation=10)
+        other.close()
+    grown = _rss_mb() - start
+    assert grown < 50, f"memory grew by {grown:.0f} MB over 200 updates"
+    assert threading.active_count() < 10
