@@ -1,0 +1,47 @@
+# Sourced by .ci/course and .ci/test: sets up everything labkit needs on a Debian-like
+# machine. System libraries (Mesa's OSMesa and EGL; Chromium for the browser tests) come
+# from apt-get when they are missing and we are root (or have sudo); Python packages go
+# into ./.venv. Safe to run again: it only installs what is missing.
+
+labkit_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$labkit_root"
+
+labkit_apt() {  # labkit_apt PACKAGE... : install Debian packages if missing
+    local missing=()
+    for package in "$@"; do
+        dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" \
+            || missing+=("$package")
+    done
+    [ ${#missing[@]} -eq 0 ] && return 0
+    local sudo=""
+    if [ "$(id -u)" -ne 0 ]; then
+        if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then sudo="sudo"; else
+            echo "labkit: please install these Debian packages first: ${missing[*]}" >&2
+            echo "        sudo apt-get install ${missing[*]}" >&2
+            return 1
+        fi
+    fi
+    if ! command -v apt-get >/dev/null; then
+        echo "labkit: no apt-get here; install the equivalents of: ${missing[*]}" >&2
+        echo "        (or use conda: conda env create -f environment.yml)" >&2
+        return 1
+    fi
+    echo "labkit: installing ${missing[*]} with apt-get"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
+        "${missing[@]}" >/dev/null
+}
+
+labkit_setup() {  # labkit_setup [--with-browser]
+    local system=(libosmesa6 libegl1 libgl1-mesa-dri)
+    [ "${1:-}" = "--with-browser" ] && system+=(chromium)
+    labkit_apt "${system[@]}" || return 1
+    local python=${PYTHON:-python3}
+    if [ ! -x .venv/bin/python ]; then
+        echo "labkit: creating .venv with $($python --version)"
+        "$python" -m venv .venv || return 1
+    fi
+    echo "labkit: installing labkit and its dependencies into .venv"
+    .venv/bin/python -m pip install -q --upgrade pip || return 1
+    .venv/bin/python -m pip install -q -e ".[dev]" || return 1
+}
