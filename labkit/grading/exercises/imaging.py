@@ -1,0 +1,107 @@
+"""The exercises of ``04_imaging``: image operators, RGBA packing and accumulation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from labkit import imaging
+from labkit.grading.exercise import Case, Exercise
+
+__all__ = ["EXERCISES"]
+
+_rng = np.random.default_rng(404)
+_small = np.round(_rng.random((6, 7)), 3)
+_ramp = np.tile(np.linspace(0.0, 1.0, 8), (5, 1))
+_step = np.array([[0.0, 0.0, 0.0, 1.0, 1.0, 1.0]] * 4)
+_rgb = np.round(_rng.random((4, 5, 3)), 3)
+_u8 = np.array([[0, 64, 128, 255], [255, 128, 64, 0]], dtype=np.uint8)
+
+
+EXERCISES = [
+    Exercise(
+        "imaging.enhance",
+        reference=imaging.enhance,
+        points=2.0,
+        hint="Sample the neighbours at ±1 pixel (repeat the edge), take 10·|difference| in x "
+             "and in y, add them and clip to [0, 1] as the frame buffer does.",
+        cases=(
+            Case((np.zeros((3, 4)),), name="flat image gives black"),
+            Case((_step * 0.05,), name="a faint vertical edge",
+                 hint="Only the x difference is non-zero; 10·0.05 = 0.5 on both sides of it."),
+            Case((_small,), name="random 6×7 image",
+                 hint="Outside the image, repeat the edge pixel (np.pad mode='edge')."),
+            Case((np.zeros(5),), name="a 1-D array is not an image", raises="ValueError"),
+        ),
+    ),
+    Exercise(
+        "imaging.sobel",
+        reference=imaging.sobel,
+        points=2.0,
+        hint="gx = right column − left column with weights 1, 2, 1; gy likewise for the rows; "
+             "return sqrt(gx² + gy²) without normalising. Repeat the edge outside the image.",
+        cases=(
+            Case((_step,), name="a vertical step edge",
+                 hint="Across a 0→1 step the standard kernel gives 1 + 2 + 1 = 4."),
+            Case((_ramp,), name="a horizontal ramp"),
+            Case((_small,), name="random 6×7 image"),
+            Case((np.zeros((2, 2, 2, 2)),), name="a 4-D array is not an image",
+                 raises="ValueError"),
+        ),
+    ),
+    Exercise(
+        "imaging.pseudo_color",
+        reference=imaging.pseudo_color,
+        points=1.0,
+        hint="Start from (L, L, L) for a luminance L; keep r, map g to 2g below 0.5 else "
+             "2 − 2g, and b to 1 − b.",
+        cases=(
+            Case((np.array([[0.0, 0.25, 0.5, 0.75, 1.0]]),), name="five grey levels"),
+            Case((_small,), name="random 6×7 luminance image",
+                 hint="The result has shape (H, W, 3)."),
+            Case((_rgb,), name="an RGB image maps channel by channel"),
+        ),
+    ),
+    Exercise(
+        "imaging.pack_rgba",
+        reference=imaging.pack_rgba,
+        points=1.0,
+        compare="exact",
+        hint="Columns 4k, 4k+1, 4k+2, 4k+3 of each row become the r, g, b, a of texel k: "
+             "a reshape to (H, W // 4, 4).",
+        cases=(
+            Case((np.arange(8.0).reshape(1, 8),), name="one row of eight"),
+            Case((np.arange(24.0).reshape(3, 8),), name="three rows"),
+            Case((np.zeros((2, 6)),), name="width 6 does not fill whole texels",
+                 raises="ValueError"),
+        ),
+    ),
+    Exercise(
+        "imaging.unpack_rgba",
+        reference=imaging.unpack_rgba,
+        points=1.0,
+        compare="exact",
+        hint="The inverse of pack_rgba: (H, K, 4) back to (H, 4K).",
+        cases=(
+            Case((np.arange(8.0).reshape(1, 2, 4),), name="two texels"),
+            Case((np.arange(24.0).reshape(2, 3, 4),), name="two rows of three texels"),
+            Case((np.zeros((2, 3, 3)),), name="three channels are not RGBA",
+                 raises="ValueError"),
+        ),
+    ),
+    Exercise(
+        "imaging.accumulate",
+        reference=imaging.accumulate,
+        points=2.0,
+        hint="Convert every frame to float first (uint8 frames: divide by 255), then add "
+             "weight × frame; equal weights 1/N unless weights are given (normalise them).",
+        cases=(
+            Case(([np.zeros((2, 2)), np.ones((2, 2))],), name="mean of black and white"),
+            Case(([_u8, _u8[::-1]],), name="two uint8 frames",
+                 hint="Adding uint8 arrays wraps around at 256: convert to float first."),
+            Case(([np.zeros((1, 3)), np.ones((1, 3))],), {"weights": [3, 1]},
+                 name="weights 3 and 1", hint="Normalise the weights to sum to 1."),
+            Case(([np.zeros((2, 2)), np.zeros((3, 3))],), name="frames of different shapes",
+                 raises="ValueError"),
+        ),
+    ),
+]
