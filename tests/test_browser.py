@@ -105,20 +105,11 @@ def drive_notebook(lab: harness.Server, browser, name: str, *, slider: str, to: 
                     continue
             else:
                 raise AssertionError(f"no live view with a slider described {slider!r}")
-        image = view.locator("img.labkit-live-image").first
-        harness.keep_image(image)
-        view.screenshot(path=str(artifacts / "view_before.png"))
-        moved = time.perf_counter()
-        readout = harness.drag_slider(view, slider, to)
-        released = time.perf_counter()
-        latency, fraction = harness.wait_image_change(image, within=SLIDER_LATENCY_S + 3,
-                                                      since=released)
-        timings["drag_s"] = released - moved
-        timings["slider_to_new_pixels_s"] = latency
-        timings["pixels_changed"] = fraction
-        timings["slider_readout"] = readout
-        time.sleep(0.5)  # let the last frame land before the picture is kept
-        view.screenshot(path=str(artifacts / "view_after.png"))
+        figures = harness.slider_changes_picture(view, slider, to, artifacts,
+                                                 wait=SLIDER_LATENCY_S + 3)
+        timings.update(figures)
+        latency, fraction = figures["slider_to_new_pixels_s"], figures["pixels_changed"]
+        readout = figures["readout"]
         assert fraction > 0, (f"{name}: moving {slider!r} to {readout} changed no pixel "
                               f"within {SLIDER_LATENCY_S + 3:.0f} s")
         assert latency <= SLIDER_LATENCY_S, (

@@ -114,7 +114,7 @@ def _environment(home: Path) -> dict[str, str]:
     return env
 
 
-def _wait_ready(server: Server, probe: str, timeout: float) -> None:
+def _wait_ready(server: Server, probe: str, timeout: float, *, any_status: bool) -> None:
     deadline = time.monotonic() + timeout
     last = ""
     while time.monotonic() < deadline:
@@ -123,8 +123,12 @@ def _wait_ready(server: Server, probe: str, timeout: float) -> None:
                                f"ready:\n{server.log_tail()}")
         try:
             with urllib.request.urlopen(server.url(probe), timeout=5) as response:
-                if response.status == 200:
+                if response.status == 200 or any_status:
                     return
+        except urllib.error.HTTPError as exc:
+            if any_status:  # it answers: it is up (Voilà redirects its API to a login)
+                return
+            last = str(exc)
         except (urllib.error.URLError, OSError) as exc:
             last = str(exc)
         time.sleep(0.25)
@@ -153,7 +157,7 @@ def _stop(process: subprocess.Popen, grace: float = 10.0) -> None:
 
 @contextmanager
 def _serve(argv: Sequence[str], home: Path, port: int, token: str, probe: str,
-           timeout: float) -> Iterator[Server]:
+           timeout: float, *, any_status: bool = False) -> Iterator[Server]:
     home.mkdir(parents=True, exist_ok=True)
     log = home / "server.log"
     start = time.perf_counter()
@@ -163,7 +167,7 @@ def _serve(argv: Sequence[str], home: Path, port: int, token: str, probe: str,
                                    cwd=str(home), start_new_session=True)
     server = Server(process, port, token, log)
     try:
-        _wait_ready(server, probe, timeout)
+        _wait_ready(server, probe, timeout, any_status=any_status)
         server.started_s = time.perf_counter() - start
         yield server
     finally:
@@ -215,9 +219,10 @@ def voila(notebook: Path, home: Path, *, timeout: float = 90.0) -> Iterator[Serv
     argv = [
         sys.executable, "-m", "voila", str(notebook), "--no-browser",
         "--Voila.ip=127.0.0.1", f"--port={port}", "--Voila.port_retries=0",
-        f"--Voila.token={token}", "--show_tracebacks=True",
+        f"--Voila.token={token}", "--show_tracebacks=True", *_root_flag("Voila"),
     ]
-    with _serve(argv, home, port, token, "/api/status", timeout) as server:
+    # Voilà's page runs the notebook, so readiness is probed on a static file instead.
+    with _serve(argv, home, port, token, "/voila/static/", timeout, any_status=True) as server:
         yield server
 
 
@@ -251,46 +256,18 @@ def chromium(path: str, artifacts: Path) -> Iterator[Any]:
 def student_copies(notebooks: Path, out: Path, *, timeout: float = 120.0) -> tuple[Path, str]:
     """Generate student copies with ``labkit assign notebooks out``.
 
-    Returns ``(folder holding the student notebooks, how they were made)``. While
-    ``labkit.grading.assign`` is not written yet, makes them here instead by replacing
-    each solution body with ``raise NotImplementedError`` (and says so).
+    Returns ``(OUT/student, a note on how they were made)``.
     """
-    import importlib.util
-
-    if importlib.util.find_spec("labkit.grading.assign") is None:
-        return _student_copies_by_hand(notebooks, out), "by hand (labkit assign absent)"
     result = subprocess.run([sys.executable, "-m", "labkit", "assign", str(notebooks), str(out)],
                             capture_output=True, text=True, timeout=timeout)
     if result.returncode != 0:
         raise RuntimeError(f"labkit assign failed ({result.returncode}):\n{result.stdout}\n"
                            f"{result.stderr}")
-    found = sorted(out.rglob("*.ipynb"))
-    student = [p for p in found if "student" in p.parts or "release" in p.parts] or found
-    if not student:
-        raise RuntimeError(f"labkit assign wrote no notebooks under {out}:\n{result.stdout}")
-    return student[0].parent, "labkit assign"
-
-
-_SOLUTION = re.compile(r"^([ \t]*)### BEGIN SOLUTION\n.*?^[ \t]*### END SOLUTION\n?",
-                       re.MULTILINE | re.DOTALL)
-
-
-def _student_copies_by_hand(notebooks: Path, out: Path) -> Path:
-    import nbformat
-
-    target = out / "student"
-    target.mkdir(parents=True, exist_ok=True)
-    for path in sorted(notebooks.glob("*.ipynb")):
-        nb = nbformat.read(path, as_version=4)
-        for cell in nb.cells:
-            if cell.metadata.get("nbgrader", {}).get("solution"):
-                cell.source = _SOLUTION.sub(
-                    lambda m: f"{m.group(1)}raise NotImplementedError(\"write this\")\n",
-                    cell.source)
-            if "### BEGIN HIDDEN TESTS" in cell.source:
-                cell.source = "# hidden tests run when your notebook is graded\n"
-        nbformat.write(nb, target / path.name)
-    return target
+    student = out / "student"  # labkit assign writes OUT/student/<name>.ipynb
+    if not any(student.glob("*.ipynb")):
+        raise RuntimeError(f"labkit assign wrote no notebooks under {student}:\n"
+                           f"{result.stdout}")
+    return student, "labkit assign"
 
 
 # -- JupyterLab in the page -------------------------------------------------------------
@@ -413,11 +390,16 @@ class LabPage:
 
 # -- what a student sees ----------------------------------------------------------------
 
-def live_view(page: Any, slider: str, *, timeout: float = 60.0) -> Any:
-    """The first ``.labkit-live-view`` that has a slider described `slider`."""
-    label = page.locator(".widget-slider .widget-label", has_text=re.compile(
-        "^" + re.escape(slider) + "$"))
-    view = page.locator(".labkit-live-view").filter(has=label).first
+def _slider_label(page: Any, slider: str | None, selector: str = ".widget-slider .widget-label"
+                  ) -> Any:
+    if slider is None:
+        return page.locator(selector)
+    return page.locator(selector, has_text=re.compile("^" + re.escape(slider) + "$"))
+
+
+def live_view(page: Any, slider: str | None, *, timeout: float = 60.0) -> Any:
+    """The first ``.labkit-live-view`` with a slider described `slider` (None: any)."""
+    view = page.locator(".labkit-live-view").filter(has=_slider_label(page, slider)).first
     view.wait_for(state="visible", timeout=timeout * 1000)
     return view
 
@@ -467,10 +449,14 @@ def wait_image_change(image: Any, *, within: float, since: float,
         time.sleep(0.02)
 
 
-def drag_slider(view: Any, slider: str, to_fraction: float, steps: int = 8) -> str:
-    """Drag the slider described `slider` to `to_fraction` of its track; returns its readout."""
-    box = view.locator(".widget-slider").filter(has=view.page.locator(
-        ".widget-label", has_text=re.compile("^" + re.escape(slider) + "$"))).first
+def drag_slider(view: Any, slider: str | None, to_fraction: float, steps: int = 8
+                ) -> tuple[str, str]:
+    """Drag the slider described `slider` (None: the first) to `to_fraction` of its track.
+
+    Returns ``(its description, its readout after the drag)``.
+    """
+    box = view.locator(".widget-slider").filter(
+        has=_slider_label(view.page, slider, ".widget-label")).first
     box.scroll_into_view_if_needed()
     handle = box.locator(".noUi-handle").first
     track = box.locator(".noUi-base, .noUi-target").first.bounding_box()
@@ -484,4 +470,26 @@ def drag_slider(view: Any, slider: str, to_fraction: float, steps: int = 8) -> s
     for i in range(1, steps + 1):
         mouse.move(x0 + (x1 - x0) * i / steps, y)
     mouse.up()
-    return box.locator(".widget-readout").first.inner_text()
+    return (box.locator(".widget-label").first.inner_text(),
+            box.locator(".widget-readout").first.inner_text())
+
+
+def slider_changes_picture(view: Any, slider: str | None, to_fraction: float,
+                           artifacts: Path, *, wait: float = 5.0) -> dict[str, Any]:
+    """Drag a slider of `view` and time how long its picture takes to change.
+
+    Screenshots the view before and after into `artifacts`. Returns the figures:
+    ``slider``, ``readout``, ``drag_s``, ``slider_to_new_pixels_s`` (from the mouse's
+    release; ``wait`` if nothing changed) and ``pixels_changed`` (a fraction, 0 if none).
+    """
+    image = view.locator("img.labkit-live-image").first
+    keep_image(image)
+    view.screenshot(path=str(artifacts / "view_before.png"))
+    pressed = time.perf_counter()
+    label, readout = drag_slider(view, slider, to_fraction)
+    released = time.perf_counter()
+    latency, fraction = wait_image_change(image, within=wait, since=released)
+    time.sleep(0.5)  # let the last frame of the drag land before the picture is kept
+    view.screenshot(path=str(artifacts / "view_after.png"))
+    return {"slider": label, "readout": readout, "drag_s": released - pressed,
+            "slider_to_new_pixels_s": latency, "pixels_changed": fraction}
