@@ -144,12 +144,17 @@ def drive_notebook(lab: harness.Server, browser, name: str, *, slider: str, to: 
         page.close()
 
 
+def _lecture(name: str) -> pytest.MarkDecorator:
+    """Skip (at collection, before any server starts) while the notebook is absent."""
+    return pytest.mark.skipif(not (NOTEBOOKS / name).exists(),
+                              reason=f"notebooks/{name} is not in the repository yet")
+
+
 def _need(name: str, student: tuple[Path, str]) -> None:
-    if not (NOTEBOOKS / name).exists():
-        pytest.skip(f"notebooks/{name} is not in the repository yet")
     assert (student[0] / name).exists(), f"{student[1]} wrote no student copy of {name}"
 
 
+@_lecture("00_getting_started.ipynb")
 def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
     """00: the lit scene's rotation slider re-renders; a halved Lambert term fails."""
     name = "00_getting_started.ipynb"
@@ -159,5 +164,38 @@ def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
         wrong_body="return 0.5 * np.sum(np.asarray(N, float) * np.asarray(L, float), axis=-1)",
         artifacts=_artifacts("00_lab"))
     timings["student_copies"] = student[1]
+    record_property("timings", timings)
+    print(json.dumps(timings))
+
+
+# Wrong answers that fail every public case of an exercise, as a slip a student makes;
+# an exercise not listed gets ``return None``, which no case accepts.
+WRONG_BODIES = {
+    "basics.lambert":
+        "return 0.5 * np.sum(np.asarray(N, float) * np.asarray(L, float), axis=-1)",
+}
+
+
+def _first_exercise(path: Path) -> str:
+    import nbformat
+
+    for cell in nbformat.read(path, as_version=4).cells:
+        meta = cell.metadata.get("nbgrader", {})
+        if meta.get("solution") and meta.get("grade_id"):
+            return meta["grade_id"]
+    raise AssertionError(f"{path.name} has no exercise solution cell")
+
+
+@_lecture("05_fractals.ipynb")
+def test_fractals_in_jupyterlab(lab, browser, student, record_property):
+    """05: the first Mandelbrot view's Size slider re-renders; a wrong answer fails."""
+    name = "05_fractals.ipynb"
+    _need(name, student)
+    exercise = _first_exercise(student[0] / name)
+    timings = drive_notebook(
+        lab, browser, name, slider="Size", to=0.3, exercise=exercise,
+        wrong_body=WRONG_BODIES.get(exercise, "return None"),
+        artifacts=_artifacts("05_lab"))
+    timings["exercise"] = exercise
     record_property("timings", timings)
     print(json.dumps(timings))

@@ -101,3 +101,21 @@ def test_small_live_view_app_in_voila(browser, tmp_path, record_property):
                         artifacts=harness.ARTIFACTS / "voila_small_app")
     record_property("timings", timings)
     print(json.dumps(timings))
+
+
+@pytest.fixture(scope="module")
+def student(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    return harness.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
+
+
+@pytest.mark.skipif(not (NOTEBOOKS / "01_environment_maps.ipynb").exists(),
+                    reason="notebooks/01_environment_maps.ipynb is not in the repository yet")
+def test_environment_maps_in_voila(browser, student, tmp_path, record_property):
+    """01 as an app: the first live view's first slider re-renders within 2 s."""
+    name = "01_environment_maps.ipynb"
+    notebook = student[0] / name
+    assert notebook.exists(), f"{student[1]} wrote no student copy of {name}"
+    timings = drive_app(notebook, browser, tmp_path / "voila", slider=None, to=0.7,
+                        artifacts=harness.ARTIFACTS / "01_voila")
+    record_property("timings", timings)
+    print(json.dumps(timings))
