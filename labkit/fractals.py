@@ -1,0 +1,435 @@
+"""Lecture 5: the Mandelbrot set three ways, Julia sets and the Sierpinski gasket (numpy only).
+
+The Mandelbrot iteration is ``z ← z² + c`` from ``z = 0``; a point escapes once
+``|z|² > 4`` (``|z| > 2``), after which the sequence is known to diverge. Every function
+here returns *escape counts*: the number of iterations a point survived before the one
+that left the disc of radius 2, or ``max_iter`` for a point that never left it.
+
+The grid is the lecture's: column ``i`` of a ``width``-wide image samples
+``x = cx + size·(i/(width−1) − ½)`` and row ``j`` samples
+``y = cy + size·(height/width)·(j/(height−1) − ½)``, so rows run along +y (row 0 is
+the bottom of the picture; flip it with ``counts[::-1]`` to show it).
+
+``method="glsl"`` runs the same iteration in a VTK fragment shader in float32; it is
+imported only when asked for, so ``import labkit.fractals`` needs nothing but numpy.
+The gasket's chaos game, subdivision and box counting live in
+:mod:`labkit._fractals_gasket` and are re-exported here.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from labkit._fractals_gasket import (
+    GASKET_START,
+    GASKET_TRIANGLE,
+    box_counting_dimension,
+    box_counts,
+    chaos_game,
+    chaos_game_step,
+    gasket_triangles,
+)
+from labkit._validation import as_finite_array, check_choice, check_int, check_positive
+
+__all__ = [
+    "COLOURINGS",
+    "GASKET_START",
+    "GASKET_TRIANGLE",
+    "METHODS",
+    "Escape",
+    "box_counting_dimension",
+    "box_counts",
+    "chaos_game",
+    "chaos_game_step",
+    "colorize",
+    "complex_square",
+    "escape",
+    "escape_count",
+    "gasket_triangles",
+    "grid",
+    "julia",
+    "mandelbrot",
+    "mandelbrot_numpy",
+]
+
+#: The ways :func:`mandelbrot` can compute the counts.
+METHODS = ("python", "numpy", "glsl")
+#: The colourings :func:`colorize` knows: the lecture's two, a smooth one, plain grey.
+COLOURINGS = ("mandelbrot2", "mandelbrot1", "smooth", "grey")
+_DTYPES = ("float64", "float32")
+_TILE = 16384  # points per numpy tile: a tile's arrays stay in the CPU cache
+
+
+class Escape(NamedTuple):
+    """What the iteration leaves at each pixel, both arrays ``(height, width)``.
+
+    ``counts`` are the escape counts; ``magnitude2`` is ``|z|²`` where the iteration
+    stopped (the first value above 4 for escaping points, ``|z_max_iter|²`` otherwise),
+    which is what the lecture's colourings read.
+    """
+
+    counts: NDArray[np.int64]
+    magnitude2: NDArray[np.float64]
+
+
+def complex_square(x: ArrayLike, y: ArrayLike) -> tuple[NDArray, NDArray]:
+    """Square the complex number ``x + jy`` with real arithmetic only, as the slides do.
+
+    ``(x + jy)² = x² − y² + j·2xy``.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Real and imaginary parts (broadcast together).
+
+    Returns
+    -------
+    (real, imag) : tuple of ndarray
+
+    Examples
+    --------
+    >>> complex_square(0.0, 1.0)          # j² = −1
+    (np.float64(-1.0), np.float64(0.0))
+    >>> complex_square([1, 2], [1, 0])
+    (array([0., 4.]), array([2., 0.]))
+    """
+    x = as_finite_array("x", x)
+    y = as_finite_array("y", y)
+    return x * x - y * y, 2.0 * x * y
+
+
+def escape_count(cx: float, cy: float, max_iter: int = 100) -> int:
+    """Escape count of one point ``c = cx + j·cy`` (the lecture's inner loop).
+
+    Examples
+    --------
+    >>> escape_count(0.0, 0.0)            # the origin never escapes
+    100
+    >>> escape_count(1.0, 0.0)            # 1, 2, 5: |5|² > 4 on the third iteration
+    2
+    >>> escape_count(3.0, 0.0, max_iter=10)
+    0
+    """
+    cx = float(as_finite_array("cx", cx, ndim=0))
+    cy = float(as_finite_array("cy", cy, ndim=0))
+    max_iter = check_int("max_iter", max_iter, minimum=1)
+    return _escape_python_point(cx, cy, max_iter)[0]
+
+
+def _escape_python_point(cx: float, cy: float, max_iter: int,
+                         zx: float = 0.0, zy: float = 0.0) -> tuple[int, float]:
+    v = zx * zx + zy * zy
+    for k in range(max_iter):
+        zx, zy = zx * zx - zy * zy + cx, 2.0 * zx * zy + cy
+        v = zx * zx + zy * zy
+        if v > 4.0:  # |z| > 2: the sequence diverges
+            return k, v
+    return max_iter, v
+
+
+def grid(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: float = 3.0,
+         dtype: str = "float64") -> tuple[NDArray, NDArray]:
+    """The sample points of a ``width × height`` image, as 1-D x (columns) and y (rows).
+
+    Examples
+    --------
+    >>> x, y = grid(3, 3, center=(0, 0), size=2)
+    >>> x, y
+    (array([-1.,  0.,  1.]), array([-1.,  0.,  1.]))
+    >>> grid(4, 2, center=(0, 0), size=4)[1]          # y spans size·height/width = 2
+    array([-1.,  1.])
+    """
+    width, height, (cx, cy), size = _check_view(width, height, center, size)
+    check_choice("dtype", dtype, _DTYPES)
+    x = cx + size * (np.arange(width) / (width - 1) - 0.5)
+    y = cy + size * (height / width) * (np.arange(height) / (height - 1) - 0.5)
+    return x.astype(dtype), y.astype(dtype)
+
+
+def _check_view(width: int, height: int, center: ArrayLike, size: float
+                ) -> tuple[int, int, tuple[float, float], float]:
+    width = check_int("width", width, minimum=2)
+    height = check_int("height", height, minimum=2)
+    c = as_finite_array("center", center)
+    if c.shape != (2,):
+        raise ValueError(f"center must be a pair (cx, cy); got shape {c.shape}")
+    size = check_positive("size", size)
+    return width, height, (float(c[0]), float(c[1])), size
+
+
+def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: float = 3.0,
+           max_iter: int = 100, dtype: str = "float64", julia_c: ArrayLike | None = None
+           ) -> Escape:
+    """Counts and final ``|z|²`` over the grid, vectorised with numpy.
+
+    Points are iterated in cache-sized tiles, and a tile drops the points that have
+    escaped, so the work follows the points still alive.
+
+    Parameters
+    ----------
+    width, height : int
+        Image size in pixels, each at least 2.
+    center : (cx, cy), default: (-0.5, 0.0)
+    size : float, default: 3.0
+        Width of the view in the complex plane.
+    max_iter : int, default: 100
+    dtype : {"float64", "float32"}, default: "float64"
+        ``"float32"`` mimics the shader's precision on the CPU.
+    julia_c : (re, im), optional
+        Iterate the Julia set of this ``c`` instead: ``z₀`` is the pixel, ``c`` fixed.
+
+    Returns
+    -------
+    Escape
+        ``counts`` (int64) and ``magnitude2`` (float64), both ``(height, width)``.
+
+    Examples
+    --------
+    >>> e = escape(3, 3, center=(0, 0), size=4, max_iter=20)
+    >>> e.counts                          # x = -2, 0, 2 (columns) on y = -2, 0, 2 (rows)
+    array([[ 0,  1,  0],
+           [20, 20,  1],
+           [ 0,  1,  0]])
+    >>> float(e.magnitude2[1, 2])         # c = 2: z = 2, 6, so |z|² = 36 at the stop
+    36.0
+    """
+    max_iter = check_int("max_iter", max_iter, minimum=1)
+    x, y = grid(width, height, center=center, size=size, dtype=dtype)
+    real = np.broadcast_to(x, (y.size, x.size)).ravel()
+    imag = np.broadcast_to(y[:, None], (y.size, x.size)).ravel()
+    if julia_c is None:
+        zr0 = zi0 = None
+        cr, ci = real, imag
+    else:
+        jc = as_finite_array("julia_c", julia_c)
+        if jc.shape != (2,):
+            raise ValueError(f"julia_c must be a pair (re, im); got shape {jc.shape}")
+        zr0, zi0 = real, imag
+        cr = np.full_like(real, jc[0])
+        ci = np.full_like(real, jc[1])
+    counts = np.empty(real.size, dtype=np.int64)
+    magnitude2 = np.empty(real.size, dtype=np.float64)
+    for start in range(0, real.size, _TILE):
+        tile = slice(start, start + _TILE)
+        counts[tile], magnitude2[tile] = _escape_tile(
+            cr[tile], ci[tile], max_iter,
+            None if zr0 is None else zr0[tile], None if zi0 is None else zi0[tile])
+    shape = (y.size, x.size)
+    return Escape(counts.reshape(shape), magnitude2.reshape(shape))
+
+
+def _escape_tile(cr: NDArray, ci: NDArray, max_iter: int, zr0: NDArray | None,
+                 zi0: NDArray | None) -> tuple[NDArray, NDArray]:
+    n = cr.size
+    counts = np.full(n, max_iter, dtype=np.int64)
+    magnitude2 = np.zeros(n, dtype=np.float64)
+    index = np.arange(n)                # where each live point goes in the output
+    cr, ci = cr.copy(), ci.copy()
+    zr = np.zeros_like(cr) if zr0 is None else zr0.copy()
+    zi = np.zeros_like(ci) if zi0 is None else zi0.copy()
+    live = np.ones(n, dtype=bool)
+    zr2, zi2, m = np.empty_like(zr), np.empty_like(zr), np.empty_like(zr)
+    m[:] = zr * zr + zi * zi
+    dead = 0
+    for k in range(max_iter):
+        np.multiply(zr, zr, out=zr2)
+        np.multiply(zi, zi, out=zi2)
+        zi *= zr
+        zi *= 2.0
+        zi += ci
+        np.subtract(zr2, zi2, out=zr)
+        zr += cr
+        np.multiply(zr, zr, out=zr2)
+        np.multiply(zi, zi, out=zi2)
+        np.add(zr2, zi2, out=m)
+        out = m > 4.0
+        if out.any():
+            counts[index[out]] = k
+            magnitude2[index[out]] = m[out]
+            # Park escaped points at z = c = 0, a fixed point, so they cannot overflow.
+            zr[out] = zi[out] = cr[out] = ci[out] = 0.0
+            live &= ~out
+            dead += int(np.count_nonzero(out))
+            if not live.any():
+                return counts, magnitude2
+            if 4 * dead > live.size:   # drop the parked points once they are many
+                keep = live
+                index, zr, zi, cr, ci = index[keep], zr[keep], zi[keep], cr[keep], ci[keep]
+                live = np.ones(index.size, dtype=bool)
+                zr2, zi2, m = np.empty_like(zr), np.empty_like(zr), np.empty_like(zr)
+                dead = 0
+    if max_iter:
+        np.add(zr * zr, zi * zi, out=m)
+    magnitude2[index[live]] = m[live]
+    return counts, magnitude2
+
+
+def _escape_python(width: int, height: int, center: ArrayLike, size: float,
+                   max_iter: int) -> Escape:
+    """The lecture's loop: one pixel at a time, plain Python floats."""
+    width, height, (cx, cy), size = _check_view(width, height, center, size)
+    counts = np.empty((height, width), dtype=np.int64)
+    magnitude2 = np.empty((height, width), dtype=np.float64)
+    size_y = size * height / width
+    for j in range(height):
+        y = cy + size_y * (j / (height - 1) - 0.5)
+        for i in range(width):
+            x = cx + size * (i / (width - 1) - 0.5)
+            counts[j, i], magnitude2[j, i] = _escape_python_point(x, y, max_iter)
+    return Escape(counts, magnitude2)
+
+
+def mandelbrot(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: float = 3.0,
+               max_iter: int = 100, method: str = "numpy") -> NDArray[np.int64]:
+    """Escape counts of the Mandelbrot set over a ``width × height`` grid.
+
+    Parameters
+    ----------
+    width, height : int
+        Image size in pixels, each at least 2.
+    center : (cx, cy), default: (-0.5, 0.0)
+        Centre of the view in the complex plane.
+    size : float, default: 3.0
+        Width of the view; its height is ``size·height/width``.
+    max_iter : int, default: 100
+        Iterations before a point is taken to be in the set.
+    method : {"python", "numpy", "glsl"}, default: "numpy"
+        ``"python"``: the lecture's per-pixel loop (slow by design). ``"numpy"``:
+        vectorised in float64 — the path for deep zooms. ``"glsl"``: a VTK fragment
+        shader in float32, rendered off screen in a window reused between calls.
+
+    Returns
+    -------
+    (height, width) ndarray of int64
+        Counts in ``[0, max_iter]``; ``max_iter`` for points that never escaped.
+        Row ``j`` is the ``j``-th y from the bottom.
+
+    Examples
+    --------
+    >>> mandelbrot(5, 3, max_iter=50)     # x = -2 … 1, y = -0.9, 0, 0.9
+    array([[ 0,  2,  3,  3,  1],
+           [50, 50, 50, 50,  2],
+           [ 0,  2,  3,  3,  1]])
+    >>> bool(np.array_equal(mandelbrot(5, 3, method="python"), mandelbrot(5, 3)))
+    True
+    >>> mandelbrot(5, 3, method="cuda")
+    Traceback (most recent call last):
+    ...
+    ValueError: method must be one of 'python', 'numpy', 'glsl'; got 'cuda'
+    """
+    check_choice("method", method, METHODS)
+    max_iter = check_int("max_iter", max_iter, minimum=1)
+    _check_view(width, height, center, size)
+    if method == "python":
+        return _escape_python(width, height, center, size, max_iter).counts
+    if method == "numpy":
+        return escape(width, height, center=center, size=size, max_iter=max_iter).counts
+    from labkit.render.fractals_gpu import gpu_escape_counts  # VTK loads only now
+
+    return gpu_escape_counts(width, height, center=center, size=size, max_iter=max_iter)
+
+
+def mandelbrot_numpy(width: int, height: int, center: ArrayLike = (-0.5, 0.0),
+                     size: float = 3.0, max_iter: int = 100) -> NDArray[np.int64]:
+    """The vectorised counts (the reference of the ``fractals.mandelbrot_numpy`` exercise).
+
+    Examples
+    --------
+    >>> mandelbrot_numpy(3, 3, (0, 0), 4, 20)
+    array([[ 0,  1,  0],
+           [20, 20,  1],
+           [ 0,  1,  0]])
+    """
+    return mandelbrot(width, height, center=center, size=size, max_iter=max_iter,
+                      method="numpy")
+
+
+def julia(width: int, height: int, c: ArrayLike, *, center: ArrayLike = (0.0, 0.0),
+          size: float = 3.0, max_iter: int = 100) -> NDArray[np.int64]:
+    """Escape counts of the Julia set of `c`: ``z₀`` is the pixel, ``z ← z² + c``.
+
+    Examples
+    --------
+    >>> julia(3, 3, (0, 0), size=2, max_iter=10)[1]   # c = 0: the unit disc stays
+    array([10, 10, 10])
+    """
+    return escape(width, height, center=center, size=size, max_iter=max_iter,
+                  julia_c=c).counts
+
+
+def colorize(counts: ArrayLike, magnitude2: ArrayLike | None = None, *,
+             colouring: str = "mandelbrot2", max_iter: int | None = None
+             ) -> NDArray[np.uint8]:
+    """Colour counts (and final ``|z|²``) as an RGB image, element by element.
+
+    ``"mandelbrot2"`` (the lecture's shader): ``v = min(|z|², 1)``, ``r = v``,
+    ``g = ½ sin(3πv) + 1``, ``b = ½ cos(19πv) + 1``, clamped to [0, 1] as the GPU does.
+    ``"mandelbrot1"`` (the lecture's JS loop): ``(v, ½(sin(vπ/180) + 1), 1 − v)``.
+    Both colour by magnitude, so every escaped point gets the same colour.
+    ``"smooth"``: the continuous escape time ``n + 1 − log₂ log₂ |z|`` on a palette,
+    black inside. ``"grey"``: ``counts / max_iter``.
+
+    Parameters
+    ----------
+    counts : (H, W) array_like of int
+    magnitude2 : (H, W) array_like, optional
+        Needed by the lecture and smooth colourings.
+    colouring : {"mandelbrot2", "mandelbrot1", "smooth", "grey"}
+    max_iter : int, optional
+        Needed by "smooth" and "grey" (what count means "inside").
+
+    Returns
+    -------
+    (H, W, 3) ndarray of uint8
+        In the same row order as `counts` (flip rows to show y up).
+
+    Examples
+    --------
+    >>> colorize([[0]], [[9.0]])             # escaped: v = 1 → (1, 1, 0.5)
+    array([[[255, 255, 128]]], dtype=uint8)
+    >>> colorize([[3]], [[5.0]], colouring="grey", max_iter=6)
+    array([[[128, 128, 128]]], dtype=uint8)
+    """
+    check_choice("colouring", colouring, COLOURINGS)
+    counts = as_finite_array("counts", counts)
+    if colouring in ("smooth", "grey"):
+        if max_iter is None:
+            raise ValueError(f"max_iter must be given for colouring {colouring!r}; got None")
+        max_iter = check_int("max_iter", max_iter, minimum=1)
+    if colouring == "grey":
+        grey = np.clip(counts / max_iter, 0.0, 1.0)
+        return _to_uint8(np.stack([grey] * 3, axis=-1))
+    if magnitude2 is None:
+        raise ValueError(f"magnitude2 must be given for colouring {colouring!r}; got None")
+    m = as_finite_array("magnitude2", magnitude2)
+    if m.shape != counts.shape:
+        raise ValueError(f"magnitude2 must have the shape of counts {counts.shape}; got "
+                         f"{m.shape}")
+    if colouring == "smooth":
+        return _to_uint8(_smooth_palette(counts, m, max_iter))
+    v = np.minimum(m, 1.0)
+    if colouring == "mandelbrot2":
+        rgb = [v, 0.5 * np.sin(3.0 * np.pi * v) + 1.0, 0.5 * np.cos(19.0 * np.pi * v) + 1.0]
+    else:
+        rgb = [v, 0.5 * (np.sin(v * np.pi / 180.0) + 1.0), 1.0 - v]
+    return _to_uint8(np.stack(rgb, axis=-1))
+
+
+def _smooth_palette(counts: NDArray, magnitude2: NDArray, max_iter: int) -> NDArray:
+    inside = counts >= max_iter
+    # The escaping iterate is number count+1 and |z| > 2, so log2(log2 |z|) > 0.
+    modulus = np.sqrt(np.maximum(magnitude2, 4.0 + 1e-12))
+    nu = counts + 1.0 - np.log2(np.log2(modulus))
+    t = np.sqrt(np.clip(nu / max_iter, 0.0, 1.0))
+    # A cosine palette: dark blue → white → orange, repeating gently with t.
+    phase = 2.0 * np.pi * (3.0 * t[..., None] + np.array([0.60, 0.45, 0.25]))
+    rgb = (0.5 + 0.5 * np.cos(phase)) * np.clip(8.0 * t, 0.0, 1.0)[..., None]
+    rgb[inside] = 0.0
+    return rgb
+
+
+def _to_uint8(rgb: NDArray) -> NDArray[np.uint8]:
+    return np.round(np.clip(rgb, 0.0, 1.0) * 255.0).astype(np.uint8)
