@@ -1,0 +1,91 @@
+"""The exercises of ``01_environment_maps``: reflect, cube-map face selection and
+look-up, refract."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from labkit import envmap
+from labkit.grading.exercise import Case, Exercise
+
+_s = float(np.sqrt(0.5))
+
+# The lecture's room: six one-texel faces, +x red ... -z magenta.
+_SIX = [[[[255, 0, 0]]], [[[0, 255, 0]]], [[[0, 0, 255]]], [[[0, 255, 255]]],
+        [[[255, 255, 0]]], [[[255, 0, 255]]]]
+# Six 2×2 faces whose texel [j][i] of face f is (f, j, i): the answer says which texel.
+_NUMBERED = [[[[f, j, i] for i in range(2)] for j in range(2)] for f in range(6)]
+
+EXERCISES = [
+    Exercise(
+        "envmap.reflect",
+        reference=envmap.reflect,
+        points=2.0,
+        hint="GLSL's reflect(I, N) is I - 2 (N·I) N, with I pointing from the eye to the "
+             "surface. Sum N*I over the last axis only and keep that axis for broadcasting.",
+        cases=(
+            Case(([0.0, 0.0, -1.0], [0.0, 0.0, 1.0]), name="head-on mirror",
+                 hint="Looking straight at a mirror you see straight back: (0, 0, 1)."),
+            Case(([1.0, -1.0, 0.0], [0.0, 1.0, 0.0]), name="45° onto the floor"),
+            Case(([0.3, 0.2, -0.5], [0.0, 0.0, 1.0]), name="the lecture's front face",
+                 hint="On the front face R = (x, y, 0.5): the minus sign the slide lost "
+                      "matters."),
+            Case((np.array([[0.0, 0.0, -1.0], [1.0, 2.0, 3.0]]),
+                  np.array([[0.0, 0.0, 1.0], [_s, _s, 0.0]])), name="two at once",
+                 hint="Work on (..., 3) arrays: np.sum(N * I, axis=-1, keepdims=True)."),
+        ),
+    ),
+    Exercise(
+        "envmap.cube_face_uv",
+        reference=envmap.cube_face_uv,
+        points=3.0,
+        hint="The largest |component| picks the face (0..5 = +x, -x, +y, -y, +z, -z); "
+             "then s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2 with sc, tc from the GL table. "
+             "Return a tuple (face, s, t).",
+        cases=(
+            Case(([0.2, 0.5, 1.0],), name="+z face", hint="On +z: sc = rx, tc = -ry."),
+            Case(([-2.0, 0.5, 1.0],), name="-x face", hint="On -x: sc = +rz, tc = -ry."),
+            Case(([0.25, 1.0, -0.5],), name="+y face", hint="On +y: sc = rx, tc = +rz."),
+            Case(([0.1, -0.2, -4.0],), name="-z face", hint="On -z: sc = -rx, tc = -ry."),
+            Case((np.array([[1.0, 0.3, -0.6], [0.0, -1.0, 0.5]]),), name="two at once",
+                 hint="Vectorise: face, s and t are arrays over the leading axes."),
+            Case(([0.0, 0.0, 0.0],), name="zero vector", raises="ValueError",
+                 hint="A zero vector points nowhere: raise ValueError."),
+        ),
+    ),
+    Exercise(
+        "envmap.sample_cube",
+        reference=envmap.sample_cube,
+        points=3.0,
+        hint="Find (face, s, t), then take texel faces[face][j][i] with i = floor(s·n) and "
+             "j = floor(t·n), clamped to 0..n-1 (nearest filtering).",
+        cases=(
+            Case((_SIX, [0.1, 0.2, 0.5]), name="the lecture's room: +z is yellow"),
+            Case((_SIX, [0.0, -1.0, 0.2]), name="the floor is cyan"),
+            Case((_NUMBERED, [0.3, 0.6, 1.0]), name="which texel on +z",
+                 hint="Row j follows t, column i follows s."),
+            Case((_NUMBERED, [1.0, 0.5, -0.9]), name="which texel on +x"),
+            Case((_NUMBERED, [1.0, 0.2, -1.0]), name="at the very edge",
+                 hint="s or t can be exactly 1 (here s = 1 on +x): clamp the index to n - 1."),
+            Case((_NUMBERED, np.array([[0.0, 0.0, -1.0], [0.2, 1.0, 0.1]])), name="two at once"),
+        ),
+    ),
+    Exercise(
+        "envmap.refract",
+        reference=envmap.refract,
+        points=2.0,
+        hint="GLSL: k = 1 - η²(1 - (N·I)²); if k < 0 return the zero vector, else "
+             "η I - (η (N·I) + √k) N.",
+        cases=(
+            Case(([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], 1 / 1.52), name="head-on into glass",
+                 hint="Straight in, no bending: (0, 0, -1)."),
+            Case(([0.6, 0.0, -0.8], [0.0, 0.0, 1.0], 1 / 1.5), name="37° into glass"),
+            Case(([0.6, 0.0, -0.8], [0.0, 0.0, 1.0], 1 / 1.33), name="37° into water"),
+            Case(([0.8, 0.0, -0.6], [0.0, 0.0, 1.0], 1.5), name="total internal reflection",
+                 hint="Past the critical angle k < 0: return (0, 0, 0)."),
+            Case((np.array([[0.0, 0.6, -0.8], [0.8, 0.0, -0.6]]), [0.0, 0.0, 1.0], 1.5),
+                 name="two at once, one reflected totally",
+                 hint="Use np.where(k < 0, 0, ...) so each vector gets its own answer."),
+        ),
+    ),
+]
