@@ -27,10 +27,10 @@ def lambert(N: ArrayLike, L: ArrayLike) -> NDArray[np.float64]:
 
     Examples
     --------
-    >>> lambert([0, 0, 1], [0, 0, 1])
-    array(1.)
-    >>> lambert([0, 0, 1], [0, 0, -1])
-    array(0.)
+    >>> float(lambert([0, 0, 1], [0, 0, 1]))
+    1.0
+    >>> lambert([[0, 0, 1], [0, 1, 0]], [0, 0, -1])
+    array([0., 0.])
     """
     N = as_vectors("N", N, unit=True)
     L = as_vectors("L", L, unit=True)

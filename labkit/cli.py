@@ -33,7 +33,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not args or args[0] in ("-h", "--help"):
         parser.print_help()
         return 0 if args else 2
-    parsed, rest = parser.parse_known_args(args[:1])
+    parsed = parser.parse_args(args[:1])
     module = importlib.import_module(_COMMANDS[parsed.command][0])
     return int(module.main(args[1:]) or 0)
 

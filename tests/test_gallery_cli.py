@@ -58,12 +58,12 @@ def test_every_figure_is_registered_once_and_named_by_lecture() -> None:
 def test_blank_figures_are_an_error() -> None:
     with pytest.raises(ValueError, match="is blank"):
         gallery._check_image("white.png", np.full((8, 8, 3), 255, np.uint8))
-    with pytest.raises(ValueError, match="must be an \\(H, W, 3\\|4\\) uint8 array"):
+    with pytest.raises(ValueError, match=r"must be an \(H, W, 3\|4\) uint8 array"):
         gallery._check_image("float.png", np.zeros((8, 8, 3)))
 
 
 def test_unknown_only_lists_figures(tmp_path: Path) -> None:
-    with pytest.raises(ValueError, match="getting_started_scene.png"):
+    with pytest.raises(ValueError, match=r"getting_started_scene\.png"):
         gallery.render_gallery(tmp_path, only=["nope.png"], log=None)
 
 

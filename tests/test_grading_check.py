@@ -140,7 +140,7 @@ def test_solution_or_reference(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_unknown_exercise_and_bad_func() -> None:
-    with pytest.raises(KeyError, match="no exercise 'envmap.nope'"):
+    with pytest.raises(KeyError, match=r"no exercise 'envmap\.nope'"):
         labkit.check("envmap.nope", right)
     with pytest.raises(TypeError, match="func must be your function"):
         labkit.check("basics.lambert", 3)
@@ -148,7 +148,7 @@ def test_unknown_exercise_and_bad_func() -> None:
 
 @pytest.mark.parametrize("bad_id", ["reflect", "envmap.", ".reflect", "env map.reflect"])
 def test_exercise_ids_must_be_module_dot_function(bad_id: str) -> None:
-    with pytest.raises(ValueError, match="<module>.<function>"):
+    with pytest.raises(ValueError, match=r"<module>\.<function>"):
         Exercise(bad_id, reference=right, cases=(Case(),))
 
 

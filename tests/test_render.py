@@ -30,7 +30,8 @@ def test_importing_stays_light(module: str) -> None:
     code = (f"import importlib.util, sys\n"
             f"if importlib.util.find_spec({module!r}) is None: sys.exit(0)\n"
             f"import {module}\n"
-            "heavy = [m for m in ('vtk', 'vtkmodules', 'pyvista', 'ipywidgets') if m in sys.modules]\n"
+            "heavy = [m for m in ('vtk', 'vtkmodules', 'pyvista', 'ipywidgets')\n"
+            "         if m in sys.modules]\n"
             "print(heavy); sys.exit(1 if heavy else 0)")
     done = _run(code)
     assert done.returncode == 0, f"import {module} pulled in {done.stdout.strip()}{done.stderr}"
@@ -213,5 +214,5 @@ def test_uniforms_reject_bad_values(plotter) -> None:
 def test_read_shader_names_what_exists() -> None:
     from labkit.render.effects import read_shader
 
-    with pytest.raises(FileNotFoundError, match="no shader 'nope.frag'"):
+    with pytest.raises(FileNotFoundError, match=r"no shader 'nope\.frag'"):
         read_shader("nope.frag")

@@ -56,7 +56,8 @@ def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] |
         if outcome.status == "not attempted":
             break
     passed = sum(o.passed for o in report.outcomes)
-    report.points = exercise.points * passed / len(chosen) if report.status != "not attempted" else 0
+    attempted = report.status != "not attempted"
+    report.points = exercise.points * passed / len(chosen) if attempted else 0.0
     return report
 
 
@@ -72,8 +73,8 @@ def solution_or_reference(exercise_id: str, func: Callable[..., Any]) -> Callabl
     ...     raise NotImplementedError
     >>> f = solution_or_reference("basics.lambert", lambert)
     labkit: basics.lambert is not written yet, so this cell uses labkit's reference.
-    >>> f([0, 0, 1], [0, 0, 1])
-    array(1.)
+    >>> float(f([0, 0, 1], [0, 0, 1]))
+    1.0
     """
     exercise = get_exercise(exercise_id)
     case = exercise.cases[0]

@@ -103,7 +103,8 @@ class Report:
             detail = html.escape(outcome.message)
             extra = ""
             if outcome.status in ("failed", "error") and not outcome.case.hidden:
-                extra += f"<div><b>input</b> <code>{html.escape(self._inputs(outcome))}</code></div>"
+                inputs = html.escape(self._inputs(outcome))
+                extra += f"<div><b>input</b> <code>{inputs}</code></div>"
                 if outcome.expected is not None:
                     extra += (f"<div><b>expected</b> <pre>{html.escape(_short(outcome.expected))}"
                               "</pre></div>")

@@ -10,8 +10,8 @@ from labkit.render._vtklog import errors
 __all__ = ["raise_for_shader_errors"]
 
 # Mesa writes "0:172(21): error: ..."; NVIDIA "0(172) : error C1008: ..."; both mean line 172.
-_MESSAGE = re.compile(r"^\s*\d+[:(](?P<line>\d+)\)?(?:\(\d+\))?\s*:\s*(?P<text>.*(?:error|ERROR).*)$",
-                      re.M)
+_MESSAGE = re.compile(
+    r"^\s*\d+[:(](?P<line>\d+)\)?(?:\(\d+\))?\s*:\s*(?P<text>.*(?:error|ERROR).*)$", re.M)
 _NUMBERED = re.compile(r"^(\d+): ?(.*)$", re.M)
 
 

@@ -36,8 +36,8 @@ class LitScene(Scene):
         plotter.remove_all_lights()
         self.light = pv.Light(light_type="scene light", intensity=1.0)
         plotter.add_light(self.light)
-        self.cube = plotter.add_mesh(pv.Cube(x_length=0.9, y_length=0.9, z_length=0.9), color=(0.9, 0.45, 0.2),
-                                     ambient=0.15, diffuse=0.85)
+        self.cube = plotter.add_mesh(pv.Cube(x_length=0.9, y_length=0.9, z_length=0.9),
+                                     color=(0.9, 0.45, 0.2), ambient=0.15, diffuse=0.85)
         self.sphere = plotter.add_mesh(pv.Sphere(radius=0.55,
                                                  theta_resolution=48, phi_resolution=48),
                                        color=(0.25, 0.5, 0.9), ambient=0.15, diffuse=0.7,
