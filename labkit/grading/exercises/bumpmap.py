@@ -1,0 +1,80 @@
+"""The exercises of ``02_bump_maps``: normals from heights, Blinn's perturbed normal, and
+the bump shader's diffuse term."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from labkit import bumpmap
+from labkit.grading.exercise import Case, Exercise
+
+_ramp = [[0.0, 1.0, 2.0], [0.0, 1.0, 2.0], [0.0, 1.0, 2.0]]
+_step = [[0.0, 0.0, 0.0], [0.0, 1.0, 1.0], [0.0, 1.0, 1.0]]
+
+EXERCISES = [
+    Exercise(
+        "bumpmap.height_to_normals",
+        reference=bumpmap.height_to_normals,
+        points=3.0,
+        hint="Use the slides' backward differences d[r, c] − d[r, c−1] (along x) and "
+             "d[r, c] − d[r−1, c] (along y), divided by spacing, with the edge value "
+             "repeated beyond the border (so the first column's x-slope is 0); the normal "
+             "is (−∂d/∂x, −∂d/∂y, 1) made unit length.",
+        cases=(
+            Case((np.zeros((3, 4)),), name="flat ground",
+                 hint="No slope: every normal is (0, 0, 1); the result has shape (H, W, 3)."),
+            Case((_ramp,), name="ramp rising along +x (columns)",
+                 hint="Columns run along +x: the slope along a row tilts the normal to −x."),
+            Case((np.array(_ramp).T.tolist(),), name="ramp rising along +y (rows)"),
+            Case((_ramp, 0.5), name="spacing 0.5 doubles the slope"),
+            Case((_step,), name="a raised corner"),
+            Case(([1.0, 2.0, 3.0],), raises="ValueError", name="a 1-D height map",
+                 hint="A height map must be 2-D: raise ValueError."),
+            Case(([[0.0, np.nan], [0.0, 0.0]],), raises="ValueError", name="a NaN height",
+                 hint="Reject NaN and infinite heights with ValueError."),
+            Case((_ramp, 0.0), raises="ValueError", name="spacing 0",
+                 hint="spacing must be > 0: raise ValueError."),
+        ),
+    ),
+    Exercise(
+        "bumpmap.perturb_normal",
+        reference=bumpmap.perturb_normal,
+        points=3.0,
+        hint="n' ∝ p_u × p_v + d_u (n × p_v) + d_v (p_u × n) with n = unit(p_u × p_v) — "
+             "note p_u × n, not the slide's n × p_u — then normalise. Work over the last "
+             "axis so arrays of points work too.",
+        cases=(
+            Case(([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.0, 0.0), name="flat plane",
+                 hint="Without slope the normal is unit(p_u × p_v)."),
+            Case(([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.5, 0.0), name="plane, slope in u",
+                 hint="For p = (u, v, 0) the answer is unit(−d_u, −d_v, 1)."),
+            Case(([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.0, 0.5), name="plane, slope in v",
+                 hint="The slide's n × p_u gives +d_v here: the sign must be p_u × n."),
+            Case(([2.0, 0.0, 0.0], [0.0, 0.0, -1.0], 0.3, -0.2),
+                 name="the lecture's square (p_v = −z), p_u of length 2"),
+            Case((np.array([[0.0, 1.0, 0.0], [-0.6, 0.0, 0.8]]),
+                  np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]),
+                  np.array([0.1, -0.4]), np.array([0.2, 0.0])),
+                 name="two points at once", hint="Cross products and norms over axis −1."),
+            Case(([1.0, 0.0, 0.0], [3.0, 0.0, 0.0], 0.1, 0.1), raises="ValueError",
+                 name="parallel p_u and p_v",
+                 hint="p_u × p_v = 0 has no normal: raise ValueError."),
+        ),
+    ),
+    Exercise(
+        "bumpmap.diffuse_tangent_space",
+        reference=bumpmap.diffuse_tangent_space,
+        points=2.0,
+        hint="kd · max(N · L̂, 0) with L̂ = L / |L|, summing over the last axis.",
+        cases=(
+            Case(([0.0, 0.0, 1.0], [0.0, 0.0, 2.0]), name="light straight above",
+                 hint="L need not be unit length: normalise it."),
+            Case(([0.0, 0.0, 1.0], [0.0, 3.0, 4.0]), name="light at an angle"),
+            Case(([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]), name="light below the surface",
+                 hint="Clamp at 0: a surface lit from behind is black, not negative."),
+            Case(([0.6, 0.0, 0.8], [1.0, 0.0, 1.0], 1.0), name="kd = 1"),
+            Case((np.array([[0.0, 0.0, 1.0], [0.0, 0.6, 0.8]]), np.array([1.0, 1.0, 1.0])),
+                 name="two normals, one light", hint="Broadcast L against N."),
+        ),
+    ),
+]
