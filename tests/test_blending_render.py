@@ -1,0 +1,209 @@
+"""Lecture 3's renders: VTK against the numpy ground truth, pixel by pixel."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from labkit.render.controls import Button, Play
+
+pytestmark = pytest.mark.render
+
+OVERLAP = np.array([128, 64, 191])   # blue (α .5) over red (α .5) over white
+
+
+def _close(a: np.ndarray, b: np.ndarray, tol: int = 2) -> float:
+    """The fraction of pixels whose channels all lie within `tol` of each other."""
+    return float((np.abs(a.astype(int) - b.astype(int)).max(-1) <= tol).mean())
+
+
+@pytest.fixture(scope="module")
+def translucency():
+    from labkit.render.scenes.blending import TranslucencyScene
+
+    class Small(TranslucencyScene):
+        size = (192, 192)
+
+    with Small() as scene:
+        yield scene
+
+
+@pytest.mark.parametrize("blue_first", [False, True])
+@pytest.mark.parametrize("method", ["sorted", "depth peeling"])
+def test_two_quads_overlap_is_correct(translucency, method: str, blue_first: bool) -> None:
+    image = translucency.render(method=method, geometry="two quads", blue_first=blue_first)
+    np.testing.assert_allclose(image[96, 96], OVERLAP, atol=2)
+    truth = translucency.ground_truth()
+    np.testing.assert_allclose(truth[96, 96], OVERLAP, atol=2)
+    assert _close(image, truth) > 0.99
+    assert image.std() > 20   # not a blank frame: peeling with MSAA would render nothing
+    assert translucency.anti_aliasing is False
+
+
+@pytest.mark.parametrize("blue_first", [False, True])
+def test_vtk_default_oit_is_order_independent_but_wrong(translucency, blue_first: bool) -> None:
+    image = translucency.render(method="VTK default (OIT)", geometry="two quads",
+                                blue_first=blue_first)
+    overlap = image[96, 96].astype(int)
+    np.testing.assert_allclose(overlap, [160, 64, 160], atol=3)   # a weighted average
+    assert abs(overlap[0] - OVERLAP[0]) > 20 and abs(overlap[2] - OVERLAP[2]) > 20
+
+
+def test_unsorted_methods_depend_on_draw_order(translucency) -> None:
+    tested = translucency.render(method="depth test", geometry="two quads", blue_first=True)
+    np.testing.assert_allclose(tested[96, 96], [128, 128, 255], atol=2)   # red rejected
+    unsorted = translucency.render(method="depth read-only", geometry="two quads",
+                                   blue_first=True)
+    np.testing.assert_allclose(unsorted[96, 96], [191, 64, 128], atol=2)  # red on top
+    for method in ("depth test", "depth read-only"):
+        image = translucency.render(method=method, geometry="two quads", blue_first=False)
+        np.testing.assert_allclose(image[96, 96], OVERLAP, atol=2)
+
+
+@pytest.mark.parametrize("opaque_core", [True, False])
+@pytest.mark.parametrize("method", ["sorted", "depth peeling"])
+def test_cube_with_opaque_core_matches_ground_truth(translucency, method: str,
+                                                     opaque_core: bool) -> None:
+    image = translucency.render(method=method, geometry="cube", opaque_core=opaque_core,
+                                theta_x=30, theta_y=50, theta_z=20)
+    assert _close(image, translucency.ground_truth()) > 0.99
+
+
+def test_depth_test_and_oit_are_wrong_on_the_cube(translucency) -> None:
+    for method in ("depth test", "depth read-only", "VTK default (OIT)"):
+        image = translucency.render(method=method, geometry="cube", opaque_core=True,
+                                    theta_x=45, theta_y=45, theta_z=45)
+        assert _close(image, translucency.ground_truth(), tol=8) < 0.9, method
+
+
+def test_unknown_method_lists_the_methods(translucency) -> None:
+    with pytest.raises(ValueError, match="method must be one of 'depth test'"):
+        translucency.render(method="weighted")
+    translucency.set(method="sorted")
+
+
+@pytest.fixture(scope="module")
+def cubet():
+    from labkit.render.scenes.blending import CubetScene
+
+    class Small(CubetScene):
+        size = (256, 256)
+
+    with Small() as scene:
+        yield scene
+
+
+def test_cubet_controls_are_the_lectures(cubet) -> None:
+    buttons = {c.description: (c.name, c.value) for c in cubet.controls()
+               if isinstance(c, Button)}
+    assert list(buttons) == ["Rotate X", "Rotate Y", "Rotate Z", "Toggle Rotation",
+                             "Toggle Hidden Surface Removal"]
+    assert buttons["Rotate Y"] == ("axis", "y")
+    assert any(isinstance(c, Play) for c in cubet.controls())
+    assert cubet.background == (0.5, 0.5, 0.5)
+
+
+def test_cubet_depth_on_matches_the_draw_order_pipeline(cubet, image_regression) -> None:
+    image = cubet.render(depth_test=True, rotating=False, theta_x=45, theta_y=45, theta_z=45)
+    assert _close(image, cubet.ground_truth("depth test")) > 0.99
+    # The order-dependence artefact: far from the correct (sorted) picture.
+    assert 1 - _close(image, cubet.ground_truth("sorted"), tol=8) > 0.1
+    image_regression("blend_cubet_depth_on", image)
+
+
+def test_cubet_depth_off_blends_every_face_in_draw_order(cubet) -> None:
+    image = cubet.render(depth_test=False, rotating=False)
+    assert _close(image, cubet.ground_truth("no depth test")) > 0.99
+    cubet.set(depth_test=True)
+
+
+def test_cubet_rotates_two_degrees_a_frame(cubet) -> None:
+    start = cubet.theta()
+    cubet.render(rotating=True, axis="y", frame=cubet._frame_seen + 5)
+    assert cubet.theta()[1] == pytest.approx(start[1] + 10)
+    assert cubet.theta()[0] == start[0]
+    image = cubet.render(rotating=False)
+    assert _close(image, cubet.ground_truth("depth test")) > 0.99
+
+
+def test_cubet_canvas_on_a_white_page() -> None:
+    from labkit.blending import blend, canvas_on_page
+
+    canvas = blend([1, 0, 0, 0.5], [0.5, 0.5, 0.5, 1.0])
+    np.testing.assert_allclose(canvas, [0.75, 0.25, 0.25, 0.75])
+    np.testing.assert_allclose(canvas_on_page(canvas), [1.0, 0.5, 0.5])
+
+
+@pytest.fixture(scope="module")
+def fog():
+    from labkit.render.scenes.blending import FogScene
+
+    class Small(FogScene):
+        size = (256, 256)
+
+    with Small() as scene:
+        yield scene
+
+
+@pytest.mark.parametrize(("mode", "settings"), [
+    ("linear", {"start": 4.0, "end": 24.0}),
+    ("linear", {"start": 8.0, "end": 12.0}),
+    ("exp", {"density": 0.08}),
+    ("exp2", {"density": 0.06}),
+])
+def test_shader_fog_matches_numpy_fog_on_the_depth_buffer(fog, mode: str, settings: dict
+                                                           ) -> None:
+    image = fog.render(fog=True, mode=mode, **settings)
+    reference, distance = fog.numpy_fog()
+    assert np.nanmin(distance) > 2 and np.nanmax(distance) > 30
+    assert _close(image, reference, tol=2) > 0.995
+    plain = fog.render(fog=False)
+    assert 1 - _close(image, plain, tol=8) > 0.3   # the fog does show
+
+
+def test_fog_bad_input(fog) -> None:
+    with pytest.raises(ValueError, match="start and end must differ"):
+        fog.render(mode="linear", start=5.0, end=5.0)
+    with pytest.raises(ValueError, match="mode must be one of 'linear'"):
+        fog.render(mode="haze", start=4.0, end=24.0)
+    fog.set(mode="linear")
+
+
+def test_antialiasing_methods() -> None:
+    from labkit.render.scenes.blending import AntialiasScene
+
+    errors, levels = {}, {}
+    for method in ("none", "supersampling", "MSAA", "FXAA"):
+        with AntialiasScene(method) as scene:
+            image = scene.render()
+            coverage = scene.coverage()
+        errors[method] = float(np.abs(image.astype(int) - coverage).mean())
+        levels[method] = len(np.unique(image[..., 0]))
+    assert levels["none"] == 2
+    assert all(levels[m] > 4 for m in ("supersampling", "MSAA", "FXAA"))
+    assert errors["MSAA"] < errors["none"] and errors["FXAA"] < errors["none"]
+    with pytest.raises(ValueError, match="method must be one of 'none'"):
+        AntialiasScene("TAA")
+
+
+def test_gallery_figures_are_registered_and_render() -> None:
+    from labkit.render.gallery import _check_image, figures
+
+    names = {"blend_factor_grid.png", "blend_cubet_depth_on.png", "blend_cubet_sorted.png",
+             "blend_peeling.png", "blend_fog.png", "blend_antialias.png"}
+    found = {name: fig for name, fig in figures().items() if fig.lecture == "03"}
+    assert set(found) == names
+    for name in ("blend_cubet_sorted.png", "blend_factor_grid.png"):
+        _check_image(name, found[name].make())
+
+
+def test_factor_grid_cells_are_blend_results() -> None:
+    from labkit.blending import FACTORS, blend
+    from labkit.render.scenes.blending.figures import _grid_swatches, factor_grid
+
+    sheet = factor_grid(cell=20, gap=2)
+    src, dst = _grid_swatches(20)
+    r, c = FACTORS.index("SRC_ALPHA"), FACTORS.index("ONE_MINUS_SRC_ALPHA")
+    cell = sheet[190 + r * 22:190 + r * 22 + 20, 190 + c * 22:190 + c * 22 + 20]
+    expected = np.round(blend(src, dst, "SRC_ALPHA", "ONE_MINUS_SRC_ALPHA")[..., :3] * 255)
+    np.testing.assert_allclose(cell, expected, atol=1)
