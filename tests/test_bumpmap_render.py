@@ -1,0 +1,157 @@
+"""Lecture 2's renders: the GPU bump shader against the numpy reference, pixel probes,
+VTK's own normal texture, the orange, per-vertex against per-fragment lighting."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from labkit import _bumpmap_reference as ref
+from labkit import bumpmap
+from labkit.render.scenes import bumpmap as scenes
+
+pytestmark = pytest.mark.render
+
+
+def _agreement(image: np.ndarray, expected: np.ndarray, tolerance: int = 8) -> float:
+    off = np.abs(image.astype(int) - expected.astype(int)).max(axis=-1)
+    return float((off <= tolerance).mean())
+
+
+@pytest.fixture(scope="module")
+def square() -> scenes.BumpSquareScene:
+    scene = scenes.BumpSquareScene()
+    yield scene
+    scene.close()
+
+
+@pytest.mark.parametrize("difference", ["forward", "backward"])
+@pytest.mark.parametrize("theta", [0.0, 50.0, 120.0, 200.0, 305.0])
+def test_gpu_square_agrees_with_the_cpu(square: scenes.BumpSquareScene, theta: float,
+                                        difference: str) -> None:
+    image = square.render(theta=theta, difference=difference)
+    expected = ref.shade_square(scenes.square_normal_map(difference),
+                                ref.light_position(np.radians(theta)))
+    assert image.shape == (512, 512, 3)
+    assert _agreement(image, expected) >= 0.99
+
+
+def _edge_pixels(row: int | None = None, col: int | None = None) -> np.ndarray:
+    """Pixels whose nearest texel lies on texture row `row` (or column `col`) of the bump's
+    edge, away from its corners."""
+    points, inside = ref.square_hit(512)
+    s, t = points[..., 0], 1 - points[..., 2]
+    rows, cols = (t * 256).astype(int), (s * 256).astype(int)
+    if row is not None:
+        return inside & (rows == row) & (cols > 70) & (cols < 185)
+    return inside & (cols == col) & (rows > 70) & (rows < 185)
+
+
+def _flat_pixels() -> np.ndarray:
+    points, inside = ref.square_hit(512)
+    s, t = points[..., 0], 1 - points[..., 2]
+    return inside & (np.abs(s - 0.5) < 0.15) & (np.abs(t - 0.5) < 0.15)
+
+
+@pytest.mark.parametrize("theta, near, far", [
+    (0.0, dict(row=63), dict(row=191)),     # light at +z: the edge at z ≈ 0.75 is near
+    (180.0, dict(row=191), dict(row=63)),   # light at −z
+    (90.0, dict(col=191), dict(col=63)),    # light at +x
+])
+def test_probe_near_edge_brighter_far_edge_darker(square: scenes.BumpSquareScene,
+                                                  theta: float, near: dict, far: dict) -> None:
+    image = square.render(theta=theta, difference="forward")[..., 0].astype(float)
+    flat = image[_flat_pixels()].mean()
+    near_mask, far_mask = _edge_pixels(**near), _edge_pixels(**far)
+    assert near_mask.sum() > 100 and far_mask.sum() > 100
+    assert image[near_mask].mean() > flat + 20
+    assert image[far_mask].mean() < flat - 20
+    assert image[0, 0] == 255  # white clear colour outside the square
+
+
+def test_play_advances_the_light_by_the_lectures_step() -> None:
+    with scenes.BumpSquareScene() as scene:
+        played = scene.render(frame=100)  # t = 100: angle 1 rad
+    expected = ref.shade_square(scenes.square_normal_map("forward"), ref.light_position(1.0))
+    assert _agreement(played, expected) >= 0.99
+
+
+@pytest.mark.parametrize("theta", [30.0, 200.0])
+def test_vtk_normal_texture_matches_our_shader(theta: float) -> None:
+    with scenes.NormalTextureScene() as scene:
+        image = scene.render(theta=theta)
+    expected = ref.shade_square(scenes.square_normal_map("forward"),
+                                ref.light_position(np.radians(theta)))
+    assert _agreement(image[:, :512], expected) >= 0.99  # ours
+    assert _agreement(image[:, 512:], expected) >= 0.99  # VTK's normal texture + tangents
+    edges = _edge_pixels(row=63) | _edge_pixels(row=191)
+    assert np.abs(image[:, 512:][edges].astype(int) - 64).max() > 20  # VTK drew the bump
+
+
+def test_per_vertex_misses_the_bump_per_fragment_does_not() -> None:
+    light = ref.light_position(0.0)
+    expected = ref.shade_square(scenes.square_normal_map("forward"), light)
+    near = _edge_pixels(row=63)
+    with scenes.VertexFragmentScene() as scene:
+        one = scene.render(theta=0.0, cells=1)
+        fine = scene.render(cells=256)
+    vertex, fragment = one[:, :512, 0].astype(int), one[:, 512:, 0].astype(int)
+    assert _agreement(one[:, 512:], expected) >= 0.99
+    flat = vertex[_flat_pixels()].mean()
+    assert abs(vertex[near].mean() - flat) < 3  # one polygon: the edge is not there
+    assert fragment[near].mean() > fragment[_flat_pixels()].mean() + 20
+    assert _agreement(fine[:, :512], expected) >= 0.98  # texel-sized triangles catch up
+
+
+def test_orange_follows_the_light_the_baked_one_does_not() -> None:
+    with scenes.OrangeScene() as scene:
+        front = scene.render(theta=0.0)
+        side = scene.render(theta=90.0)
+        rebaked = scene.render(baked_at=90.0)
+    bumped_front, bumped_side = front[:, :512].astype(int), side[:, :512].astype(int)
+    baked_front, baked_side = front[:, 512:].astype(int), side[:, 512:].astype(int)
+    assert np.abs(bumped_front - bumped_side).max(axis=-1).mean() > 10
+    assert _agreement(baked_front.astype(np.uint8), baked_side.astype(np.uint8), 2) > 0.999
+    # light at +x: the right half of the bump-mapped orange is the lit one
+    assert bumped_side[200:312, 290:400].mean() > 2 * bumped_side[200:312, 110:220].mean()
+    assert _agreement(rebaked[:, 512:], front[:, 512:], 8) < 0.9
+
+
+def test_image_bumps_strength_and_emboss() -> None:
+    with scenes.ImageBumpScene() as scene:
+        flat = scene.render(strength=0.0, theta=0.0)
+        bumpy = scene.render(strength=1.0)
+        embossed_flat = scene.render(strength=0.0, mode="emboss")
+        embossed = scene.render(strength=1.0, mode="emboss", image="moon")
+    flat_square = np.full((256, 256, 3), (128, 128, 255), np.uint8)
+    expected = ref.shade_square(flat_square, ref.light_position(0.0))
+    assert _agreement(flat, expected, 3) >= 0.99  # strength 0 is the flat square
+    inside = ref.square_hit(512)[1]
+    assert bumpy[inside].std() > 5 * max(flat[inside].std(), 1)
+    assert np.all(np.abs(embossed_flat[inside].astype(int) - 128) <= 1)
+    assert embossed[inside].std() > 5
+
+
+def test_rgb_texture_rejects_bad_arrays() -> None:
+    from labkit.render.bumpmap_textures import rgb_texture
+
+    with pytest.raises(ValueError, match="uint8"):
+        rgb_texture(np.zeros((4, 4, 3)))
+
+
+@pytest.mark.parametrize("name", ["bump_square.png", "bump_orange.png",
+                                  "bump_baked_vs_bump.png", "bump_vertex_vs_fragment.png",
+                                  "bump_normal_texture.png"])
+def test_gallery_figures(name: str, image_regression) -> None:
+    from labkit.render.gallery import figures
+
+    image = figures()[name].make()
+    assert image.dtype == np.uint8 and image.ndim == 3 and image.max() > image.min()
+    small = image[::2, ::2] if image.shape[1] > 512 else image
+    image_regression(f"bumpmap_{name[:-4]}", np.ascontiguousarray(small))
+
+
+def test_heights_module_is_what_the_scenes_use() -> None:
+    n = bumpmap.height_to_normals(bumpmap.square_heights(), difference="forward")
+    np.testing.assert_array_equal(scenes.square_normal_map("forward"),
+                                  bumpmap.encode_normals(n[:256, :256]))
