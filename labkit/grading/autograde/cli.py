@@ -1,0 +1,229 @@
+"""``labkit grade AUTOGRADER_DIR SUBMISSION... --out RESULTS``: the command line."""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import hashlib
+import json
+import os
+import queue
+import shutil
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from labkit.grading.autograde.grader import Bundle, BundleError, grade_submission
+from labkit.grading.autograde.pool import Limits, Worker
+from labkit.grading.autograde.progress import Progress, summary_table
+from labkit.grading.autograde.results import (
+    done_rows,
+    fingerprint,
+    rows_of,
+    safe_name,
+    write_grades_csv,
+    write_submission,
+)
+
+__all__ = ["find_submissions", "grade", "main"]
+
+
+class UsageError(ValueError):
+    """Misuse of the command: the message says what to fix."""
+
+
+def find_submissions(arguments: Sequence[str]) -> list[Path]:
+    """Expand files, folders (their ``*.ipynb``, recursively) and glob patterns.
+
+    Raises
+    ------
+    UsageError
+        For a path that does not exist and matches nothing, or when nothing is found.
+    """
+    found: list[Path] = []
+    for argument in arguments:
+        path = Path(argument)
+        if path.is_dir():
+            found.extend(sorted(p for p in path.rglob("*.ipynb")
+                                if ".ipynb_checkpoints" not in p.parts and p.is_file()))
+        elif path.exists():
+            found.append(path)
+        elif glob.has_magic(argument):
+            matches = sorted(Path(p) for p in glob.glob(argument, recursive=True))
+            if not matches:
+                raise UsageError(f"no file matches {argument!r}")
+            found.extend(p for p in matches if p.is_file())
+        else:
+            raise UsageError(f"submission {argument!r} does not exist")
+    unique = list(dict.fromkeys(p.resolve() for p in found))
+    if not unique:
+        raise UsageError("no submissions found (give .ipynb files, folders or globs)")
+    return unique
+
+
+def _names(paths: Sequence[Path]) -> list[tuple[str, str]]:
+    """(name in grades.csv, folder under RESULTS) for each submission; unique."""
+    folders = [safe_name(p.stem) for p in paths]
+    result = []
+    for path, folder in zip(paths, folders, strict=True):
+        if folders.count(folder) > 1:
+            folder = f"{folder}-{hashlib.sha1(str(path).encode()).hexdigest()[:8]}"
+            result.append((f"{path.parent.name}/{path.name}", folder))
+        else:
+            result.append((path.name, folder))
+    return result
+
+
+def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | Path, *,
+          jobs: int = 1, limits: Limits | None = None, force: bool = False,
+          progress: bool = True, stream: Any = None) -> dict[str, Any]:
+    """Grade `submissions` against the bundle; write RESULTS; return run statistics.
+
+    Raises
+    ------
+    BundleError, UsageError
+        For misuse (no bundle, no submissions); nothing a submission contains raises.
+    """
+    limits = Limits() if limits is None else limits
+    bundle = Bundle(autograder)
+    paths = find_submissions([str(s) for s in submissions])
+    results = Path(out)
+    results.mkdir(parents=True, exist_ok=True)
+    records: dict[str, dict[str, Any]] = {}
+    for existing in results.glob("*/grade.json"):  # grades.csv covers earlier runs too
+        try:
+            record = json.loads(existing.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        if isinstance(record, dict) and isinstance(record.get("rows"), list):
+            records[existing.parent.name] = record
+    todo = []
+    skipped = 0
+    for path, (name, folder) in zip(paths, _names(paths), strict=True):
+        print_ = fingerprint(path, bundle.sha256)
+        if not force and done_rows(results / folder, print_) is not None:
+            skipped += 1
+            continue
+        records.pop(folder, None)
+        todo.append((path, name, folder, print_))
+    bar = Progress(len(paths), done=skipped, enabled=progress, stream=stream)
+    lock = threading.Lock()
+    started = time.monotonic()
+    scratch = Path(tempfile.mkdtemp(prefix="labkit-grade-"))
+    workers: list[Worker] = []
+    stats: dict[str, Any] = {"graded": 0, "skipped": skipped, "peak_child_kb": 0,
+                             "restarts": 0, "sandbox": (), "worker_rss_kb": 0}
+    last_csv = [time.monotonic()]
+    work: queue.Queue[tuple[Path, str, str, str]] = queue.Queue()
+    for item in todo:
+        work.put(item)
+
+    def run(worker: Worker) -> None:
+        while True:
+            try:
+                path, name, folder, print_ = work.get_nowait()
+            except queue.Empty:
+                return
+            result = grade_submission(bundle, worker, path, name=name, limits=limits)
+            write_submission(results / folder, result, print_)
+            with lock:
+                records[folder] = {"submission": name, "rows": rows_of(result)}
+                stats["graded"] += 1
+                bar.advance()
+                if time.monotonic() - last_csv[0] > 2.0:
+                    write_grades_csv(results, list(records.values()))
+                    last_csv[0] = time.monotonic()
+
+    try:
+        if todo:
+            count = max(1, min(jobs, len(todo)))
+            workers = [Worker(scratch) for _ in range(count)]
+            starters = [threading.Thread(target=w.start) for w in workers]
+            for thread in starters:
+                thread.start()
+            for thread in starters:
+                thread.join()
+            threads = [threading.Thread(target=run, args=(w,), daemon=True) for w in workers]
+            for thread in threads:
+                thread.start()
+            for thread in threads:
+                thread.join()
+    finally:
+        for worker in workers:
+            stats["peak_child_kb"] = max(stats["peak_child_kb"], worker.peak_child_kb)
+            stats["restarts"] += worker.restarts
+            stats["worker_rss_kb"] = max(stats["worker_rss_kb"], worker.info.get("rss_kb", 0))
+            worker.close()
+        shutil.rmtree(scratch, ignore_errors=True)
+        write_grades_csv(results, list(records.values()))
+    bar.finish()
+    stats["seconds"] = time.monotonic() - started
+    stats["records"] = [records[f] for _, (_, f) in zip(paths, _names(paths), strict=True)
+                        if f in records]
+    stats["workers"] = len(workers)
+    stats["sandbox"] = _sandbox_layers(workers)
+    return stats
+
+
+def _sandbox_layers(workers: Sequence[Worker]) -> tuple[str, ...]:
+    for worker in workers:
+        if worker.last_sandbox:
+            return worker.last_sandbox
+    return ()
+
+
+def _positive(kind: type) -> Any:
+    def parse(text: str) -> Any:
+        value = kind(text)
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"must be positive; got {text}")
+        return value
+    return parse
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``labkit grade ...``; 0 whenever grading ran, 2 for misuse."""
+    parser = argparse.ArgumentParser(
+        prog="labkit grade",
+        description="Grade student notebooks against what 'labkit assign' wrote to "
+                    "OUT/autograder. Each exercise runs in its own sandboxed process.")
+    parser.add_argument("autograder", metavar="AUTOGRADER_DIR")
+    parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
+                        help="student .ipynb files, folders of them, or glob patterns")
+    parser.add_argument("--out", required=True, metavar="RESULTS", help="results folder")
+    parser.add_argument("--jobs", type=_positive(int), default=min(2, os.cpu_count() or 1),
+                        help="parallel workers (default: %(default)s)")
+    parser.add_argument("--timeout", type=_positive(float), default=10.0, metavar="SECONDS",
+                        help="wall-clock limit per exercise (default: %(default)s)")
+    parser.add_argument("--memory", type=_positive(float), default=512.0, metavar="MB",
+                        help="memory limit per exercise (default: %(default)s)")
+    parser.add_argument("--force", action="store_true",
+                        help="regrade submissions already graded")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    try:
+        stats = grade(args.autograder, args.submissions, args.out, jobs=args.jobs,
+                      limits=Limits(timeout=args.timeout, memory_mb=args.memory),
+                      force=args.force, progress=not args.quiet)
+    except (BundleError, UsageError) as exc:
+        print(f"labkit grade: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("labkit grade: interrupted; what was graded is saved (rerun to resume)",
+              file=sys.stderr)
+        return 130
+    if not args.quiet:
+        records = stats["records"]
+        invalid = sum(r["rows"][0]["status"] == "invalid" for r in records if r["rows"])
+        print(summary_table(records))
+        rate = stats["graded"] / stats["seconds"] if stats["seconds"] else 0.0
+        print(f"\n{len(records)} submission(s): {stats['graded']} graded, {stats['skipped']} "
+              f"already graded (skipped), {invalid} invalid; {stats['seconds']:.2f} s, "
+              f"{rate:.1f}/s with {stats['workers']} worker(s); results in {args.out}")
+        if stats["sandbox"]:
+            print(f"sandbox: {', '.join(stats['sandbox'])}")
+    return 0

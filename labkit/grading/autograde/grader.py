@@ -1,0 +1,258 @@
+"""Grading one submission: run each exercise in the sandbox, judge here, in plain data.
+
+The :class:`Bundle` is what ``labkit assign`` wrote (the manifest), joined with the
+registered :class:`~labkit.grading.Exercise` records; expected answers are computed once
+by the references, in this trusted process. :func:`grade_submission` sends each
+exercise's cell and inputs to a :class:`~labkit.grading.autograde.pool.Worker` and
+judges the plain answers that come back with :func:`labkit.grading.judge.judge`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import threading
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from labkit.grading.autograde._wire import Unplain
+from labkit.grading.autograde.pool import Limits, Worker
+from labkit.grading.autograde.submission import load_submission
+from labkit.grading.exercise import Case, Exercise
+from labkit.grading.feedback import Report
+from labkit.grading.judge import Outcome, expected_answer, judge
+from labkit.grading.notebook import collect_hidden_cases
+
+__all__ = ["STATUSES", "Bundle", "BundleError", "ExerciseResult", "SubmissionResult",
+           "grade_submission"]
+
+#: Every status a row of grades.csv can have.
+STATUSES = ("passed", "partial", "failed", "error", "timeout", "crashed", "memory", "missing",
+            "invalid")
+
+# Messages about a hidden case that are safe to show (they reveal neither input nor
+# expected value); anything else becomes "wrong answer".
+_SAFE_HIDDEN = ("largest difference", "expected shape", "answer contains NaN",
+                "answer must be numbers", "expected a tuple", "should raise")
+
+
+class BundleError(ValueError):
+    """The autograder folder is missing, malformed or names unknown exercises."""
+
+
+@dataclass
+class _Graded:
+    """An exercise of the bundle, ready to grade: record, all cases, expected answers."""
+
+    entry: Mapping[str, Any]
+    exercise: Exercise
+    cases: tuple[Case, ...]
+    hidden_count: int
+    _expected: list[Any] | None = None
+    _lock: threading.Lock = field(default_factory=threading.Lock)
+
+    @property
+    def expected(self) -> list[Any]:
+        with self._lock:
+            if self._expected is None:
+                self._expected = [expected_answer(self.exercise, c) for c in self.cases]
+            return self._expected
+
+
+class Bundle:
+    """The autograder folder: manifest, exercises and their hidden cases.
+
+    Raises
+    ------
+    BundleError
+        When the folder has no readable manifest, or names an exercise this labkit
+        does not know.
+    """
+
+    def __init__(self, folder: str | Path) -> None:
+        from labkit.grading.assign import MANIFEST_FORMAT
+        from labkit.grading.registry import get_exercise
+
+        self.folder = Path(folder)
+        path = self.folder / "manifest.json"
+        if not self.folder.is_dir():
+            raise BundleError(f"autograder folder {self.folder} does not exist")
+        try:
+            raw = path.read_bytes()
+            self.manifest = json.loads(raw)
+        except (OSError, ValueError) as exc:
+            raise BundleError(f"{path} cannot be read ({exc}); is {self.folder} what 'labkit "
+                              "assign' wrote to OUT/autograder?") from None
+        if not isinstance(self.manifest, dict) or \
+                self.manifest.get("format") != MANIFEST_FORMAT:
+            raise BundleError(f"{path} is not a {MANIFEST_FORMAT} manifest")
+        self.sha256 = hashlib.sha256(raw).hexdigest()
+        self.notebooks: list[dict[str, Any]] = self.manifest["notebooks"]
+        self.exercises: dict[str, _Graded] = {}
+        for notebook in self.notebooks:
+            for entry in notebook["exercises"]:
+                try:
+                    exercise = get_exercise(entry["id"])
+                except KeyError as exc:
+                    raise BundleError(f"the bundle grades {entry['id']!r}, which this labkit "
+                                      f"does not know ({exc.args[0]})") from None
+                hidden = entry.get("hidden")
+                hidden_cases = collect_hidden_cases(hidden["source"], entry["id"],
+                                                    entry["function"]) if hidden else ()
+                hidden_cases = tuple(Case(c.args, c.kwargs, f"hidden case {i + 1}", "",
+                                          c.raises, True) for i, c in enumerate(hidden_cases))
+                self.exercises[entry["id"]] = _Graded(entry, exercise,
+                                                      exercise.cases + hidden_cases,
+                                                      len(hidden_cases))
+
+    def max_points(self, notebook: Mapping[str, Any] | None = None) -> float:
+        """Full marks of a notebook (or of the only notebook; 0 when ambiguous)."""
+        if notebook is None:
+            notebook = self.notebooks[0] if len(self.notebooks) == 1 else None
+        return float(notebook["total_points"]) if notebook else 0.0
+
+
+@dataclass
+class ExerciseResult:
+    """One row of grades.csv, with the report behind it (None when nothing ran)."""
+
+    exercise: str
+    points: float
+    max_points: float
+    status: str
+    message: str
+    report: Report | None = None
+    seconds: float = 0.0
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass
+class SubmissionResult:
+    """Every exercise of one submission (or why it is invalid)."""
+
+    name: str
+    path: str
+    notebook: str | None
+    exercises: list[ExerciseResult] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    invalid: str | None = None
+    max_points: float = 0.0
+    seconds: float = 0.0
+    peak_child_kb: int = 0
+
+    @property
+    def points(self) -> float:
+        return sum(e.points for e in self.exercises)
+
+
+def _has_unplain(value: Any) -> str | None:
+    if isinstance(value, Unplain):
+        return value.type_name
+    if isinstance(value, (tuple, list)):
+        for item in value:
+            found = _has_unplain(item)
+            if found:
+                return found
+    if isinstance(value, dict):
+        return "dict"
+    return None
+
+
+def _outcome(graded: _Graded, index: int, kind: str, value: Any) -> Outcome:
+    case, exercise = graded.cases[index], graded.exercise
+    expected = graded.expected[index]
+    if kind == "error":
+        text = value
+        if case.hidden:  # a student's message could quote the hidden input back
+            name, _, rest = text.partition(":")
+            where = rest[rest.rfind(" (line "):] if " (line " in rest else ""
+            text = f"{name}: (message not shown for hidden cases){where}"
+        return judge(exercise, case, index, error=text, expected=expected)
+    unplain = _has_unplain(value)
+    if unplain:
+        return Outcome(case, index, "failed", f"answer must be numbers, arrays or tuples of "
+                       f"them; got {unplain}", expected=expected)
+    outcome = judge(exercise, case, index, got=value, expected=expected)
+    if case.hidden and outcome.status == "failed" and not outcome.message.startswith(
+            _SAFE_HIDDEN):
+        outcome.message = "wrong answer"
+    return outcome
+
+
+def _summarise(graded: _Graded, report: Report) -> tuple[str, str]:
+    outcomes = report.outcomes
+    if outcomes and outcomes[0].status == "not attempted":
+        return "failed", "not attempted (the stub still raises NotImplementedError)"
+    passed = sum(o.passed for o in outcomes)
+    total = len(graded.cases)
+    status = report.status if report.status != "not attempted" else "failed"
+    public = len(graded.cases) - graded.hidden_count
+    public_passed = sum(o.passed for o in outcomes if not o.case.hidden)
+    text = f"{passed}/{total} cases passed (public {public_passed}/{public}"
+    text += f", hidden {passed - public_passed}/{graded.hidden_count})" if graded.hidden_count \
+        else ")"
+    failing = next((o for o in outcomes if not o.passed), None)
+    if failing is not None:
+        text += f"; {failing.case.label(failing.index)}: {failing.message or failing.status}"
+    return status, text
+
+
+def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits: Limits
+                    ) -> ExerciseResult:
+    entry, exercise = graded.entry, graded.exercise
+    points = float(entry["points"])
+    if source is None:
+        return ExerciseResult(exercise.id, 0.0, points, "missing",
+                              f"no cell defines {exercise.function}() (the solution cell "
+                              f"{entry['solution_cell']!r} was deleted or renamed)")
+    graded.expected  # computed here, before the clock starts  # noqa: B018
+    calls = [(c.args, dict(c.kwargs)) for c in graded.cases]
+    run = worker.run(source, exercise.function, calls, limits)
+    if run.status != "ok":
+        return ExerciseResult(exercise.id, 0.0, points, run.status,
+                              f"{exercise.function}() {run.message}"
+                              if run.status != "missing" else run.message,
+                              seconds=run.seconds)
+    report = Report(exercise.id, max_points=points)
+    for index, (kind, value) in enumerate(run.answers):
+        report.outcomes.append(_outcome(graded, index, kind, value))
+    status, message = _summarise(graded, report)
+    passed = sum(o.passed for o in report.outcomes)
+    report.points = points * passed / len(graded.cases)
+    result = ExerciseResult(exercise.id, report.points, points, status, message, report,
+                            run.seconds)
+    if run.cell_error:
+        result.notes.append(f"the cell raised {run.cell_error.split(' (line')[0]} after "
+                            f"defining {exercise.function}(); the function was still graded")
+    return result
+
+
+def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: str,
+                     limits: Limits | None = None) -> SubmissionResult:
+    """Grade one submission file; never raises for anything the file contains."""
+    limits = Limits() if limits is None else limits
+    started = time.monotonic()
+    submission = load_submission(path, bundle.notebooks)
+    result = SubmissionResult(name, str(path), None, max_points=bundle.max_points())
+    if submission.invalid:
+        result.invalid = submission.invalid
+        result.seconds = time.monotonic() - started
+        return result
+    notebook = submission.notebook
+    result.notebook = notebook["name"]
+    result.max_points = bundle.max_points(notebook)
+    result.notes = list(submission.notes)
+    for entry in notebook["exercises"]:
+        graded = bundle.exercises[entry["id"]]
+        located = submission.cells.get(entry["id"])
+        exercise_result = _grade_exercise(worker, graded, located.source if located else None,
+                                          limits)
+        exercise_result.notes[:0] = submission.exercise_notes.get(entry["id"], [])
+        if exercise_result.notes:
+            exercise_result.message += "; " + "; ".join(exercise_result.notes)
+        result.exercises.append(exercise_result)
+    result.seconds = time.monotonic() - started
+    return result

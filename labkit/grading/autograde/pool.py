@@ -1,0 +1,252 @@
+"""The grader's side of a worker: start the fork server, run one exercise, read its end.
+
+A :class:`Worker` owns one fork server (:mod:`labkit.grading.autograde.worker`). Its
+:meth:`Worker.run` sends a solution cell and then each call's inputs, one at a time,
+enforcing the exercise's wall-clock limit; whatever the child does — loop, exit, crash,
+exhaust memory, flood its output — :meth:`Worker.run` returns a :class:`TaskResult`
+and the server is restarted if it ever went down.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from labkit.grading.autograde._wire import WireError, decode, encode, recv_message, send_message
+
+__all__ = ["Limits", "TaskResult", "Worker"]
+
+_START_TIMEOUT = 120.0  # seconds for a fork server to import numpy and labkit
+_REPORT_TIMEOUT = 10.0  # seconds for the server to report a child's pid or its end
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Per-exercise limits: wall-clock `timeout` (s), `memory_mb`, largest file `fsize_mb`."""
+
+    timeout: float = 10.0
+    memory_mb: float = 512.0
+    fsize_mb: float = 8.0
+
+
+@dataclass
+class TaskResult:
+    """How one exercise's run ended.
+
+    `status` is ``"ok"`` (the calls ran; see `answers`), ``"timeout"``, ``"crashed"``,
+    ``"memory"`` or ``"missing"`` (the cell does not define the function). `answers`
+    holds one ``("ok", value)`` or ``("error", "Name: message")`` per call made.
+    """
+
+    status: str
+    message: str = ""
+    answers: list[tuple[str, Any]] = field(default_factory=list)
+    cell_error: str | None = None
+    seconds: float = 0.0
+    maxrss_kb: int = 0
+    sandbox: tuple[str, ...] = ()
+
+
+def _scrubbed_env() -> dict[str, str]:
+    import labkit
+
+    source_root = str(Path(labkit.__file__).resolve().parents[1])
+    env = {"PATH": "/usr/bin:/bin", "LANG": "C.UTF-8", "LC_ALL": "C.UTF-8",
+           "PYTHONDONTWRITEBYTECODE": "1", "PYTHONHASHSEED": "0", "PYTHONPATH": source_root,
+           "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+           "NUMEXPR_NUM_THREADS": "1", "VECLIB_MAXIMUM_THREADS": "1"}
+    return env
+
+
+def _describe_signal(number: int, limits: Limits) -> tuple[str, str]:
+    if number == signal.SIGXCPU:
+        return "timeout", f"used more than {limits.timeout:g} s of CPU time"
+    if number == signal.SIGXFSZ:
+        return "crashed", (f"wrote more than {limits.fsize_mb:g} MB to a file or its output "
+                           "(an output flood?)")
+    if number == signal.SIGSYS:
+        return "crashed", ("tried to start a process or a thread, which grading does not "
+                           "allow (a fork bomb?)")
+    if number == signal.SIGSEGV:
+        return "crashed", "crashed with a segmentation fault"
+    if number == signal.SIGKILL:
+        return "memory", "was killed by the system (most likely out of memory)"
+    try:
+        name = signal.Signals(number).name
+    except ValueError:
+        name = f"signal {number}"
+    return "crashed", f"was killed by {name}"
+
+
+class Worker:
+    """One fork server and the code to run exercises in its sandboxed children."""
+
+    def __init__(self, scratch: str | Path | None = None) -> None:
+        self._scratch = Path(scratch or tempfile.mkdtemp(prefix="labkit-grade-"))
+        self._process: subprocess.Popen[bytes] | None = None
+        self._control: socket.socket | None = None
+        self.info: dict[str, Any] = {}
+        self.restarts = 0
+        self.peak_child_kb = 0
+        self.last_sandbox: tuple[str, ...] = ()
+
+    # -- the fork server -------------------------------------------------------------
+    def start(self) -> None:
+        """Start (or restart) the fork server and wait until it has preloaded."""
+        self.close()
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        workdir = tempfile.mkdtemp(prefix="worker-", dir=self._scratch)
+        self._process = subprocess.Popen(
+            [sys.executable, "-s", "-m", "labkit.grading.autograde.worker",
+             str(theirs.fileno())],
+            pass_fds=(theirs.fileno(),), cwd=workdir, env=_scrubbed_env(),
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        theirs.close()
+        self._control = ours
+        try:
+            self.info = decode(recv_message(ours, deadline=time.monotonic() + _START_TIMEOUT))
+        except (EOFError, TimeoutError, WireError, OSError) as exc:
+            self.close()
+            raise RuntimeError(f"the grading worker did not start: {exc}") from exc
+
+    def close(self) -> None:
+        """Stop the fork server."""
+        if self._control is not None:
+            self._control.close()
+            self._control = None
+        if self._process is not None:
+            try:
+                self._process.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                self._process.kill()
+                self._process.wait()
+            self._process = None
+
+    def __enter__(self) -> Worker:
+        if self._control is None:
+            self.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- one exercise ----------------------------------------------------------------
+    def run(self, source: str, function: str, calls: Iterable[tuple[Sequence, dict]],
+            limits: Limits | None = None) -> TaskResult:
+        """Run a cell in a fresh sandboxed child, then call `function` on each input.
+
+        Calls stop early when the first answer says the stub is still unwritten
+        (``NotImplementedError``).
+        """
+        limits = Limits() if limits is None else limits
+        if self._control is None:
+            self.start()
+        started = time.monotonic()
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        try:
+            request = {"memory_mb": limits.memory_mb, "fsize_mb": limits.fsize_mb,
+                       "cpu_seconds": limits.timeout}
+            send_message(self._control, encode(request), fds=[theirs.fileno()])
+            theirs.close()
+            pid = decode(recv_message(self._control,
+                                      deadline=time.monotonic() + _REPORT_TIMEOUT))["pid"]
+        except (OSError, EOFError, TimeoutError, WireError) as exc:
+            ours.close()
+            self.restarts += 1
+            self.start()
+            return TaskResult("crashed", f"the grading worker failed ({exc}); restarted")
+        result = self._converse(ours, pid, source, function, calls, limits, started)
+        ours.close()
+        try:
+            end = decode(recv_message(self._control, deadline=time.monotonic() + _REPORT_TIMEOUT))
+        except (OSError, EOFError, TimeoutError, WireError):
+            self.restarts += 1
+            self.start()
+            end = {}
+        result.seconds = time.monotonic() - started
+        self.last_sandbox = result.sandbox or self.last_sandbox
+        result.maxrss_kb = int(end.get("maxrss_kb", 0))
+        self.peak_child_kb = max(self.peak_child_kb, result.maxrss_kb)
+        if result.status == "died":
+            if "signal" in end:
+                result.status, result.message = _describe_signal(end["signal"], limits)
+            else:
+                result.status = "crashed"
+                result.message = (f"exited with status {end.get('code', '?')} (os._exit, or "
+                                  "the process crashed)")
+        return result
+
+    def _converse(self, sock: socket.socket, pid: int, source: str, function: str,
+                  calls: Iterable[tuple[Sequence, dict]], limits: Limits, started: float
+                  ) -> TaskResult:
+        deadline = started + limits.timeout
+        result = TaskResult("ok")
+        try:
+            hello = decode(recv_message(sock, deadline=deadline + _REPORT_TIMEOUT))
+            if "sandbox_error" in hello:
+                _kill(pid)
+                return TaskResult("crashed", f"the sandbox failed: {hello['sandbox_error']}")
+            result.sandbox = tuple(hello.get("ready", ()))
+            send_message(sock, encode({"source": source, "function": function}))
+            reply = decode(recv_message(sock, deadline=deadline))
+            if _end_of_run(reply, result):
+                return result
+            result.cell_error = reply.get("cell_error")
+            if not reply.get("defined"):
+                send_message(sock, encode("done"))
+                why = (f"; the cell raised {result.cell_error}" if result.cell_error else "")
+                return TaskResult("missing", f"the cell does not define a function "
+                                  f"{function}(){why}", cell_error=result.cell_error)
+            for args, kwargs in calls:
+                send_message(sock, encode([tuple(args), dict(kwargs)]))
+                reply = decode(recv_message(sock, deadline=deadline))
+                if _end_of_run(reply, result):
+                    return result
+                if "ok" in reply:
+                    result.answers.append(("ok", reply["ok"]))
+                else:
+                    result.answers.append(("error", str(reply.get("error", "?"))[:400]))
+                    if str(reply.get("error", "")).startswith("NotImplementedError"):
+                        break
+            send_message(sock, encode("done"))
+        except TimeoutError:
+            _kill(pid)
+            return TaskResult("timeout", f"did not finish within {limits.timeout:g} s "
+                              "(an infinite loop?)")
+        except WireError as exc:
+            _kill(pid)
+            return TaskResult("crashed", f"sent something that is not an answer ({exc})")
+        except (EOFError, ConnectionError, BrokenPipeError):
+            return TaskResult("died")
+        return result
+
+
+def _end_of_run(reply: Any, result: TaskResult) -> bool:
+    """Fold a 'the run ended' reply (memory, sys.exit) into `result`."""
+    if not isinstance(reply, dict):
+        result.status, result.message = "crashed", "sent something that is not an answer"
+        return True
+    if "memory" in reply:
+        result.status, result.message = "memory", str(reply["memory"])
+        return True
+    if "crashed" in reply:
+        result.status, result.message = "crashed", str(reply["crashed"])
+        return True
+    return False
+
+
+def _kill(pid: int) -> None:
+    for kill in (os.killpg, os.kill):
+        try:
+            kill(pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass

@@ -1,0 +1,170 @@
+"""What ``labkit grade`` writes: grades.csv, results.json (Gradescope), feedback.html.
+
+Every file is written to a temporary name in its folder and renamed into place, so a
+reader (or a grader killed mid-run) never sees half a file. Per submission,
+``grade.json`` is written last: it records the rows and a fingerprint of the submission
+and the bundle, and a rerun skips a submission whose fingerprint still matches.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import html
+import io
+import json
+import os
+import re
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from labkit.grading.autograde.grader import SubmissionResult
+
+__all__ = ["GRADER_VERSION", "atomic_write", "done_rows", "fingerprint", "rows_of",
+           "safe_name", "write_grades_csv", "write_submission"]
+
+#: Part of every fingerprint: bump it when grading changes, so reruns regrade.
+GRADER_VERSION = "1"
+_COLUMNS = ("submission", "exercise", "points", "max_points", "status", "message")
+
+
+def atomic_write(path: Path, data: bytes) -> None:
+    """Write `data` to `path` through a temporary file and a rename."""
+    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(handle, "wb") as f:
+            f.write(data)
+        os.replace(temporary, path)
+    except BaseException:
+        try:
+            os.unlink(temporary)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def safe_name(stem: str) -> str:
+    """A folder name for a submission: letters (any script), digits, ``-_.``; nothing else.
+
+    Examples
+    --------
+    >>> safe_name("Zoë Ångström (late) 01")
+    'Zoë_Ångström_late_01'
+    >>> safe_name("../../etc")
+    'etc'
+    """
+    name = re.sub(r"[^\w.-]+", "_", stem, flags=re.UNICODE).strip("._-")
+    return name[:120] or "submission"
+
+
+def fingerprint(submission: Path, bundle_sha256: str) -> str:
+    """sha256 of the submission's bytes, the bundle's manifest and the grader version."""
+    digest = hashlib.sha256()
+    try:
+        digest.update(submission.read_bytes())
+    except OSError as exc:
+        digest.update(repr(exc).encode())
+    digest.update(bundle_sha256.encode() + GRADER_VERSION.encode())
+    return digest.hexdigest()
+
+
+def _format_points(value: float) -> str:
+    return f"{value:.4g}"
+
+
+def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
+    """The grades.csv rows of one submission."""
+    if result.invalid:
+        return [{"submission": result.name, "exercise": "", "points": "0",
+                 "max_points": _format_points(result.max_points), "status": "invalid",
+                 "message": result.invalid}]
+    return [{"submission": result.name, "exercise": e.exercise,
+             "points": _format_points(e.points), "max_points": _format_points(e.max_points),
+             "status": e.status, "message": e.message} for e in result.exercises]
+
+
+def _results_json(result: SubmissionResult) -> dict[str, Any]:
+    """Gradescope's autograder format (results.json)."""
+    tests = []
+    for number, exercise in enumerate(result.exercises, start=1):
+        output = exercise.message
+        if exercise.report is not None and exercise.report.outcomes:
+            output = f"{output}\n\n{exercise.report}"
+        tests.append({"name": exercise.exercise, "number": str(number),
+                      "score": round(exercise.points, 6), "max_score": exercise.max_points,
+                      "status": "passed" if exercise.status == "passed" else "failed",
+                      "output": output, "visibility": "visible",
+                      "tags": [exercise.status]})
+    output = result.invalid or "\n".join(result.notes)
+    return {"score": round(result.points, 6), "execution_time": round(result.seconds, 3),
+            "output": output, "visibility": "visible", "stdout_visibility": "hidden",
+            "tests": tests}
+
+
+_STYLE = ("body{font-family:system-ui,sans-serif;max-width:52em;margin:2em auto;color:#222}"
+          "h1{font-size:1.4em}.status{font-weight:bold}.passed{color:#1b7f3b}"
+          ".partial{color:#9a6700}section{margin:1.2em 0;padding:.4em .8em;"
+          "border:1px solid #ddd;border-radius:6px}.note{color:#6b6b6b}")
+
+
+def _feedback_html(result: SubmissionResult) -> str:
+    title = html.escape(f"Feedback: {result.name}")
+    parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title}"
+             f"</title><style>{_STYLE}</style></head><body><h1>{title}</h1>"]
+    if result.invalid:
+        parts.append(f"<p class='status'>This file could not be graded: "
+                     f"{html.escape(result.invalid)}</p>")
+    else:
+        parts.append(f"<p class='status'>Score: {result.points:.4g} / "
+                     f"{result.max_points:.4g}</p>")
+        for note in result.notes:
+            parts.append(f"<p class='note'>{html.escape(note)}</p>")
+        for exercise in result.exercises:
+            parts.append(f"<section><h2>{html.escape(exercise.exercise)} — "
+                         f"<span class='status {exercise.status}'>{exercise.status}</span> "
+                         f"({exercise.points:.4g} / {exercise.max_points:.4g})</h2>"
+                         f"<p>{html.escape(exercise.message)}</p>")
+            if exercise.report is not None and exercise.report.outcomes:
+                parts.append(exercise.report._repr_html_())
+            parts.append("</section>")
+        parts.append("<p class='note'>Hidden cases are graded but their inputs are not "
+                     "shown.</p>")
+    parts.append("</body></html>\n")
+    return "".join(parts)
+
+
+def write_submission(folder: Path, result: SubmissionResult, fingerprint_: str) -> None:
+    """Write results.json, feedback.html and (last) grade.json into `folder`."""
+    folder.mkdir(parents=True, exist_ok=True)
+    atomic_write(folder / "results.json",
+                 json.dumps(_results_json(result), indent=1, ensure_ascii=False).encode())
+    atomic_write(folder / "feedback.html", _feedback_html(result).encode())
+    record = {"submission": result.name, "path": result.path, "fingerprint": fingerprint_,
+              "notebook": result.notebook, "score": result.points,
+              "max_points": result.max_points, "rows": rows_of(result),
+              "seconds": result.seconds}
+    atomic_write(folder / "grade.json", json.dumps(record, indent=1,
+                                                   ensure_ascii=False).encode())
+
+
+def done_rows(folder: Path, fingerprint_: str) -> dict[str, Any] | None:
+    """The grade.json record of an already graded submission, if its fingerprint matches."""
+    try:
+        record = json.loads((folder / "grade.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(record, dict) or record.get("fingerprint") != fingerprint_:
+        return None
+    return record
+
+
+def write_grades_csv(results: Path, records: Iterable[dict[str, Any]]) -> None:
+    """Write grades.csv from grade.json records, sorted by submission."""
+    buffer = io.StringIO(newline="")
+    writer = csv.DictWriter(buffer, fieldnames=_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for record in sorted(records, key=lambda r: r["submission"]):
+        writer.writerows(record["rows"])
+    atomic_write(results / "grades.csv", buffer.getvalue().encode("utf-8"))

@@ -1,0 +1,198 @@
+"""The fork server: numpy and labkit's math pre-imported, one sandboxed child per exercise.
+
+Started by the grader as ``python -m labkit.grading.autograde.worker FD`` with a scrubbed
+environment, a temporary working directory and only one inherited descriptor: a Unix
+socket to the grader (the *control* channel). It never learns where the autograder
+bundle is and never sees a test input.
+
+For each exercise the grader sends a request carrying a fresh socket (the *task*
+channel); the server forks a child, reports its pid, waits for it and reports how it
+ended (exit code or signal, peak memory). The child confines itself (see
+:mod:`labkit.grading.autograde._sandbox`), then talks to the grader alone over the task
+channel: it receives the cell's source and runs it, then one call's inputs at a time,
+and sends back each answer as plain data (:mod:`labkit.grading.autograde._wire`).
+"""
+
+from __future__ import annotations
+
+import builtins
+import gc
+import importlib
+import os
+import shutil
+import signal
+import socket
+import sys
+import tempfile
+import traceback
+from typing import Any
+
+import numpy as np
+
+from labkit.grading.autograde._sandbox import enter_sandbox, landlock_abi, readable_roots
+from labkit.grading.autograde._wire import (
+    decode,
+    encode,
+    recv_message,
+    recv_message_with_fds,
+    send_message,
+)
+
+__all__ = ["PRELOADED", "serve"]
+
+#: Imported once in the server so a child starts with them (students' cells may use them).
+PRELOADED = ("numpy.linalg", "numpy.random", "numpy.fft", "numpy.polynomial", "math", "cmath",
+             "itertools", "functools", "collections", "dataclasses", "typing", "fractions",
+             "decimal", "statistics", "random", "colorsys", "re", "string", "heapq", "bisect",
+             "operator", "copy", "warnings", "json", "labkit", "labkit._validation",
+             "labkit.grading", "labkit.basics", "labkit.envmap", "labkit.bumpmap",
+             "labkit.blending", "labkit.imaging", "labkit.fractals")
+
+_CELL = "<your cell>"
+_MEMORY_MESSAGE = encode({"memory": "ran out of memory (MemoryError)"})
+
+
+def _preload() -> list[str]:
+    loaded = []
+    for name in PRELOADED:
+        try:
+            importlib.import_module(name)
+            loaded.append(name)
+        except Exception:  # a lecture module not written yet, or one that cannot load
+            continue
+    return loaded
+
+
+def _error_text(exc: BaseException) -> str:
+    try:
+        message = str(exc)
+    except Exception:
+        message = "(its message could not be shown)"
+    if len(message) > 300:
+        message = message[:297] + "..."
+    where = ""
+    for frame in reversed(traceback.extract_tb(exc.__traceback__)):
+        if frame.filename == _CELL:
+            where = f" (line {frame.lineno} of your cell, in {frame.name})"
+            break
+    return f"{type(exc).__name__}: {message}{where}"
+
+
+def _send(sock: socket.socket, reply: dict[str, Any]) -> None:
+    try:
+        payload = encode(reply)
+    except MemoryError:
+        payload = _MEMORY_MESSAGE
+    except Exception as exc:
+        payload = encode({"error": f"the answer could not be sent: {_error_text(exc)}"})
+    send_message(sock, payload)
+
+
+def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable: list[str],
+           abi: int) -> None:
+    try:
+        layers = enter_sandbox(workdir, memory_mb=request["memory_mb"],
+                               cpu_seconds=request["cpu_seconds"], fsize_mb=request["fsize_mb"],
+                               readable=readable, abi=abi)
+        output = os.open("output.txt", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+        os.dup2(output, 1)
+        os.dup2(output, 2)
+        os.close(output)
+    except Exception as exc:
+        send_message(sock, encode({"sandbox_error": _error_text(exc)}))
+        return
+    send_message(sock, encode({"ready": layers}))
+    task = decode(recv_message(sock))
+    namespace: dict[str, Any] = {"__name__": "__main__", "__builtins__": builtins, "np": np}
+    cell_error = None
+    try:
+        exec(compile(task["source"], _CELL, "exec"), namespace)
+    except SystemExit as exc:
+        _send(sock, {"crashed": f"your cell called sys.exit({exc.code!r})"})
+        return
+    except MemoryError:
+        send_message(sock, _MEMORY_MESSAGE)
+        return
+    except BaseException as exc:
+        cell_error = _error_text(exc)
+    function = namespace.get(task["function"])
+    _send(sock, {"defined": callable(function), "cell_error": cell_error})
+    while True:
+        message = decode(recv_message(sock))
+        if message == "done":
+            return
+        args, kwargs = message
+        try:
+            reply = {"ok": function(*args, **kwargs)}
+        except SystemExit as exc:
+            _send(sock, {"crashed": f"your function called sys.exit({exc.code!r})"})
+            return
+        except MemoryError:
+            reply = None
+        except BaseException as exc:
+            reply = {"error": _error_text(exc)}
+        if reply is None:
+            send_message(sock, _MEMORY_MESSAGE)
+            return
+        _send(sock, reply)
+
+
+def _exit_report(status: int, usage: Any) -> dict[str, Any]:
+    report: dict[str, Any] = {"maxrss_kb": int(usage.ru_maxrss),
+                              "cpu_seconds": usage.ru_utime + usage.ru_stime}
+    if os.WIFSIGNALED(status):
+        report["signal"] = os.WTERMSIG(status)
+    else:
+        report["code"] = os.waitstatus_to_exitcode(status)
+    return report
+
+
+def serve(control: socket.socket) -> None:
+    """Answer the grader's requests on `control` until it closes the connection."""
+    loaded = _preload()
+    readable = readable_roots()
+    abi = landlock_abi()
+    gc.collect()
+    gc.freeze()  # children then share the preloaded pages instead of copying them
+    with open("/proc/self/status") as f:
+        rss_kb = next((int(line.split()[1]) for line in f if line.startswith("VmRSS")), 0)
+    send_message(control, encode({"ready": True, "pid": os.getpid(), "landlock": abi,
+                                  "rss_kb": rss_kb, "preloaded": loaded,
+                                  "vtk_loaded": "vtk" in sys.modules}))
+    base = os.getcwd()
+    while True:
+        try:
+            payload, fds = recv_message_with_fds(control)
+        except (EOFError, ConnectionError):
+            return
+        request = decode(payload)
+        workdir = tempfile.mkdtemp(prefix="task-", dir=base)
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                control.close()
+                signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+                signal.signal(signal.SIGXFSZ, signal.SIG_DFL)  # a flood ends the child
+                _child(socket.socket(fileno=fds[0]), workdir, request, readable, abi)
+            except BaseException:
+                code = 70
+            os._exit(code)
+        for fd in fds:
+            os.close(fd)
+        try:
+            os.setpgid(pid, pid)
+        except OSError:
+            pass  # the child already did it, or is already gone
+        send_message(control, encode({"pid": pid}))
+        _, status, usage = os.wait4(pid, 0)
+        try:
+            os.killpg(pid, signal.SIGKILL)  # anything it left behind
+        except (ProcessLookupError, PermissionError):
+            pass
+        shutil.rmtree(workdir, ignore_errors=True)
+        send_message(control, encode(_exit_report(status, usage)))
+
+
+if __name__ == "__main__":
+    serve(socket.socket(fileno=int(sys.argv[1])))
