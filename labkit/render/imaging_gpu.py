@@ -1,0 +1,435 @@
+"""Lecture 4 on the GPU: a full-screen quad whose fragments are texels, float textures,
+float frame buffers, ping-pong render-to-texture, and VTK's own image filters.
+
+The lecture's trick: draw a rectangle covering an n×m window with an n×m texture, so
+each fragment is exactly one texel and the fragment shader becomes an image operator.
+:class:`TexturePass` builds that: an unlit quad in a parallel-projection camera framing
+it pixel for pixel, float RGBA textures (``vtkTexture`` uploads float data with 3 or 4
+components as ``RGBA32F``, with ``SetColorModeToDirectScalars``), and a fragment snippet
+that replaces ``//VTK::TCoord::Impl`` — the tag where VTK would otherwise multiply the
+colour by every texture it holds.
+
+Reading results back:
+
+* the window's own frame buffer is 8-bit RGBA: ``vtkRenderWindow.GetRGBAPixelData``
+  with a float array only returns k/255, so the 8-bit path (:meth:`TexturePass.run`)
+  is exact to 1/255 at best;
+* a ``vtkFramebufferPass`` with ``Float32`` colour renders into a float texture, and
+  ``vtkTextureObject.Download`` → ``vtkPixelBufferObject.Download2D`` copies it into a
+  numpy array *exactly* (:meth:`TexturePass.run_float`). That is how the GPGPU matrix
+  sum comes back bit for bit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from labkit import imaging
+from labkit.render.effects import GLSLEffect, read_shader
+
+__all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "download", "float_texture",
+           "glsl_operator", "gpgpu_add", "vtk_sobel"]
+
+_GL_BLEND = 0x0BE2
+
+#: The operators of ``imaging_operators.frag``, by the value of its ``op`` uniform.
+OPERATORS = {"original": 0, "enhance": 1, "sobel": 2, "pseudo-colour": 3}
+
+
+def _rgba(values: ArrayLike) -> NDArray[np.float32]:
+    """(H, W) → luminance in r, g, b with a = 1; (H, W, C≤4) padded to RGBA; top row first."""
+    array = np.asarray(values)
+    if array.dtype.kind in "biu":
+        array = imaging.as_image("image", array)
+    array = np.asarray(array, dtype=np.float32)
+    if array.ndim == 2:
+        out = np.repeat(array[..., None], 4, axis=2)
+        out[..., 3] = 1.0
+        return out
+    if array.ndim != 3 or not 1 <= array.shape[2] <= 4:
+        raise ValueError(f"image must be (H, W) or (H, W, C) with C ≤ 4; got {array.shape}")
+    out = np.zeros((*array.shape[:2], 4), np.float32)
+    out[..., 3] = 1.0
+    if array.shape[2] == 1:
+        out[..., :3] = array
+    else:
+        out[..., :array.shape[2]] = array
+    return out
+
+
+def float_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
+    """A ``vtkTexture`` holding `values` as 32-bit floats (RGBA32F), clamped at the edges.
+
+    Parameters
+    ----------
+    values : (H, W) or (H, W, C) array_like, C ≤ 4
+        Row 0 on top (it becomes the top of the quad). A 2-D array fills r, g and b;
+        missing channels are 0 and alpha 1. Any float values are kept: negative, large.
+    interpolate : bool, default: False
+        Nearest-texel look-ups by default, so one fragment reads exactly one texel.
+    """
+    import vtk
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+
+    rgba = _rgba(values)
+    height, width = rgba.shape[:2]
+    data = vtk.vtkImageData()
+    data.SetDimensions(width, height, 1)
+    flat = np.ascontiguousarray(rgba[::-1]).reshape(-1, 4)     # VTK's row 0 is the bottom
+    data.GetPointData().SetScalars(numpy_to_vtk(flat, deep=True, array_type=vtk.VTK_FLOAT))
+    texture = vtk.vtkTexture()
+    texture.SetInputData(data)
+    texture.SetColorModeToDirectScalars()
+    texture.SetInterpolate(bool(interpolate))
+    texture.SetWrap(vtk.vtkTexture.ClampToEdge)
+    texture._labkit_shape = (height, width)
+    return texture
+
+
+def _frame_quad(plotter: Any, width: int, height: int) -> Any:
+    """Add a width×height quad framed pixel for pixel by a parallel camera; return it."""
+    import pyvista as pv
+
+    quad = pv.Plane(center=(width / 2, height / 2, 0.0), direction=(0, 0, 1), i_size=width,
+                    j_size=height, i_resolution=1, j_resolution=1)
+    actor = plotter.add_mesh(quad, color="white", lighting=False)
+    # textures carrying data in alpha (packed values, or 0) must not make VTK treat the
+    # quad as translucent: that moves it to the order-independent transparency pass
+    actor.SetForceOpaque(True)
+    camera = plotter.camera
+    camera.parallel_projection = True
+    camera.focal_point = (width / 2, height / 2, 0.0)
+    camera.position = (width / 2, height / 2, 10.0)
+    camera.up = (0.0, 1.0, 0.0)
+    camera.parallel_scale = height / 2
+    return actor
+
+
+class TexturePass:
+    """One fragment pass over an n×m texture on an n×m window.
+
+    Parameters
+    ----------
+    width, height : int
+        The window, equal to the texture size so fragments and texels correspond.
+    fragment : str
+        A shader snippet name (``"imaging_operators.frag"``) or GLSL source that sets
+        ``fragOutput0`` from ``tcoordVCVSOutput`` and the textures.
+    textures : mapping of str to array
+        Sampler name → image, uploaded with :func:`float_texture`.
+    uniforms : mapping, optional
+        Initial uniforms (declared by VTK: do not declare them in the snippet).
+
+    Examples
+    --------
+    >>> with TexturePass(4, 2, "fragOutput0 = texture(image, tcoordVCVSOutput);\\n",
+    ...                  {"image": np.eye(2, 4)}) as p:         # doctest: +SKIP
+    ...     p.run_float()[..., 0]
+    array([[1., 0., 0., 0.],
+           [0., 1., 0., 0.]], dtype=float32)
+    """
+
+    def __init__(self, width: int, height: int, fragment: str,
+                 textures: Mapping[str, ArrayLike], uniforms: Mapping[str, Any] | None = None
+                 ) -> None:
+        from labkit.render.plotter import make_plotter
+
+        self.width, self.height = int(width), int(height)
+        self.plotter = make_plotter((self.width, self.height), background="black",
+                                    lighting=None)
+        self.actor = _frame_quad(self.plotter, self.width, self.height)
+        # An image operator writes its result, it does not blend it: VTK leaves GL_BLEND on,
+        # and in a float frame buffer an alpha above 1 (a packed fourth value) would scale
+        # the colour. Turning blending off as each render starts keeps every channel as is.
+        self.plotter.renderer.AddObserver("StartEvent", self._blending_off)
+        code = fragment if "\n" in fragment else read_shader(fragment)
+        # VTK discards fragments whose alpha is <= 0 right after the texture tag; a packed
+        # fourth value may be 0 or negative, so the result waits in labkit_result and is
+        # written after that test.
+        self.effect = GLSLEffect(self.actor, replacements=[
+            dict(stage="fragment", tag="//VTK::TCoord::Impl",
+                 code=code + "\n  vec4 labkit_result = fragOutput0;\n  fragOutput0.a = 1.0;\n"),
+            dict(stage="fragment", tag="//VTK::Picking::Impl",
+                 code="fragOutput0 = labkit_result;\n  //VTK::Picking::Impl\n")],
+            uniforms=dict(uniforms or {}))
+        self._float_pass: Any = None
+        self._shown = False
+        for name, values in textures.items():
+            self.set_texture(name, values)
+
+    def _blending_off(self, *_: Any) -> None:
+        self.plotter.ren_win.GetState().vtkglDisable(_GL_BLEND)
+
+    def set_texture(self, name: str, values: ArrayLike | Any) -> None:
+        """Bind an image (uploaded as float) or a ready ``vtkTexture`` as sampler `name`."""
+        texture = values if hasattr(values, "GetTextureUnit") else float_texture(values)
+        shape = getattr(texture, "_labkit_shape", None)
+        if shape is not None and shape != (self.height, self.width):
+            raise ValueError(f"texture {name} must be {self.height}×{self.width} to match the "
+                             f"window, one texel a fragment; got {shape[0]}×{shape[1]}")
+        self.effect.set_texture(name, texture)
+
+    def set_uniforms(self, **values: Any) -> None:
+        self.effect.set_uniforms(**values)
+
+    def _render(self) -> None:
+        from labkit.render.plotter import grab
+
+        if not self._shown:
+            grab(self.plotter, context="TexturePass")   # first show, and compile checks
+            self._shown = True
+        else:
+            self.plotter.ren_win.Render()
+
+    def run(self, **uniforms: Any) -> NDArray[np.uint8]:
+        """Render through the window's 8-bit frame buffer: ``(H, W, 3)`` uint8, top first."""
+        from labkit.render.plotter import grab
+
+        self.plotter.renderer.SetPass(None)
+        if uniforms:
+            self.set_uniforms(**uniforms)
+        self._shown = True
+        return grab(self.plotter, context="TexturePass")
+
+    def run_float(self, **uniforms: Any) -> NDArray[np.float32]:
+        """Render into a float frame buffer and read it back exactly: ``(H, W, 4)``
+        float32, top row first."""
+        import vtk
+
+        if uniforms:
+            self.set_uniforms(**uniforms)
+        if self._float_pass is None:
+            self._float_pass = _float_framebuffer_pass()
+        self.plotter.renderer.SetPass(self._float_pass)
+        self._render()
+        return download(self._float_pass.GetColorTexture(), self.plotter, vtk)
+
+    def close(self) -> None:
+        if self.plotter is not None:
+            self.plotter.renderer.SetPass(None)
+            self.plotter.close()
+            self.plotter = None
+
+    def __enter__(self) -> TexturePass:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _float_framebuffer_pass() -> Any:
+    import vtk
+
+    framebuffer = vtk.vtkFramebufferPass()
+    framebuffer.SetColorFormat(vtk.vtkTextureObject.Float32)
+    framebuffer.SetDelegatePass(vtk.vtkRenderStepsPass())
+    return framebuffer
+
+
+def download(texture_object: Any, plotter: Any, vtk: Any) -> NDArray[np.float32]:
+    """Copy a float colour texture from the GPU into numpy, ``(H, W, 4)`` top row first."""
+    plotter.ren_win.MakeCurrent()
+    width, height = texture_object.GetWidth(), texture_object.GetHeight()
+    buffer = np.empty((height, width, 4), np.float32)
+    pixels = texture_object.Download()
+    if pixels is None or not pixels.Download2D(vtk.VTK_FLOAT, buffer, [width, height], 4,
+                                               [0, 0]):
+        raise RuntimeError("VTK could not download the float frame buffer")
+    return buffer[::-1].copy()
+
+
+def _nearest(texture_object: Any, vtk: Any) -> Any:
+    to = texture_object
+    to.SetWrapS(vtk.vtkTextureObject.ClampToEdge)
+    to.SetWrapT(vtk.vtkTextureObject.ClampToEdge)
+    to.SetMinificationFilter(vtk.vtkTextureObject.Nearest)
+    to.SetMagnificationFilter(vtk.vtkTextureObject.Nearest)
+    wrapper = vtk.vtkOpenGLTexture()
+    wrapper.SetTextureObject(to)
+    return wrapper
+
+
+class PingPong:
+    """Render-to-texture iteration: two float frame buffers, each pass reads the other.
+
+    Each iteration draws the quad with ``imaging_pingpong.frag`` (the 4-neighbour
+    average) into frame buffer A while sampling frame buffer B's colour texture, then
+    the roles swap. Nothing returns to the CPU between iterations.
+
+    Parameters
+    ----------
+    image : (H, W) array_like
+        The starting texture.
+    """
+
+    def __init__(self, image: ArrayLike) -> None:
+        import vtk
+
+        start = imaging.as_image("image", image)
+        if start.ndim != 2:
+            raise ValueError(f"image must be a 2-D luminance image; got shape {start.shape}")
+        self.height, self.width = start.shape
+        self.start = float_texture(start)
+        self.gpu = TexturePass(self.width, self.height, "imaging_pingpong.frag",
+                               {"source": self.start})
+        self.passes = [_float_framebuffer_pass(), _float_framebuffer_pass()]
+        self._wrappers: list[Any] = [None, None]
+        self._vtk = vtk
+        self.iterations = 0
+
+    def _source_of(self, index: int) -> Any:
+        if self._wrappers[index] is None:
+            self._wrappers[index] = _nearest(self.passes[index].GetColorTexture(), self._vtk)
+        return self._wrappers[index]
+
+    def run(self, iterations: int) -> None:
+        """Run `iterations` passes from the starting image (0 shows the start)."""
+        from labkit._validation import check_int
+
+        iterations = check_int("iterations", iterations, minimum=0)
+        renderer = self.gpu.plotter.renderer
+        # 0 iterations still draws once, copying the start, so there is a texture to show
+        self.gpu.set_uniforms(copy_only=int(iterations == 0))
+        source = self.start
+        for k in range(max(iterations, 1)):
+            self.gpu.effect.set_texture("source", source)
+            renderer.SetPass(self.passes[k % 2])
+            self.gpu._render()
+            source = self._source_of(k % 2)
+        self.iterations = iterations
+        self._last = (max(iterations, 1) - 1) % 2
+
+    def result(self) -> NDArray[np.float32]:
+        """The current texture, exactly, ``(H, W)`` float32."""
+        return download(self.passes[self._last].GetColorTexture(), self.gpu.plotter,
+                        self._vtk)[..., 0]
+
+    def frame(self) -> NDArray[np.uint8]:
+        """The current texture as the window shows it, ``(H, W, 3)`` uint8."""
+        from vtkmodules.util.numpy_support import vtk_to_numpy
+
+        window = self.gpu.plotter.ren_win
+        array = self._vtk.vtkUnsignedCharArray()
+        window.GetRGBACharPixelData(0, 0, self.width - 1, self.height - 1, 0, array)
+        pixels = vtk_to_numpy(array).reshape(self.height, self.width, 4)
+        return np.ascontiguousarray(pixels[::-1, :, :3])
+
+    def close(self) -> None:
+        self.gpu.close()
+
+    def __enter__(self) -> PingPong:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def glsl_operator(img: ArrayLike, operator: str = "sobel", *, gain: float = 1.0,
+                  centre: float = 2.0, spacing: float = 1.0) -> NDArray[np.uint8]:
+    """One lecture operator as a GLSL pass on an n×m window (a one-off; scenes reuse theirs).
+
+    Returns the 8-bit frame, ``(H, W, 3)`` uint8: the shader's output clamped to [0, 1].
+    """
+    from labkit._validation import check_choice
+
+    check_choice("operator", operator, OPERATORS)
+    rgba = _rgba(img)
+    with TexturePass(rgba.shape[1], rgba.shape[0], "imaging_operators.frag",
+                     {"image": rgba}, uniforms=dict(op=OPERATORS[operator], gain=float(gain),
+                                                    centre=float(centre),
+                                                    spacing=float(spacing))) as gpu:
+        return gpu.run()
+
+
+def gpgpu_add(A: ArrayLike, B: ArrayLike, *, packed: bool = False) -> NDArray[np.float32]:
+    """Add two matrices on the GPU: two float textures, one fragment pass, exact read-back.
+
+    Parameters
+    ----------
+    A, B : (H, W) array_like
+        Same shape; with ``packed=True`` W must be a multiple of 4 and four entries go
+        into each RGBA texel (:func:`labkit.imaging.pack_rgba`), a quarter of the
+        fragments.
+
+    Returns
+    -------
+    (H, W) ndarray of float32, equal to ``float32(A) + float32(B)`` bit for bit.
+    """
+    with MatrixAdder(np.shape(A), packed=packed) as adder:
+        return adder.add(A, B)
+
+
+class MatrixAdder:
+    """A reusable GPGPU adder for matrices of one shape (see :func:`gpgpu_add`)."""
+
+    def __init__(self, shape: tuple[int, ...], *, packed: bool = False) -> None:
+        if len(shape) != 2:
+            raise ValueError(f"A must be a 2-D matrix; got shape {tuple(shape)}")
+        self.shape, self.packed = (int(shape[0]), int(shape[1])), bool(packed)
+        if packed and self.shape[1] % 4:
+            raise ValueError(f"A must have a width that is a multiple of 4 to pack RGBA; got "
+                             f"shape {self.shape}")
+        width = self.shape[1] // 4 if packed else self.shape[1]
+        # no placeholder textures: a texture replaced before the first render is ignored
+        self.gpu = TexturePass(width, self.shape[0], "imaging_add.frag", {})
+
+    def _layout(self, name: str, M: ArrayLike) -> NDArray[np.float32]:
+        array = imaging.as_image(name, M) if np.asarray(M).dtype.kind in "biu" else \
+            np.asarray(M, dtype=np.float32)
+        array = np.asarray(array, dtype=np.float32)
+        if array.shape != self.shape:
+            raise ValueError(f"{name} must have shape {self.shape}; got {array.shape}")
+        if self.packed:
+            return imaging.pack_rgba(array).astype(np.float32)
+        texels = np.zeros((*self.shape, 4), np.float32)
+        texels[..., 0] = array
+        return texels
+
+    def add(self, A: ArrayLike, B: ArrayLike) -> NDArray[np.float32]:
+        self.gpu.set_texture("matA", self._layout("A", A))
+        self.gpu.set_texture("matB", self._layout("B", B))
+        texels = self.gpu.run_float()
+        if self.packed:
+            return imaging.unpack_rgba(texels).astype(np.float32)
+        return texels[..., 0].copy()
+
+    def close(self) -> None:
+        self.gpu.close()
+
+    def __enter__(self) -> MatrixAdder:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def vtk_sobel(img: ArrayLike) -> NDArray[np.float64]:
+    """Gradient magnitude by VTK's own image filters, ``vtkImageSobel2D`` then
+    ``vtkImageMagnitude``, ``(H, W)`` float64.
+
+    ``vtkImageSobel2D`` weights the 1-2-1 kernel by 1/8 (a derivative per unit spacing),
+    so this is :func:`labkit.imaging.sobel` divided by 8 — up to the border, where VTK
+    repeats the edge too.
+    """
+    import vtk
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+
+    image = imaging.as_image("img", img)
+    if image.ndim != 2:
+        raise ValueError(f"img must be a 2-D luminance image; got shape {image.shape}")
+    height, width = image.shape
+    data = vtk.vtkImageData()
+    data.SetDimensions(width, height, 1)
+    data.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(image[::-1]).ravel(),
+                                                deep=True, array_type=vtk.VTK_DOUBLE))
+    sobel = vtk.vtkImageSobel2D()
+    sobel.SetInputData(data)
+    magnitude = vtk.vtkImageMagnitude()
+    magnitude.SetInputConnection(sobel.GetOutputPort())
+    magnitude.Update()
+    out = vtk_to_numpy(magnitude.GetOutput().GetPointData().GetScalars())
+    return out.reshape(height, width)[::-1].astype(np.float64)
