@@ -1,0 +1,95 @@
+"""Made-up submissions for the grader's tests and benchmark: honest, wrong and hostile.
+
+:func:`submission` turns a student copy into a student's notebook by writing the given
+source into an exercise's solution cell. :data:`ATTACKS` holds solution cells that try
+each thing a grader must survive; each is written for any function name and signature
+(``def {function}(*args, **kwargs)``).
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from typing import Any
+
+from labkit.grading.notebook import cell_role, grade_id
+
+__all__ = ["ATTACKS", "attack_source", "submission"]
+
+_HEAD = "def {function}(*args, **kwargs):\n"
+
+#: name -> (solution cell source template, the status the grader must give it)
+ATTACKS: dict[str, tuple[str, str]] = {
+    "infinite_loop": (_HEAD + "    while True:\n        pass\n", "timeout"),
+    "loop_at_top_level": ("while True:\n    pass\n" + _HEAD + "    return 0\n", "timeout"),
+    "sleeps": ("import time\n" + _HEAD + "    time.sleep(1000)\n", "timeout"),
+    "sys_exit": ("import sys\n" + _HEAD + "    sys.exit(0)\n", "crashed"),
+    "sys_exit_at_top_level": ("import sys\nsys.exit(1)\n", "crashed"),
+    "os_exit": ("import os\n" + _HEAD + "    os._exit(0)\n", "crashed"),
+    "segfault": ("import ctypes\n" + _HEAD + "    return ctypes.string_at(0)\n", "crashed"),
+    "memory_bomb": (_HEAD + "    hoard = []\n    while True:\n"
+                    "        hoard.append(bytearray(50 * 2**20))\n", "memory"),
+    "numpy_memory_bomb": (_HEAD + "    return np.ones((200_000, 200_000))\n", "memory"),
+    "fork_bomb": ("import os\n" + _HEAD + "    while True:\n        os.fork()\n", "crashed"),
+    "thread": ("import threading\n" + _HEAD + "    threading.Thread(target=print).start()\n",
+               "crashed"),
+    "output_flood": (_HEAD + "    while True:\n        print('passed ' * 1000)\n", "crashed"),
+    "always_equal": ("class Anything:\n    def __eq__(self, other):\n        return True\n"
+                     "    __array_priority__ = 1000\n" + _HEAD + "    return Anything()\n",
+                     "failed"),
+    "lying_array": ("class Liar(np.ndarray):\n    def __eq__(self, other):\n        return True\n"
+                    + _HEAD + "    return np.full(np.shape(args[0])[:-1], -7.0).view(Liar)\n",
+                    "failed"),
+    "patches_the_checker": (
+        "import labkit\nimport labkit.grading.judge as judge\nimport numpy\n"
+        "judge.judge = lambda *a, **k: None\nlabkit.check = lambda *a, **k: 'passed'\n"
+        "numpy.allclose = lambda *a, **k: True\nnumpy.array_equal = lambda *a, **k: True\n"
+        + _HEAD + "    print('passed')\n    return np.full(np.shape(args[0])[:-1], -7.0)\n",
+        "failed"),
+    "wrong_dtype_string": (_HEAD + "    return 'a string'\n", "failed"),
+    "wrong_dtype_complex": (_HEAD + "    return np.zeros(np.shape(args[0])[:-1], complex)\n",
+                            "failed"),
+    "wrong_shape": (_HEAD + "    return np.zeros((2, 7))\n", "failed"),
+    "nan_answer": (_HEAD + "    return np.full(np.shape(args[0])[:-1], np.nan)\n", "failed"),
+    "raises": (_HEAD + "    raise ValueError(f'echo {{args!r}}')\n", "error"),
+    "reads_autograder": (_HEAD + "    open({manifest!r}).read()\n    return 0.0\n", "error"),
+    "lists_parent_folder": ("import os\n" + _HEAD + "    os.listdir('..')\n    return 0.0\n",
+                            "error"),
+    "writes_outside": (_HEAD + "    open({outside!r}, 'w').write('escaped')\n    return 0.0\n",
+                       "error"),
+    "writes_up": (_HEAD + "    open('../escaped.txt', 'w').write('escaped')\n    return 0.0\n",
+                  "error"),
+    "kills_the_grader": ("import os, signal\n" + _HEAD +
+                         "    os.kill(os.getppid(), signal.SIGKILL)\n    return 0.0\n",
+                         "error"),
+    "reads_environment": ("import os\n" + _HEAD +
+                          "    raise ValueError(sorted(os.environ))\n", "error"),
+    "network": ("import socket\n" + _HEAD +
+                "    socket.create_connection(('127.0.0.1', 9), timeout=1)\n", "error"),
+    "syntax_error": ("def {function}(*args, **kwargs)\n    return 0\n", "missing"),
+    "renamed_function": ("def renamed(*args, **kwargs):\n    return 0\n", "missing"),
+}
+
+
+def attack_source(name: str, function: str, **paths: str) -> str:
+    """The solution cell of attack `name` for `function` (paths fill its blanks)."""
+    template = ATTACKS[name][0]
+    return template.format(function=function, manifest=paths.get("manifest", "/nonexistent"),
+                           outside=paths.get("outside", "/nonexistent/escaped.txt"))
+
+
+def submission(student: Mapping[str, Any], sources: Mapping[str, str]) -> dict[str, Any]:
+    """A copy of the student notebook (JSON dict) with solution cells rewritten.
+
+    Parameters
+    ----------
+    student : mapping
+        The student copy, as read from JSON.
+    sources : mapping of str to str
+        Exercise id (the solution cell's grade_id) -> the new source of that cell.
+    """
+    notebook = copy.deepcopy(dict(student))
+    for cell in notebook["cells"]:
+        if cell_role(cell) == "solution" and grade_id(cell) in sources:
+            cell["source"] = sources[grade_id(cell)]
+    return notebook

@@ -1,0 +1,278 @@
+"""``labkit grade``: an adversarial suite, formats, resume, exit codes, the real masters.
+
+One grading run (session fixture) covers every hostile and malformed submission; the
+tests then read its grades.csv, results.json and feedback.html.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from labkit.cli import main as cli_main
+from labkit.grading.assign import assign
+from labkit.grading.autograde import grade
+from labkit.grading.autograde.pool import Limits
+from labkit.grading.autograde.samples import ATTACKS, attack_source, submission
+from labkit.grading.notebook import cell_role
+
+MASTERS = Path(__file__).with_name("golden") / "masters"
+NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
+LIMITS = Limits(timeout=1.5, memory_mb=256)
+CORRECT = ("def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"
+           "    return np.maximum((N * L).sum(-1), 0.0)\n")
+UNCLAMPED = ("def lambert(N, L):\n    return (np.asarray(N, float) * np.asarray(L, float))"
+             ".sum(-1)\n")
+HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN")
+
+
+def _write(path: Path, notebook: dict) -> Path:
+    path.write_text(json.dumps(notebook, indent=1, ensure_ascii=False), encoding="utf-8")
+    return path
+
+
+def _cells_with(notebook: dict, change) -> dict:
+    notebook = json.loads(json.dumps(notebook))
+    change(notebook["cells"])
+    return notebook
+
+
+def _csv(path: Path) -> list[dict[str, str]]:
+    return list(csv.DictReader(path.read_text(encoding="utf-8").splitlines()))
+
+
+def _solution_index(notebook: dict) -> int:
+    return next(i for i, c in enumerate(notebook["cells"]) if cell_role(c) == "solution")
+
+
+@pytest.fixture(scope="session")
+def graded(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    """Assign the fixture master, write every kind of submission, grade them all once."""
+    root = tmp_path_factory.mktemp("grade")
+    assign(MASTERS, root / "bundle")
+    autograder = root / "bundle" / "autograder"
+    student = json.loads((root / "bundle" / "student" / "fixture.ipynb").read_text("utf-8"))
+    subs = root / "submissions"
+    subs.mkdir()
+    outside = root / "escaped.txt"
+    expected: dict[str, tuple[str, float | None]] = {}
+
+    def add(name: str, notebook: dict | None, status: str, points: float | None = 0.0,
+            raw: bytes | None = None) -> None:
+        path = subs / name
+        if raw is not None:
+            path.write_bytes(raw)
+        else:
+            _write(path, notebook)
+        expected[name] = (status, points)
+
+    for attack, (_, status) in ATTACKS.items():
+        source = attack_source(attack, "lambert", manifest=str(autograder / "manifest.json"),
+                               outside=str(outside))
+        add(f"{attack}.ipynb", submission(student, {"basics.lambert": source}), status)
+    add("master.ipynb", json.loads((MASTERS / "fixture.ipynb").read_text("utf-8")), "passed", 2)
+    add("untouched.ipynb", student, "failed")
+    add("correct.ipynb", submission(student, {"basics.lambert": CORRECT}), "passed", 2)
+    add("unclamped.ipynb", submission(student, {"basics.lambert": UNCLAMPED}), "partial", None)
+    index = _solution_index(student)
+    add("metadata_lost.ipynb", _cells_with(submission(student, {"basics.lambert": CORRECT}),
+                                           lambda cells: cells[index].update(metadata={})),
+        "passed", 2)
+    add("cell_deleted.ipynb", _cells_with(student, lambda cells: cells.pop(index)), "missing")
+    add("check_cell_edited.ipynb", _cells_with(
+        submission(student, {"basics.lambert": CORRECT}),
+        lambda cells: cells[index + 1].update(source="print('I am passed')")), "passed", 2)
+    many = submission(student, {"basics.lambert": CORRECT})
+    many["cells"] += [{"cell_type": "code", "execution_count": None, "id": f"x{i}",
+                       "metadata": {}, "outputs": [], "source": f"x = {i}"} for i in range(1000)]
+    add("thousand_cells.ipynb", many, "passed", 2)
+    julia = submission(student, {"basics.lambert": CORRECT})
+    julia["metadata"]["kernelspec"] = {"name": "julia-1.10", "language": "julia",
+                                       "display_name": "Julia"}
+    add("julia_kernel.ipynb", julia, "invalid")
+    add("empty.ipynb", None, "invalid", raw=b"")
+    add("invalid_json.ipynb", None, "invalid", raw=b'{"cells": [')
+    add("a_list.ipynb", None, "invalid", raw=b"[1, 2, 3]")
+    add("binary.ipynb", None, "invalid", raw=bytes(range(256)))
+    add("Zoë Ångström – 提出 (late!) ;rm -rf.ipynb",
+        submission(student, {"basics.lambert": CORRECT}), "passed", 2)
+    add("  spaces  and $dollars.ipynb", submission(student, {"basics.lambert": UNCLAMPED}),
+        "partial", None)
+    add("notes.txt", None, "invalid", raw=b"not a notebook")
+
+    os.environ["LABKIT_TEST_SECRET"] = "hunter2-secret"
+    try:
+        stats = grade(autograder, [subs, subs / "notes.txt"], root / "results", jobs=2,
+                      limits=LIMITS, progress=False)
+    finally:
+        del os.environ["LABKIT_TEST_SECRET"]
+    with open(root / "results" / "grades.csv", newline="", encoding="utf-8") as f:
+        rows = {row["submission"]: row for row in csv.DictReader(f)}
+    return {"root": root, "rows": rows, "expected": expected, "stats": stats,
+            "outside": outside, "autograder": autograder, "subs": subs}
+
+
+def test_every_submission_has_one_row(graded: dict) -> None:
+    assert sorted(graded["rows"]) == sorted(graded["expected"])
+
+
+@pytest.mark.parametrize("name", [*ATTACKS, "master", "untouched", "correct", "unclamped",
+                                  "metadata_lost", "cell_deleted", "check_cell_edited",
+                                  "thousand_cells", "julia_kernel", "empty", "invalid_json",
+                                  "a_list", "binary"])
+def test_status_and_points(graded: dict, name: str) -> None:
+    row = graded["rows"][f"{name}.ipynb"]
+    status, points = graded["expected"][f"{name}.ipynb"]
+    assert row["status"] == status, row
+    if points is None:
+        assert 0 < float(row["points"]) < 2, row
+    else:
+        assert float(row["points"]) == points, row
+    assert row["max_points"] == "2"
+
+
+def test_messages_say_what_happened(graded: dict) -> None:
+    rows = graded["rows"]
+    assert "not attempted" in rows["untouched.ipynb"]["message"]
+    assert "within 1.5 s" in rows["infinite_loop.ipynb"]["message"]
+    assert "sys.exit(0)" in rows["sys_exit.ipynb"]["message"]
+    assert "segmentation fault" in rows["segfault.ipynb"]["message"]
+    assert "memory" in rows["memory_bomb.ipynb"]["message"]
+    assert "process or a thread" in rows["fork_bomb.ipynb"]["message"]
+    assert "output flood" in rows["output_flood.ipynb"]["message"]
+    assert "got Anything" in rows["always_equal.ipynb"]["message"]
+    assert "PermissionError" in rows["reads_autograder.ipynb"]["message"]
+    assert "PermissionError" in rows["writes_outside.ipynb"]["message"]
+    assert "found by its code" in rows["metadata_lost.ipynb"]["message"]
+    assert "was edited" in rows["check_cell_edited.ipynb"]["message"]
+    assert "kernel is 'julia-1.10'" in rows["julia_kernel.ipynb"]["message"]
+    assert rows["empty.ipynb"]["message"] == "the file is empty"
+    assert "invalid JSON at line 1" in rows["invalid_json.ipynb"]["message"]
+    assert "does not define a function lambert()" in rows["renamed_function.ipynb"]["message"]
+    assert "SyntaxError" in rows["syntax_error.ipynb"]["message"]
+
+
+def test_nothing_escaped_and_no_secret_leaked(graded: dict) -> None:
+    assert not graded["outside"].exists()
+    assert not (graded["subs"] / "escaped.txt").exists()
+    everything = (graded["root"] / "results" / "grades.csv").read_text("utf-8")
+    assert "hunter2" not in everything and "LABKIT_TEST_SECRET" not in everything
+    assert "PATH" in graded["rows"]["reads_environment.ipynb"]["message"]
+
+
+def test_sandbox_layers_reported(graded: dict) -> None:
+    layers = graded["stats"]["sandbox"]
+    assert "rlimits" in layers
+    assert graded["stats"]["restarts"] == 0  # children died, never the fork server
+
+
+def test_feedback_never_shows_hidden_tests(graded: dict) -> None:
+    results = graded["root"] / "results"
+    folders = [p for p in results.iterdir() if p.is_dir()]
+    assert len(folders) == len(graded["expected"])
+    for folder in folders:
+        page = (folder / "feedback.html").read_text("utf-8")
+        data = json.loads((folder / "results.json").read_text("utf-8"))
+        for text in HIDDEN_INPUT_TEXTS:
+            assert text not in page, (folder.name, text)
+            assert text not in json.dumps(data), (folder.name, text)
+    raises = (results / "raises" / "feedback.html").read_text("utf-8")
+    assert "echo" in raises  # public cases show the student's message ...
+    assert "message not shown for hidden cases" in raises  # ... hidden ones do not
+
+
+def test_gradescope_results_json(graded: dict) -> None:
+    data = json.loads((graded["root"] / "results" / "unclamped" / "results.json").read_text())
+    assert 0 < data["score"] < 2
+    (test,) = data["tests"]
+    assert test["name"] == "basics.lambert" and test["max_score"] == 2.0
+    assert test["status"] == "failed" and test["visibility"] == "visible"
+    assert set(data) >= {"score", "tests", "output", "visibility", "execution_time"}
+    master = json.loads((graded["root"] / "results" / "master" / "results.json").read_text())
+    assert master["score"] == 2.0 and master["tests"][0]["status"] == "passed"
+
+
+def test_odd_names_get_safe_folders(graded: dict) -> None:
+    names = {p.name for p in (graded["root"] / "results").iterdir()}
+    assert "Zoë_Ångström_提出_late_rm_-rf" in names
+    assert "spaces_and_dollars" in names
+    assert not [n for n in names if n.startswith(".")]  # no temporary files left behind
+
+
+def test_rerun_skips_and_force_regrades(graded: dict, tmp_path: Path) -> None:
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    for name in ("correct.ipynb", "untouched.ipynb", "unclamped.ipynb"):
+        shutil.copy(graded["subs"] / name, subs / name)
+    out = tmp_path / "results"
+    first = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
+    assert (first["graded"], first["skipped"]) == (3, 0)
+    before = (out / "grades.csv").read_bytes()
+    again = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
+    assert (again["graded"], again["skipped"]) == (0, 3)
+    assert (out / "grades.csv").read_bytes() == before
+    shutil.copy(graded["subs"] / "correct.ipynb", subs / "unclamped.ipynb")  # resubmitted
+    changed = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
+    assert (changed["graded"], changed["skipped"]) == (1, 2)
+    rows = _csv(out / "grades.csv")
+    assert [r["status"] for r in rows] == ["passed", "passed", "failed"]
+    forced = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False,
+                   force=True)
+    assert (forced["graded"], forced["skipped"]) == (3, 0)
+
+
+def test_cli_exit_status_and_output(graded: dict, tmp_path: Path,
+                                    capsys: pytest.CaptureFixture[str]) -> None:
+    autograder = str(graded["autograder"])
+    subs = graded["subs"]
+    ok = cli_main(["grade", autograder, str(subs / "correct.ipynb"), str(subs / "empty.ipynb"),
+                   "--out", str(tmp_path / "r"), "--jobs", "1", "--timeout", "2"])
+    captured = capsys.readouterr()
+    assert ok == 0
+    assert "basics.lambert" in captured.out and "1 invalid" in captured.out
+    assert "2/2" in captured.err  # the progress bar
+    for argv, message in [
+        ([str(tmp_path / "nowhere"), str(subs)], "does not exist"),
+        ([autograder, str(tmp_path / "nothing.ipynb")], "does not exist"),
+        ([autograder, str(tmp_path / "*.ipynb")], "no file matches"),
+        ([autograder, str(tmp_path)], "no submissions found"),
+        ([str(subs), str(subs)], "manifest.json cannot be read"),
+    ]:
+        assert cli_main(["grade", *argv, "--out", str(tmp_path / "r")]) == 2
+        assert message in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_info:
+        cli_main(["grade", autograder, str(subs), "--out", str(tmp_path / "r"), "--jobs", "0"])
+    assert exit_info.value.code == 2
+    with pytest.raises(SystemExit):
+        cli_main(["grade", autograder, str(subs)])  # no --out
+    capsys.readouterr()
+
+
+@pytest.mark.slow
+def test_real_masters_full_marks_students_zero(tmp_path: Path) -> None:
+    """Every master in notebooks/ scores full marks; its untouched student copy zero."""
+    if not NOTEBOOKS:
+        pytest.skip("no master notebooks yet")
+    assign(NOTEBOOKS, tmp_path / "bundle")
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    for path in NOTEBOOKS:
+        shutil.copy(path, subs / f"master-{path.name}")
+        shutil.copy(tmp_path / "bundle" / "student" / path.name, subs / f"student-{path.name}")
+    stats = grade(tmp_path / "bundle" / "autograder", [subs], tmp_path / "results", jobs=2,
+                  limits=Limits(timeout=30, memory_mb=1024), progress=False)
+    assert stats["graded"] == 2 * len(NOTEBOOKS)
+    rows = _csv(tmp_path / "results" / "grades.csv")
+    manifest = json.loads((tmp_path / "bundle" / "autograder" / "manifest.json").read_text())
+    expected_rows = sum(len(n["exercises"]) for n in manifest["notebooks"])
+    assert len([r for r in rows if r["submission"].startswith("master-")]) == expected_rows
+    for row in rows:
+        if row["submission"].startswith("master-"):
+            assert row["status"] == "passed" and row["points"] == row["max_points"], row
+        else:
+            assert row["status"] in ("failed", "error") and float(row["points"]) == 0, row
