@@ -147,10 +147,16 @@ def test_gasket_scene_modes_and_sliders():
     assert tri3[row, col].tolist() == [255, 255, 255]
 
 
-@pytest.mark.parametrize("filename", ["fractal_mandelbrot_lecture.png",
-                                      "fractal_mandelbrot_zoom.png", "fractal_precision.png",
-                                      "fractal_gasket.png"])
-def test_gallery_figures(filename, image_regression):
+# Float32 orbits near the boundary depend on how the driver compiles the shader (fused
+# multiply-adds or not), so the GLSL-heavy figures are compared coarsely, and of the
+# precision figure only its float64 (numpy) panel pixel by pixel.
+@pytest.mark.parametrize(("filename", "shrink", "tolerance"), [
+    ("fractal_mandelbrot_lecture.png", 2, 12),
+    ("fractal_mandelbrot_zoom.png", 8, 24),
+    ("fractal_precision.png", 2, 12),
+    ("fractal_gasket.png", 2, 12),
+])
+def test_gallery_figures(filename, shrink, tolerance, image_regression):
     from PIL import Image
 
     from labkit.render.gallery import figures
@@ -158,6 +164,8 @@ def test_gallery_figures(filename, image_regression):
     image = figures()[filename].make()
     assert image.dtype == np.uint8 and image.ndim == 3
     assert image.max() > image.min()
+    if filename == "fractal_precision.png":
+        image = np.ascontiguousarray(image[:, -image.shape[0]:])
     small = np.asarray(Image.fromarray(image).resize(
-        (image.shape[1] // 2, image.shape[0] // 2), Image.Resampling.BOX))
-    image_regression(f"fractals_{filename[:-4]}", small, tolerance=12, fraction=0.97)
+        (image.shape[1] // shrink, image.shape[0] // shrink), Image.Resampling.BOX))
+    image_regression(f"fractals_{filename[:-4]}", small, tolerance=tolerance, fraction=0.97)

@@ -37,19 +37,28 @@ vec4 labkitEscapeColour(vec2 fragCoord)
   float x2 = z.x * z.x;
   float y2 = z.y * z.y;
   float v = x2 + y2;
-  for (int k = 0; k < maxIter; ++k)
+  float vStop = v;
+  // Four iterations between branches: after escaping, |z| stays far below float32's
+  // limit for four more steps, and count keeps the first iteration that escaped.
+  for (int k = 0; k < maxIter; k += 4)
   {
-    z.y = 2.0 * z.x * z.y + c.y;
-    z.x = x2 - y2 + c.x;
-    x2 = z.x * z.x;
-    y2 = z.y * z.y;
-    v = x2 + y2;
-    if (v > 4.0)  // |z| > 2: this point escapes
+    for (int i = 0; i < 4; ++i)
     {
-      count = k;
+      z.y = 2.0 * z.x * z.y + c.y;
+      z.x = x2 - y2 + c.x;
+      x2 = z.x * z.x;
+      y2 = z.y * z.y;
+      v = x2 + y2;
+      bool live = count == maxIter && k + i < maxIter;
+      vStop = live ? v : vStop;
+      count = (live && v > 4.0) ? k + i : count;
+    }
+    if (count < maxIter)
+    {
       break;
     }
   }
+  v = vStop;
   if (mode == 0)
   {
     return vec4(float(count - 256 * (count / 256)) / 255.0, float(count / 256) / 255.0, 0.0, 1.0);
