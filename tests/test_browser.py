@@ -42,14 +42,15 @@ def chromium_path() -> str:
 
 
 @pytest.fixture(scope="module")
-def student(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
-    """The student copies of notebooks/ and how they were made."""
+def student(chromium_path: str, tmp_path_factory: pytest.TempPathFactory
+            ) -> tuple[Path, str]:
+    """The student copies of notebooks/ and how they were made (after the browser check)."""
     return harness.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
 
 
 @pytest.fixture(scope="module")
-def lab(student: tuple[Path, str], tmp_path_factory: pytest.TempPathFactory,
-        chromium_path: str):
+def lab(chromium_path: str, student: tuple[Path, str],
+        tmp_path_factory: pytest.TempPathFactory):
     with harness.jupyter_lab(student[0], tmp_path_factory.mktemp("lab")) as server:
         yield server
 
@@ -168,34 +169,15 @@ def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
     print(json.dumps(timings))
 
 
-# Wrong answers that fail every public case of an exercise, as a slip a student makes;
-# an exercise not listed gets ``return None``, which no case accepts.
-WRONG_BODIES = {
-    "basics.lambert":
-        "return 0.5 * np.sum(np.asarray(N, float) * np.asarray(L, float), axis=-1)",
-}
-
-
-def _first_exercise(path: Path) -> str:
-    import nbformat
-
-    for cell in nbformat.read(path, as_version=4).cells:
-        meta = cell.metadata.get("nbgrader", {})
-        if meta.get("solution") and meta.get("grade_id"):
-            return meta["grade_id"]
-    raise AssertionError(f"{path.name} has no exercise solution cell")
-
-
 @_lecture("05_fractals.ipynb")
 def test_fractals_in_jupyterlab(lab, browser, student, record_property):
-    """05: the first Mandelbrot view's Size slider re-renders; a wrong answer fails."""
+    """05: the first Mandelbrot view's Size slider re-renders; j² taken as +1 fails."""
     name = "05_fractals.ipynb"
     _need(name, student)
-    exercise = _first_exercise(student[0] / name)
     timings = drive_notebook(
-        lab, browser, name, slider="Size", to=0.3, exercise=exercise,
-        wrong_body=WRONG_BODIES.get(exercise, "return None"),
+        lab, browser, name, slider="Size", to=0.8, exercise="fractals.complex_square",
+        wrong_body="return x * x + y * y, 2.0 * x * y",
         artifacts=_artifacts("05_lab"))
-    timings["exercise"] = exercise
+    timings["student_copies"] = student[1]
     record_property("timings", timings)
     print(json.dumps(timings))

@@ -104,7 +104,8 @@ def test_small_live_view_app_in_voila(browser, tmp_path, record_property):
 
 
 @pytest.fixture(scope="module")
-def student(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+def student(chromium_path: str, tmp_path_factory: pytest.TempPathFactory
+            ) -> tuple[Path, str]:
     return harness.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
 
 

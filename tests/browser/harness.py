@@ -60,8 +60,11 @@ CHROMIUM_ARGS = (
 
 def chromium_path() -> tuple[str | None, str]:
     """Where Chromium is and whether playwright imports: ``(path or None, reason)``."""
-    wanted = os.environ.get("LABKIT_CHROMIUM", "/usr/bin/chromium")
-    path = wanted if os.access(wanted, os.X_OK) else shutil.which("chromium")
+    wanted = os.environ.get("LABKIT_CHROMIUM")  # a path given is the only one tried
+    path = (wanted if wanted and os.access(wanted, os.X_OK) else None) if wanted else (
+        "/usr/bin/chromium" if os.access("/usr/bin/chromium", os.X_OK)
+        else shutil.which("chromium"))
+    wanted = wanted or "/usr/bin/chromium"
     if path is None:
         return None, (f"no Chromium at {wanted} (set LABKIT_CHROMIUM, or install Debian's "
                       "'chromium' package; browsers are never downloaded)")
@@ -449,11 +452,13 @@ def wait_image_change(image: Any, *, within: float, since: float,
         time.sleep(0.02)
 
 
-def drag_slider(view: Any, slider: str | None, to_fraction: float, steps: int = 8
-                ) -> tuple[str, str]:
+def drag_slider(view: Any, slider: str | None, to_fraction: float, steps: int = 1
+                ) -> tuple[str, str, float]:
     """Drag the slider described `slider` (None: the first) to `to_fraction` of its track.
 
-    Returns ``(its description, its readout after the drag)``.
+    One step (the default) is one value change. Returns ``(its description, its readout
+    after the drag, the perf_counter time just before the first move of the handle)``.
+
     """
     box = view.locator(".widget-slider").filter(
         has=_slider_label(view.page, slider, ".widget-label")).first
@@ -467,11 +472,12 @@ def drag_slider(view: Any, slider: str | None, to_fraction: float, steps: int = 
     x1 = track["x"] + to_fraction * track["width"]
     mouse.move(x0, y)
     mouse.down()
+    moved = time.perf_counter()
     for i in range(1, steps + 1):
         mouse.move(x0 + (x1 - x0) * i / steps, y)
     mouse.up()
     return (box.locator(".widget-label").first.inner_text(),
-            box.locator(".widget-readout").first.inner_text())
+            box.locator(".widget-readout").first.inner_text(), moved)
 
 
 def slider_changes_picture(view: Any, slider: str | None, to_fraction: float,
@@ -479,16 +485,17 @@ def slider_changes_picture(view: Any, slider: str | None, to_fraction: float,
     """Drag a slider of `view` and time how long its picture takes to change.
 
     Screenshots the view before and after into `artifacts`. Returns the figures:
-    ``slider``, ``readout``, ``drag_s``, ``slider_to_new_pixels_s`` (from the mouse's
-    release; ``wait`` if nothing changed) and ``pixels_changed`` (a fraction, 0 if none).
+    ``slider``, ``readout``, ``drag_s`` (press to release, as the page was driven),
+    ``slider_to_new_pixels_s`` (from the handle's move, so it includes the drag's own
+    round trips; about ``wait`` if nothing changed) and ``pixels_changed`` (a fraction).
     """
     image = view.locator("img.labkit-live-image").first
     keep_image(image)
     view.screenshot(path=str(artifacts / "view_before.png"))
     pressed = time.perf_counter()
-    label, readout = drag_slider(view, slider, to_fraction)
+    label, readout, moved = drag_slider(view, slider, to_fraction)
     released = time.perf_counter()
-    latency, fraction = wait_image_change(image, within=wait, since=released)
+    latency, fraction = wait_image_change(image, within=wait, since=moved)
     time.sleep(0.5)  # let the last frame of the drag land before the picture is kept
     view.screenshot(path=str(artifacts / "view_after.png"))
     return {"slider": label, "readout": readout, "drag_s": released - pressed,
