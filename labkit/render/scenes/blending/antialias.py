@@ -83,7 +83,9 @@ class AntialiasScene(Scene):
         if self.method == "MSAA":
             # Samples asked for before the first frame leave an OSMesa window blank; ask
             # after it.
-            plotter.show(auto_close=False)
+            from labkit.render.plotter import grab
+
+            grab(plotter)
             plotter.ren_win.SetMultiSamples(8)
 
     def update(self, **_: Any) -> None:

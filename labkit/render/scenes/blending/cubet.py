@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from labkit.blending import composite_polygons
-from labkit.render.controls import Button, Control, Dropdown, Play, Slider
+from labkit.render.controls import Button, Control, Dropdown, Play, Slider, Toggle
 from labkit.render.scene import Scene
 from labkit.render.scenes.blending._cube import (
     CUBE_COLORS,
@@ -50,8 +50,8 @@ class CubetScene(Scene):
             Slider("theta_y", 0, 360, 45, step=1, description="θy start (°)"),
             Slider("theta_z", 0, 360, 45, step=1, description="θz start (°)"),
             Dropdown("axis", _AXES, "x", description="axis"),
-            Dropdown("rotating", (True, False), False, description="rotating"),
-            Dropdown("depth_test", (True, False), True, description="depth test"),
+            Toggle("rotating", True, description="rotating (while playing)"),
+            Toggle("depth_test", True, description="depth test (hidden-surface removal)"),
             Play("frame", 0, 100_000, 0, interval_ms=40),
             Button("Rotate X", "axis", "x"),
             Button("Rotate Y", "axis", "y"),

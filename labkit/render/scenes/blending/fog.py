@@ -103,10 +103,10 @@ class FogScene(Scene):
         Returns ``(fogged, distance)``: the numpy result ``(H, W, 3)`` uint8 for the
         current parameters and the eye distances it used.
         """
-        p = self.params
+        p = dict(self.params)
         plain = self.render(fog=False).astype(float) / 255
         distance = self.eye_distance()
-        self.set(fog=p["fog"] if "fog" in p else True)
+        self.set(fog=p["fog"])
         fogged = apply_fog(plain, np.nan_to_num(distance), FOG_COLOR, p["mode"],
                            start=p["start"], end=p["end"], density=p["density"])
         fogged = np.where(np.isnan(distance)[..., None], plain, fogged)
