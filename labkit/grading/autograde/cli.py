@@ -226,4 +226,8 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"{rate:.1f}/s with {stats['workers']} worker(s); results in {args.out}")
         if stats["sandbox"]:
             print(f"sandbox: {', '.join(stats['sandbox'])}")
+        if stats["workers"]:
+            print(f"peak memory: fork server {stats['worker_rss_kb'] / 1024:.0f} MB resident, "
+                  f"largest exercise process {stats['peak_child_kb'] / 1024:.0f} MB; "
+                  f"worker restarts: {stats['restarts']}")
     return 0
