@@ -285,9 +285,11 @@ def orange_heights(shape: tuple[int, int] = (256, 512), *, count: int = 1500,
                    radius: float = 0.035, seed: int = 0) -> NDArray[np.float64]:
     """Dimples of an orange peel as a height map over the sphere's (s, t) texture.
 
-    `count` round dimples of angular `radius` (radians) are placed at random over the
-    sphere; each is a smooth pit of depth 1, ``−(1 − (r/radius)²)²``. Rows run along t
-    (latitude, south to north), columns along s (longitude).
+    Up to `count` round dimples of angular `radius` (radians) are scattered over the
+    sphere, no two closer than 1.8 radii (dart throwing, so they do not merge into
+    blobs); each is a smooth pit of depth 1, ``−(1 − (r/radius)²)²``. Rows run along t
+    (latitude, south to north), columns along s (longitude), texel centres as in
+    :func:`sphere_normal_map`.
 
     Examples
     --------
@@ -299,8 +301,18 @@ def orange_heights(shape: tuple[int, int] = (256, 512), *, count: int = 1500,
     count = check_int("count", count, minimum=0)
     radius = check_positive("radius", radius)
     rng = np.random.default_rng(seed)
-    centres = rng.normal(size=(count, 3))
-    centres /= np.linalg.norm(centres, axis=1, keepdims=True)
+    candidates = rng.normal(size=(20 * count + 1, 3))
+    candidates /= np.linalg.norm(candidates, axis=1, keepdims=True)
+    closest = np.cos(1.8 * radius)
+    centres = np.empty((count, 3))
+    placed = 0
+    for candidate in candidates:
+        if placed == count:
+            break
+        if placed == 0 or np.max(centres[:placed] @ candidate) < closest:
+            centres[placed] = candidate
+            placed += 1
+    centres = centres[:placed]
     u, v = _texel_angles((height, width))
     p, _, _ = sphere_patch(u, v)
     d = np.zeros((height, width))

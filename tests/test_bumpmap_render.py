@@ -147,7 +147,7 @@ def test_gallery_figures(name: str, image_regression) -> None:
 
     image = figures()[name].make()
     assert image.dtype == np.uint8 and image.ndim == 3 and image.max() > image.min()
-    small = image[::2, ::2] if image.shape[1] > 512 else image
+    small = image[::2, ::2]  # half size keeps the reference PNGs small
     image_regression(f"bumpmap_{name[:-4]}", np.ascontiguousarray(small))
 
 

@@ -22,14 +22,17 @@ from labkit._bumpmap_reference import (
     SQUARE_FRAME,
     UP,
     light_position,
+    shade_square,
+    square_hit,
 )
 from labkit.render.controls import Control, Dropdown, Play, Slider
 from labkit.render.effects import read_shader
 from labkit.render.gallery import figure
 from labkit.render.scene import Scene
 
-__all__ = ["BumpSquareScene", "ImageBumpScene", "NormalTextureScene", "OrangeScene",
-           "VertexFragmentScene", "square_normal_map"]
+__all__ = ["SQUARE_FRAME", "BumpSquareScene", "ImageBumpScene", "NormalTextureScene",
+           "OrangeScene", "VertexFragmentScene", "light_position", "shade_square", "square_hit",
+           "square_normal_map"]
 
 RADIANS_PER_FRAME = 0.01  # bumpMap.js: light angle 0.01 t, t += 1 a frame
 _DIFFERENCES = (("forward (bumpMap.js)", "forward"), ("backward (slides)", "backward"),
@@ -113,6 +116,14 @@ class BumpSquareScene(_TurningLight):
         self._shown = "forward"
         _lecture_camera(plotter)
 
+    def cpu_reference(self, **changes: Any) -> np.ndarray:
+        """The frame these parameters give, computed in numpy (no GPU): what
+        :meth:`render` must match. Played frames count as in the last render."""
+        params = {**self.params, **changes}
+        angle = float(np.radians(params["theta"])) + getattr(self, "_spin", 0.0)
+        return shade_square(square_normal_map(params["difference"]), light_position(angle),
+                            size=self.size[1])
+
     def update(self, *, theta: float, frame: int, difference: str, **_: Any) -> None:
         self.light = light_position(self._angle(theta, frame))
         self.effect.set_uniforms(lightPositionMC=self.light)
@@ -161,7 +172,7 @@ class NormalTextureScene(_TurningLight):
 
 @lru_cache(maxsize=4)
 def _orange_maps(strength: float) -> tuple[np.ndarray, np.ndarray]:
-    heights = bumpmap.orange_heights((256, 512), count=700, radius=0.06, seed=2)
+    heights = bumpmap.orange_heights((256, 512), count=900, radius=0.055, seed=2)
     normals = bumpmap.sphere_normal_map(heights, strength=strength)
     return normals, bumpmap.encode_normals(normals)
 
