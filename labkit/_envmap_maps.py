@@ -10,17 +10,18 @@ the image reads the right way round from inside the sphere.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from labkit._validation import as_finite_array, as_vectors, check_choice, check_int
-from labkit.envmap import cube_face_direction, cube_faces, sample_cube
 
 __all__ = [
     "cross_to_cube",
     "cube_to_cross",
     "cube_to_latlong",
+    "cube_to_sphere_map",
     "latlong_direction",
     "latlong_to_cube",
     "latlong_uv",
@@ -28,6 +29,13 @@ __all__ = [
     "sphere_map_direction",
     "sphere_map_uv",
 ]
+
+def _core() -> Any:
+    """labkit.envmap, which imports this module at its end (so not at import time here)."""
+    import labkit.envmap
+
+    return labkit.envmap
+
 
 # Where each face sits in the 3 × 4 cross, as (row, column) of n × n cells:
 #        +y
@@ -91,6 +99,36 @@ def sphere_map_direction(s: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
     r2 = a * a + b * b
     nz = np.sqrt(np.where(r2 <= 1.0, 1.0 - r2, np.nan))
     return np.stack([2 * nz * a, 2 * nz * b, 2 * nz * nz - 1.0], axis=-1)
+
+
+def cube_to_sphere_map(faces: Sequence[ArrayLike] | ArrayLike, size: int, *,
+                       view: ArrayLike | None = None, fill: float = 0.0,
+                       filter: str = "linear") -> NDArray[np.float64]:
+    """Make an OpenGL sphere map ``(size, size, C)`` from a cube map.
+
+    Texel ``[j, i]`` sits at ``(s, t) = ((i + ½)/size, (j + ½)/size)`` (row 0 is t = 0,
+    the bottom of the picture) and shows the cube map in the world direction of the
+    eye-space reflection :func:`sphere_map_direction` gives there; `view` is the viewing
+    matrix (3×3 or 4×4, default identity: eye space is world space). Outside the disc
+    the map is `fill`. A sphere map is only right for the view it was made for.
+
+    Examples
+    --------
+    >>> six = [np.full((1, 1), float(k)) for k in range(6)]
+    >>> sphere = cube_to_sphere_map(six, 5, filter="nearest")[..., 0]
+    >>> float(sphere[2, 2]), float(sphere[2, 4]), float(sphere[0, 0])   # +z, +x, outside
+    (4.0, 0.0, 0.0)
+    """
+    size = check_int("size", size, minimum=1)
+    rotation = np.eye(3) if view is None else as_finite_array("view", view)[:3, :3]
+    centres = _texel_centres(size)
+    t, s = np.meshgrid(centres, centres, indexing="ij")
+    eye_directions = sphere_map_direction(s, t)
+    inside = np.all(np.isfinite(eye_directions), axis=-1)
+    cube = _core().cube_faces(faces)
+    out = np.full((size, size, cube.shape[3]), float(fill))
+    out[inside] = _core().sample_cube(cube, eye_directions[inside] @ rotation, filter=filter)
+    return out
 
 
 def latlong_uv(R: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -180,7 +218,7 @@ def cube_to_latlong(faces: Sequence[ArrayLike] | ArrayLike, height: int, *,
     height = check_int("height", height, minimum=1)
     check_choice("filter", filter, ("nearest", "linear"))
     v, u = np.meshgrid(_texel_centres(height), _texel_centres(2 * height), indexing="ij")
-    return sample_cube(faces, latlong_direction(u, v), filter=filter)
+    return _core().sample_cube(faces, latlong_direction(u, v), filter=filter)
 
 
 def latlong_to_cube(image: ArrayLike, size: int) -> NDArray[np.float64]:
@@ -196,7 +234,7 @@ def latlong_to_cube(image: ArrayLike, size: int) -> NDArray[np.float64]:
     size = check_int("size", size, minimum=1)
     centres = _texel_centres(size)
     t, s = np.meshgrid(centres, centres, indexing="ij")
-    directions = cube_face_direction(np.arange(6)[:, None, None], s, t)
+    directions = _core().cube_face_direction(np.arange(6)[:, None, None], s, t)
     return sample_latlong(image, directions)
 
 
@@ -214,7 +252,7 @@ def cube_to_cross(faces: Sequence[ArrayLike] | ArrayLike, *, fill: float = 0) ->
            [2, 5, 1, 6],
            [0, 4, 0, 0]])
     """
-    cube = cube_faces(faces)
+    cube = _core().cube_faces(faces)
     n = cube.shape[1]
     cross = np.full((3 * n, 4 * n, cube.shape[3]), fill, dtype=cube.dtype)
     for face, (row, column) in _CROSS.items():

@@ -209,7 +209,8 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
                         background: ArrayLike = (255, 255, 255), space: str = "world",
                         filter: str = "nearest",
                         reflect: Callable[[NDArray, NDArray], NDArray] | None = None,
-                        sample: Callable[..., NDArray] | None = None) -> NDArray[np.uint8]:
+                        sample: Callable[..., NDArray] | None = None,
+                        bounces: int = 1) -> NDArray[np.uint8]:
     """Render a mirror-finished mesh reflecting the cube map `faces`, in numpy.
 
     Parameters
@@ -242,6 +243,10 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
     reflect, sample : callable, optional
         Replacements for :func:`labkit.envmap.reflect` and
         :func:`labkit.envmap.sample_cube` (called as ``sample(faces, R)``), e.g. your own.
+    bounces : int, default: 1
+        1 is environment mapping. More follows each reflected ray to the mesh again (a
+        small ray tracer, brute force over the triangles: keep meshes small), which is
+        what a concave mirror really shows.
 
     Returns
     -------
@@ -315,11 +320,46 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
         normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
         camera = np.asarray(eye, dtype=float)
         R = np.asarray((reflect or _reflect)(position - camera, normal), dtype=float)
+        for _ in range(int(bounces) - 1):
+            position, normal, again = _next_hit(position, R, world, world_normals, triangles)
+            if not again.any():
+                break
+            R[again] = (reflect or _reflect)(R[again], normal[again])
         if space == "eye":
             R = R @ view[:3, :3].T
         colours = (sample(cube, R) if sample is not None else _sample(cube, R, filter=filter))
         image[covered] = np.asarray(colours, dtype=float)[..., :3]
     return np.clip(np.rint(image), 0, 255).astype(np.uint8)
+
+
+def _next_hit(origin: NDArray, direction: NDArray, world: NDArray, normals: NDArray,
+              triangles: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """Follow rays to the nearest triangle (Möller–Trumbore, every ray against every
+    triangle). Returns the hit points, interpolated unit normals and which rays hit."""
+    a, b, c = (world[triangles[:, k]] for k in range(3))
+    e1, e2 = b - a, c - a
+    start = origin + 1e-6 * direction
+    best = np.full(len(origin), np.inf)
+    position = origin.copy()
+    normal = np.zeros_like(origin)
+    for index in range(len(triangles)):
+        p = np.cross(direction, e2[index])
+        det = p @ e1[index]
+        ok = np.abs(det) > 1e-12
+        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+        offset = start - a[index]
+        u = np.sum(offset * p, axis=-1) * inv
+        q = np.cross(offset, e1[index])
+        v = np.sum(direction * q, axis=-1) * inv
+        t = (q @ e2[index]) * inv
+        hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-6) & (t < best)
+        if hit.any():
+            best[hit] = t[hit]
+            position[hit] = start[hit] + t[hit, None] * direction[hit]
+            w = np.stack([1 - u[hit] - v[hit], u[hit], v[hit]], axis=-1)[..., None]
+            n = (normals[triangles[index]][None] * w).sum(axis=1)
+            normal[hit] = n / np.linalg.norm(n, axis=-1, keepdims=True)
+    return position, normal, np.isfinite(best)
 
 
 def _sky(cube: NDArray, view: NDArray, size: tuple[int, int], ortho: float | None,
