@@ -190,6 +190,17 @@ class AccumulationScene(Scene):
                                2.0 * offset[1] / height - eye[1] / half_h)
         camera.clipping_range = (0.5, 40.0)
 
+    def frames(self, **changes: Any) -> list[np.ndarray]:
+        """The individual renders that :meth:`render` averages, each ``(H, W, 3)`` uint8."""
+        self.set(**changes)
+        self.open()
+        p = self.params
+        frames = self._frames(p["effect"], int(p["samples"]), float(p["aperture"]),
+                              float(p["focus"]), float(p["shutter"]))
+        self._pose()
+        self._ball_at(0.5)
+        return frames
+
     def _frames(self, effect: str, samples: int, aperture: float, focus: float,
                 shutter: float) -> list[np.ndarray]:
         from labkit.render.plotter import grab
@@ -221,14 +232,7 @@ class AccumulationScene(Scene):
         return frames
 
     def render(self, **changes: Any) -> np.ndarray:
-        self.set(**changes)
-        self.open()
-        p = self.params
-        frames = self._frames(p["effect"], int(p["samples"]), float(p["aperture"]),
-                              float(p["focus"]), float(p["shutter"]))
-        self._pose()
-        self._ball_at(0.5)
-        return np.rint(255 * imaging.accumulate(frames)).astype(np.uint8)
+        return np.rint(255 * imaging.accumulate(self.frames(**changes))).astype(np.uint8)
 
 
 def _side_by_side(*images: np.ndarray) -> np.ndarray:
