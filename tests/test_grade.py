@@ -28,6 +28,8 @@ CORRECT = ("def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray
            "    return np.maximum((N * L).sum(-1), 0.0)\n")
 UNCLAMPED = ("def lambert(N, L):\n    return (np.asarray(N, float) * np.asarray(L, float))"
              ".sum(-1)\n")
+_NEED_LANDLOCK = ("reads_autograder", "lists_parent_folder", "writes_outside", "writes_up",
+                  "network", "kills_the_grader")
 HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN")
 
 
@@ -126,6 +128,8 @@ def test_every_submission_has_one_row(graded: dict) -> None:
                                   "thousand_cells", "julia_kernel", "empty", "invalid_json",
                                   "a_list", "binary"])
 def test_status_and_points(graded: dict, name: str) -> None:
+    if name in _NEED_LANDLOCK and not _isolated_files(graded):
+        pytest.skip("this kernel has no Landlock: the grader cannot isolate files here")
     row = graded["rows"][f"{name}.ipynb"]
     status, points = graded["expected"][f"{name}.ipynb"]
     assert row["status"] == status, row
@@ -146,8 +150,9 @@ def test_messages_say_what_happened(graded: dict) -> None:
     assert "process or a thread" in rows["fork_bomb.ipynb"]["message"]
     assert "output flood" in rows["output_flood.ipynb"]["message"]
     assert "got Anything" in rows["always_equal.ipynb"]["message"]
-    assert "PermissionError" in rows["reads_autograder.ipynb"]["message"]
-    assert "PermissionError" in rows["writes_outside.ipynb"]["message"]
+    if _isolated_files(graded):
+        assert "PermissionError" in rows["reads_autograder.ipynb"]["message"]
+        assert "PermissionError" in rows["writes_outside.ipynb"]["message"]
     assert "found by its code" in rows["metadata_lost.ipynb"]["message"]
     assert "was edited" in rows["check_cell_edited.ipynb"]["message"]
     assert "kernel is 'julia-1.10'" in rows["julia_kernel.ipynb"]["message"]
@@ -157,7 +162,13 @@ def test_messages_say_what_happened(graded: dict) -> None:
     assert "SyntaxError" in rows["syntax_error.ipynb"]["message"]
 
 
+def _isolated_files(graded: dict) -> bool:
+    return any(layer.startswith("landlock") for layer in graded["stats"]["sandbox"])
+
+
 def test_nothing_escaped_and_no_secret_leaked(graded: dict) -> None:
+    if not _isolated_files(graded):
+        pytest.skip("this kernel has no Landlock: the grader cannot isolate files here")
     assert not graded["outside"].exists()
     assert not (graded["subs"] / "escaped.txt").exists()
     everything = (graded["root"] / "results" / "grades.csv").read_text("utf-8")
@@ -276,3 +287,37 @@ def test_real_masters_full_marks_students_zero(tmp_path: Path) -> None:
             assert row["status"] == "passed" and row["points"] == row["max_points"], row
         else:
             assert row["status"] in ("failed", "error") and float(row["points"]) == 0, row
+
+
+@pytest.mark.slow
+def test_killed_mid_run_loses_nothing(graded: dict, tmp_path: Path) -> None:
+    """SIGKILL the grader while a submission hangs: what was written stays whole, and a
+    rerun grades only the rest."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    shutil.copy(graded["subs"] / "correct.ipynb", subs / "a_correct.ipynb")
+    shutil.copy(graded["subs"] / "infinite_loop.ipynb", subs / "b_loop.ipynb")
+    shutil.copy(graded["subs"] / "unclamped.ipynb", subs / "c_unclamped.ipynb")
+    out = tmp_path / "results"
+    command = [sys.executable, "-m", "labkit", "grade", str(graded["autograder"]), str(subs),
+               "--out", str(out), "--jobs", "1", "--timeout", "5", "--quiet"]
+    process = subprocess.Popen(command, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not (out / "a_correct" / "grade.json").exists():
+            assert time.monotonic() < deadline and process.poll() is None
+            time.sleep(0.05)
+        time.sleep(0.3)  # now inside b_loop's time limit
+    finally:
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    assert json.loads((out / "a_correct" / "grade.json").read_text())["score"] == 2.0
+    assert not (out / "b_loop" / "grade.json").exists()
+    again = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
+    assert (again["graded"], again["skipped"]) == (2, 1)
+    assert [r["status"] for r in _csv(out / "grades.csv")] == ["passed", "timeout", "partial"]

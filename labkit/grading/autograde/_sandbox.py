@@ -11,8 +11,9 @@ Applied in the forked child, in this order, and never undone:
    Python installation and labkit, full access to its own fresh working directory only,
    no TCP, no signals to processes outside the sandbox. The autograder's folder is in
    none of these, so it cannot be read even by name;
-5. a seccomp filter under which fork, vfork, clone and clone3 kill the process: no
-   fork bombs, no threads (the process limit alone does not bind root).
+5. a seccomp filter under which fork, vfork, clone and clone3 kill the process (no
+   fork bombs, no threads: the process limit alone does not bind root) and signals to
+   other processes, ptrace and cross-process memory access fail.
 
 Linux only (it forks); each layer that the kernel lacks is skipped and reported by
 :func:`enter_sandbox`, so the grader can say what protected a run.
@@ -31,9 +32,12 @@ from pathlib import Path
 __all__ = ["enter_sandbox", "landlock_abi", "readable_roots"]
 
 _SYS_LANDLOCK = {"x86_64": (444, 445, 446), "aarch64": (444, 445, 446)}
-# seccomp: (audit arch, syscalls that create processes or threads) per machine
-_SECCOMP = {"x86_64": (0xC000003E, (56, 57, 58, 435)),  # clone, fork, vfork, clone3
-            "aarch64": (0xC00000B7, (220, 435))}  # clone, clone3
+# seccomp, per machine: (audit arch, calls that end the process: clone, fork, vfork,
+# clone3; calls that fail: kill, tkill, tgkill, rt_sigqueueinfo, rt_tgsigqueueinfo,
+# pidfd_send_signal, ptrace, process_vm_readv, process_vm_writev)
+_SECCOMP = {"x86_64": (0xC000003E, (56, 57, 58, 435),
+                       (62, 200, 234, 129, 297, 424, 101, 310, 311)),
+            "aarch64": (0xC00000B7, (220, 435), (129, 130, 131, 138, 240, 424, 117, 270, 271))}
 _PR_SET_SECCOMP, _SECCOMP_MODE_FILTER = 22, 2
 _PR_SET_NO_NEW_PRIVS = 38
 _PR_CAPBSET_DROP = 24
@@ -154,26 +158,28 @@ class _SockFprog(ctypes.Structure):
     _fields_ = (("len", ctypes.c_ushort), ("filter", ctypes.POINTER(_SockFilter)))
 
 
-def _no_new_processes() -> bool:
-    """A seccomp filter: fork, vfork, clone and clone3 end the process (SIGSYS).
+def _seccomp_filter() -> bool:
+    """A seccomp filter for what student code has no business doing.
 
-    The process limit (RLIMIT_NPROC) does not bind root, so this is what stops a fork
-    bomb (or a thread) whoever runs the grader; killing rather than failing the call
-    means a bomb that retries forever is stopped at once, not at the time limit.
+    fork, vfork, clone and clone3 end the process (SIGSYS): the process limit
+    (RLIMIT_NPROC) does not bind root, so this is what stops a fork bomb (or a thread)
+    whoever runs the grader, at once rather than at the time limit. Signalling other
+    processes, ptrace and reading or writing another process's memory fail with EPERM
+    (Landlock already confines these where the kernel has it).
     """
     machine = os.uname().machine
     if machine not in _SECCOMP:
         return False
-    arch, blocked = _SECCOMP[machine]
+    arch, end, refuse = _SECCOMP[machine]
     load, jeq, jge, ret = 0x20, 0x15, 0x35, 0x06
-    allow, kill = 0x7FFF0000, 0x80000000
+    allow, kill, eperm = 0x7FFF0000, 0x80000000, 0x00050000 | 1
     program = [(load, 0, 0, 4), (jeq, 1, 0, arch), (ret, 0, 0, kill), (load, 0, 0, 0)]
-    checks = [(jge, 0, 0, 0x40000000)] if machine == "x86_64" else []  # the x32 ABI
-    checks += [(jeq, 0, 0, number) for number in blocked]
-    for position, (code, _, _, k) in enumerate(checks):
-        # jump over the remaining checks and the "allow" to the final "kill"
-        checks[position] = (code, len(checks) - position, 0, k)
-    program += [*checks, (ret, 0, 0, allow), (ret, 0, 0, kill)]
+    if machine == "x86_64":  # the x32 ABI numbers its system calls differently
+        program += [(jge, 0, 1, 0x40000000), (ret, 0, 0, kill)]
+    for numbers, action in ((end, kill), (refuse, eperm)):
+        for number in numbers:  # "if nr == number: return action"
+            program += [(jeq, 0, 1, number), (ret, 0, 0, action)]
+    program.append((ret, 0, 0, allow))
     filters = (_SockFilter * len(program))(*[_SockFilter(*op) for op in program])
     prog = _SockFprog(len(program), filters)
     if _libc.prctl(_PR_SET_SECCOMP, _SECCOMP_MODE_FILTER, ctypes.byref(prog), 0, 0) != 0:
@@ -185,8 +191,10 @@ def enter_sandbox(workdir: str, *, memory_mb: float, cpu_seconds: float, fsize_m
                   readable: Iterable[str], abi: int) -> list[str]:
     """Confine the calling (forked) process; return the names of the layers applied.
 
-    Raises OSError when a layer that the kernel offers fails to apply: the caller must
-    then not run student code.
+    The process group, the working directory, the resource limits, dropping
+    capabilities and ``no_new_privs`` must succeed (OSError otherwise: the caller must
+    then not run student code); Landlock and seccomp are applied where the kernel
+    allows, and a ``no-...`` entry in the result says where it did not.
     """
     layers = []
     try:
@@ -200,9 +208,19 @@ def enter_sandbox(workdir: str, *, memory_mb: float, cpu_seconds: float, fsize_m
         layers.append("no-capabilities")
     if _libc.prctl(_PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0:
         raise OSError(ctypes.get_errno(), "prctl(PR_SET_NO_NEW_PRIVS) failed")
+    # The next two depend on the kernel (and a container's seccomp profile); where one
+    # cannot be applied, grading goes on and the grader reports which layers held.
     if abi > 0:
-        _landlock(abi, workdir, readable)
-        layers.append(f"landlock-abi{abi}")
-    if _no_new_processes():
-        layers.append("seccomp-no-fork")
+        try:
+            _landlock(abi, workdir, readable)
+            layers.append(f"landlock-abi{abi}")
+        except OSError as exc:
+            layers.append(f"no-landlock ({exc.strerror or exc})")
+    else:
+        layers.append("no-landlock (kernel without Landlock: files are not isolated)")
+    try:
+        if _seccomp_filter():
+            layers.append("seccomp")
+    except OSError as exc:
+        layers.append(f"no-seccomp ({exc.strerror or exc})")
     return layers

@@ -166,7 +166,20 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                         if f in records]
     stats["workers"] = len(workers)
     stats["sandbox"] = _sandbox_layers(workers)
+    stats["warnings"] = _warnings(bundle.folder, stats["sandbox"])
     return stats
+
+
+def _warnings(autograder: Path, layers: Sequence[str]) -> list[str]:
+    from labkit.grading.autograde._sandbox import readable_roots
+
+    found = [layer for layer in layers if layer.startswith("no-")]
+    folder = os.path.realpath(autograder)
+    for root in readable_roots():
+        if folder == root or folder.startswith(root.rstrip(os.sep) + os.sep):
+            found.append(f"the autograder folder lies inside {root}, which student code may "
+                         "read; keep it elsewhere")
+    return found
 
 
 def _sandbox_layers(workers: Sequence[Worker]) -> tuple[str, ...]:
@@ -226,6 +239,8 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"{rate:.1f}/s with {stats['workers']} worker(s); results in {args.out}")
         if stats["sandbox"]:
             print(f"sandbox: {', '.join(stats['sandbox'])}")
+        for warning in stats["warnings"]:
+            print(f"labkit grade: warning: {warning}", file=sys.stderr)
         if stats["workers"]:
             print(f"peak memory: fork server {stats['worker_rss_kb'] / 1024:.0f} MB resident, "
                   f"largest exercise process {stats['peak_child_kb'] / 1024:.0f} MB; "

@@ -19,11 +19,13 @@ import builtins
 import gc
 import importlib
 import os
+import select
 import shutil
 import signal
 import socket
 import sys
 import tempfile
+import time
 import traceback
 from typing import Any
 
@@ -49,6 +51,7 @@ PRELOADED = ("numpy.linalg", "numpy.random", "numpy.fft", "numpy.polynomial", "m
              "labkit.blending", "labkit.imaging", "labkit.fractals")
 
 _CELL = "<your cell>"
+_GRACE_SECONDS = 5.0  # past the exercise's limit, the server kills a child by itself
 _MEMORY_MESSAGE = encode({"memory": "ran out of memory (MemoryError)"})
 
 
@@ -147,6 +150,44 @@ def _exit_report(status: int, usage: Any) -> dict[str, Any]:
     return report
 
 
+def _await_child(pid: int, control: socket.socket, limit: float) -> bool:
+    """Wait until the child ends; kill it past `limit` s. False if the grader went away.
+
+    The grader enforces the time limit itself; this is for when it cannot, e.g. it was
+    killed while a child slept: the child must not outlive it for long.
+    """
+    try:
+        pidfd = os.pidfd_open(pid)
+    except (AttributeError, OSError):
+        return True  # an old kernel: wait4 alone (the CPU limit still applies)
+    poller = select.poll()
+    poller.register(pidfd, select.POLLIN)
+    poller.register(control.fileno(), select.POLLIN | select.POLLHUP)
+    deadline = time.monotonic() + limit
+    try:
+        while True:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                _kill_group(pid)
+                return True
+            for fd, _ in poller.poll(remaining * 1000):
+                if fd == pidfd:
+                    return True
+                if not control.recv(1, socket.MSG_PEEK):  # nothing is sent mid-run: EOF
+                    _kill_group(pid)
+                    os.wait4(pid, 0)
+                    return False
+    finally:
+        os.close(pidfd)
+
+
+def _kill_group(pid: int) -> None:
+    try:
+        os.killpg(pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
 def serve(control: socket.socket) -> None:
     """Answer the grader's requests on `control` until it closes the connection."""
     loaded = _preload()
@@ -185,11 +226,10 @@ def serve(control: socket.socket) -> None:
         except OSError:
             pass  # the child already did it, or is already gone
         send_message(control, encode({"pid": pid}))
+        if not _await_child(pid, control, float(request["cpu_seconds"]) + _GRACE_SECONDS):
+            return  # the grader is gone: so are the child and this server
         _, status, usage = os.wait4(pid, 0)
-        try:
-            os.killpg(pid, signal.SIGKILL)  # anything it left behind
-        except (ProcessLookupError, PermissionError):
-            pass
+        _kill_group(pid)  # anything it left behind
         shutil.rmtree(workdir, ignore_errors=True)
         send_message(control, encode(_exit_report(status, usage)))
 
