@@ -190,22 +190,33 @@ def back_to_front(polygons: Sequence[ArrayLike]) -> NDArray[np.int64]:
 
 def _fragments(poly: NDArray, height: int, width: int) -> tuple[NDArray, NDArray]:
     """Coverage of pixel centres (bool) and the plane's depth there, for one polygon."""
-    x = (np.arange(width) + 0.5) / width * 2 - 1
-    y = 1 - (np.arange(height) + 0.5) / height * 2
-    xx, yy = np.meshgrid(x, y)
+    inside = np.zeros((height, width), bool)
+    depth = np.full((height, width), np.inf)
     # Newell's normal: robust for any planar polygon.
     nxt = np.roll(poly, -1, axis=0)
     normal = np.array([np.sum((poly[:, 1] - nxt[:, 1]) * (poly[:, 2] + nxt[:, 2])),
                        np.sum((poly[:, 2] - nxt[:, 2]) * (poly[:, 0] + nxt[:, 0])),
                        np.sum((poly[:, 0] - nxt[:, 0]) * (poly[:, 1] + nxt[:, 1]))])
     if abs(normal[2]) < 1e-12 * max(1.0, float(np.abs(normal).max())):
-        return np.zeros((height, width), bool), np.zeros((height, width))  # edge-on
+        return inside, depth  # seen edge-on: covers no pixel centre
+    # Only the pixels of the bounding box can be inside.
+    j0 = max(int(np.floor((poly[:, 0].min() + 1) / 2 * width)) - 1, 0)
+    j1 = min(int(np.ceil((poly[:, 0].max() + 1) / 2 * width)) + 1, width)
+    i0 = max(int(np.floor((1 - poly[:, 1].max()) / 2 * height)) - 1, 0)
+    i1 = min(int(np.ceil((1 - poly[:, 1].min()) / 2 * height)) + 1, height)
+    if j0 >= j1 or i0 >= i1:
+        return inside, depth
+    x = (np.arange(j0, j1) + 0.5) / width * 2 - 1
+    y = 1 - (np.arange(i0, i1) + 0.5) / height * 2
+    xx, yy = np.meshgrid(x, y)
     p2 = poly[:, :2] if normal[2] > 0 else poly[::-1, :2]
-    inside = np.ones((height, width), bool)
+    box = np.ones(xx.shape, bool)
     for a, b in zip(p2, np.roll(p2, -1, axis=0), strict=True):
-        inside &= (b[0] - a[0]) * (yy - a[1]) - (b[1] - a[1]) * (xx - a[0]) >= 0
+        box &= (b[0] - a[0]) * (yy - a[1]) - (b[1] - a[1]) * (xx - a[0]) >= 0
     centre = poly.mean(axis=0)
-    depth = centre[2] - (normal[0] * (xx - centre[0]) + normal[1] * (yy - centre[1])) / normal[2]
+    inside[i0:i1, j0:j1] = box
+    depth[i0:i1, j0:j1] = centre[2] - (normal[0] * (xx - centre[0])
+                                       + normal[1] * (yy - centre[1])) / normal[2]
     return inside, depth
 
 
@@ -274,6 +285,8 @@ def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: 
         ranked = np.take_along_axis(depth, order, axis=0)
         for layer, k in zip(ranked, order, strict=True):
             valid = np.isfinite(layer)[..., None]
+            if not valid.any():
+                break              # empty layers come last: nothing more to composite
             src = rgba[k]                                        # (H, W, 4)
             mixed = src[..., 3:] * src[..., :3] + (1 - src[..., 3:]) * image
             image = np.where(valid, mixed, image)

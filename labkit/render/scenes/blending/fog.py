@@ -28,6 +28,7 @@ class FogScene(Scene):
     """
 
     background = FOG_COLOR
+    lighting = "three lights"   # cheaper per fragment than the light kit's five lights
 
     def controls(self) -> list[Control]:
         return [
