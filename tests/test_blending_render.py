@@ -207,3 +207,30 @@ def test_factor_grid_cells_are_blend_results() -> None:
     cell = sheet[190 + r * 22:190 + r * 22 + 20, 190 + c * 22:190 + c * 22 + 20]
     expected = np.round(blend(src, dst, "SRC_ALPHA", "ONE_MINUS_SRC_ALPHA")[..., :3] * 255)
     np.testing.assert_allclose(cell, expected, atol=1)
+
+
+def test_cubet_buttons_in_a_live_view() -> None:
+    from labkit.render.scenes.blending import CubetScene
+    from labkit.widgets import LiveView
+
+    class Small(CubetScene):
+        size = (128, 128)
+
+    view = LiveView(Small(), threaded=False, orbit=False)
+    try:
+        buttons = {b.description: b for b in view.widget.children[-2].children}
+        start = view.scene.theta()
+        buttons["Rotate Z"].click()
+        view.set(frame=3)                      # three frames of play: 6° about z
+        assert view.scene.theta()[2] == pytest.approx(start[2] + 6)
+        buttons["Toggle Rotation"].click()     # stop
+        view.set(frame=10)
+        assert view.scene.theta()[2] == pytest.approx(start[2] + 6)
+        with_depth = view.frame()
+        buttons["Toggle Hidden Surface Removal"].click()
+        assert view.scene.params["depth_test"] is False
+        without = view.frame()
+        assert _close(with_depth, without, tol=8) < 0.95   # the picture changes
+        assert _close(without, view.scene.ground_truth("no depth test")) > 0.98
+    finally:
+        view.close()
