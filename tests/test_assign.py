@@ -116,6 +116,12 @@ def _meta(index: int, **values):
     return change
 
 
+def _set_metadata(index: int, key: str, value):
+    def change(cells):
+        cells[index].metadata[key] = value
+    return change
+
+
 def _cell_id(index: int, value: str):
     def change(cells):
         cells[index].id = value
@@ -161,6 +167,8 @@ BAD = {
     "hidden cell checks another": (
         _set(4, "### BEGIN HIDDEN TESTS\nlabkit.check('basics.x', lambert, cases=["
                 "labkit.Case((1,))])\n### END HIDDEN TESTS"), r"cell 4 .*checks 'basics.x'"),
+    "bad limits": (_set_metadata(2, "labkit", {"timeout": -1}),
+                   r"cell 2 .*metadata.labkit.timeout must be a positive number; got -1"),
     "no hidden cases": (_set(4, "### BEGIN HIDDEN TESTS\n### END HIDDEN TESTS"),
                         r"cell 4 .*gives no cases"),
 }
@@ -182,6 +190,12 @@ def test_bad_master_cli_exit_status(tmp_path: Path, capsys: pytest.CaptureFixtur
     path = _mutated(tmp_path, _meta(2, grade_id="basics.nope"))
     assert cli_main(["assign", str(path), str(tmp_path / "out")]) == 1
     assert "broken.ipynb: cell 2" in capsys.readouterr().err
+
+
+def test_limits_reach_the_manifest(tmp_path: Path) -> None:
+    path = _mutated(tmp_path, _set_metadata(2, "labkit", {"timeout": 30, "memory_mb": 2048}))
+    (notebook,) = assign(path, tmp_path / "out")["notebooks"]
+    assert notebook["exercises"][0]["limits"] == {"timeout": 30.0, "memory_mb": 2048.0}
 
 
 def test_warns_about_few_hidden_cases(tmp_path: Path) -> None:

@@ -321,3 +321,27 @@ def test_killed_mid_run_loses_nothing(graded: dict, tmp_path: Path) -> None:
     again = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
     assert (again["graded"], again["skipped"]) == (2, 1)
     assert [r["status"] for r in _csv(out / "grades.csv")] == ["passed", "timeout", "partial"]
+
+
+def test_an_exercise_own_limits_win(graded: dict, tmp_path: Path) -> None:
+    bundle = tmp_path / "autograder"
+    shutil.copytree(graded["autograder"], bundle)
+    manifest = json.loads((bundle / "manifest.json").read_text())
+    manifest["notebooks"][0]["exercises"][0]["limits"] = {"timeout": 0.5}
+    (bundle / "manifest.json").write_text(json.dumps(manifest))
+    grade(bundle, [graded["subs"] / "sleeps.ipynb"], tmp_path / "r", limits=LIMITS,
+          progress=False)
+    (row,) = _csv(tmp_path / "r" / "grades.csv")
+    assert row["status"] == "timeout" and "within 0.5 s" in row["message"]
+
+
+def test_names_of_submissions_with_the_same_stem(tmp_path: Path) -> None:
+    from labkit.grading.autograde.cli import _names
+
+    paths = [tmp_path / "alice" / "hw.ipynb", tmp_path / "bob" / "hw.ipynb",
+             tmp_path / "carol.ipynb"]
+    names = _names(paths)
+    assert [n for n, _ in names] == ["alice/hw.ipynb", "bob/hw.ipynb", "carol.ipynb"]
+    folders = [f for _, f in names]
+    assert len(set(folders)) == 3 and folders[2] == "carol"
+    assert all(f.startswith("hw-") for f in folders[:2])

@@ -6,8 +6,10 @@
   ``### END SOLUTION``) replaced by a stub that raises ``NotImplementedError``, the
   hidden-tests cells removed, outputs cleared, nbgrader metadata kept;
 * ``OUT/autograder/manifest.json`` — per notebook its exercises (id, function, points,
-  the grade_id and cell id of the solution cell, the hidden-tests cell's source) and the
-  sha256 of every locked cell of the student copy, which ``labkit grade`` reads.
+  the grade_id and cell id of the solution cell, the hidden-tests cell's source, and the
+  grading limits a solution cell asks for in ``metadata.labkit``: ``timeout`` seconds,
+  ``memory_mb``) and the sha256 of every locked cell of the student copy, which
+  ``labkit grade`` reads.
 
 A malformed master raises :class:`labkit.AssignError` naming the notebook and the cell.
 """
@@ -108,6 +110,24 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
         raise AssignError(f"{where}: the solution cell of {name!r} must define "
                           f"'def {exercise.function}(...)'")
     return exercise, stub_solution(source, exercise.function)
+
+
+def _limits(notebook: str, index: int, cell: Mapping[str, Any]) -> dict[str, float]:
+    """A solution cell's own grading limits: ``metadata.labkit.timeout`` (seconds) and
+    ``metadata.labkit.memory_mb``, for an exercise that needs more than the default."""
+    metadata = cell.get("metadata", {}).get("labkit", {})
+    if not isinstance(metadata, Mapping):
+        raise AssignError(f"{_where(notebook, index, cell)}: metadata.labkit must be an "
+                          f"object; got {metadata!r}")
+    limits = {}
+    for key in ("timeout", "memory_mb"):
+        if key in metadata:
+            value = metadata[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+                raise AssignError(f"{_where(notebook, index, cell)}: metadata.labkit.{key} "
+                                  f"must be a positive number; got {value!r}")
+            limits[key] = float(value)
+    return limits
 
 
 def _hidden_cell(notebook: str, index: int, cell: Mapping[str, Any],
@@ -223,6 +243,9 @@ def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = 
                 "id": exercise.id, "function": exercise.function,
                 "points": float(exercise.points), "solution_cell": name,
                 "cell_id": cell_id, "hidden": None}
+            limits = _limits(notebook, index, cell)
+            if limits:
+                exercises[exercise.id]["limits"] = limits
         elif role in ("check", "locked"):
             locked.append({"grade_id": name, "cell_id": cell_id, "role": role,
                            "sha256": cell_checksum(cell_source(cell))})

@@ -210,6 +210,9 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
                               f"{entry['solution_cell']!r} was deleted or renamed)")
     graded.expected  # computed here, before the clock starts  # noqa: B018
     calls = [(c.args, dict(c.kwargs)) for c in graded.cases]
+    own = entry.get("limits") or {}
+    limits = Limits(timeout=own.get("timeout", limits.timeout),
+                    memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb)
     run = worker.run(source, exercise.function, calls, limits)
     if run.status != "ok":
         return ExerciseResult(exercise.id, 0.0, points, run.status,
