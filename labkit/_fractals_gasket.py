@@ -100,13 +100,18 @@ def chaos_game(n: int = 5000, *, vertices: ArrayLike = GASKET_TRIANGLE,
     if p.shape != (2,):
         raise ValueError(f"start must be a point (x, y); got shape {p.shape}")
     choices = np.random.default_rng(seed).integers(0, 3, size=n)
-    # p_k = p_{k-1}/2 + v_k/2 unrolls to a weighted sum; a loop of n small steps is
-    # clearer and, for the lecture's 5000 points, fast enough.
-    points = np.empty((n, 2))
-    for k in range(n):
-        p = 0.5 * (p + v[choices[k]])
-        points[k] = p
-    return points
+    # Move k is the affine map p -> a p + b with a = 1/2, b = v/2. The points are the
+    # running compositions of these maps, computed for all k at once by doubling:
+    # after the step with shift s, (a_k, b_k) composes the moves k-2s+1 .. k.
+    a = np.full(n, 0.5)
+    b = 0.5 * v[choices]
+    shift = 1
+    while shift < n:
+        a_prev, b_prev = a[:-shift].copy(), b[:-shift].copy()
+        b[shift:] += a[shift:, None] * b_prev
+        a[shift:] *= a_prev
+        shift *= 2
+    return a[:, None] * p + b
 
 
 def gasket_triangles(depth: int, vertices: ArrayLike = GASKET_TRIANGLE
@@ -158,7 +163,8 @@ def box_counts(points: ArrayLike, box_sizes: ArrayLike) -> NDArray[np.int64]:
     counts = []
     for s in sizes:
         cells = np.floor((p - origin) / s).astype(np.int64)
-        counts.append(np.unique(cells, axis=0).shape[0])
+        key = cells[:, 0] * (int(cells[:, 1].max()) + 1) + cells[:, 1]  # one int per box
+        counts.append(np.unique(key).size)
     return np.array(counts, dtype=np.int64)
 
 

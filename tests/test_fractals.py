@@ -204,6 +204,17 @@ def test_chaos_game_is_the_lectures():
     assert np.array_equal(points, fractals.chaos_game(5000))  # seeded
 
 
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 1000, 4097])
+def test_chaos_game_matches_the_step_by_step_definition(n):
+    points = fractals.chaos_game(n, seed=7)
+    choices = np.random.default_rng(7).integers(0, 3, size=n)
+    p = fractals.GASKET_START
+    for k in range(n):
+        p = fractals.chaos_game_step(p, fractals.GASKET_TRIANGLE, choices[k])
+        assert np.allclose(points[k], p, atol=1e-14)
+    assert points.shape == (n, 2)
+
+
 def _inside(points, triangle, margin=0.0):
     a, b, c = triangle
     def side(p, q, r):

@@ -169,3 +169,20 @@ def test_gallery_figures(filename, shrink, tolerance, image_regression):
     small = np.asarray(Image.fromarray(image).resize(
         (image.shape[1] // shrink, image.shape[0] // shrink), Image.Resampling.BOX))
     image_regression(f"fractals_{filename[:-4]}", small, tolerance=tolerance, fraction=0.97)
+
+
+def test_julia_scene_agrees_with_numpy():
+    from labkit.render.scenes.fractals import JuliaScene
+
+    with JuliaScene() as scene:
+        image = scene.render(c_re=-0.8, c_im=0.156, size=3.2, max_iter=100, colouring="grey")
+        scene.quad.set_view(center=(0.0, 0.0), size=3.2, max_iter=100, mode="counts",
+                            julia_c=(-0.8, 0.156))
+        from labkit.render.plotter import grab
+
+        rgb = grab(scene.plotter)[::-1].astype(np.int64)
+    gpu = rgb[..., 0] + 256 * rgb[..., 1]
+    cpu = fractals.julia(384, 384, (-0.8, 0.156), size=3.2, max_iter=100)
+    assert (np.abs(gpu - cpu) <= 1).mean() >= 0.99
+    grey = np.round(255 * cpu / 100).astype(int)
+    assert (np.abs(image[::-1, :, 0].astype(int) - grey) <= 3).mean() >= 0.98

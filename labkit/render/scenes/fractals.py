@@ -17,7 +17,8 @@ from labkit.render.fractals_gpu import EscapeQuad
 from labkit.render.gallery import figure
 from labkit.render.scene import Scene
 
-__all__ = ["LECTURE_VIEW", "GasketScene", "MandelbrotScene", "PrecisionScene", "numpy_frame"]
+__all__ = ["LECTURE_VIEW", "GasketScene", "JuliaScene", "MandelbrotScene", "PrecisionScene",
+           "numpy_frame"]
 
 #: mandelbrot2's defaults: scale 0.125 (size 8) around (cx, cy) = (−2, −1).
 LECTURE_VIEW = {"cx": -2.0, "cy": -1.0, "size": 8.0}
@@ -72,6 +73,35 @@ class MandelbrotScene(Scene):
             return numpy_frame(width, height, center=(p["cx"], p["cy"]), size=p["size"],
                                max_iter=int(p["max_iter"]), colouring=p["colouring"])
         return super().render()
+
+
+class JuliaScene(Scene):
+    """Julia sets in the shader: ``z₀`` is the pixel and ``c = c_re + j·c_im`` is fixed.
+
+    Parameters: ``c_re``, ``c_im``, ``size`` (the view, centred on 0), ``max_iter`` and
+    ``colouring``.
+    """
+
+    size = (384, 384)
+    lighting = None
+    background = "black"
+
+    def controls(self) -> list[Control]:
+        return [
+            Slider("c_re", -1.5, 0.5, -0.8, step=0.005, description="c (real)"),
+            Slider("c_im", -1.0, 1.0, 0.156, step=0.005, description="c (imaginary)"),
+            Slider("size", 0.05, 4.0, 3.2, step=0.01, description="view size", log=True),
+            Slider("max_iter", 10, 1000, 200, step=10, description="max iterations"),
+            Dropdown("colouring", fractals.COLOURINGS, "smooth", description="colouring"),
+        ]
+
+    def build(self, plotter: Any) -> None:
+        self.quad = EscapeQuad(plotter)
+
+    def update(self, *, c_re: float, c_im: float, size: float, max_iter: int,
+               colouring: str, **_: Any) -> None:
+        self.quad.set_view(center=(0.0, 0.0), size=size, max_iter=int(max_iter),
+                           mode=colouring, julia_c=(c_re, c_im))
 
 
 class PrecisionScene(Scene):
