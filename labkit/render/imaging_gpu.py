@@ -22,7 +22,10 @@ Reading results back:
 
 from __future__ import annotations
 
+import functools
+import importlib
 from collections.abc import Mapping
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -35,6 +38,28 @@ __all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "download", "f
            "glsl_operator", "gpgpu_add", "vtk_sobel"]
 
 _GL_BLEND = 0x0BE2
+
+
+#: The VTK classes used here, by module: ``import vtk`` would load all of VTK (half a
+#: second more than these).
+_VTK_NAMES = {
+    "vtkCommonCore": ("VTK_DOUBLE", "VTK_FLOAT", "vtkUnsignedCharArray"),
+    "vtkCommonDataModel": ("vtkImageData",),
+    "vtkImagingGeneral": ("vtkImageSobel2D",),
+    "vtkImagingMath": ("vtkImageMagnitude",),
+    "vtkRenderingCore": ("vtkTexture",),
+    "vtkRenderingOpenGL2": ("vtkFramebufferPass", "vtkOpenGLTexture", "vtkRenderStepsPass",
+                            "vtkTextureObject"),
+}
+
+
+@functools.cache
+def _vtk() -> SimpleNamespace:
+    found = {}
+    for module, names in _VTK_NAMES.items():
+        loaded = importlib.import_module(f"vtkmodules.{module}")
+        found.update({name: getattr(loaded, name) for name in names})
+    return SimpleNamespace(**found)
 
 #: The operators of ``imaging_operators.frag``, by the value of its ``op`` uniform.
 OPERATORS = {"original": 0, "enhance": 1, "sobel": 2, "pseudo-colour": 3}
@@ -72,7 +97,7 @@ def float_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
     interpolate : bool, default: False
         Nearest-texel look-ups by default, so one fragment reads exactly one texel.
     """
-    import vtk
+    vtk = _vtk()
     from vtkmodules.util.numpy_support import numpy_to_vtk
 
     rgba = _rgba(values)
@@ -127,7 +152,7 @@ class TexturePass:
     Examples
     --------
     >>> with TexturePass(4, 2, "fragOutput0 = texture(image, tcoordVCVSOutput);\\n",
-    ...                  {"image": np.eye(2, 4)}) as p:         # doctest: +SKIP
+    ...                  {"image": np.eye(2, 4)}) as p:
     ...     p.run_float()[..., 0]
     array([[1., 0., 0., 0.],
            [0., 1., 0., 0.]], dtype=float32)
@@ -198,7 +223,6 @@ class TexturePass:
     def run_float(self, **uniforms: Any) -> NDArray[np.float32]:
         """Render into a float frame buffer and read it back exactly: ``(H, W, 4)``
         float32, top row first."""
-        import vtk
 
         if uniforms:
             self.set_uniforms(**uniforms)
@@ -206,7 +230,7 @@ class TexturePass:
             self._float_pass = _float_framebuffer_pass()
         self.plotter.renderer.SetPass(self._float_pass)
         self._render()
-        return download(self._float_pass.GetColorTexture(), self.plotter, vtk)
+        return download(self._float_pass.GetColorTexture(), self.plotter)
 
     def close(self) -> None:
         if self.plotter is not None:
@@ -222,7 +246,7 @@ class TexturePass:
 
 
 def _float_framebuffer_pass() -> Any:
-    import vtk
+    vtk = _vtk()
 
     framebuffer = vtk.vtkFramebufferPass()
     framebuffer.SetColorFormat(vtk.vtkTextureObject.Float32)
@@ -230,8 +254,14 @@ def _float_framebuffer_pass() -> Any:
     return framebuffer
 
 
-def download(texture_object: Any, plotter: Any, vtk: Any) -> NDArray[np.float32]:
-    """Copy a float colour texture from the GPU into numpy, ``(H, W, 4)`` top row first."""
+def download(texture_object: Any, plotter: Any) -> NDArray[np.float32]:
+    """Copy a float colour texture from the GPU into numpy, ``(H, W, 4)`` top row first.
+
+    ``vtkTextureObject.Download`` fills a pixel buffer object; ``Download2D`` copies it
+    into our array as 32-bit floats, unchanged.
+    """
+    vtk = _vtk()
+
     plotter.ren_win.MakeCurrent()
     width, height = texture_object.GetWidth(), texture_object.GetHeight()
     buffer = np.empty((height, width, 4), np.float32)
@@ -267,7 +297,7 @@ class PingPong:
     """
 
     def __init__(self, image: ArrayLike) -> None:
-        import vtk
+        vtk = _vtk()
 
         start = imaging.as_image("image", image)
         if start.ndim != 2:
@@ -305,8 +335,7 @@ class PingPong:
 
     def result(self) -> NDArray[np.float32]:
         """The current texture, exactly, ``(H, W)`` float32."""
-        return download(self.passes[self._last].GetColorTexture(), self.gpu.plotter,
-                        self._vtk)[..., 0]
+        return download(self.passes[self._last].GetColorTexture(), self.gpu.plotter)[..., 0]
 
     def frame(self) -> NDArray[np.uint8]:
         """The current texture as the window shows it, ``(H, W, 3)`` uint8."""
@@ -374,7 +403,7 @@ class MatrixAdder:
             raise ValueError(f"A must have a width that is a multiple of 4 to pack RGBA; got "
                              f"shape {self.shape}")
         width = self.shape[1] // 4 if packed else self.shape[1]
-        # no placeholder textures: a texture replaced before the first render is ignored
+        # the textures arrive with the first add()
         self.gpu = TexturePass(width, self.shape[0], "imaging_add.frag", {})
 
     def _layout(self, name: str, M: ArrayLike) -> NDArray[np.float32]:
@@ -415,7 +444,7 @@ def vtk_sobel(img: ArrayLike) -> NDArray[np.float64]:
     so this is :func:`labkit.imaging.sobel` divided by 8 — up to the border, where VTK
     repeats the edge too.
     """
-    import vtk
+    vtk = _vtk()
     from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 
     image = imaging.as_image("img", img)
