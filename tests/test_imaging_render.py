@@ -8,10 +8,9 @@ import pytest
 import skimage.data
 
 from labkit import imaging
+from labkit.render import imaging_gpu as gpu
 
 pytestmark = pytest.mark.render
-
-gpu = pytest.importorskip("labkit.render.imaging_gpu")
 
 
 @pytest.fixture(scope="module")
