@@ -155,3 +155,23 @@ def test_heights_module_is_what_the_scenes_use() -> None:
     n = bumpmap.height_to_normals(bumpmap.square_heights(), difference="forward")
     np.testing.assert_array_equal(scenes.square_normal_map("forward"),
                                   bumpmap.encode_normals(n[:256, :256]))
+
+
+def test_live_view_play_and_slider() -> None:
+    from labkit.render.controls import Play, Slider
+    from labkit.widgets import LiveView
+
+    scene = scenes.BumpSquareScene()
+    kinds = {c.name: type(c) for c in scene.controls()}
+    assert kinds["frame"] is Play and kinds["theta"] is Slider
+    view = LiveView(scene, threaded=False)
+    try:
+        view.set(theta=20.0)
+        for frame in (25, 50, 100):  # the play control ticking: 100 frames = 1 rad
+            view.set(frame=frame)
+        expected = ref.shade_square(scenes.square_normal_map("forward"),
+                                    ref.light_position(np.radians(20.0) + 1.0))
+        assert _agreement(view.frame(), expected) >= 0.99
+        assert _agreement(scene.cpu_reference(), expected, 0) == 1.0
+    finally:
+        view.close()

@@ -159,8 +159,7 @@ class NormalTextureScene(_TurningLight):
         self.vtk_light = pv.Light(light_type="scene light", positional=True, cone_angle=180,
                                   intensity=1.0)
         plotter.add_light(self.vtk_light)
-        _lecture_camera(plotter, half_height=HALF_HEIGHT)
-        plotter.camera.parallel_scale = HALF_HEIGHT
+        _lecture_camera(plotter)
 
     def update(self, *, theta: float, frame: int, **_: Any) -> None:
         light = light_position(self._angle(theta, frame))
@@ -284,7 +283,6 @@ class VertexFragmentScene(_TurningLight):
         fragment = plotter.add_mesh(square_mesh(offset=_SIDE), color="white")
         self.effect = _square_effect(fragment, rgb_texture(encoded))
         _lecture_camera(plotter)
-        plotter.camera.parallel_scale = HALF_HEIGHT
 
     def update(self, *, theta: float, frame: int, cells: int, **_: Any) -> None:
         light = light_position(self._angle(theta, frame))
@@ -310,7 +308,7 @@ class ImageBumpScene(_TurningLight):
     ``strength`` scales the heights — in the shader, by scaling the decoded normal's x
     and y, which is exact: normalize(k n_x, k n_y, n_z) is the normal of k·d. ``mode``
     shows the bump-mapped square or the emboss of the same heights (two texture reads
-    a texel apart, towards the light).
+    a texel apart, towards the light, with gain 4 × strength).
     """
 
     def controls(self) -> list[Control]:
@@ -323,10 +321,9 @@ class ImageBumpScene(_TurningLight):
     height_scale = 24.0
 
     def build(self, plotter: Any) -> None:
-        from labkit.render.bumpmap_textures import grey_texture, rgb_texture, square_mesh
+        from labkit.render.bumpmap_textures import square_mesh
 
         self._textures: dict[str, tuple[Any, Any]] = {}
-        self._rgb_texture, self._grey_texture = rgb_texture, grey_texture
         normal, height = self._maps("brick")
         actor = plotter.add_mesh(square_mesh(), color="white")
         self.effect = _square_effect(actor, normal, height)
@@ -334,13 +331,16 @@ class ImageBumpScene(_TurningLight):
         _lecture_camera(plotter)
 
     def _maps(self, name: str) -> tuple[Any, Any]:
+        """The normal and height textures of one image, made once per scene."""
+        from labkit.render.bumpmap_textures import grey_texture, rgb_texture
+
         if name not in self._textures:
             heights = bumpmap.image_heights(name, size=256)
             normals = bumpmap.height_to_normals(self.height_scale * heights, 1.0,
                                                 difference="central")
-            self._textures[name] = (self._rgb_texture(bumpmap.encode_normals(normals),
-                                                      interpolate=True),
-                                    self._grey_texture(heights, interpolate=True))
+            self._textures[name] = (rgb_texture(bumpmap.encode_normals(normals),
+                                                interpolate=True),
+                                    grey_texture(heights, interpolate=True))
         return self._textures[name]
 
     def update(self, *, theta: float, frame: int, strength: float, image: str, mode: str,
