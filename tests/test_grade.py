@@ -345,3 +345,16 @@ def test_names_of_submissions_with_the_same_stem(tmp_path: Path) -> None:
     folders = [f for _, f in names]
     assert len(set(folders)) == 3 and folders[2] == "carol"
     assert all(f.startswith("hw-") for f in folders[:2])
+
+
+def test_worker_restarts_when_the_fork_server_dies() -> None:
+    from labkit.grading.autograde.pool import Worker
+
+    with Worker() as worker:
+        first = worker.run("def f(x):\n    return 2 * x\n", "f", [((1.5,), {})], LIMITS)
+        assert (first.status, first.answers) == ("ok", [("ok", 3.0)])
+        worker._process.kill()  # e.g. the system's OOM killer
+        worker._process.wait()
+        again = worker.run("def f(x):\n    return 2 * x\n", "f", [((2.0,), {})], LIMITS)
+        assert (again.status, again.answers) == ("ok", [("ok", 4.0)])
+        assert worker.restarts == 1

@@ -17,7 +17,12 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from labkit.grading.autograde.grader import Bundle, BundleError, grade_submission
+from labkit.grading.autograde.grader import (
+    Bundle,
+    BundleError,
+    SubmissionResult,
+    grade_submission,
+)
 from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.progress import Progress, summary_table
 from labkit.grading.autograde.results import (
@@ -128,7 +133,13 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                 path, name, folder, print_ = work.get_nowait()
             except queue.Empty:
                 return
-            result = grade_submission(bundle, worker, path, name=name, limits=limits)
+            try:
+                result = grade_submission(bundle, worker, path, name=name, limits=limits)
+            except Exception as exc:  # a grader bug must not stop the class being graded
+                result = SubmissionResult(name, str(path), None, invalid=(
+                    f"the grader failed on this file ({type(exc).__name__}: {exc}); please "
+                    "report it"), max_points=bundle.max_points())
+                print(f"labkit grade: warning: {result.invalid}", file=sys.stderr)
             write_submission(results / folder, result, print_)
             with lock:
                 records[folder] = {"submission": name, "rows": rows_of(result)}

@@ -27,6 +27,7 @@ __all__ = ["Limits", "TaskResult", "Worker"]
 
 _START_TIMEOUT = 120.0  # seconds for a fork server to import numpy and labkit
 _REPORT_TIMEOUT = 10.0  # seconds for the server to report a child's pid or its end
+_MAX_ANSWER = 128 * 2**20  # bytes: a bigger answer is refused, not read
 
 
 @dataclass(frozen=True)
@@ -151,19 +152,23 @@ class Worker:
         if self._control is None:
             self.start()
         started = time.monotonic()
-        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
-        try:
-            request = {"memory_mb": limits.memory_mb, "fsize_mb": limits.fsize_mb,
-                       "cpu_seconds": limits.timeout}
-            send_message(self._control, encode(request), fds=[theirs.fileno()])
-            theirs.close()
-            pid = decode(recv_message(self._control,
-                                      deadline=time.monotonic() + _REPORT_TIMEOUT))["pid"]
-        except (OSError, EOFError, TimeoutError, WireError) as exc:
-            ours.close()
-            self.restarts += 1
-            self.start()
-            return TaskResult("crashed", f"the grading worker failed ({exc}); restarted")
+        for attempt in range(2):  # a server that died between exercises is restarted once
+            ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+            try:
+                request = {"memory_mb": limits.memory_mb, "fsize_mb": limits.fsize_mb,
+                           "cpu_seconds": limits.timeout}
+                send_message(self._control, encode(request), fds=[theirs.fileno()])
+                pid = decode(recv_message(self._control,
+                                          deadline=time.monotonic() + _REPORT_TIMEOUT))["pid"]
+                break
+            except (OSError, EOFError, TimeoutError, WireError, KeyError, TypeError) as exc:
+                ours.close()
+                self.restarts += 1
+                self.start()
+                if attempt:
+                    return TaskResult("crashed", f"the grading worker failed twice ({exc})")
+            finally:
+                theirs.close()
         result = self._converse(ours, pid, source, function, calls, limits, started)
         ours.close()
         try:
@@ -208,7 +213,7 @@ class Worker:
                                   f"{function}(){why}", cell_error=result.cell_error)
             for args, kwargs in calls:
                 send_message(sock, encode([tuple(args), dict(kwargs)]))
-                reply = decode(recv_message(sock, deadline=deadline))
+                reply = decode(recv_message(sock, deadline=deadline, limit=_MAX_ANSWER))
                 if _end_of_run(reply, result):
                     return result
                 if "ok" in reply:
