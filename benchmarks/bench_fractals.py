@@ -62,8 +62,8 @@ def rows(quick: bool = False) -> list[Row]:
                    loop_s, baseline=loop_small_s, baseline_name=f"at {n_loop}²"))
     out.append(Row("numpy speed-up over the per-pixel loop", loop_s / numpy_s, unit="×",
                    target=20.0, at_most=False))
-    out.append(Row("GLSL counts within ±1 of numpy", float((np.abs(gpu - big) <= 1).mean()),
-                   unit="", target=0.99, at_most=False))
+    out.append(Row("GLSL counts within ±1 of numpy", 100 * float((np.abs(gpu - big) <= 1).mean()),
+                   unit="%", target=99.0, at_most=False))
     out.extend(_live_rows(quick))
     return out
 
@@ -76,28 +76,35 @@ def _live_rows(quick: bool) -> list[Row]:
     view = LiveView(MandelbrotScene(), threaded=False)
     first_s = time.perf_counter() - start
     try:
-        # A drag across the Size slider at the lecture's centre (-0.5, 0), 512².
+        # Two drags of the Size slider at 512²: from the lecture's defaults (size 8 around
+        # (-2, -1): mostly escaping pixels), and a zoom at (-0.5, 0) from 3 to 0.05 that
+        # ends with every pixel inside the set, i.e. 100 iterations each.
+        steps = 12 if quick else 30
+        lecture = _drag(view, np.geomspace(8.0, 0.5, steps))
         view.set(cx=-0.5, cy=0.0, size=3.0)
-        sizes = np.geomspace(3.0, 0.05, 12 if quick else 30)
-        times = []
-        for size in sizes:
-            view.set(size=float(size))
-            times.append(view.last_render_s)
-        update_s = statistics.median(times)
-        worst_s = max(times)
+        zoom = _drag(view, np.geomspace(3.0, 0.05, steps))
         view.set(method="numpy")
-        numpy_times = []
-        for size in sizes[: 6]:
-            view.set(size=float(size))
-            numpy_times.append(view.last_render_s)
+        cpu = _drag(view, np.geomspace(3.0, 0.05, 6))
     finally:
         view.close()
     return [
         Row("live view first frame (window, shader compile, 512²)", first_s),
-        Row("slider update at 512², glsl (median; render + JPEG)", update_s, target=0.060),
-        Row("slider update at 512², glsl (slowest of the drag)", worst_s),
-        Row("slider update at 512², numpy method (median)", statistics.median(numpy_times)),
+        Row("slider update 512², glsl, Size drag from the lecture view", statistics.median(lecture),
+            target=0.060),
+        Row("slider update 512², glsl, zoom into the set (median)", statistics.median(zoom),
+            target=0.060),
+        Row("slider update 512², glsl, zoom into the set (slowest)", max(zoom)),
+        Row("slider update 512², numpy method, same zoom (median)", statistics.median(cpu)),
     ]
+
+
+def _drag(view: object, sizes: np.ndarray) -> list[float]:
+    """Move Size through `sizes`; each step's render + JPEG time (the view is unthreaded)."""
+    times = []
+    for size in sizes:
+        view.set(size=float(size))
+        times.append(view.last_render_s)
+    return times
 
 
 if __name__ == "__main__":
