@@ -234,3 +234,18 @@ def test_cubet_buttons_in_a_live_view() -> None:
         assert _close(without, view.scene.ground_truth("no depth test")) > 0.98
     finally:
         view.close()
+
+
+def test_depth_peeling_with_multisampling_renders_nothing() -> None:
+    """Why the translucency scene keeps anti-aliasing off (DESIGN.md)."""
+    from labkit.render.scenes.blending import TranslucencyScene
+
+    class Small(TranslucencyScene):
+        size = (128, 128)
+
+    with Small(geometry="two quads", method="depth peeling") as scene:
+        assert scene.render().std() > 20
+        scene.plotter.ren_win.SetMultiSamples(8)
+        blank = scene.render()
+        assert scene.plotter.renderer.GetLastRenderingUsedDepthPeeling()
+        assert blank.std() == 0   # VTK reports peeling done and draws nothing
