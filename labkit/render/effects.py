@@ -7,8 +7,8 @@ a replacement swaps a tag for our code. The facts that bite (see DESIGN.md):
   the GLSL fails to compile;
 * ``normalMC`` and ``MCVCMatrix`` exist only when the scene has lights;
 * a cube-map texture set on the actor is the sampler ``actortexture``;
-* a replacement that arrives after VTK consumed its tag silently does nothing, so
-  replacements are added with ``replace_first`` on by default.
+* a replacement that VTK applies after its own has consumed the tag silently does
+  nothing, so replacements are applied first (``replace_first=True``) by default.
 
 Compile and link failures are reported by :func:`labkit.render.grab` as a
 :class:`~labkit.ShaderError` quoting the offending lines.
@@ -55,7 +55,7 @@ class GLSLEffect:
         ``labkit/render/shaders`` (``"envmap_reflect.frag"``) or GLSL source (anything
         containing a newline).
     replacements : sequence of dict, optional
-        Tag replacements, each ``dict(stage=..., tag=..., code=..., before=False,
+        Tag replacements, each ``dict(stage=..., tag=..., code=..., replace_first=True,
         replace_all=False)``; ``code`` may be a shader name too.
     uniforms : mapping, optional
         Initial uniform values, see :meth:`set_uniforms`.
@@ -90,16 +90,20 @@ class GLSLEffect:
     def _source(code_or_name: str) -> str:
         return code_or_name if "\n" in code_or_name else read_shader(code_or_name)
 
-    def replace(self, *, stage: str, tag: str, code: str, before: bool = False,
+    def replace(self, *, stage: str, tag: str, code: str, replace_first: bool = True,
                 replace_all: bool = False) -> GLSLEffect:
-        """Replace `tag` in the `stage` shader by `code` (``before`` runs it before VTK's
-        own replacement of the tag, which is what makes it take effect)."""
+        """Replace `tag` in the `stage` shader by `code`.
+
+        With `replace_first` (the default) ours is applied before VTK's own replacement
+        of the tag, which is what makes it take effect; keep ``//VTK::...::Impl`` in
+        `code` to let VTK's code run too. `replace_all` replaces every occurrence.
+        """
         if stage not in _STAGES:
             raise ValueError(f"stage must be one of {', '.join(_STAGES)}; got {stage!r}")
         if not tag.startswith("//VTK::"):
             raise ValueError(f"tag must be a VTK shader tag like '//VTK::Light::Impl'; got {tag!r}")
         add = getattr(self.shader_property, f"Add{stage.capitalize()}ShaderReplacement")
-        add(tag, not before, self._source(code), replace_all)
+        add(tag, replace_first, self._source(code), replace_all)
         return self
 
     def _uniform_block(self, stage: str) -> Any:
