@@ -43,8 +43,10 @@ def _drag(scene: object, name: str, values: np.ndarray, **fixed: object
             view.set(**fixed)
         times = []
         for value in values:
+            renders = view.renders
             view.set(**{name: float(value)})
-            times.append(view.last_render_s)
+            if view.renders > renders:  # a value equal to the current one renders nothing
+                times.append(view.last_render_s)
     finally:
         view.close()
     return first_s, statistics.median(times), max(times)
