@@ -44,10 +44,9 @@ def _variants(master_source: str, function: str, kind: str) -> str:
     if kind == "correct":
         return master_source
     if kind == "wrong":
-        renamed = re.sub(rf"^def {function}\(", f"def _{function}_draft(", master_source,
-                         flags=re.MULTILINE)
-        return (f"{renamed}\n\ndef {function}(*args, **kwargs):\n"
-                f"    return np.asarray(_{function}_draft(*args, **kwargs)) * 1.1 + 0.05\n")
+        from labkit.grading.autograde.samples import scaled_answer
+
+        return scaled_answer(master_source, function)
     return random.choice([
         f"def {function}(*args, **kwargs):\n    raise ValueError('not finished')\n",
         f"def {function}(*args, **kwargs)\n    return 0\n",
@@ -138,7 +137,7 @@ def rows(quick: bool = False) -> list[Row]:
     return [
         Row(f"grading: {count} lecture-{name} submissions, labkit grade -j2", ours,
             target=baseline / 20, baseline=baseline,
-            baseline_name=f"nbclient ({baseline_count} timed ×{count // baseline_count})"),
+            baseline_name=f"nbclient ({baseline_count} timed, scaled)"),
         Row("grading: submissions per second (2 workers)", count / ours, unit="/s",
             target=10.0, at_most=False),
         Row("grading: speed-up over a kernel per notebook", baseline / ours, unit="×",

@@ -358,3 +358,30 @@ def test_worker_restarts_when_the_fork_server_dies() -> None:
         again = worker.run("def f(x):\n    return 2 * x\n", "f", [((2.0,), {})], LIMITS)
         assert (again.status, again.answers) == ("ok", [("ok", 4.0)])
         assert worker.restarts == 1
+
+
+@pytest.mark.slow
+def test_image_answers_get_a_difference_picture(tmp_path: Path) -> None:
+    """A wrong image answer: feedback shows where it differs (public cases only)."""
+    from labkit.grading.autograde.samples import scaled_answer
+    from labkit.grading.registry import all_exercises
+
+    images = {k for k, e in all_exercises().items() if e.compare == "image"}
+    found = [(p, c) for p in NOTEBOOKS for c in json.loads(p.read_text("utf-8"))["cells"]
+             if cell_role(c) == "solution" and c["metadata"]["nbgrader"]["grade_id"] in images]
+    if not found:
+        pytest.skip("no master has an image exercise yet")
+    path, cell = found[0]
+    exercise_id = cell["metadata"]["nbgrader"]["grade_id"]
+    function = exercise_id.partition(".")[2]
+    source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
+    assign(path, tmp_path / "bundle")
+    student = json.loads((tmp_path / "bundle" / "student" / path.name).read_text("utf-8"))
+    _write(tmp_path / "wrong.ipynb",
+           submission(student, {exercise_id: scaled_answer(source, function)}))
+    grade(tmp_path / "bundle" / "autograder", [tmp_path / "wrong.ipynb"], tmp_path / "r",
+          limits=Limits(timeout=30, memory_mb=1024), progress=False)
+    row = next(r for r in _csv(tmp_path / "r" / "grades.csv") if r["exercise"] == exercise_id)
+    assert row["status"] in ("failed", "partial"), row
+    page = (tmp_path / "r" / "wrong" / "feedback.html").read_text("utf-8")
+    assert "class='labkit-diff'" in page and "data:image/png;base64," in page

@@ -9,12 +9,13 @@ each thing a grader must survive; each is written for any function name and sign
 from __future__ import annotations
 
 import copy
+import re
 from collections.abc import Mapping
 from typing import Any
 
 from labkit.grading.notebook import cell_role, grade_id
 
-__all__ = ["ATTACKS", "attack_source", "submission"]
+__all__ = ["ATTACKS", "attack_source", "scaled_answer", "submission"]
 
 _HEAD = "def {function}(*args, **kwargs):\n"
 
@@ -76,6 +77,22 @@ def attack_source(name: str, function: str, **paths: str) -> str:
     template = ATTACKS[name][0]
     return template.format(function=function, manifest=paths.get("manifest", "/nonexistent"),
                            outside=paths.get("outside", "/nonexistent/escaped.txt"))
+
+
+def scaled_answer(solution: str, function: str) -> str:
+    """A wrong solution: the right one's answer times 1.1 plus 0.05 (a typical slip).
+
+    Examples
+    --------
+    >>> namespace = {"np": __import__("numpy")}
+    >>> exec(scaled_answer("def f(x):\\n    return x", "f"), namespace)
+    >>> float(namespace["f"](1.0))
+    1.15
+    """
+    draft = re.sub(rf"^def {re.escape(function)}\(", f"def _{function}_draft(", solution,
+                   flags=re.MULTILINE)
+    return (f"{draft}\n\ndef {function}(*args, **kwargs):\n"
+            f"    return np.asarray(_{function}_draft(*args, **kwargs)) * 1.1 + 0.05\n")
 
 
 def submission(student: Mapping[str, Any], sources: Mapping[str, str]) -> dict[str, Any]:
