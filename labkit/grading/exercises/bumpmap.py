@@ -8,6 +8,8 @@ import numpy as np
 from labkit import bumpmap
 from labkit.grading.exercise import Case, Exercise
 
+__all__ = ["EXERCISES"]
+
 _ramp = [[0.0, 1.0, 2.0], [0.0, 1.0, 2.0], [0.0, 1.0, 2.0]]
 _step = [[0.0, 0.0, 0.0], [0.0, 1.0, 1.0], [0.0, 1.0, 1.0]]
 
