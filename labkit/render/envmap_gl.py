@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from labkit.envmap import cube_faces, look_at
-from labkit.render.effects import GLSLEffect
+from labkit.render.effects import GLSLEffect, read_shader
 
 __all__ = ["MODES", "MirrorActor", "add_skybox", "cube_texture", "image_texture", "polydata",
            "set_camera"]
@@ -129,10 +129,13 @@ class MirrorActor:
     """
 
     def __init__(self, plotter: Any, mesh: Any, texture: Any, *,
-                 fragment: str = "envmap_mirror.frag") -> None:
+                 fragment: str = "envmap_mirror.frag", mode: str = "reflect",
+                 room: bool = False) -> None:
         import pyvista as pv
         from vtkmodules.vtkRenderingOpenGL2 import vtkOpenGLPolyDataMapper
 
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
         mapper = vtkOpenGLPolyDataMapper()
         mapper.SetInputData(mesh)
         mapper.ScalarVisibilityOff()
@@ -143,12 +146,16 @@ class MirrorActor:
         self.actor.prop.interpolation = "phong"  # passes normalMC to the shaders
         plotter.add_actor(self.actor, reset_camera=False)
         self.actor.SetTexture(texture)
+        self.mode = mode
+        # One compiled variant per mode: software rasterisers pay for untaken branches.
+        code = (f"#define ENV_MODE {MODES[mode]}\n#define ENV_ROOM {int(bool(room))}\n"
+                + read_shader(fragment))
         self.effect = GLSLEffect(self.actor, replacements=[
-            *_VERTEX, dict(stage="fragment", tag="//VTK::Light::Impl", code=fragment)])
+            *_VERTEX, dict(stage="fragment", tag="//VTK::Light::Impl", code=code)])
         self.set_model(np.eye(3))
         self.effect.set_uniforms(
-            envEye=(0.0, 0.0, 1.0), envView=np.eye(3), envEyeSpace=0, envMode=0, envEta=1.0,
-            envDispersion=0.0, envFresnel=0, envRoomHalf=0.0, envLight=(1.0, 1.0, 1.0),
+            envEye=(0.0, 0.0, 1.0), envView=np.eye(3), envViewRotation=np.eye(3), envEta=1.0,
+            envDispersion=0.0, envFresnel=0.0, envRoomHalf=0.0, envLight=(1.0, 1.0, 1.0),
             envAmbient=(0.2, 0.0, 0.2), envDiffuse=(1.0, 0.8, 0.0), envSpecular=(1.0, 1.0, 1.0),
             envShininess=20.0, envMapKind=0, envSky=0)
 
@@ -168,18 +175,20 @@ class MirrorActor:
                                  envNormalMatrix=np.asarray(normal_matrix, dtype=float))
 
     def set_view(self, eye: ArrayLike, view: np.ndarray, *, eye_space: bool = False) -> None:
-        """Tell the shader where the eye is and the viewing rotation (for eye space)."""
+        """Tell the shader where the eye is and the viewing rotation; with `eye_space`
+        the map is looked up with R in eye coordinates, as the lecture's code does."""
+        rotation = np.asarray(view, dtype=float)[:3, :3]
         self.effect.set_uniforms(envEye=tuple(float(v) for v in eye),
-                                 envView=np.asarray(view, dtype=float)[:3, :3],
-                                 envEyeSpace=int(bool(eye_space)))
+                                 envView=rotation if eye_space else np.eye(3),
+                                 envViewRotation=rotation)
 
     def set(self, **uniforms: Any) -> None:
         """Set fragment uniforms by their names without the ``env`` prefix:
-        ``mode="refract"``, ``eta=1/1.52``, ``fresnel=True``, ``dispersion=0.02``,
+        ``eta=1/1.52``, ``fresnel=True``, ``dispersion=0.02``,
         ``room_half=0`` (environment at infinity), ``light``, ``ambient``, ...;
         for ``envmap_map2d.frag``: ``map_kind`` (0 sphere map, 1 lat-long), ``sky``.
         """
-        names = {"mode": "envMode", "eta": "envEta", "dispersion": "envDispersion",
+        names = {"eta": "envEta", "dispersion": "envDispersion",
                  "fresnel": "envFresnel", "room_half": "envRoomHalf", "light": "envLight",
                  "ambient": "envAmbient", "diffuse": "envDiffuse", "specular": "envSpecular",
                  "shininess": "envShininess", "map_kind": "envMapKind", "sky": "envSky"}
@@ -187,10 +196,10 @@ class MirrorActor:
         for key, value in uniforms.items():
             if key not in names:
                 raise TypeError(f"unknown mirror setting {key!r}; known: {', '.join(names)}")
-            if key == "mode":
-                value = MODES[value] if isinstance(value, str) else int(value)
-            elif key in ("fresnel", "sky", "map_kind"):
-                value = int(bool(value))
+            if key == "fresnel":
+                value = float(bool(value))
+            elif key in ("sky", "map_kind"):
+                value = int(value)
             elif isinstance(value, (int, np.integer)) and not isinstance(value, bool):
                 value = float(value)
             values[names[key]] = value
@@ -198,7 +207,7 @@ class MirrorActor:
 
 
 def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
-               fragment: str = "envmap_skybox.frag") -> MirrorActor:
+               fragment: str = "envmap_skybox.frag", room: bool = False) -> MirrorActor:
     """A sphere of `radius` around the origin showing the cube map along each view ray.
 
     The eye must stay inside it; call ``skybox.set_view(eye, view)`` with the camera.
@@ -208,6 +217,6 @@ def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
     import pyvista as pv
 
     sphere = pv.Sphere(radius=radius, theta_resolution=24, phi_resolution=24)
-    sky = MirrorActor(plotter, sphere, texture, fragment=fragment)
+    sky = MirrorActor(plotter, sphere, texture, fragment=fragment, room=room)
     sky.actor.pickable = False
     return sky

@@ -1,4 +1,4 @@
-//VTK::Light::Impl
+// labkit: replaces VTK's lighting code (//VTK Light Impl) with its own
   // labkit envmap: 2-D environment maps in actortexture (a sampler2D).
   // envMapKind 0: OpenGL's sphere map (GL_SPHERE_MAP), looked up with R in eye space;
   // envMapKind 1: a latitude-longitude (Blinn-Newell) map, with R in world space.
@@ -9,8 +9,8 @@
   vec2 envST;
   if (envMapKind == 0) {
     // GL_SPHERE_MAP: u is the unit vector from the eye, n the normal, both in eye space.
-    vec3 envU = normalize(envView * envI);
-    vec3 envNE = normalize(envView * envN);
+    vec3 envU = normalize(envViewRotation * envI);
+    vec3 envNE = normalize(envViewRotation * envN);
     vec3 envRE = envSky == 1 ? envU : reflect(envU, envNE);
     float envM = 2.0 * sqrt(envRE.x * envRE.x + envRE.y * envRE.y
                             + (envRE.z + 1.0) * (envRE.z + 1.0));

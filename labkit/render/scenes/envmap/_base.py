@@ -58,6 +58,7 @@ class MirrorScene(Scene):
     ortho: float | None = 2.0
     view_angle = 40.0
     skybox = False
+    mirror_mode = "reflect"  # or "refract", "phong": compiled into the mirror's shader
     lighting = "light kit"  # the shaders read normalMC, which exists only with lights
 
     def controls(self) -> list[Control]:
@@ -79,9 +80,10 @@ class MirrorScene(Scene):
                           for name in ENVIRONMENTS}
         self._environment = "six colours"
         texture = self._textures[self._environment]
-        self.sky = envmap_gl.add_skybox(plotter, texture) if self.skybox else None
         self.mirror = envmap_gl.MirrorActor(plotter, envmap_gl.polydata(*self.geometry()),
-                                            texture)
+                                            texture, mode=self.mirror_mode)
+        # The sky after the mirror, so the depth test spares the pixels the mirror covers.
+        self.sky = envmap_gl.add_skybox(plotter, texture) if self.skybox else None
         self.extra_build(plotter)
         self.look(self.eye)
 

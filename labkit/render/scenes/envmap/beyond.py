@@ -77,6 +77,8 @@ class RefractionSphere(MirrorSphere):
     ``dispersion`` (relative spread of η over the channels), ``azimuth``, ``elevation``.
     """
 
+    mirror_mode = "refract"
+
     def controls(self) -> list[Control]:
         return [
             Slider("eta", 0.5, 1.0, round(1 / 1.52, 3), step=0.001,
@@ -85,9 +87,6 @@ class RefractionSphere(MirrorSphere):
             Slider("dispersion", 0.0, 0.05, 0.0, step=0.001, description="dispersion"),
             *_orbit_controls(), Dropdown("environment", ENVIRONMENTS, "room", "environment"),
         ]
-
-    def extra_build(self, plotter: Any) -> None:
-        self.mirror.set(mode="refract")
 
     def update(self, *, eta: float, fresnel: bool, dispersion: float, **params: Any) -> None:
         super().update(**params)
@@ -206,10 +205,10 @@ class NearbyRoom(MirrorScene):
         self._plotter = plotter
         texture = envmap_gl.cube_texture(environment_faces("room"))
         self.sky = envmap_gl.MirrorActor(plotter, envmap_gl.polydata(
-            *envmap.unit_cube(self.room_half)), texture, fragment="envmap_skybox.frag")
-        self.sky.set(room_half=self.room_half)
+            *envmap.unit_cube(self.room_half)), texture, fragment="envmap_skybox.frag",
+            room=True)
         self.mirror = envmap_gl.MirrorActor(plotter, envmap_gl.polydata(*self.geometry()),
-                                            texture)
+                                            texture, room=True)
         self.eye = (0.0, 0.2, 1.8)
         self.look(self.eye, target=self.centre)
 

@@ -144,15 +144,12 @@ class ReflectingSphere(ReflectingCube):
     """
 
     mesh = "sphere"
+    mirror_mode = "phong"
 
     def controls(self) -> list[Control]:
         return [*super().controls()[:2],
                 Slider("shininess", 1, 200, 20, step=1, description="shininess"),
                 *super().controls()[2:]]
-
-    def extra_build(self, plotter: Any) -> None:
-        super().extra_build(plotter)
-        self.mirror.set(mode="phong")
 
     def update(self, *, shininess: float, **params: Any) -> None:
         super().update(**params)
