@@ -216,3 +216,26 @@ def test_read_shader_names_what_exists() -> None:
 
     with pytest.raises(FileNotFoundError, match=r"no shader 'nope\.frag'"):
         read_shader("nope.frag")
+
+
+def _edge_levels(anti_aliasing) -> tuple[int, float]:
+    import pyvista as pv
+
+    plotter = labkit.render.make_plotter((96, 96), anti_aliasing=anti_aliasing)
+    try:
+        plotter.add_mesh(pv.Plane(i_size=1, j_size=1, direction=(0.3, 0.2, 1)), color="black",
+                         lighting=False)
+        plotter.camera_position = [(0, 0, 3), (0, 0, 0), (0, 1, 0)]
+        image = labkit.render.grab(plotter)
+        return len(np.unique(image[..., 0])), float(image.mean())
+    finally:
+        plotter.close()
+
+
+@pytest.mark.parametrize(("anti_aliasing", "at_least"), [("msaa", 5), ("ssaa", 5), ("fxaa", 5)])
+def test_anti_aliasing_softens_edges_when_asked(anti_aliasing: str, at_least: int) -> None:
+    levels, mean = _edge_levels(anti_aliasing)
+    plain_levels, plain_mean = _edge_levels(False)
+    assert plain_levels == 2  # black and white only: aliased
+    assert levels >= at_least, f"{anti_aliasing}: only {levels} grey levels on the edge"
+    assert abs(mean - plain_mean) < 5  # the same picture, not a blank one

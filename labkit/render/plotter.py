@@ -14,6 +14,7 @@ from labkit.render._vtklog import drain, errors
 __all__ = ["course_theme", "grab", "make_plotter"]
 
 _ANTI_ALIASING = (False, "msaa", "ssaa", "fxaa")
+_MSAA_SAMPLES = 4
 
 
 def course_theme() -> Any:
@@ -43,7 +44,7 @@ def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white
     background : color, default: "white"
     anti_aliasing : {False, "msaa", "ssaa", "fxaa"}, default: False
         Off unless asked: multisampling breaks depth peeling (see DESIGN.md) and costs
-        three times the frame time in software.
+        three times the frame time in software. "msaa" is 4 samples a pixel.
     lighting : {"light kit", "three lights", None}, default: "light kit"
         ``None`` leaves the scene unlit (then VTK's shaders lack ``normalMC``).
 
@@ -62,14 +63,19 @@ def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white
     configure()
     import pyvista as pv
 
-    theme = course_theme()
-    if anti_aliasing == "msaa":
-        theme.multi_samples = 8
-    plotter = pv.Plotter(off_screen=True, window_size=[width, height], theme=theme,
+    plotter = pv.Plotter(off_screen=True, window_size=[width, height], theme=course_theme(),
                          lighting=lighting)
     plotter.set_background(background)
-    if anti_aliasing in ("ssaa", "fxaa"):
-        plotter.enable_anti_aliasing(anti_aliasing)
+    # Multisampling asked for when the window is made leaves OSMesa's window blank, and
+    # the window silently keeps 0 samples; set after its first frame it works (Mesa caps
+    # it at 4), so grab() sets it then.
+    plotter._labkit_multi_samples = _MSAA_SAMPLES if anti_aliasing == "msaa" else 0
+    if anti_aliasing == "ssaa":
+        plotter.enable_anti_aliasing("ssaa")
+    elif anti_aliasing == "fxaa":
+        # PyVista's enable_anti_aliasing("fxaa") falls back to SSAA with a warning on
+        # OSMesa; the renderer's own switch works.
+        plotter.renderer.SetUseFXAA(True)
     plotter._labkit_reader = None
     return plotter
 
@@ -105,6 +111,10 @@ def grab(plotter: Any, *, alpha: bool = False, context: str = "") -> np.ndarray:
         # the scene left unset. show() would do it too, but it displays a static image
         # when it runs inside Jupyter.
         plotter._on_first_render_request()
+        samples = getattr(plotter, "_labkit_multi_samples", 0)
+        if samples:
+            plotter.render()
+            window.SetMultiSamples(samples)
     plotter.render()
     _check(context or type(plotter).__name__)
     reader = getattr(plotter, "_labkit_reader", None)
