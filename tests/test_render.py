@@ -239,3 +239,14 @@ def test_anti_aliasing_softens_edges_when_asked(anti_aliasing: str, at_least: in
     assert plain_levels == 2  # black and white only: aliased
     assert levels >= at_least, f"{anti_aliasing}: only {levels} grey levels on the edge"
     assert abs(mean - plain_mean) < 5  # the same picture, not a blank one
+
+
+def test_one_line_code_is_code_and_plain_names_are_files(plotter) -> None:
+    from labkit.render.effects import GLSLEffect
+
+    effect = GLSLEffect(_flat_square(plotter))
+    effect.replace(stage="fragment", tag="//VTK::Light::Impl",
+                   code="//VTK::Light::Impl fragOutput0 = vec4(0.0, 1.0, 0.0, 1.0);")
+    assert tuple(labkit.render.grab(plotter)[32, 32]) == (0, 255, 0)
+    with pytest.raises(FileNotFoundError, match="no shader"):
+        effect.replace(stage="fragment", tag="//VTK::Light::Impl", code="missing_name.frag")

@@ -16,6 +16,7 @@ Compile and link failures are reported by :func:`labkit.render.grab` as a
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -53,7 +54,7 @@ class GLSLEffect:
     vertex, fragment : str, optional
         Whole shaders replacing VTK's templates: a shader name under
         ``labkit/render/shaders`` (``"envmap_reflect.frag"``) or GLSL source (anything
-        containing a newline).
+        that is not a plain name).
     replacements : sequence of dict, optional
         Tag replacements, each ``dict(stage=..., tag=..., code=..., replace_first=True,
         replace_all=False)``; ``code`` may be a shader name too.
@@ -88,7 +89,11 @@ class GLSLEffect:
 
     @staticmethod
     def _source(code_or_name: str) -> str:
-        return code_or_name if "\n" in code_or_name else read_shader(code_or_name)
+        # A shader's name is a plain word like "envmap_mirror.frag"; anything else
+        # (a newline, a semicolon, a bracket) is GLSL source.
+        if re.fullmatch(r"[\w.\-]+", code_or_name):
+            return read_shader(code_or_name)
+        return code_or_name
 
     def replace(self, *, stage: str, tag: str, code: str, replace_first: bool = True,
                 replace_all: bool = False) -> GLSLEffect:
