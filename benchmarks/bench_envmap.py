@@ -1,7 +1,8 @@
 """Lecture 1's figures: live-view first frames and slider updates, GPU against numpy.
 
 For each environment-map scene: the first frame of a live view (window, shader compile,
-cube-map upload) and the median per-update time of a drag across its main slider,
+cube-map upload; VTK's own start-up, paid once per kernel, is its own row) and the
+median per-update time of a drag across its main slider,
 render plus JPEG, as a student sees it (``LiveView(threaded=False)`` so every move
 renders). Targets from the issue: first frame < 1 s, update ≤ 40 ms at 512². The
 baseline of the lecture demos is the same frame computed on the CPU by
@@ -57,11 +58,17 @@ def _notebook_seconds() -> float:
 
 
 def rows(quick: bool = False) -> list[Row]:
+    start = time.perf_counter()
+    from labkit.render.plotter import grab, make_plotter
+
+    warm = make_plotter((64, 64))  # VTK's import and first window: once per kernel
+    grab(warm)
+    warm.close()
+    startup_s = time.perf_counter() - start
+
     from labkit import envmap
     from labkit.render.scenes import envmap as scenes
     from labkit.render.scenes.envmap._base import environment_faces
-
-    import labkit.render.plotter  # noqa: F401 -- VTK's import is not a frame's cost
 
     steps = 10 if quick else 30
     angles = [float(a) for a in np.linspace(-170, 170, steps)]
@@ -79,7 +86,7 @@ def rows(quick: bool = False) -> list[Row]:
         ("dynamic cube map (6 captures a frame)", scenes.DynamicCubeMap, "orbit",
          [float(a) for a in np.linspace(0, 350, steps)]),
     ]
-    out: list[Row] = []
+    out: list[Row] = [Row("VTK start-up (import, first window; once per kernel)", startup_s)]
     cpu = {
         "reflectionMap (cube)": lambda: envmap.software_reflection(
             *envmap.unit_cube(), environment_faces("six colours"),

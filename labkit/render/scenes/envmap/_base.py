@@ -41,7 +41,7 @@ def orbit_eye(radius: float, theta: float, phi: float) -> tuple[np.ndarray, np.n
 
 def lecture_toggles() -> list[Control]:
     return [Toggle("eye_space", False, "eye space as in the lecture"),
-            Toggle("as_coded", False, "as coded in the lecture (untransposed normal matrix)")]
+            Toggle("as_coded", False, "as coded in the lecture")]
 
 
 class MirrorScene(Scene):
