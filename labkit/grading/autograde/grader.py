@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from labkit.grading.autograde._wire import Unplain
+from labkit.grading.autograde._wire import Unplain, encode
 from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
@@ -54,12 +54,23 @@ class _Graded:
     _expected: list[Any] | None = None
     _lock: threading.Lock = field(default_factory=threading.Lock)
 
+    _calls: list[bytes] | None = None
+
     @property
     def expected(self) -> list[Any]:
+        """The reference's answer to each case, computed once."""
         with self._lock:
             if self._expected is None:
                 self._expected = [expected_answer(self.exercise, c) for c in self.cases]
             return self._expected
+
+    @property
+    def calls(self) -> list[bytes]:
+        """Each case's inputs as a wire message, encoded once."""
+        with self._lock:
+            if self._calls is None:
+                self._calls = [encode([tuple(c.args), dict(c.kwargs)]) for c in self.cases]
+            return self._calls
 
 
 class Bundle:
@@ -209,7 +220,7 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
                               f"no cell defines {exercise.function}() (the solution cell "
                               f"{entry['solution_cell']!r} was deleted or renamed)")
     graded.expected  # computed here, before the clock starts  # noqa: B018
-    calls = [(c.args, dict(c.kwargs)) for c in graded.cases]
+    calls = graded.calls
     own = entry.get("limits") or {}
     limits = Limits(timeout=own.get("timeout", limits.timeout),
                     memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb)

@@ -141,12 +141,15 @@ class Worker:
         self.close()
 
     # -- one exercise ----------------------------------------------------------------
-    def run(self, source: str, function: str, calls: Iterable[tuple[Sequence, dict]],
-            limits: Limits | None = None) -> TaskResult:
+    def run(self, source: str, function: str,
+            calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits | None = None
+            ) -> TaskResult:
         """Run a cell in a fresh sandboxed child, then call `function` on each input.
 
-        Calls stop early when the first answer says the stub is still unwritten
-        (``NotImplementedError``).
+        Each call is ``(args, kwargs)``, or those already encoded with
+        :func:`~labkit.grading.autograde._wire.encode` as ``[args, kwargs]`` (the grader
+        encodes each case once for the whole class). Calls stop early when the first
+        answer says the stub is still unwritten (``NotImplementedError``).
         """
         limits = Limits() if limits is None else limits
         if self._control is None:
@@ -191,7 +194,8 @@ class Worker:
         return result
 
     def _converse(self, sock: socket.socket, pid: int, source: str, function: str,
-                  calls: Iterable[tuple[Sequence, dict]], limits: Limits, started: float
+                  calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits,
+                  started: float
                   ) -> TaskResult:
         deadline = started + limits.timeout
         result = TaskResult("ok")
@@ -211,8 +215,9 @@ class Worker:
                 why = (f"; the cell raised {result.cell_error}" if result.cell_error else "")
                 return TaskResult("missing", f"the cell does not define a function "
                                   f"{function}(){why}", cell_error=result.cell_error)
-            for args, kwargs in calls:
-                send_message(sock, encode([tuple(args), dict(kwargs)]))
+            for call in calls:
+                send_message(sock, call if isinstance(call, bytes) else encode(
+                    [tuple(call[0]), dict(call[1])]))
                 reply = decode(recv_message(sock, deadline=deadline, limit=_MAX_ANSWER))
                 if _end_of_run(reply, result):
                     return result
