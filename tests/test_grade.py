@@ -385,3 +385,18 @@ def test_image_answers_get_a_difference_picture(tmp_path: Path) -> None:
     assert row["status"] in ("failed", "partial"), row
     page = (tmp_path / "r" / "wrong" / "feedback.html").read_text("utf-8")
     assert "class='labkit-diff'" in page and "data:image/png;base64," in page
+
+
+def test_a_hidden_case_the_reference_cannot_answer_is_misuse(
+        graded: dict, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bundle = tmp_path / "autograder"
+    shutil.copytree(graded["autograder"], bundle)
+    manifest = json.loads((bundle / "manifest.json").read_text())
+    manifest["notebooks"][0]["exercises"][0]["hidden"]["source"] = (
+        "labkit.check('basics.lambert', lambert, hidden=True, cases=[labkit.Case(([1, 2],"
+        " [0, 0, 1]))])")
+    (bundle / "manifest.json").write_text(json.dumps(manifest))
+    code = cli_main(["grade", str(bundle), str(graded["subs"] / "correct.ipynb"), "--out",
+                     str(tmp_path / "r")])
+    assert code == 2
+    assert "basics.lambert, hidden case 1: the reference fails" in capsys.readouterr().err

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from labkit.grading.autograde._wire import Unplain, encode
+from labkit.grading.autograde._wire import Unplain, decode, encode
 from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
@@ -73,6 +73,23 @@ class _Graded:
             return self._calls
 
 
+def _prepare(graded: _Graded) -> None:
+    """Compute the expected answers and encode the inputs now: a case the reference
+    cannot answer, or whose inputs are not plain data, is the instructor's to fix."""
+    for index, case in enumerate(graded.cases):
+        where = f"{graded.exercise.id}, {case.label(index)}"
+        try:
+            expected_answer(graded.exercise, case)
+        except Exception as exc:
+            raise BundleError(f"{where}: the reference fails on this case ({type(exc).__name__}:"
+                              f" {exc})") from None
+        if _has_unplain(decode(encode([tuple(case.args), dict(case.kwargs)]))):
+            raise BundleError(f"{where}: the inputs must be numbers, strings, lists, tuples, "
+                              "dicts or numeric arrays")
+    graded.expected  # noqa: B018  (computed once, here)
+    graded.calls  # noqa: B018
+
+
 class Bundle:
     """The autograder folder: manifest, exercises and their hidden cases.
 
@@ -115,9 +132,10 @@ class Bundle:
                                                     entry["function"]) if hidden else ()
                 hidden_cases = tuple(Case(c.args, c.kwargs, f"hidden case {i + 1}", "",
                                           c.raises, True) for i, c in enumerate(hidden_cases))
-                self.exercises[entry["id"]] = _Graded(entry, exercise,
-                                                      exercise.cases + hidden_cases,
-                                                      len(hidden_cases))
+                graded = _Graded(entry, exercise, exercise.cases + hidden_cases,
+                                 len(hidden_cases))
+                _prepare(graded)
+                self.exercises[entry["id"]] = graded
 
     def max_points(self, notebook: Mapping[str, Any] | None = None) -> float:
         """Full marks of a notebook (or of the only notebook; 0 when ambiguous)."""
@@ -168,7 +186,7 @@ def _has_unplain(value: Any) -> str | None:
             if found:
                 return found
     if isinstance(value, dict):
-        return "dict"
+        return next((found for found in map(_has_unplain, value.values()) if found), None)
     return None
 
 
