@@ -9,7 +9,9 @@ grader sees a type name, never an object whose methods could lie about its value
 from __future__ import annotations
 
 import base64
+import binascii
 import json
+import math
 import socket
 import struct
 import time
@@ -102,7 +104,7 @@ def _from_tree(tree: Any, depth: int) -> Any:
                     not all(isinstance(n, int) and n >= 0 for n in shape):
                 raise WireError(f"bad array header {dtype!r} {shape!r}")
             raw = base64.b64decode(data, validate=True)
-            if len(raw) != int(np.prod(shape, dtype=np.int64)) * np.dtype(dtype).itemsize:
+            if len(raw) != math.prod(shape) * np.dtype(dtype).itemsize:  # exact, no overflow
                 raise WireError("array data does not match its shape")
             return np.frombuffer(raw, dtype=dtype).reshape(shape).astype(
                 np.dtype(dtype).newbyteorder("="))
@@ -115,7 +117,12 @@ def decode(data: bytes) -> Any:
         tree = json.loads(data)
     except (ValueError, RecursionError) as exc:
         raise WireError(f"message is not JSON: {exc}") from None
-    return _from_tree(tree, 0)
+    try:
+        return _from_tree(tree, 0)
+    except WireError:
+        raise
+    except (ValueError, TypeError, binascii.Error) as exc:
+        raise WireError(f"malformed message: {exc}") from None
 
 
 def send_message(sock: socket.socket, payload: bytes, fds: list[int] | None = None) -> None:
