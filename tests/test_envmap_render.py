@@ -248,3 +248,18 @@ def test_gallery_figures_render():
             "envmap_dynamic_cubemap.png", "envmap_cross.png"} <= found
     image = figures()["envmap_reflection_frame0.png"].make()
     assert np.all(image[256, 256] == YELLOW)
+
+
+def test_live_view_nudge_buttons():
+    from labkit.widgets import LiveView
+
+    view = LiveView(ReflectingCube(), threaded=False)
+    try:
+        buttons = {b.description: b for b in view.widget.children[-2].children}
+        before = view.frame()
+        buttons["θ +5°"].click()
+        buttons["φ −5°"].click()
+        assert view.scene._offsets == {"θ": 5.0, "φ": -5.0}
+        assert not np.array_equal(before, view.frame())
+    finally:
+        view.close()
