@@ -80,7 +80,7 @@ def rows(quick: bool = False) -> list[Row]:
                    target=UPDATE_TARGET_S))
 
     first_s, update_s, _ = _drag(scenes.OrangeScene(), "theta", thetas)
-    out.append(Row("orange: live view first frame (1024×512, maps cached)", first_s))
+    out.append(Row("orange: first frame (1024×512, dimple maps included)", first_s))
     out.append(Row("orange: θ slider update at 1024×512 (median)", update_s))
 
     first_s, update_s, _ = _drag(scenes.VertexFragmentScene(), "theta", thetas, cells=256)
