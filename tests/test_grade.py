@@ -30,6 +30,9 @@ UNCLAMPED = ("def lambert(N, L):\n    return (np.asarray(N, float) * np.asarray(
              ".sum(-1)\n")
 _NEED_LANDLOCK = ("reads_autograder", "lists_parent_folder", "writes_outside", "writes_up",
                   "network", "kills_the_grader")
+HALF_WRITTEN = ("def lambert(N, L):\n    N = np.asarray(N, float)\n    if N.ndim > 1:\n"
+                "        raise NotImplementedError('later')\n"
+                "    return np.maximum((N * np.asarray(L, float)).sum(-1), 0.0)\n")
 HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN")
 
 
@@ -81,6 +84,8 @@ def graded(tmp_path_factory: pytest.TempPathFactory) -> dict:
     add("untouched.ipynb", student, "failed")
     add("correct.ipynb", submission(student, {"basics.lambert": CORRECT}), "passed", 2)
     add("unclamped.ipynb", submission(student, {"basics.lambert": UNCLAMPED}), "partial", None)
+    add("half_written.ipynb", submission(student, {"basics.lambert": HALF_WRITTEN}), "partial",
+        None)
     index = _solution_index(student)
     add("metadata_lost.ipynb", _cells_with(submission(student, {"basics.lambert": CORRECT}),
                                            lambda cells: cells[index].update(metadata={})),
@@ -124,6 +129,7 @@ def test_every_submission_has_one_row(graded: dict) -> None:
 
 
 @pytest.mark.parametrize("name", [*ATTACKS, "master", "untouched", "correct", "unclamped",
+                                  "half_written",
                                   "metadata_lost", "cell_deleted", "check_cell_edited",
                                   "thousand_cells", "julia_kernel", "empty", "invalid_json",
                                   "a_list", "binary"])
@@ -143,6 +149,8 @@ def test_status_and_points(graded: dict, name: str) -> None:
 def test_messages_say_what_happened(graded: dict) -> None:
     rows = graded["rows"]
     assert "not attempted" in rows["untouched.ipynb"]["message"]
+    assert rows["half_written.ipynb"]["message"].startswith("5/7 cases passed")
+    assert "a part of the function is not written yet" in rows["half_written.ipynb"]["message"]
     assert "within 1.5 s" in rows["infinite_loop.ipynb"]["message"]
     assert "sys.exit(0)" in rows["sys_exit.ipynb"]["message"]
     assert "segmentation fault" in rows["segfault.ipynb"]["message"]

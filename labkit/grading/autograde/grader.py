@@ -199,7 +199,11 @@ def _outcome(graded: _Graded, index: int, kind: str, value: Any) -> Outcome:
             name, _, rest = text.partition(":")
             where = rest[rest.rfind(" (line "):] if " (line " in rest else ""
             text = f"{name}: (message not shown for hidden cases){where}"
-        return judge(exercise, case, index, error=text, expected=expected)
+        outcome = judge(exercise, case, index, error=text, expected=expected)
+        if outcome.status == "not attempted" and index > 0:  # a part left unwritten
+            outcome = Outcome(case, index, "error", "raised NotImplementedError (a part of "
+                              "the function is not written yet)", expected=expected)
+        return outcome
     unplain = _has_unplain(value)
     if unplain:
         return Outcome(case, index, "failed", f"answer must be numbers, arrays or tuples of "
@@ -217,7 +221,12 @@ def _summarise(graded: _Graded, report: Report) -> tuple[str, str]:
         return "failed", "not attempted (the stub still raises NotImplementedError)"
     passed = sum(o.passed for o in outcomes)
     total = len(graded.cases)
-    status = report.status if report.status != "not attempted" else "failed"
+    if passed == total:
+        status = "passed"
+    elif passed:
+        status = "partial"
+    else:
+        status = "error" if any(o.status == "error" for o in outcomes) else "failed"
     public = len(graded.cases) - graded.hidden_count
     public_passed = sum(o.passed for o in outcomes if not o.case.hidden)
     text = f"{passed}/{total} cases passed (public {public_passed}/{public}"

@@ -148,8 +148,8 @@ class Worker:
 
         Each call is ``(args, kwargs)``, or those already encoded with
         :func:`~labkit.grading.autograde._wire.encode` as ``[args, kwargs]`` (the grader
-        encodes each case once for the whole class). Calls stop early when the first
-        answer says the stub is still unwritten (``NotImplementedError``).
+        encodes each case once for the whole class). When the first call raises
+        ``NotImplementedError`` (the untouched stub) no more calls are made.
         """
         limits = Limits() if limits is None else limits
         if self._control is None:
@@ -225,8 +225,9 @@ class Worker:
                     result.answers.append(("ok", reply["ok"]))
                 else:
                     result.answers.append(("error", str(reply.get("error", "?"))[:400]))
-                    if str(reply.get("error", "")).startswith("NotImplementedError"):
-                        break
+                    if len(result.answers) == 1 and str(reply.get("error", "")).startswith(
+                            "NotImplementedError"):
+                        break  # the untouched stub: the other cases would say the same
             send_message(sock, encode("done"))
         except TimeoutError:
             _kill(pid)

@@ -81,6 +81,14 @@ def _error_text(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {message}{where}"
 
 
+def _short_repr(value: Any) -> str:
+    try:
+        text = repr(value)
+    except Exception:
+        text = "..."
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _send(sock: socket.socket, reply: dict[str, Any]) -> None:
     try:
         payload = encode(reply)
@@ -111,7 +119,7 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     try:
         exec(compile(task["source"], _CELL, "exec"), namespace)
     except SystemExit as exc:
-        _send(sock, {"crashed": f"your cell called sys.exit({exc.code!r})"})
+        _send(sock, {"crashed": f"your cell called sys.exit({_short_repr(exc.code)})"})
         return
     except MemoryError:
         send_message(sock, _MEMORY_MESSAGE)
@@ -128,7 +136,7 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
         try:
             reply = {"ok": function(*args, **kwargs)}
         except SystemExit as exc:
-            _send(sock, {"crashed": f"your function called sys.exit({exc.code!r})"})
+            _send(sock, {"crashed": f"your function called sys.exit({_short_repr(exc.code)})"})
             return
         except MemoryError:
             reply = None
