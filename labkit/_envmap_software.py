@@ -210,7 +210,7 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
                         filter: str = "nearest",
                         reflect: Callable[[NDArray, NDArray], NDArray] | None = None,
                         sample: Callable[..., NDArray] | None = None,
-                        bounces: int = 1) -> NDArray[np.uint8]:
+                        bounces: int = 1, tint: ArrayLike | None = None) -> NDArray[np.uint8]:
     """Render a mirror-finished mesh reflecting the cube map `faces`, in numpy.
 
     Parameters
@@ -247,6 +247,9 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
         1 is environment mapping. More follows each reflected ray to the mesh again (a
         small ray tracer, brute force over the triangles: keep meshes small), which is
         what a concave mirror really shows.
+    tint : 3-vector, optional
+        The mirror's colour in [0, 1] (real mirrors reflect about 90%), applied once per
+        reflection.
 
     Returns
     -------
@@ -320,15 +323,21 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
         normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
         camera = np.asarray(eye, dtype=float)
         R = np.asarray((reflect or _reflect)(position - camera, normal), dtype=float)
+        reflections = np.ones(len(R))
         for _ in range(int(bounces) - 1):
             position, normal, again = _next_hit(position, R, world, world_normals, triangles)
             if not again.any():
                 break
             R[again] = (reflect or _reflect)(R[again], normal[again])
+            reflections += again
         if space == "eye":
             R = R @ view[:3, :3].T
         colours = (sample(cube, R) if sample is not None else _sample(cube, R, filter=filter))
-        image[covered] = np.asarray(colours, dtype=float)[..., :3]
+        colours = np.asarray(colours, dtype=float)[..., :3]
+        if tint is not None:
+            tint = as_finite_array("tint", tint)
+            colours = colours * tint[:3] ** reflections[:, None]
+        image[covered] = colours
     return np.clip(np.rint(image), 0, 255).astype(np.uint8)
 
 

@@ -157,7 +157,7 @@ class MirrorActor:
             envEye=(0.0, 0.0, 1.0), envView=np.eye(3), envViewRotation=np.eye(3), envEta=1.0,
             envDispersion=0.0, envFresnel=0.0, envRoomHalf=0.0, envLight=(1.0, 1.0, 1.0),
             envAmbient=(0.2, 0.0, 0.2), envDiffuse=(1.0, 0.8, 0.0), envSpecular=(1.0, 1.0, 1.0),
-            envShininess=20.0, envMapKind=0, envSky=0)
+            envShininess=20.0, envMapKind=0, envSky=0, envTint=(1.0, 1.0, 1.0))
 
     def set_texture(self, texture: Any) -> None:
         self.actor.SetTexture(texture)
@@ -191,7 +191,8 @@ class MirrorActor:
         names = {"eta": "envEta", "dispersion": "envDispersion",
                  "fresnel": "envFresnel", "room_half": "envRoomHalf", "light": "envLight",
                  "ambient": "envAmbient", "diffuse": "envDiffuse", "specular": "envSpecular",
-                 "shininess": "envShininess", "map_kind": "envMapKind", "sky": "envSky"}
+                 "shininess": "envShininess", "map_kind": "envMapKind", "sky": "envSky",
+                 "tint": "envTint"}
         values = {}
         for key, value in uniforms.items():
             if key not in names:

@@ -4,7 +4,7 @@
 // a software rasteriser never pays for the branches it does not take.
 // Uniforms (declared by VTK): envEye, envView (identity unless R is looked up in eye
 // space), envEta, envDispersion, envFresnel (0 or 1), envRoomHalf, envLight, envAmbient,
-// envDiffuse, envSpecular, envShininess.
+// envDiffuse, envSpecular, envShininess, envTint (a mirror's colour; white reflects all).
   vec3 envN = normalize(envNormal);
   // As in the lecture: the incident vector runs from the eye point to the surface.
   vec3 envI = envPosition - envEye;
@@ -40,4 +40,4 @@
   float envKs = envKd > 0.0 ? pow(max(dot(envN, envH), 0.0), envShininess) : 0.0;
   envColour = (envAmbient + envKd * envDiffuse + envKs * envSpecular) * envColour;
 #endif
-  fragOutput0 = vec4(clamp(envColour, 0.0, 1.0), 1.0);
+  fragOutput0 = vec4(clamp(envColour * envTint, 0.0, 1.0), 1.0);

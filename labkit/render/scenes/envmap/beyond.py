@@ -252,12 +252,16 @@ class ConcaveMirror(MirrorScene):
     skybox = True
     eye = (2.2, 2.0, 2.6)
     target = (0.3, 0.3, 0.3)
+    tint = (0.75, 0.78, 0.85)  # slightly dark, bluish silver, so the mirrors stand out
 
     def controls(self) -> list[Control]:
         return [Dropdown("environment", ENVIRONMENTS, "room", "environment")]
 
     def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return corner_reflector()
+
+    def extra_build(self, plotter: Any) -> None:
+        self.mirror.set(tint=self.tint)
 
     def update(self, *, environment: str, **_: Any) -> None:
         self.set_environment(environment)
@@ -268,4 +272,4 @@ class ConcaveMirror(MirrorScene):
         return envmap.software_reflection(
             *self.geometry(), environment_faces(p["environment"]), eye=self.eye,
             target=self.target, ortho=None, view_angle=self.view_angle, size=self.size,
-            background="skybox", bounces=bounces)
+            background="skybox", bounces=bounces, tint=self.tint)
