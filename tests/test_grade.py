@@ -408,3 +408,15 @@ def test_a_hidden_case_the_reference_cannot_answer_is_misuse(
                      str(tmp_path / "r")])
     assert code == 2
     assert "basics.lambert, hidden case 1: the reference fails" in capsys.readouterr().err
+
+
+def test_another_file_with_the_same_name_later_keeps_both(graded: dict, tmp_path: Path) -> None:
+    for who, source in (("alice", "correct.ipynb"), ("bob", "untouched.ipynb")):
+        (tmp_path / who).mkdir()
+        shutil.copy(graded["subs"] / source, tmp_path / who / "hw.ipynb")
+    out = tmp_path / "results"
+    grade(graded["autograder"], [tmp_path / "alice"], out, limits=LIMITS, progress=False)
+    grade(graded["autograder"], [tmp_path / "bob"], out, limits=LIMITS, progress=False)
+    folders = sorted(p.name for p in out.iterdir() if p.is_dir())
+    assert folders[0] == "hw" and folders[1].startswith("hw-") and len(folders) == 2
+    assert sorted(r["status"] for r in _csv(out / "grades.csv")) == ["failed", "passed"]

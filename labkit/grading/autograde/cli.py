@@ -83,6 +83,17 @@ def _names(paths: Sequence[Path]) -> list[tuple[str, str]]:
     return result
 
 
+def _own_folder(results: Path, folder: str, path: Path) -> str:
+    """`folder`, unless an earlier run put another file's results there."""
+    try:
+        record = json.loads((results / folder / "grade.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return folder
+    if isinstance(record, dict) and record.get("path") not in (None, str(path)):
+        return f"{folder}-{hashlib.sha1(str(path).encode()).hexdigest()[:8]}"
+    return folder
+
+
 def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | Path, *,
           jobs: int = 1, limits: Limits | None = None, force: bool = False,
           progress: bool = True, stream: Any = None) -> dict[str, Any]:
@@ -108,7 +119,9 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             records[existing.parent.name] = record
     todo = []
     skipped = 0
-    for path, (name, folder) in zip(paths, _names(paths), strict=True):
+    plan = [(path, name, _own_folder(results, folder, path))
+            for path, (name, folder) in zip(paths, _names(paths), strict=True)]
+    for path, name, folder in plan:
         print_ = fingerprint(path, bundle.sha256)
         if not force and done_rows(results / folder, print_) is not None:
             skipped += 1
@@ -173,8 +186,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
         write_grades_csv(results, list(records.values()))
     bar.finish()
     stats["seconds"] = time.monotonic() - started
-    stats["records"] = [records[f] for _, (_, f) in zip(paths, _names(paths), strict=True)
-                        if f in records]
+    stats["records"] = [records[folder] for _, _, folder in plan if folder in records]
     stats["workers"] = len(workers)
     stats["sandbox"] = _sandbox_layers(workers)
     stats["warnings"] = _warnings(bundle.folder, stats["sandbox"])
