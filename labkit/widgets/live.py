@@ -206,7 +206,11 @@ class LiveView:
                 self.status.value = ""
 
     def set(self, **values: Any) -> None:
-        """Move controls as a student would (names as in the scene's controls)."""
+        """Move controls as a student would (names as in the scene's controls).
+
+        As in the browser, setting a control to the value it already has is no change:
+        nothing renders, and `renders` and `last_render_s` stay as they were.
+        """
         for name, value in values.items():
             if name in self.controls:
                 self.controls[name].value = value
