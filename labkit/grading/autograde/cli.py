@@ -226,8 +226,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="labkit grade",
         description="Grade student notebooks against what 'labkit assign' wrote to "
-                    "OUT/autograder. Each exercise runs in its own sandboxed process.")
-    parser.add_argument("autograder", metavar="AUTOGRADER_DIR")
+                    "OUT/autograder. Each exercise runs in its own sandboxed process.",
+        epilog="Writes RESULTS/grades.csv and, per submission, RESULTS/<name>/results.json "
+               "(Gradescope) and feedback.html. A rerun skips what is already graded. Exit "
+               "status 0 whenever grading ran, 2 for misuse.")
+    parser.add_argument("autograder", metavar="AUTOGRADER_DIR",
+                        help="the folder 'labkit assign' wrote as OUT/autograder")
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
                         help="student .ipynb files, folders of them, or glob patterns")
     parser.add_argument("--out", required=True, metavar="RESULTS", help="results folder")

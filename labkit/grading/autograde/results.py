@@ -71,7 +71,7 @@ def fingerprint(submission: Path, bundle_sha256: str) -> str:
 
 
 def _format_points(value: float) -> str:
-    return f"{value:.4g}"
+    return f"{value:.6g}"
 
 
 def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
