@@ -111,7 +111,7 @@ def _fmt(value: float | None, unit: str) -> str:
     return f"{value:.3g} {unit}".rstrip()
 
 
-_COLUMNS = (("figure", 58, "<"), ("measured", 11, ">"), ("baseline", 26, ">"),
+_COLUMNS = (("figure", 66, "<"), ("measured", 11, ">"), ("baseline", 30, ">"),
             ("× base", 7, ">"), ("target", 11, ">"), ("ratio", 6, ">"), ("verdict", 0, "<"))
 
 

@@ -23,17 +23,19 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).with_name("browser")))
-import harness
+import e2e_servers as servers
+from e2e_lab import LabPage
+from e2e_views import live_view, slider_changes_picture
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
-NOTEBOOKS = harness.REPO / "notebooks"
+NOTEBOOKS = servers.REPO / "notebooks"
 SLIDER_LATENCY_S = 2.0
 
 
 @pytest.fixture(scope="module")
 def chromium_path() -> str:
-    path, reason = harness.chromium_path()
+    path, reason = servers.chromium_path()
     if path is None:
         if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
             pytest.fail(f"CI needs a browser for the browser tests: {reason}")
@@ -45,24 +47,24 @@ def chromium_path() -> str:
 def student(chromium_path: str, tmp_path_factory: pytest.TempPathFactory
             ) -> tuple[Path, str]:
     """The student copies of notebooks/ and how they were made (after the browser check)."""
-    return harness.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
+    return servers.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
 
 
 @pytest.fixture(scope="module")
 def lab(chromium_path: str, student: tuple[Path, str],
         tmp_path_factory: pytest.TempPathFactory):
-    with harness.jupyter_lab(student[0], tmp_path_factory.mktemp("lab")) as server:
+    with servers.jupyter_lab(student[0], tmp_path_factory.mktemp("lab")) as server:
         yield server
 
 
 @pytest.fixture(scope="module")
 def browser(chromium_path: str):
-    with harness.chromium(chromium_path, harness.ARTIFACTS) as context:
+    with servers.chromium(chromium_path, servers.ARTIFACTS) as context:
         yield context
 
 
 def _artifacts(name: str) -> Path:
-    folder = harness.ARTIFACTS / name
+    folder = servers.ARTIFACTS / name
     folder.mkdir(parents=True, exist_ok=True)
     return folder
 
@@ -76,13 +78,13 @@ def _wrong(source: str, body: str) -> str:
     return source[: stub.start()] + lines + source[stub.end():]
 
 
-def drive_notebook(lab: harness.Server, browser, name: str, *, slider: str, to: float,
+def drive_notebook(lab: servers.Server, browser, name: str, *, slider: str, to: float,
                    exercise: str, wrong_body: str, artifacts: Path) -> dict:
     """The whole student session on notebook `name`; returns the timings measured."""
     timings: dict[str, float | str] = {}
     page = browser.new_page()
     try:
-        nb = harness.LabPage(page, lab, name)
+        nb = LabPage(page, lab, name)
         timings["open_s"] = nb.open()
         start = time.perf_counter()
         cells = nb.run_all()
@@ -92,21 +94,21 @@ def drive_notebook(lab: harness.Server, browser, name: str, *, slider: str, to: 
         # The live view; a notebook that closes its views at the end gets the first view
         # cell run again, as a student scrolling back up would.
         try:
-            view = harness.live_view(page, slider, timeout=5)
+            view = live_view(page, slider, timeout=5)
         except Exception:
             makers = [c for c in cells if c["type"] == "code" and "LiveView(" in c["source"]]
             assert makers, f"{name} has no cell that makes a LiveView"
             for cell in makers:
                 nb.run_cell(cell["index"])
                 try:
-                    view = harness.live_view(page, slider, timeout=10)
+                    view = live_view(page, slider, timeout=10)
                     timings["view_rerun_cell"] = cell["index"]
                     break
                 except Exception:
                     continue
             else:
                 raise AssertionError(f"no live view with a slider described {slider!r}")
-        figures = harness.slider_changes_picture(view, slider, to, artifacts,
+        figures = slider_changes_picture(view, slider, to, artifacts,
                                                  wait=SLIDER_LATENCY_S + 3)
         timings.update(figures)
         latency, fraction = figures["slider_to_new_pixels_s"], figures["pixels_changed"]

@@ -18,17 +18,18 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).with_name("browser")))
-import harness
+import e2e_servers as servers
+from e2e_views import live_view, slider_changes_picture
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
-NOTEBOOKS = harness.REPO / "notebooks"
+NOTEBOOKS = servers.REPO / "notebooks"
 SLIDER_LATENCY_S = 2.0
 
 
 @pytest.fixture(scope="module")
 def chromium_path() -> str:
-    path, reason = harness.chromium_path()
+    path, reason = servers.chromium_path()
     if path is None:
         if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
             pytest.fail(f"CI needs a browser for the browser tests: {reason}")
@@ -38,7 +39,7 @@ def chromium_path() -> str:
 
 @pytest.fixture(scope="module")
 def browser(chromium_path: str):
-    with harness.chromium(chromium_path, harness.ARTIFACTS / "voila") as context:
+    with servers.chromium(chromium_path, servers.ARTIFACTS / "voila") as context:
         yield context
 
 
@@ -65,15 +66,15 @@ def drive_app(notebook: Path, browser, home: Path, *, slider: str | None, to: fl
     """Serve `notebook` with Voilà, open it, move the slider; returns the timings."""
     artifacts.mkdir(parents=True, exist_ok=True)
     timings: dict[str, object] = {}
-    with harness.voila(notebook, home) as server:
+    with servers.voila(notebook, home) as server:
         timings["server_start_s"] = server.started_s
         page = browser.new_page()
         try:
             start = time.perf_counter()
             page.goto(server.url("/"), timeout=240_000)
-            view = harness.live_view(page, slider, timeout=240)
+            view = live_view(page, slider, timeout=240)
             timings["page_to_live_view_s"] = time.perf_counter() - start
-            figures = harness.slider_changes_picture(view, slider, to, artifacts,
+            figures = slider_changes_picture(view, slider, to, artifacts,
                                                      wait=SLIDER_LATENCY_S + 3)
             timings.update(figures)
             page.screenshot(path=str(artifacts / "page.png"), full_page=True)
@@ -98,7 +99,7 @@ def test_small_live_view_app_in_voila(browser, tmp_path, record_property):
     """The harness itself: a generated notebook's live view re-renders under Voilà."""
     timings = drive_app(_small_app(tmp_path), browser, tmp_path / "voila",
                         slider="rotation (°)", to=0.75,
-                        artifacts=harness.ARTIFACTS / "voila_small_app")
+                        artifacts=servers.ARTIFACTS / "voila_small_app")
     record_property("timings", timings)
     print(json.dumps(timings))
 
@@ -106,7 +107,7 @@ def test_small_live_view_app_in_voila(browser, tmp_path, record_property):
 @pytest.fixture(scope="module")
 def student(chromium_path: str, tmp_path_factory: pytest.TempPathFactory
             ) -> tuple[Path, str]:
-    return harness.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
+    return servers.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
 
 
 @pytest.mark.skipif(not (NOTEBOOKS / "01_environment_maps.ipynb").exists(),
@@ -117,6 +118,6 @@ def test_environment_maps_in_voila(browser, student, tmp_path, record_property):
     notebook = student[0] / name
     assert notebook.exists(), f"{student[1]} wrote no student copy of {name}"
     timings = drive_app(notebook, browser, tmp_path / "voila", slider=None, to=0.7,
-                        artifacts=harness.ARTIFACTS / "01_voila")
+                        artifacts=servers.ARTIFACTS / "01_voila")
     record_property("timings", timings)
     print(json.dumps(timings))

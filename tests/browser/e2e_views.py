@@ -1,0 +1,124 @@
+"""What a student sees of a live view: its picture and its sliders, read in the page.
+
+A slider is found by its description (the label ipywidgets shows), dragged with the
+mouse like a student would, and the picture's pixels are read back through a canvas so
+"it changed" means the pixels differ, not merely that a new frame arrived.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from pathlib import Path
+from typing import Any
+
+__all__ = ["drag_slider", "keep_image", "live_view", "slider_changes_picture",
+           "wait_image_change"]
+
+def _slider_label(page: Any, slider: str | None, selector: str = ".widget-slider .widget-label"
+                  ) -> Any:
+    if slider is None:
+        return page.locator(selector)
+    return page.locator(selector, has_text=re.compile("^" + re.escape(slider) + "$"))
+
+
+def live_view(page: Any, slider: str | None, *, timeout: float = 60.0) -> Any:
+    """The first ``.labkit-live-view`` with a slider described `slider` (None: any)."""
+    view = page.locator(".labkit-live-view").filter(has=_slider_label(page, slider)).first
+    view.wait_for(state="visible", timeout=timeout * 1000)
+    return view
+
+
+_IMAGE_JS = """(img, mode) => {
+  if (!img.complete || !img.naturalWidth) return null;
+  const canvas = document.createElement('canvas');
+  canvas.width = img.naturalWidth; canvas.height = img.naturalHeight;
+  const g = canvas.getContext('2d');
+  g.drawImage(img, 0, 0);
+  const data = g.getImageData(0, 0, canvas.width, canvas.height).data;
+  if (mode === 'keep') { window.__labkitBefore = data; return data.length; }
+  const before = window.__labkitBefore;
+  if (!before || before.length !== data.length) return 1.0;
+  let changed = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.abs(data[i] - before[i]) > 8 || Math.abs(data[i + 1] - before[i + 1]) > 8
+        || Math.abs(data[i + 2] - before[i + 2]) > 8) changed++;
+  }
+  return changed / (data.length / 4);
+}"""
+
+
+def keep_image(image: Any, timeout: float = 30.0) -> None:
+    """Remember the image's current pixels (waits until it has loaded)."""
+    deadline = time.monotonic() + timeout
+    while image.evaluate(_IMAGE_JS, "keep") is None:
+        if time.monotonic() > deadline:
+            raise TimeoutError("the live image never loaded")
+        time.sleep(0.05)
+
+
+def wait_image_change(image: Any, *, within: float, since: float,
+                      min_fraction: float = 0.001) -> tuple[float, float]:
+    """Poll until the image's pixels differ from :func:`keep_image`'s.
+
+    Returns ``(seconds since `since` (a perf_counter time), fraction of pixels changed)``;
+    the fraction is 0.0 if nothing changed within `within` seconds of `since`.
+    """
+    while True:
+        value = image.evaluate(_IMAGE_JS, "compare")
+        now = time.perf_counter()
+        if value is not None and value >= min_fraction:
+            return now - since, float(value)
+        if now - since > within:
+            return now - since, float(value or 0.0)
+        time.sleep(0.02)
+
+
+def drag_slider(view: Any, slider: str | None, to_fraction: float, steps: int = 1
+                ) -> tuple[str, str, float]:
+    """Drag the slider described `slider` (None: the first) to `to_fraction` of its track.
+
+    One step (the default) is one value change. Returns ``(its description, its readout
+    after the drag, the perf_counter time just before the first move of the handle)``.
+
+    """
+    box = view.locator(".widget-slider").filter(
+        has=_slider_label(view.page, slider, ".widget-label")).first
+    box.scroll_into_view_if_needed()
+    handle = box.locator(".noUi-handle").first
+    track = box.locator(".noUi-base, .noUi-target").first.bounding_box()
+    grip = handle.bounding_box()
+    assert track and grip, f"slider {slider!r} has no visible track"
+    mouse = view.page.mouse
+    x0, y = grip["x"] + grip["width"] / 2, grip["y"] + grip["height"] / 2
+    x1 = track["x"] + to_fraction * track["width"]
+    mouse.move(x0, y)
+    mouse.down()
+    moved = time.perf_counter()
+    for i in range(1, steps + 1):
+        mouse.move(x0 + (x1 - x0) * i / steps, y)
+    mouse.up()
+    return (box.locator(".widget-label").first.inner_text(),
+            box.locator(".widget-readout").first.inner_text(), moved)
+
+
+def slider_changes_picture(view: Any, slider: str | None, to_fraction: float,
+                           artifacts: Path, *, wait: float = 5.0) -> dict[str, Any]:
+    """Drag a slider of `view` and time how long its picture takes to change.
+
+    Screenshots the view before and after into `artifacts`. Returns the figures:
+    ``slider``, ``readout``, ``drag_s`` (press to release, as the page was driven),
+    ``slider_to_new_pixels_s`` (from the handle's move, so it includes the drag's own
+    round trips; about ``wait`` if nothing changed) and ``pixels_changed`` (a fraction).
+    """
+    image = view.locator("img.labkit-live-image").first
+    keep_image(image)
+    view.screenshot(path=str(artifacts / "view_before.png"))
+    pressed = time.perf_counter()
+    label, readout, moved = drag_slider(view, slider, to_fraction)
+    released = time.perf_counter()
+    latency, fraction = wait_image_change(image, within=wait, since=moved)
+    time.sleep(0.5)  # let the last frame of the drag land before the picture is kept
+    view.screenshot(path=str(artifacts / "view_after.png"))
+    return {"slider": label, "readout": readout, "drag_s": released - pressed,
+            "slider_to_new_pixels_s": latency, "pixels_changed": fraction}
