@@ -420,3 +420,15 @@ def test_another_file_with_the_same_name_later_keeps_both(graded: dict, tmp_path
     folders = sorted(p.name for p in out.iterdir() if p.is_dir())
     assert folders[0] == "hw" and folders[1].startswith("hw-") and len(folders) == 2
     assert sorted(r["status"] for r in _csv(out / "grades.csv")) == ["failed", "passed"]
+
+
+def test_grading_goes_on_without_landlock() -> None:
+    """On a kernel without Landlock the layer is reported missing and grading still works."""
+    from labkit.grading.autograde.pool import Worker
+
+    with Worker(landlock=False) as worker:
+        run = worker.run("import os\ndef f(x):\n    open('mine.txt', 'w').write('x')\n"
+                         "    return len(os.listdir('.')) + x\n", "f", [((1,), {})], LIMITS)
+    assert run.status == "ok" and run.answers == [("ok", 3)]  # mine.txt and output.txt
+    assert any(layer.startswith("no-landlock") for layer in run.sandbox)
+    assert "seccomp" in run.sandbox

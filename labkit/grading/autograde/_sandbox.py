@@ -53,12 +53,19 @@ _FS_TRUNCATE = 1 << 14
 _READ = _FS_EXECUTE | _FS_READ_FILE | _FS_READ_DIR
 
 _libc = ctypes.CDLL(None, use_errno=True)
-_libc.syscall.restype = ctypes.c_long
-_libc.prctl.restype = ctypes.c_int
+if sys.platform.startswith("linux"):
+    _libc.syscall.restype = ctypes.c_long
+    _libc.prctl.restype = ctypes.c_int
 
 
 def landlock_abi() -> int:
-    """The kernel's Landlock ABI version, 0 where Landlock is missing or disabled."""
+    """The kernel's Landlock ABI version, 0 where Landlock is missing or disabled.
+
+    ``LABKIT_GRADE_NO_LANDLOCK=1`` in the fork server's environment also gives 0 (the
+    tests use it to check that grading degrades gracefully on such kernels).
+    """
+    if os.environ.get("LABKIT_GRADE_NO_LANDLOCK") == "1":
+        return 0
     numbers = _SYS_LANDLOCK.get(os.uname().machine)
     if numbers is None:
         return 0

@@ -249,7 +249,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         stats = grade(args.autograder, args.submissions, args.out, jobs=args.jobs,
                       limits=Limits(timeout=args.timeout, memory_mb=args.memory),
                       force=args.force, progress=not args.quiet)
-    except (BundleError, UsageError) as exc:
+    except (BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -57,7 +57,7 @@ class TaskResult:
     sandbox: tuple[str, ...] = ()
 
 
-def _scrubbed_env() -> dict[str, str]:
+def _scrubbed_env(landlock: bool = True) -> dict[str, str]:
     import labkit
 
     source_root = str(Path(labkit.__file__).resolve().parents[1])
@@ -65,6 +65,8 @@ def _scrubbed_env() -> dict[str, str]:
            "PYTHONDONTWRITEBYTECODE": "1", "PYTHONHASHSEED": "0", "PYTHONPATH": source_root,
            "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
            "NUMEXPR_NUM_THREADS": "1", "VECLIB_MAXIMUM_THREADS": "1"}
+    if not landlock:
+        env["LABKIT_GRADE_NO_LANDLOCK"] = "1"
     return env
 
 
@@ -91,7 +93,11 @@ def _describe_signal(number: int, limits: Limits) -> tuple[str, str]:
 class Worker:
     """One fork server and the code to run exercises in its sandboxed children."""
 
-    def __init__(self, scratch: str | Path | None = None) -> None:
+    def __init__(self, scratch: str | Path | None = None, *, landlock: bool = True) -> None:
+        if not sys.platform.startswith("linux"):
+            raise RuntimeError("labkit grade needs Linux (a fork server and a kernel "
+                               f"sandbox); this is {sys.platform}")
+        self._landlock = landlock
         self._scratch = Path(scratch or tempfile.mkdtemp(prefix="labkit-grade-"))
         self._process: subprocess.Popen[bytes] | None = None
         self._control: socket.socket | None = None
@@ -109,7 +115,7 @@ class Worker:
         self._process = subprocess.Popen(
             [sys.executable, "-s", "-m", "labkit.grading.autograde.worker",
              str(theirs.fileno())],
-            pass_fds=(theirs.fileno(),), cwd=workdir, env=_scrubbed_env(),
+            pass_fds=(theirs.fileno(),), cwd=workdir, env=_scrubbed_env(self._landlock),
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         theirs.close()
         self._control = ours
