@@ -85,6 +85,8 @@ def rows(quick: bool = False) -> list[Row]:
         ("sphere map", scenes.SphereMapScene, "azimuth", angles),
         ("dynamic cube map (6 captures a frame)", scenes.DynamicCubeMap, "orbit",
          [float(a) for a in np.linspace(0, 350, steps)]),
+        ("dynamic cube map, viewer moves (no capture)", scenes.DynamicCubeMap, "azimuth",
+         angles),
     ]
     out: list[Row] = [Row("VTK start-up (import, first window; once per kernel)", startup_s)]
     cpu = {

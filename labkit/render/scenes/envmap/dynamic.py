@@ -113,6 +113,7 @@ class DynamicCubeMap(MirrorScene):
         self._captures: dict[int, Any] = {}
         self._make_capture = make_plotter
         self.faces: np.ndarray | None = None
+        self._captured_for: tuple | None = None
 
     def _capture_plotter(self, size: int) -> tuple[Any, Any, list[Any]]:
         from labkit.render import envmap_gl
@@ -145,16 +146,22 @@ class DynamicCubeMap(MirrorScene):
         positions = self.ball_positions(orbit)
         for ball, position in zip(self.balls, positions, strict=True):
             ball.position = tuple(position)
-        if dynamic:
+        key = (float(orbit), environment, int(map_size))
+        if dynamic and key != self._captured_for:
+            # Capture only when what the mirror sees changed, not when the viewer moved.
             plotter, sky, balls = self._capture_plotter(int(map_size))
             sky.set_texture(self._capture_textures[environment])
             for ball, position in zip(balls, positions, strict=True):
                 ball.position = tuple(position)
             self.faces = capture_cube(plotter, (0.0, 0.0, 0.0), shaded=(sky,))
-            self.mirror.set_texture(envmap_gl.cube_texture(self.faces, interpolate=True))
+            self._dynamic_texture = envmap_gl.cube_texture(self.faces, interpolate=True)
+            self._captured_for = key
+        if dynamic:
+            self.mirror.set_texture(self._dynamic_texture)
         else:
             self.faces = environment_faces(environment)
             self.mirror.set_texture(self._textures[environment])
+            self._captured_for = None
         self.look(view_eye(self.radius, azimuth, elevation))
 
     def close(self) -> None:
