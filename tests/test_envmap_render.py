@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from labkit import envmap
+from labkit.render.controls import Button
 from labkit.render.scenes.envmap import (
     ConcaveMirror,
     DynamicCubeMap,
@@ -132,12 +133,18 @@ def test_eye_space_differs_from_world_space_once_the_eye_moves():
 def test_nudge_buttons_add_five_degrees():
     with ReflectingCube(theta=30, phi=30) as nudged, ReflectingCube(theta=35, phi=25) as direct:
         nudged.render()
-        nudged.set(nudge="θ+")
+        buttons = {c.description: c for c in nudged.controls() if isinstance(c, Button)}
+        nudged.press(buttons["θ +5°"])
         nudged.render()
-        nudged.set(nudge="φ-")
+        nudged.press(buttons["φ −5°"])
         image = nudged.render()
-        assert nudged.params["nudge"] == ""
+        assert (nudged.params["theta"], nudged.params["phi"]) == (35, 25)
         assert agreement(image, direct.render()) >= 0.999
+
+
+def test_a_drag_moves_the_eye_sliders():
+    with ReflectingCube(theta=30, phi=30) as scene:
+        assert scene.orbit(-10, 4) == {"theta": 35, "phi": 32}
 
 
 def test_reflecting_sphere_is_phong_times_the_map():
@@ -259,7 +266,10 @@ def test_live_view_nudge_buttons():
         before = view.frame()
         buttons["θ +5°"].click()
         buttons["φ −5°"].click()
-        assert view.scene._offsets == {"θ": 5.0, "φ": -5.0}
+        # the sliders move with the buttons, as the lecture's angles do
+        assert view.controls["theta"].value == 35 and view.controls["phi"].value == 25
         assert not np.array_equal(before, view.frame())
+        view.orbit(-10, 0)  # a drag moves the eye too
+        assert view.controls["theta"].value == 40
     finally:
         view.close()

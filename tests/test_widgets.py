@@ -167,3 +167,35 @@ def test_two_hundred_updates_and_reopening_do_not_leak() -> None:
     grown = _rss_mb() - start
     assert grown < 50, f"memory grew by {grown:.0f} MB over 200 updates"
     assert threading.active_count() < 10
+
+
+class Aimed(Counting):
+    """Its 'level' and 'tilt' are angles a drag turns; a button nudges 'level' by 5."""
+
+    orbit_params = ("level", "tilt")
+
+    def controls(self):
+        return [*super().controls(), Slider("tilt", -80, 80, 0, step=1),
+                Button("+5", "level", lambda v: v + 5)]
+
+
+def test_a_button_can_nudge_a_slider_which_moves_with_it() -> None:
+    view = LiveView(Aimed(level=100), threaded=False)
+    try:
+        nudge = view.widget.children[-2].children[-1]
+        nudge.click()
+        assert view.controls["level"].value == 105 == view.scene.params["level"]
+        assert tuple(view.frame()[32, 32]) == (105, 105, 105)
+    finally:
+        view.close()
+
+
+def test_a_drag_moves_the_sliders_of_a_scene_that_aims_its_camera_by_them() -> None:
+    view = LiveView(Aimed(level=100), threaded=False)
+    try:
+        view.orbit(-20, 6)  # half a degree a pixel
+        assert view.controls["level"].value == 110 and view.controls["tilt"].value == 3
+        view.orbit(-10_000, -10_000)  # clipped to the sliders' ranges
+        assert view.controls["level"].value == 255 and view.controls["tilt"].value == -80
+    finally:
+        view.close()

@@ -54,11 +54,34 @@ class Dropdown:
 
 @dataclass(frozen=True)
 class Button:
-    """A push button that sets parameter `name` to `value` (or flips it, with TOGGLE)."""
+    """A push button for parameter `name`.
+
+    `value` is what a press sets; TOGGLE flips a boolean; a function maps the current
+    value to the new one (``Button("θ +5°", "theta", lambda v: v + 5)`` nudges a slider,
+    which moves with it).
+    """
 
     description: str
     name: str
     value: Any = TOGGLE
+
+    def pressed(self, current: Any) -> Any:
+        """The parameter's value after a press, given its `current` value.
+
+        Examples
+        --------
+        >>> Button("Toggle", "on").pressed(False)
+        True
+        >>> Button("+5", "theta", lambda v: v + 5).pressed(30)
+        35
+        >>> Button("Rotate X", "axis", "x").pressed("z")
+        'x'
+        """
+        if self.value is TOGGLE:
+            return not current
+        if callable(self.value):
+            return self.value(current)
+        return self.value
 
 
 @dataclass(frozen=True)

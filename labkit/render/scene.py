@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from labkit.render.controls import Button, Control
+from labkit.render.controls import Button, Control, Slider
 
 __all__ = ["Scene"]
 
@@ -36,6 +36,10 @@ class Scene:
     background: Any = "white"
     anti_aliasing: bool | str = False
     lighting: str | None = "light kit"
+    #: Parameters a mouse drag turns (horizontal, vertical), in degrees, for scenes
+    #: that place their camera from sliders (None for an axis the drag leaves alone);
+    #: None lets a drag turn the camera itself.
+    orbit_params: tuple[str | None, str | None] | None = None
 
     def __init__(self, **params: Any) -> None:
         self.plotter: Any = None
@@ -64,6 +68,35 @@ class Scene:
             raise TypeError(f"{type(self).__name__} has no parameter "
                             f"{', '.join(sorted(unknown))}; its parameters are {known}")
         self.params.update(changes)
+
+    def press(self, button: Button) -> Any:
+        """Apply a button press to the parameters; returns the parameter's new value."""
+        value = button.pressed(self.params.get(button.name))
+        self.set(**{button.name: value})
+        return value
+
+    def orbit(self, dx: float, dy: float) -> dict[str, Any] | None:
+        """A mouse drag of (dx, dy) pixels: half a degree a pixel.
+
+        With `orbit_params` it returns the changed parameters (clipped to their
+        sliders' ranges) for the view to set, so the sliders follow the drag;
+        otherwise it turns the plotter's camera and returns None.
+        """
+        if self.orbit_params is not None:
+            ranges = {c.name: (c.min, c.max) for c in self.controls() if isinstance(c, Slider)}
+            changes = {}
+            for name, delta in zip(self.orbit_params, (-0.5 * dx, 0.5 * dy), strict=True):
+                if name is None:
+                    continue
+                low, high = ranges.get(name, (-np.inf, np.inf))
+                changes[name] = type(self.params[name])(
+                    min(max(self.params[name] + delta, low), high))
+            return changes
+        camera = self.open().camera
+        camera.Azimuth(-0.5 * dx)
+        camera.Elevation(0.5 * dy)
+        camera.OrthogonalizeViewUp()
+        return None
 
     def open(self) -> Any:
         """Make the plotter and build the scene (once); return the plotter."""

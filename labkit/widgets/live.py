@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from labkit.render.controls import TOGGLE, Button, Dropdown, Play, Slider, Toggle
+from labkit.render.controls import Button, Dropdown, Play, Slider, Toggle
 from labkit.render.scene import Scene
 from labkit.widgets._encode import encode
 
@@ -119,14 +119,12 @@ class LiveView:
 
     def _press(self, control: Button) -> None:
         with self._lock:
-            current = self.scene.params.get(control.name)
-            value = (not current) if control.value is TOGGLE else control.value
+            value = self.scene.press(control)
             widget = self.controls.get(control.name)
-            if widget is not None:
+            if widget is not None and widget.value != value:
                 widget.value = value  # its observer requests the render
-                return
-            self.scene.set(**{control.name: value})
-            self._request()
+            else:
+                self._request()
 
     def _attach_orbit(self) -> Any:
         try:
@@ -151,14 +149,14 @@ class LiveView:
         return event
 
     def orbit(self, dx: float, dy: float) -> None:
-        """Turn the camera by a mouse drag of (dx, dy) pixels (0.5° a pixel)."""
+        """A mouse drag of (dx, dy) pixels: the scene turns its camera or its sliders
+        (see :meth:`labkit.render.Scene.orbit`)."""
         with self._lock:
-            plotter = self.scene.open()
-            camera = plotter.camera
-            camera.Azimuth(-0.5 * dx)
-            camera.Elevation(0.5 * dy)
-            camera.OrthogonalizeViewUp()
-            self._request()
+            changes = self.scene.orbit(dx, dy)
+            if changes:
+                self.set(**changes)
+            else:
+                self._request()
 
     # -- rendering --------------------------------------------------------------------
     def _request(self) -> None:

@@ -7,10 +7,10 @@ from typing import Any
 import numpy as np
 
 from labkit import envmap
-from labkit.render.controls import Button, Control, Dropdown, Toggle
+from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.scene import Scene
 
-__all__ = ["ENVIRONMENTS", "MirrorScene", "Nudges", "environment_faces", "lecture_toggles",
+__all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
            "orbit_eye"]
 
 #: The cube maps a scene can reflect.
@@ -126,28 +126,3 @@ class MirrorScene(Scene):
     def software(self, **params: Any) -> np.ndarray:
         """The CPU reference of the current frame (:func:`labkit.envmap.software_reflection`)."""
         raise NotImplementedError
-
-
-class Nudges:
-    """The lecture's "+5°" buttons: a Button sets a hidden ``nudge`` parameter, the scene
-    adds 5° to an offset once and clears it. Scenes using them call :meth:`declare` in
-    ``__init__`` so that ``nudge`` is a known parameter."""
-
-    @staticmethod
-    def declare(scene: Scene, params: dict[str, Any]) -> None:
-        scene.params["nudge"] = ""
-        scene.set(**params)
-
-    @staticmethod
-    def buttons(names: tuple[str, ...]) -> list[Control]:
-        out: list[Control] = []
-        for name in names:
-            out += [Button(f"{name} +5°", "nudge", f"{name}+"),
-                    Button(f"{name} −5°", "nudge", f"{name}-")]
-        return out
-
-    @staticmethod
-    def apply(scene: Scene, offsets: dict[str, float], nudge: str) -> None:
-        if nudge:
-            offsets[nudge[:-1]] += 5.0 if nudge.endswith("+") else -5.0
-            scene.params["nudge"] = ""

@@ -47,6 +47,7 @@ class MirrorSphere(MirrorScene):
     view_angle = 40.0
     skybox = True
     radius = 4.5
+    orbit_params = ("azimuth", "elevation")  # a drag on the picture moves the eye
 
     def controls(self) -> list[Control]:
         return [*_orbit_controls(), *lecture_toggles(),
@@ -187,6 +188,7 @@ class NearbyRoom(MirrorScene):
     mesh = "sphere"
     ortho = None
     view_angle = 60.0
+    orbit_params = ("azimuth", None)
     room_half = 2.0
     centre = (0.9, -0.9, -0.6)
     sphere_radius = 0.6

@@ -73,6 +73,7 @@ class DynamicCubeMap(MirrorScene):
     view_angle = 40.0
     skybox = True
     radius = 6.0
+    orbit_params = ("azimuth", "elevation")
 
     def controls(self) -> list[Control]:
         return [

@@ -11,13 +11,17 @@ from labkit.render.controls import Button, Control, Dropdown, Play, Slider, Togg
 from labkit.render.scenes.envmap._base import (
     ENVIRONMENTS,
     MirrorScene,
-    Nudges,
     environment_faces,
     lecture_toggles,
     orbit_eye,
 )
 
 __all__ = ["ReflectingCube", "ReflectingSphere", "ReflectionMap", "ReflectionMap2"]
+
+
+def _nudge(step: float) -> Any:
+    """The lecture's ±5° buttons: each press moves its slider by `step` degrees."""
+    return lambda value: value + step
 
 
 class ReflectionMap(MirrorScene):
@@ -98,10 +102,7 @@ class ReflectingCube(MirrorScene):
 
     mesh = "cube"
     radius = 3.0
-
-    def __init__(self, **params: Any) -> None:
-        super().__init__()
-        Nudges.declare(self, params)
+    orbit_params = ("theta", "phi")  # a drag on the picture moves the eye, as θ/φ do
 
     def controls(self) -> list[Control]:
         return [
@@ -109,18 +110,16 @@ class ReflectingCube(MirrorScene):
             Slider("phi", -180, 180, 30, step=1, description="φ (°)"),
             *lecture_toggles(),
             Dropdown("environment", ENVIRONMENTS, "six colours", "environment"),
-            *Nudges.buttons(("θ", "φ")),
+            *(Button(f"{symbol} {sign}5°", name, _nudge(step))
+              for symbol, name in (("θ", "theta"), ("φ", "phi"))
+              for sign, step in (("+", 5), ("−", -5))),
         ]
 
-    def extra_build(self, plotter: Any) -> None:
-        self._offsets = {"θ": 0.0, "φ": 0.0}
-
     def eye_up(self, theta: float, phi: float) -> tuple[np.ndarray, np.ndarray]:
-        return orbit_eye(self.radius, theta + self._offsets["θ"], phi + self._offsets["φ"])
+        return orbit_eye(self.radius, theta, phi)
 
     def update(self, *, theta: float, phi: float, eye_space: bool, as_coded: bool,
-               environment: str, nudge: str = "", **_: Any) -> None:
-        Nudges.apply(self, self._offsets, nudge)
+               environment: str, **_: Any) -> None:
         self.set_environment(environment)
         self.set_model(np.eye(3), as_coded=as_coded)
         eye, up = self.eye_up(theta, phi)
@@ -129,8 +128,7 @@ class ReflectingCube(MirrorScene):
 
     def software(self, **changes: Any) -> np.ndarray:
         p = {**self.params, **changes}
-        offsets = getattr(self, "_offsets", {"θ": 0.0, "φ": 0.0})
-        eye, up = orbit_eye(self.radius, p["theta"] + offsets["θ"], p["phi"] + offsets["φ"])
+        eye, up = orbit_eye(self.radius, p["theta"], p["phi"])
         return envmap.software_reflection(
             *self.geometry(), environment_faces(p["environment"]), eye=eye, up=up,
             ortho=self.ortho, size=self.size, space="eye" if p["eye_space"] else "world")
