@@ -92,7 +92,7 @@ def _set_limits(memory_mb: float, cpu_seconds: float, fsize_mb: float) -> None:
     with open("/proc/self/statm") as f:
         virtual = int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
     address_space = virtual + int(memory_mb * 2**20)
-    cpu = max(1, int(cpu_seconds + 0.999))
+    cpu = int(cpu_seconds + 0.999) + 1  # the wall-clock limit normally ends it first
     fsize = int(fsize_mb * 2**20)
     resource.setrlimit(resource.RLIMIT_AS, (address_space, address_space))
     resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))

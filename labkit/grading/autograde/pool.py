@@ -105,6 +105,7 @@ class Worker:
         self.restarts = 0
         self.peak_child_kb = 0
         self.last_sandbox: tuple[str, ...] = ()
+        self._end_pending = False
 
     # -- the fork server -------------------------------------------------------------
     def start(self) -> None:
@@ -127,6 +128,13 @@ class Worker:
 
     def close(self) -> None:
         """Stop the fork server."""
+        if self._end_pending and self._control is not None:
+            try:  # the last child's peak memory, if the server still says it
+                end = decode(recv_message(self._control, deadline=time.monotonic() + 2.0))
+                self.peak_child_kb = max(self.peak_child_kb, int(end.get("maxrss_kb", 0)))
+            except (OSError, EOFError, TimeoutError, WireError, AttributeError, ValueError):
+                pass
+        self._end_pending = False
         if self._control is not None:
             self._control.close()
             self._control = None
@@ -158,6 +166,7 @@ class Worker:
         ``NotImplementedError`` (the untouched stub) no more calls are made.
         """
         limits = Limits() if limits is None else limits
+        self._collect_end()
         if self._control is None:
             self.start()
         started = time.monotonic()
@@ -180,16 +189,15 @@ class Worker:
                 theirs.close()
         result = self._converse(ours, pid, source, function, calls, limits, started)
         ours.close()
-        try:
-            end = decode(recv_message(self._control, deadline=time.monotonic() + _REPORT_TIMEOUT))
-        except (OSError, EOFError, TimeoutError, WireError):
-            self.restarts += 1
-            self.start()
-            end = {}
         result.seconds = time.monotonic() - started
         self.last_sandbox = result.sandbox or self.last_sandbox
+        if result.status in ("ok", "missing"):
+            # The child said goodbye: read how it ended later (it is exiting while the
+            # grader judges), only for its peak memory.
+            self._end_pending = True
+            return result
+        end = self._read_end()
         result.maxrss_kb = int(end.get("maxrss_kb", 0))
-        self.peak_child_kb = max(self.peak_child_kb, result.maxrss_kb)
         if result.status == "died":
             if "signal" in end:
                 result.status, result.message = _describe_signal(end["signal"], limits)
@@ -199,6 +207,23 @@ class Worker:
                                   "the process crashed)")
         return result
 
+    def _read_end(self) -> dict[str, Any]:
+        """The fork server's report of how the last child ended (restart it if silent)."""
+        self._end_pending = False
+        try:
+            end = decode(recv_message(self._control, deadline=time.monotonic() + _REPORT_TIMEOUT))
+        except (OSError, EOFError, TimeoutError, WireError):
+            self.restarts += 1
+            self.start()
+            return {}
+        end = end if isinstance(end, dict) else {}
+        self.peak_child_kb = max(self.peak_child_kb, int(end.get("maxrss_kb", 0)))
+        return end
+
+    def _collect_end(self) -> None:
+        if self._end_pending and self._control is not None:
+            self._read_end()
+
     def _converse(self, sock: socket.socket, pid: int, source: str, function: str,
                   calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits,
                   started: float
@@ -206,13 +231,15 @@ class Worker:
         deadline = started + limits.timeout
         result = TaskResult("ok")
         try:
-            hello = decode(recv_message(sock, deadline=deadline + _REPORT_TIMEOUT))
-            if "sandbox_error" in hello:
-                _kill(pid)
-                return TaskResult("crashed", f"the sandbox failed: {hello['sandbox_error']}")
-            result.sandbox = tuple(hello.get("ready", ()))
+            # The source goes at once (the child reads it once confined); one reply says
+            # how the sandbox and the cell went.
             send_message(sock, encode({"source": source, "function": function}))
             reply = decode(recv_message(sock, deadline=deadline))
+            if isinstance(reply, dict) and "sandbox_error" in reply:
+                _kill(pid)
+                return TaskResult("crashed", f"the sandbox failed: {reply['sandbox_error']}")
+            if isinstance(reply, dict):
+                result.sandbox = tuple(reply.get("ready", ()))
             if _end_of_run(reply, result):
                 return result
             result.cell_error = reply.get("cell_error")

@@ -112,7 +112,6 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     except Exception as exc:
         send_message(sock, encode({"sandbox_error": _error_text(exc)}))
         return
-    send_message(sock, encode({"ready": layers}))
     task = decode(recv_message(sock))
     namespace: dict[str, Any] = {"__name__": "__main__", "__builtins__": builtins, "np": np}
     cell_error = None
@@ -127,7 +126,7 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     except BaseException as exc:
         cell_error = _error_text(exc)
     function = namespace.get(task["function"])
-    _send(sock, {"defined": callable(function), "cell_error": cell_error})
+    _send(sock, {"ready": layers, "defined": callable(function), "cell_error": cell_error})
     while True:
         message = decode(recv_message(sock))
         if message == "done":
