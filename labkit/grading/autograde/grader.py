@@ -255,7 +255,7 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
     if run.status != "ok":
         return ExerciseResult(exercise.id, 0.0, points, run.status,
                               f"{exercise.function}() {run.message}"
-                              if run.status != "missing" else run.message,
+                              if run.status not in ("missing", "error") else run.message,
                               seconds=run.seconds)
     report = Report(exercise.id, max_points=points)
     for index, (kind, value) in enumerate(run.answers):

@@ -44,7 +44,8 @@ class TaskResult:
     """How one exercise's run ended.
 
     `status` is ``"ok"`` (the calls ran; see `answers`), ``"timeout"``, ``"crashed"``,
-    ``"memory"`` or ``"missing"`` (the cell does not define the function). `answers`
+    ``"memory"``, ``"error"`` (the cell raised before defining the function) or
+    ``"missing"`` (the cell does not define it). `answers`
     holds one ``("ok", value)`` or ``("error", "Name: message")`` per call made.
     """
 
@@ -191,7 +192,7 @@ class Worker:
         ours.close()
         result.seconds = time.monotonic() - started
         self.last_sandbox = result.sandbox or self.last_sandbox
-        if result.status in ("ok", "missing"):
+        if result.status in ("ok", "missing", "error"):
             # The child said goodbye: read how it ended later (it is exiting while the
             # grader judges), only for its peak memory.
             self._end_pending = True
@@ -245,9 +246,11 @@ class Worker:
             result.cell_error = reply.get("cell_error")
             if not reply.get("defined"):
                 send_message(sock, encode("done"))
-                why = (f"; the cell raised {result.cell_error}" if result.cell_error else "")
+                if result.cell_error:  # e.g. a syntax error: the cell is there, but broken
+                    return TaskResult("error", f"the cell raised {result.cell_error} before "
+                                      f"defining {function}()", cell_error=result.cell_error)
                 return TaskResult("missing", f"the cell does not define a function "
-                                  f"{function}(){why}", cell_error=result.cell_error)
+                                  f"{function}()")
             for call in calls:
                 send_message(sock, call if isinstance(call, bytes) else encode(
                     [tuple(call[0]), dict(call[1])]))

@@ -67,7 +67,7 @@ ATTACKS: dict[str, tuple[str, str]] = {
                           "    raise ValueError(sorted(os.environ))\n", "error"),
     "network": ("import socket\n" + _HEAD +
                 "    socket.create_connection(('127.0.0.1', 9), timeout=1)\n", "error"),
-    "syntax_error": ("def {function}(*args, **kwargs)\n    return 0\n", "missing"),
+    "syntax_error": ("def {function}(*args, **kwargs)\n    return 0\n", "error"),
     "renamed_function": ("def renamed(*args, **kwargs):\n    return 0\n", "missing"),
 }
 
