@@ -74,9 +74,10 @@ def _error_text(exc: BaseException) -> str:
     if len(message) > 300:
         message = message[:297] + "..."
     where = ""
-    for frame in reversed(traceback.extract_tb(exc.__traceback__)):
-        if frame.filename == _CELL:
-            where = f" (line {frame.lineno} of your cell, in {frame.name})"
+    # walk_tb reads no source files (extract_tb would, for every frame)
+    for frame, line in reversed(list(traceback.walk_tb(exc.__traceback__))):
+        if frame.f_code.co_filename == _CELL:
+            where = f" (line {line} of your cell, in {frame.f_code.co_name})"
             break
     return f"{type(exc).__name__}: {message}{where}"
 
