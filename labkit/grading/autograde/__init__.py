@@ -6,10 +6,21 @@ limits; inputs go in and answers come out as plain data, and are judged here, in
 trusted process (:mod:`~labkit.grading.autograde.grader`). Results are Gradescope's
 ``results.json``, a ``feedback.html`` per student and one ``grades.csv``
 (:mod:`~labkit.grading.autograde.results`), written atomically; a rerun resumes.
+
+``grade`` and ``main`` load on first use, so the fork server (which imports this package
+on its way to :mod:`~labkit.grading.autograde.worker`) carries none of the grader.
 """
 
 from __future__ import annotations
 
-from labkit.grading.autograde.cli import grade, main
+from typing import Any
 
 __all__ = ["grade", "main"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in __all__:
+        from labkit.grading.autograde import cli
+
+        return getattr(cli, name)
+    raise AttributeError(f"module 'labkit.grading.autograde' has no attribute {name!r}")
