@@ -61,6 +61,11 @@ def test_student_copy_and_manifest(tmp_path: Path) -> None:
             assert cell.outputs == [] and cell.execution_count is None
     assert student.cells[2].metadata.nbgrader.grade_id == "basics.lambert"
     assert student.cells[2].metadata.nbgrader.solution is True
+    assert student.cells[2].metadata.deletable is False
+    assert "editable" not in student.cells[2].metadata
+    for locked in (student.cells[1], student.cells[3]):  # setup and check cells
+        assert locked.metadata.editable is False and locked.metadata.deletable is False
+    assert student.cells[4].metadata == {}  # the demo cell is the student's to play with
 
     (notebook,) = manifest["notebooks"]
     assert manifest["format"] == MANIFEST_FORMAT

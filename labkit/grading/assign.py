@@ -4,7 +4,9 @@
 
 * ``OUT/student/<name>.ipynb`` — each solution region (``### BEGIN SOLUTION`` ...
   ``### END SOLUTION``) replaced by a stub that raises ``NotImplementedError``, the
-  hidden-tests cells removed, outputs cleared, nbgrader metadata kept;
+  hidden-tests cells removed, outputs cleared, nbgrader metadata kept, and Jupyter's
+  ``editable: false`` / ``deletable: false`` set on locked cells (``deletable: false`` on
+  solution cells) so JupyterLab guards them;
 * ``OUT/autograder/manifest.json`` — per notebook its exercises (id, function, points,
   the grade_id and cell id of the solution cell, the hidden-tests cell's source, and the
   grading limits a solution cell asks for in ``metadata.labkit``: ``timeout`` seconds,
@@ -246,9 +248,12 @@ def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = 
             limits = _limits(notebook, index, cell)
             if limits:
                 exercises[exercise.id]["limits"] = limits
+            student_cell.metadata["deletable"] = False  # JupyterLab then refuses to delete it
         elif role in ("check", "locked"):
             locked.append({"grade_id": name, "cell_id": cell_id, "role": role,
                            "sha256": cell_checksum(cell_source(cell))})
+            student_cell.metadata["deletable"] = False
+            student_cell.metadata["editable"] = False
         kept.append(student_cell)
     for exercise_id, entry in exercises.items():
         if entry["hidden"] is None and warn is not None:
