@@ -8,7 +8,8 @@ helper from another cell), with a fixed seed. ``labkit grade --jobs 2`` grades t
 nbgrader's way: the submission with its hidden-tests cells put back, executed top to
 bottom in a fresh Jupyter kernel with nbclient; a subset is timed and scaled to 100.
 
-Run ``python benchmarks/bench_grading.py [--quick]``.
+Run ``python benchmarks/bench_grading.py [--quick]`` (quick: 50 submissions, one run,
+one baseline notebook).
 """
 
 from __future__ import annotations
@@ -121,7 +122,7 @@ def _grade_seconds(autograder: Path, subs: Path, out: Path, jobs: int) -> tuple[
 
 
 def rows(quick: bool = False) -> list[Row]:
-    count = 20 if quick else SUBMISSIONS
+    count = 50 if quick else SUBMISSIONS  # with fewer, start-up would dominate the rate
     baseline_count = 1 if quick else 3
     with tempfile.TemporaryDirectory(prefix="bench-grading-") as tmp:
         autograder, subs = make_class(Path(tmp), count)
