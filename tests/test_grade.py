@@ -264,6 +264,10 @@ def test_cli_exit_status_and_output(graded: dict, tmp_path: Path,
     ]:
         assert cli_main(["grade", *argv, "--out", str(tmp_path / "r")]) == 2
         assert message in capsys.readouterr().err
+    (tmp_path / "a_file").write_text("x")
+    assert cli_main(["grade", autograder, str(subs / "correct.ipynb"), "--out",
+                     str(tmp_path / "a_file")]) == 2
+    assert "cannot use" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exit_info:
         cli_main(["grade", autograder, str(subs), "--out", str(tmp_path / "r"), "--jobs", "0"])
     assert exit_info.value.code == 2

@@ -108,7 +108,11 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     bundle = Bundle(autograder)
     paths = find_submissions([str(s) for s in submissions])
     results = Path(out)
-    results.mkdir(parents=True, exist_ok=True)
+    try:
+        results.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"cannot use {results} as the results folder ({exc.strerror or exc})"
+                         ) from None
     records: dict[str, dict[str, Any]] = {}
     for existing in results.glob("*/grade.json"):  # grades.csv covers earlier runs too
         try:
