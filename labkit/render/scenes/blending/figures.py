@@ -13,9 +13,12 @@ __all__ = ["aa_comparison", "factor_grid", "labelled_row", "translucency_compari
 
 
 def _font(size: int) -> object:
+    # Pillow's built-in font has no Greek (α came out as a box); matplotlib, a
+    # dependency, ships DejaVu Sans, which has.
+    from matplotlib import font_manager
     from PIL import ImageFont
 
-    return ImageFont.load_default(size=size)
+    return ImageFont.truetype(font_manager.findfont("DejaVu Sans"), size=size)
 
 
 def labelled_row(images: Sequence[np.ndarray], labels: Sequence[str], *, gap: int = 6,
