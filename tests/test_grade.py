@@ -436,3 +436,16 @@ def test_grading_goes_on_without_landlock() -> None:
     assert run.status == "ok" and run.answers == [("ok", 3)]  # mine.txt and output.txt
     assert any(layer.startswith("no-landlock") for layer in run.sandbox)
     assert "seccomp" in run.sandbox
+
+
+def test_unwritable_results_is_reported_not_a_traceback(
+        graded: dict, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from labkit.grading.autograde import cli
+
+    def full_disk(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(cli, "write_submission", full_disk)
+    with pytest.raises(cli.UsageError, match="No space left on device"):
+        grade(graded["autograder"], [graded["subs"] / "correct.ipynb"], tmp_path / "r",
+              limits=LIMITS, progress=False)

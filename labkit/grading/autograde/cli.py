@@ -140,6 +140,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     stats: dict[str, Any] = {"graded": 0, "skipped": skipped, "peak_child_kb": 0,
                              "restarts": 0, "sandbox": (), "worker_rss_kb": 0}
     last_csv = [time.monotonic()]
+    write_errors: list[str] = []
     work: queue.Queue[tuple[Path, str, str, str]] = queue.Queue()
     for item in todo:
         work.put(item)
@@ -157,14 +158,19 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                     f"the grader failed on this file ({type(exc).__name__}: {exc}); please "
                     "report it"), max_points=bundle.max_points())
                 print(f"labkit grade: warning: {result.invalid}", file=sys.stderr)
-            write_submission(results / folder, result, print_)
-            with lock:
-                records[folder] = {"submission": name, "rows": rows_of(result)}
-                stats["graded"] += 1
-                bar.advance()
-                if time.monotonic() - last_csv[0] > 2.0:
-                    write_grades_csv(results, list(records.values()))
-                    last_csv[0] = time.monotonic()
+            try:
+                write_submission(results / folder, result, print_)
+                with lock:
+                    records[folder] = {"submission": name, "rows": rows_of(result)}
+                    stats["graded"] += 1
+                    bar.advance()
+                    if time.monotonic() - last_csv[0] > 2.0:
+                        write_grades_csv(results, list(records.values()))
+                        last_csv[0] = time.monotonic()
+            except OSError as exc:  # a full disk, a folder made read-only: stop cleanly
+                write_errors.append(f"cannot write the results in {results} "
+                                    f"({exc.strerror or exc})")
+                return
 
     try:
         if todo:
@@ -187,8 +193,13 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             stats["worker_rss_kb"] = max(stats["worker_rss_kb"], worker.info.get("rss_kb", 0))
             worker.close()
         shutil.rmtree(scratch, ignore_errors=True)
-        write_grades_csv(results, list(records.values()))
+        try:
+            write_grades_csv(results, list(records.values()))
+        except OSError as exc:
+            write_errors.append(f"cannot write {results / 'grades.csv'} ({exc.strerror or exc})")
     bar.finish()
+    if write_errors:
+        raise UsageError(write_errors[0])
     stats["seconds"] = time.monotonic() - started
     stats["records"] = [records[folder] for _, _, folder in plan if folder in records]
     stats["workers"] = len(workers)
