@@ -176,11 +176,21 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
         if todo:
             count = max(1, min(jobs, len(todo)))
             workers = [Worker(scratch) for _ in range(count)]
-            starters = [threading.Thread(target=w.start) for w in workers]
+            failures: list[BaseException] = []
+
+            def start(worker: Worker) -> None:
+                try:
+                    worker.start()
+                except BaseException as exc:
+                    failures.append(exc)
+
+            starters = [threading.Thread(target=start, args=(w,)) for w in workers]
             for thread in starters:
                 thread.start()
             for thread in starters:
                 thread.join()
+            if failures:
+                raise failures[0]
             threads = [threading.Thread(target=run, args=(w,), daemon=True) for w in workers]
             for thread in threads:
                 thread.start()
@@ -188,10 +198,10 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                 thread.join()
     finally:
         for worker in workers:
+            worker.close()  # first: it reads the last child's report
             stats["peak_child_kb"] = max(stats["peak_child_kb"], worker.peak_child_kb)
             stats["restarts"] += worker.restarts
             stats["worker_rss_kb"] = max(stats["worker_rss_kb"], worker.info.get("rss_kb", 0))
-            worker.close()
         shutil.rmtree(scratch, ignore_errors=True)
         try:
             write_grades_csv(results, list(records.values()))
