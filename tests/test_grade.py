@@ -449,3 +449,15 @@ def test_unwritable_results_is_reported_not_a_traceback(
     with pytest.raises(cli.UsageError, match="No space left on device"):
         grade(graded["autograder"], [graded["subs"] / "correct.ipynb"], tmp_path / "r",
               limits=LIMITS, progress=False)
+
+
+def test_a_worker_that_cannot_start_is_a_clear_error(
+        graded: dict, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from labkit.grading.autograde import pool
+
+    monkeypatch.setattr(pool.sys, "executable", "/bin/false")
+    code = cli_main(["grade", str(graded["autograder"]), str(graded["subs"] / "correct.ipynb"),
+                     "--out", str(tmp_path / "r")])
+    assert code == 2
+    assert "the grading worker did not start" in capsys.readouterr().err
