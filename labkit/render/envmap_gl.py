@@ -93,18 +93,10 @@ def set_camera(plotter: Any, eye: ArrayLike, target: ArrayLike = (0, 0, 0),
                ) -> np.ndarray:
     """Place the camera; `ortho` is the half-height of a parallel view. Returns the 4×4
     viewing matrix (:func:`labkit.envmap.look_at`)."""
-    camera = plotter.camera
-    camera.position = tuple(float(v) for v in eye)
-    camera.focal_point = tuple(float(v) for v in target)
-    camera.up = tuple(float(v) for v in up)
-    if ortho is not None:
-        camera.parallel_projection = True
-        camera.parallel_scale = float(ortho)
-    else:
-        camera.parallel_projection = False
-        camera.view_angle = float(view_angle if view_angle is not None else 30.0)
-    if clipping is not None:
-        camera.clipping_range = clipping
+    from labkit.render.plotter import place_camera
+
+    place_camera(plotter, eye, target, up, ortho=ortho, view_angle=view_angle,
+                 clipping=clipping)
     return look_at(eye, target, up)
 
 

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from labkit import fractals
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["MAX_GPU_ITER", "SHADER_MODES", "EscapeQuad", "gpu_escape_counts"]
@@ -43,12 +44,7 @@ class EscapeQuad:
         # Any geometry that covers the viewport will do: the shader reads gl_FragCoord.
         quad = pv.Plane(i_size=8.0, j_size=8.0, i_resolution=1, j_resolution=1)
         self.actor = plotter.add_mesh(quad, color="white", lighting=False)
-        plotter.camera.position = (0.0, 0.0, 1.0)
-        plotter.camera.focal_point = (0.0, 0.0, 0.0)
-        plotter.camera.up = (0.0, 1.0, 0.0)
-        plotter.enable_parallel_projection()
-        plotter.camera.parallel_scale = 1.0
-        plotter.camera.clipping_range = (0.1, 10.0)
+        place_camera(plotter, (0.0, 0.0, 1.0), ortho=1.0, clipping=(0.1, 10.0))
         self.plotter = plotter
         self.effect = GLSLEffect(
             self.actor,

@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from labkit import imaging
 from labkit.render.effects import GLSLEffect, read_shader
+from labkit.render.plotter import place_camera
 
 __all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "download", "float_texture",
            "glsl_operator", "gpgpu_add", "vtk_sobel"]
@@ -125,12 +126,8 @@ def _frame_quad(plotter: Any, width: int, height: int) -> Any:
     # textures carrying data in alpha (packed values, or 0) must not make VTK treat the
     # quad as translucent: that moves it to the order-independent transparency pass
     actor.SetForceOpaque(True)
-    camera = plotter.camera
-    camera.parallel_projection = True
-    camera.focal_point = (width / 2, height / 2, 0.0)
-    camera.position = (width / 2, height / 2, 10.0)
-    camera.up = (0.0, 1.0, 0.0)
-    camera.parallel_scale = height / 2
+    place_camera(plotter, (width / 2, height / 2, 10.0), (width / 2, height / 2, 0.0),
+                 ortho=height / 2)
     return actor
 
 

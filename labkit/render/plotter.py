@@ -11,7 +11,7 @@ from labkit.render._backend import configure
 from labkit.render._shaderlog import raise_for_shader_errors
 from labkit.render._vtklog import drain, errors
 
-__all__ = ["course_theme", "grab", "make_plotter"]
+__all__ = ["course_theme", "grab", "make_plotter", "place_camera"]
 
 _ANTI_ALIASING = (False, "msaa", "ssaa", "fxaa")
 _MSAA_SAMPLES = 4
@@ -78,6 +78,36 @@ def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white
         plotter.renderer.SetUseFXAA(True)
     plotter._labkit_reader = None
     return plotter
+
+
+def place_camera(plotter: Any, eye: Any, target: Any = (0.0, 0.0, 0.0),
+                 up: Any = (0.0, 1.0, 0.0), *, ortho: float | None = None,
+                 view_angle: float | None = None,
+                 clipping: tuple[float, float] | None = None) -> None:
+    """Put the camera at `eye` looking at `target`, as the lectures' ``lookAt``.
+
+    Parameters
+    ----------
+    eye, target, up : (3,) array_like
+    ortho : float, optional
+        Half the height of a parallel view (``ortho(-h, h, -h, h)``); perspective if None.
+    view_angle : float, optional
+        The vertical field of view in degrees of a perspective view (default 30).
+    clipping : (float, float), optional
+        Near and far distances; VTK picks them from the scene if None.
+    """
+    camera = plotter.camera
+    camera.position = tuple(float(v) for v in eye)
+    camera.focal_point = tuple(float(v) for v in target)
+    camera.up = tuple(float(v) for v in up)
+    camera.parallel_projection = ortho is not None
+    if ortho is not None:
+        camera.parallel_scale = float(ortho)
+    else:
+        camera.view_angle = float(view_angle if view_angle is not None else 30.0)
+    if clipping is not None:
+        camera.clipping_range = tuple(float(v) for v in clipping)
+    plotter.camera_set = True  # PyVista's first render must not move it
 
 
 def _check(context: str) -> None:

@@ -15,6 +15,7 @@ from labkit import fractals
 from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.fractals_gpu import EscapeQuad
 from labkit.render.gallery import figure
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["LECTURE_VIEW", "GasketScene", "JuliaScene", "MandelbrotScene", "PrecisionScene",
@@ -182,12 +183,7 @@ class GasketScene(Scene):
         self.cloud = pv.PolyData(self.all_points[:1].copy())
         self.dots = plotter.add_mesh(self.cloud, color=(0.1, 0.2, 0.6), point_size=2.0,
                                      lighting=False, render_points_as_spheres=False)
-        plotter.camera.position = (0.0, 0.0, 5.0)
-        plotter.camera.focal_point = (0.0, 0.0, 0.0)
-        plotter.camera.up = (0.0, 1.0, 0.0)
-        plotter.enable_parallel_projection()
-        plotter.camera.parallel_scale = 1.1
-        plotter.camera.clipping_range = (1.0, 10.0)
+        place_camera(plotter, (0.0, 0.0, 5.0), ortho=1.1, clipping=(1.0, 10.0))
 
     def update(self, *, mode: str, points: int, depth: int, **_: Any) -> None:
         show_points = mode in ("chaos game", "both") and int(points) > 0

@@ -14,6 +14,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from labkit.render.plotter import place_camera
+
 __all__ = ["CUBE_COLORS", "CUBE_FACES", "FLIP_Z", "cube_mesh", "cubet_rotation",
            "ndc_camera", "polydata", "to_ndc", "user_matrix"]
 
@@ -89,10 +91,4 @@ def cube_mesh() -> Any:
 
 def ndc_camera(plotter: Any) -> None:
     """A parallel camera looking down −z whose window is exactly [−1, 1]²."""
-    camera = plotter.camera
-    camera.position = (0.0, 0.0, 5.0)
-    camera.focal_point = (0.0, 0.0, 0.0)
-    camera.up = (0.0, 1.0, 0.0)
-    camera.parallel_projection = True
-    camera.parallel_scale = 1.0
-    camera.clipping_range = (2.0, 8.0)
+    place_camera(plotter, (0.0, 0.0, 5.0), ortho=1.0, clipping=(2.0, 8.0))

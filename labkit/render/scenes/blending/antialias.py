@@ -9,6 +9,7 @@ import numpy as np
 from labkit._validation import check_choice
 from labkit.blending import coverage_union, line_coverage, polygon_coverage
 from labkit.render.controls import Control, Slider
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["AA_METHODS", "AntialiasScene"]
@@ -71,13 +72,8 @@ class AntialiasScene(Scene):
         for mesh in (self.line, triangle):
             plotter.add_mesh(mesh, color="black", show_scalar_bar=False)
         width, height = self.size
-        camera = plotter.camera
-        camera.position = (width / 2, height / 2, 10.0)
-        camera.focal_point = (width / 2, height / 2, 0.0)
-        camera.up = (0.0, 1.0, 0.0)
-        camera.parallel_projection = True
-        camera.parallel_scale = height / 2
-        camera.clipping_range = (1.0, 20.0)
+        place_camera(plotter, (width / 2, height / 2, 10.0), (width / 2, height / 2, 0.0),
+                     ortho=height / 2, clipping=(1.0, 20.0))
         if self.method == "FXAA":
             plotter.renderer.SetUseFXAA(True)
         if self.method == "MSAA":

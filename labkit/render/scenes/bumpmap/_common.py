@@ -20,6 +20,7 @@ from labkit._bumpmap_reference import (
 )
 from labkit.render.controls import Control, Play, Slider
 from labkit.render.effects import read_shader
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["RADIANS_PER_FRAME", "square_normal_map"]
@@ -58,16 +59,11 @@ def _square_uniforms(light: np.ndarray) -> dict[str, Any]:
 
 def _lecture_camera(plotter: Any, *, focal_point: Any = FOCAL_POINT,
                     half_height: float = HALF_HEIGHT) -> None:
-    camera = plotter.camera
     shift = np.asarray(focal_point) - np.asarray(FOCAL_POINT)
-    camera.position = tuple(np.asarray(EYE) + shift)
-    camera.focal_point = tuple(focal_point)
-    camera.up = UP
-    camera.parallel_projection = True
-    camera.parallel_scale = half_height
     # the square lies well inside ortho's ±5.5 depth range; VTK needs a positive near
-    camera.clipping_range = (0.01, 5.5 + float(np.linalg.norm(np.subtract(EYE, FOCAL_POINT))))
-    plotter.camera_set = True
+    far = 5.5 + float(np.linalg.norm(np.subtract(EYE, FOCAL_POINT)))
+    place_camera(plotter, np.asarray(EYE) + shift, focal_point, UP, ortho=half_height,
+                 clipping=(0.01, far))
 
 
 class _TurningLight(Scene):

@@ -12,6 +12,7 @@ from labkit import bumpmap
 from labkit.render.controls import Control, Slider
 from labkit.render.effects import read_shader
 from labkit.render.gallery import figure
+from labkit.render.plotter import place_camera
 from labkit.render.scenes.bumpmap._common import _TurningLight
 
 __all__ = ["OrangeScene"]
@@ -84,12 +85,7 @@ class OrangeScene(_TurningLight):
         for actor in (bumped, baked):  # closed surfaces: skip the back half (2× faster)
             actor.GetProperty().BackfaceCullingOn()
         self._baked_at = 0.0
-        camera = plotter.camera
-        camera.position, camera.focal_point, camera.up = (0, -8, 1.6), (0, 0, 0), (0, 0, 1)
-        camera.parallel_projection = True
-        camera.parallel_scale = 1.2
-        camera.clipping_range = (1.0, 20.0)
-        plotter.camera_set = True
+        place_camera(plotter, (0, -8, 1.6), up=(0, 0, 1), ortho=1.2, clipping=(1.0, 20.0))
 
     def update(self, *, theta: float, frame: int, baked_at: float, **_: Any) -> None:
         self.effect.set_uniforms(lightPositionMC=_orange_light(self._angle(theta, frame)))
