@@ -36,9 +36,8 @@ class AntialiasScene(Scene):
     def __init__(self, method: str = "none", **params: Any) -> None:
         check_choice("method", method, AA_METHODS)
         self.method = method
-        # make_plotter's "msaa" leaves 0 samples on OSMesa and its "fxaa" falls back to
-        # SSAA with a warning, so build() sets those two on the window itself.
-        self.anti_aliasing = "ssaa" if method == "supersampling" else False
+        self.anti_aliasing = {"MSAA": "msaa", "supersampling": "ssaa", "FXAA": "fxaa"}.get(
+            method, False)
         super().__init__(**params)
 
     def controls(self) -> list[Control]:
@@ -74,15 +73,6 @@ class AntialiasScene(Scene):
         width, height = self.size
         place_camera(plotter, (width / 2, height / 2, 10.0), (width / 2, height / 2, 0.0),
                      ortho=height / 2, clipping=(1.0, 20.0))
-        if self.method == "FXAA":
-            plotter.renderer.SetUseFXAA(True)
-        if self.method == "MSAA":
-            # Samples asked for before the first frame leave an OSMesa window blank; ask
-            # after it.
-            from labkit.render.plotter import grab
-
-            grab(plotter)
-            plotter.ren_win.SetMultiSamples(8)
 
     def update(self, **_: Any) -> None:
         self.line.points[:] = self._world(self._line_polygon())
