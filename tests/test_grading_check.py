@@ -65,7 +65,7 @@ def test_a_crash_is_reported_as_an_error_with_its_line() -> None:
     assert "IndexError" in str(report) and "line" in str(report)
 
 
-@pytest.mark.parametrize("answer", [EqualsEverything(), "1.0", None, [object()]])
+@pytest.mark.parametrize("answer", [EqualsEverything(), "1.0", None, [object()], True])
 def test_answers_that_are_not_numbers_fail(answer: object) -> None:
     report = labkit.check("basics.lambert", lambda N, L: answer)
     assert report.status == "failed"

@@ -114,9 +114,11 @@ class Report:
                 if outcome.case.hint:
                     extra += f"<div><b>hint</b> {html.escape(outcome.case.hint)}</div>"
                 if outcome.diff_image is not None:
+                    # small answers are blown up (pixelated) to at least 256 px wide
+                    width = min(512, max(256, outcome.diff_image.shape[1]))
                     extra += ("<div><b>difference</b> (red: beyond tolerance)<br>"
                               f"<img class='labkit-diff' src='{_png_data_uri(outcome.diff_image)}'"
-                              " style='image-rendering:pixelated;max-width:256px'></div>")
+                              f" style='image-rendering:pixelated;width:{width}px'></div>")
             rows.append(
                 f"<li class='labkit-case {outcome.status.replace(' ', '-')}' "
                 f"style='color:{_COLOURS[outcome.status]}'>{_ICONS[outcome.status]} "

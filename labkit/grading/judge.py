@@ -118,6 +118,9 @@ def _compare(exercise: Exercise, expected: Any, got: Any) -> tuple[bool, str, np
     if isinstance(got, (str, tuple)) or got is None:
         return False, f"expected {_shape_of(expected_array)}; got {_shape_of(got)}", None
     got_array = np.asarray(got)
+    if got_array.dtype == bool and expected_array.dtype != bool:
+        return False, (f"expected numbers; got booleans ({_shape_of(got_array)}): True is "
+                       "not 1.0 here"), None
     if got_array.shape != expected_array.shape:
         return False, (f"expected shape {expected_array.shape}; got shape {got_array.shape}"), None
     if exercise.compare == "image":
