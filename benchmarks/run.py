@@ -36,7 +36,7 @@ __all__ = ["BenchResult", "discover", "main", "run_bench"]
 
 # The order of the table; benches not named here follow in alphabetical order.
 ORDER = ("foundation", "envmap", "bumpmap", "blending", "imaging", "fractals", "grading",
-         "notebooks")
+         "notebooks", "browser")
 _MARK = "LABKIT-BENCH-ROWS "
 
 
@@ -136,7 +136,8 @@ def _row_cells(row: Row) -> list[str]:
     return [row.figure, _fmt(row.value, row.unit), baseline, versus, target, ratio, verdict]
 
 
-def print_table(results: Sequence[BenchResult], header: Sequence[str]) -> dict[str, int]:
+def print_table(results: Sequence[BenchResult], header: Sequence[str], *,
+                quick: bool = False) -> dict[str, int]:
     """Print the one table; returns the counts of met, MISSED, no-target and error rows."""
     counts = {"met": 0, "MISSED": 0, "no target": 0, "error": 0}
     for line in header:
@@ -157,7 +158,7 @@ def print_table(results: Sequence[BenchResult], header: Sequence[str]) -> dict[s
             print(_line(cells))
         if not result.error and not result.rows:
             print(_line([f"bench_{result.name}.py", "—", "—", "—", "—", "—",
-                         "gave no rows"]))
+                         "no rows" + (" (skipped in --quick)" if quick else "")]))
     print("-" * len(title))
     print(f"{counts['met']} met, {counts['MISSED']} MISSED, {counts['no target']} without a "
           f"target, {counts['error']} bench(es) errored")
@@ -211,7 +212,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"running bench_{name} ...", file=sys.stderr, flush=True)
         results.append(run_bench(name, quick=args.quick, timeout=timeout))
     header.append(f"at end: {_load()}")
-    counts = print_table(results, header)
+    counts = print_table(results, header, quick=args.quick)
     total = time.perf_counter() - started
     budget = " (over the 60 s a quick run should take)" if args.quick and total > 60 else ""
     print(f"total {total:.1f} s{budget}")

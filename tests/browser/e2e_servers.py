@@ -157,6 +157,18 @@ def _stop(process: subprocess.Popen, grace: float = 10.0) -> None:
         pass
 
 
+def _die_with_parent() -> None:
+    """In the child: ask Linux to SIGTERM it when the test process dies, however it dies.
+
+    A test killed by a timeout never reaches its ``finally``; without this its server
+    and the server's kernel would live on.
+    """
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+
+
 @contextmanager
 def _serve(argv: Sequence[str], home: Path, port: int, token: str, probe: str,
            timeout: float, *, any_status: bool = False) -> Iterator[Server]:
@@ -166,7 +178,8 @@ def _serve(argv: Sequence[str], home: Path, port: int, token: str, probe: str,
     with open(log, "wb") as out:
         process = subprocess.Popen(list(argv), stdout=out, stderr=subprocess.STDOUT,
                                    stdin=subprocess.DEVNULL, env=_environment(home),
-                                   cwd=str(home), start_new_session=True)
+                                   cwd=str(home), start_new_session=True,
+                                   preexec_fn=_die_with_parent)
     server = Server(process, port, token, log)
     try:
         _wait_ready(server, probe, timeout, any_status=any_status)

@@ -15,6 +15,7 @@ from typing import Any
 __all__ = ["drag_slider", "keep_image", "live_view", "slider_changes_picture",
            "wait_image_change"]
 
+
 def _slider_label(page: Any, slider: str | None, selector: str = ".widget-slider .widget-label"
                   ) -> Any:
     if slider is None:

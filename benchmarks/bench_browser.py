@@ -1,0 +1,142 @@
+"""What a student waits for in a real browser: slider move to new pixels, per lecture view.
+
+Each master notebook is served by Voilà on 127.0.0.1 and opened in headless Chromium
+(Debian's, driven by playwright; never downloaded); the first live view's first slider
+is dragged to several positions and each time the wait from the handle's move to the
+picture's pixels changing is timed (median). That is the kernel's update plus the
+widget round trip and the image decode. The baseline is the same measurement on a
+two-cell notebook holding labkit's 00 scene. The target is issue 9's: within 2 s.
+Voilà runs every cell, so a notebook's last cell that closes its views is left out of
+the copy served (the row says so).
+Skipped in ``--quick`` (a browser session costs tens of seconds a notebook).
+
+Run ``python benchmarks/bench_browser.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
+from _common import Row, print_rows
+
+__all__ = ["rows", "slider_latencies"]
+
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+TARGET_S = 2.0
+POSITIONS = (0.2, 0.8, 0.35, 0.65, 0.5)
+
+
+def slider_latencies(context, notebook: Path, home: Path) -> tuple[list[float], str]:
+    """Serve `notebook` with Voilà; the latency of each slider move and the slider's name."""
+    import e2e_servers
+    from e2e_views import drag_slider, keep_image, live_view, wait_image_change
+
+    with e2e_servers.voila(notebook, home) as server:
+        page = context.new_page()
+        try:
+            # Voilà sends the page once every cell has run; widgets then render quickly.
+            page.goto(server.url("/"), timeout=240_000, wait_until="load")
+            try:
+                view = live_view(page, None, timeout=30)
+            except Exception as exc:
+                raise LookupError("no live view with a slider is left open") from exc
+            image = view.locator("img.labkit-live-image").first
+            latencies, name = [], ""
+            for position in POSITIONS:
+                keep_image(image)
+                name, _, moved = drag_slider(view, None, position)
+                latency, fraction = wait_image_change(image, within=TARGET_S + 3,
+                                                      since=moved)
+                if fraction > 0:
+                    latencies.append(latency)
+                time.sleep(0.3)  # let the frame land before the next move
+            return latencies, name
+        finally:
+            page.close()
+
+
+_CLOSING = re.compile(r"^\s*(?:#.*|for \w+ in [^:]+:|\w+\.close\(\)(?:\s*#.*)?)?\s*$")
+
+
+def _without_closing(notebook: Path, folder: Path) -> tuple[Path, int]:
+    """A copy of `notebook` without its cells that only close views (and how many).
+
+    Voilà runs every cell, so a notebook that ends by closing its views would show
+    none of them; the copy keeps them open to be measured.
+    """
+    nb = json.loads(notebook.read_text())
+
+    def closing(cell: dict) -> bool:
+        source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
+        lines = source.splitlines()
+        return (cell["cell_type"] == "code" and ".close()" in source
+                and all(_CLOSING.match(line) for line in lines))
+
+    kept = [cell for cell in nb["cells"] if not closing(cell)]
+    dropped = len(nb["cells"]) - len(kept)
+    nb["cells"] = kept
+    path = folder / notebook.name
+    path.write_text(json.dumps(nb))
+    return path, dropped
+
+
+def _small_app(folder: Path) -> Path:
+    cells = ["from labkit.render.scenes.getting_started import LitScene\n"
+             "from labkit.widgets import LiveView",
+             "view = LiveView(LitScene())\nview"]
+    nb = {"nbformat": 4, "nbformat_minor": 5,
+          "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3",
+                                      "language": "python"}},
+          "cells": [{"cell_type": "code", "id": f"c{i}", "metadata": {}, "source": source,
+                     "execution_count": None, "outputs": []}
+                    for i, source in enumerate(cells)]}
+    path = folder / "small_app.ipynb"
+    path.write_text(json.dumps(nb))
+    return path
+
+
+def rows(quick: bool = False) -> list[Row]:
+    """One row per lecture notebook's first live view, and the small-app baseline."""
+    if quick:
+        return []
+    import e2e_servers
+
+    path, reason = e2e_servers.chromium_path()
+    if path is None:
+        raise RuntimeError(reason)
+    result: list[Row] = []
+    with tempfile.TemporaryDirectory() as folder, \
+            e2e_servers.chromium(path, Path(folder) / "artifacts") as context:
+        home = Path(folder)
+        times, _ = slider_latencies(context, _small_app(home), home / "small")
+        baseline = statistics.median(times) if times else None
+        result.append(Row(f"browser: 00 scene in a two-cell app, slider → new pixels "
+                          f"(median of {len(times)})", baseline or float("nan"),
+                          target=TARGET_S))
+        for notebook in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")):
+            served, dropped = _without_closing(notebook, home)
+            note = ", its closing cell left out" if dropped else ""
+            try:
+                times, name = slider_latencies(context, served, home / notebook.stem)
+            except Exception as exc:  # one notebook's trouble is its own row
+                result.append(Row(f"browser: {notebook.stem} — {type(exc).__name__}: "
+                                  f"{str(exc).splitlines()[0][:50]}", float("nan")))
+                continue
+            label = (f"browser: {notebook.stem} '{name}' slider → new pixels (median of "
+                     f"{len(times)}/{len(POSITIONS)} moves{note})")
+            result.append(Row(label, statistics.median(times) if times else float("nan"),
+                              target=TARGET_S, baseline=baseline,
+                              baseline_name="two-cell app"))
+    return result
+
+
+if __name__ == "__main__":
+    print_rows(rows(quick="--quick" in sys.argv), title="the lecture views in a browser")
