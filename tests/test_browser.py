@@ -14,7 +14,6 @@ reason; in CI it fails them. No browser is ever downloaded.
 from __future__ import annotations
 
 import json
-import os
 import re
 import sys
 import time
@@ -35,12 +34,7 @@ SLIDER_LATENCY_S = 2.0
 
 @pytest.fixture(scope="module")
 def chromium_path() -> str:
-    path, reason = servers.chromium_path()
-    if path is None:
-        if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
-            pytest.fail(f"CI needs a browser for the browser tests: {reason}")
-        pytest.skip(reason)
-    return path
+    return servers.require_chromium()
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +64,11 @@ def _artifacts(name: str) -> Path:
 
 
 def _wrong(source: str, body: str) -> str:
-    """The solution cell with its stub replaced by a wrong `body` (indented to match)."""
+    r"""The solution cell with its stub replaced by a wrong `body` (indented to match).
+
+    >>> _wrong("def f(x):\n    raise NotImplementedError('write this')\n", "return x + 1")
+    'def f(x):\n    return x + 1\n'
+    """
     stub = re.search(r"^([ \t]*)raise NotImplementedError.*$", source, re.MULTILINE)
     assert stub, f"no 'raise NotImplementedError' stub in the student's cell:\n{source}"
     indent = stub.group(1)

@@ -10,7 +10,6 @@ copy of lecture 1. Screenshots and timings go to ``tests/_artifacts/<test>/``.
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -29,12 +28,7 @@ SLIDER_LATENCY_S = 2.0
 
 @pytest.fixture(scope="module")
 def chromium_path() -> str:
-    path, reason = servers.chromium_path()
-    if path is None:
-        if os.environ.get("CI", "").lower() in ("1", "true", "yes"):
-            pytest.fail(f"CI needs a browser for the browser tests: {reason}")
-        pytest.skip(reason)
-    return path
+    return servers.require_chromium()
 
 
 @pytest.fixture(scope="module")

@@ -43,6 +43,7 @@ __all__ = [
     "chromium_path",
     "free_port",
     "jupyter_lab",
+    "require_chromium",
     "student_copies",
     "voila",
 ]
@@ -72,6 +73,22 @@ def chromium_path() -> tuple[str | None, str]:
     except ImportError as exc:
         return None, f"playwright is not importable ({exc}); pip install playwright"
     return path, ""
+
+
+def require_chromium() -> str:
+    """Chromium's path for a test; skips with the reason when absent, fails in CI.
+
+    CI (``CI`` set to true, 1 or yes) must have a browser; elsewhere a missing browser
+    or playwright is a skip that says what to install. Nothing is downloaded.
+    """
+    import pytest
+
+    path, reason = chromium_path()
+    if path is None:
+        if os.environ.get("CI", "").strip().lower() in ("1", "true", "yes"):
+            pytest.fail(f"CI needs a browser for the browser tests: {reason}")
+        pytest.skip(reason)
+    return path
 
 
 def free_port() -> int:
