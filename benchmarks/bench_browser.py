@@ -3,12 +3,12 @@
 Each master notebook is served by Voilà on 127.0.0.1 and opened in headless Chromium
 (Debian's, driven by playwright; never downloaded); the first live view's first slider
 is dragged to several positions and each time the wait from the handle's move to the
-picture's pixels changing is timed (median). That is the kernel's update plus the
-widget round trip and the image decode. The baseline is the same measurement on a
-two-cell notebook holding labkit's 00 scene. The target is issue 9's: within 2 s.
-Voilà runs every cell, so a notebook's last cell that closes its views is left out of
-the copy served (the row says so).
-Skipped in ``--quick`` (a browser session costs tens of seconds a notebook).
+picture's pixels changing is timed. A row gives the median and, as "4/5", how many
+moves changed pixels. That is the kernel's update plus the widget round trip and the
+image decode. The baseline is the same measurement on a two-cell notebook holding
+labkit's 00 scene. The target is issue 9's: within 2 s. Voilà runs every cell, so a
+notebook's last cell that closes its views is cut from the copy served (the row says
+so). Skipped in ``--quick`` (a browser session costs tens of seconds a notebook).
 
 Run ``python benchmarks/bench_browser.py``.
 """
@@ -118,20 +118,20 @@ def rows(quick: bool = False) -> list[Row]:
         home = Path(folder)
         times, _ = slider_latencies(context, _small_app(home), home / "small")
         baseline = statistics.median(times) if times else None
-        result.append(Row(f"browser: 00 scene in a two-cell app, slider → new pixels "
-                          f"(median of {len(times)})", baseline or float("nan"),
+        result.append(Row(f"browser: two-cell app, 00 scene, slider → new pixels, "
+                          f"{len(times)}/{len(POSITIONS)}", baseline or float("nan"),
                           target=TARGET_S))
         for notebook in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")):
             served, dropped = _without_closing(notebook, home)
-            note = ", its closing cell left out" if dropped else ""
+            note = " (close cell cut)" if dropped else ""
             try:
                 times, name = slider_latencies(context, served, home / notebook.stem)
             except Exception as exc:  # one notebook's trouble is its own row
                 result.append(Row(f"browser: {notebook.stem} — {type(exc).__name__}: "
                                   f"{str(exc).splitlines()[0][:50]}", float("nan")))
                 continue
-            label = (f"browser: {notebook.stem} '{name}' slider → new pixels (median of "
-                     f"{len(times)}/{len(POSITIONS)} moves{note})")
+            label = (f"browser: {notebook.stem[:2]} '{name}' slider → new pixels, "
+                     f"{len(times)}/{len(POSITIONS)}{note}")
             result.append(Row(label, statistics.median(times) if times else float("nan"),
                               target=TARGET_S, baseline=baseline,
                               baseline_name="two-cell app"))

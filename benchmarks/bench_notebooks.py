@@ -123,7 +123,7 @@ def rows(quick: bool = False) -> list[Row]:
         result.append(Row(label, course, target=COURSE_TARGET,
                           baseline=baseline * len(lectures),
                           baseline_name=f"{len(lectures)}× empty"))
-    result.append(Row(f"nbmake: whole session wall time incl. pytest start-up ({runs})",
+    result.append(Row(f"nbmake: whole session, wall, incl. pytest start-up, {runs}",
                       statistics.median(s.wall for s in sessions)))
     return result
 
