@@ -130,7 +130,7 @@ def rows(quick: bool = False) -> list[Row]:
                 result.append(Row(f"browser: {notebook.stem} — {type(exc).__name__}: "
                                   f"{str(exc).splitlines()[0][:50]}", float("nan")))
                 continue
-            label = (f"browser: {notebook.stem[:2]} '{name}' slider → new pixels, "
+            label = (f"browser: {notebook.stem[:2]} '{name}' → new pixels, "
                      f"{len(times)}/{len(POSITIONS)}{note}")
             result.append(Row(label, statistics.median(times) if times else float("nan"),
                               target=TARGET_S, baseline=baseline,
