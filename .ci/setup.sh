@@ -44,4 +44,9 @@ labkit_setup() {  # labkit_setup [--with-browser]
     echo "labkit: installing labkit and its dependencies into .venv"
     .venv/bin/python -m pip install -q --upgrade pip || return 1
     .venv/bin/python -m pip install -q -e ".[dev]" || return 1
+    # rfc3987-syntax comes with jupyter-events only for one optional jsonschema format
+    # check, and builds a parser grammar when imported: 2-8 s in every process that
+    # imports nbformat (each Jupyter server, nbmake, labkit assign and grade). Nothing
+    # here checks that format, and jsonschema does without it.
+    .venv/bin/python -m pip uninstall -q -y rfc3987-syntax 2>/dev/null || true
 }

@@ -6,9 +6,8 @@ is dragged to several positions and each time the wait from the handle's move to
 picture's pixels changing is timed. A row gives the median and, as "4/5", how many
 moves changed pixels. That is the kernel's update plus the widget round trip and the
 image decode. The baseline is the same measurement on a two-cell notebook holding
-labkit's 00 scene. The target is issue 9's: within 2 s. Voilà runs every cell, so a
-notebook's last cell that closes its views is cut from the copy served (the row says
-so). Skipped in ``--quick`` (a browser session costs tens of seconds a notebook).
+labkit's 00 scene. The target is issue 9's: within 2 s. Skipped in ``--quick`` (a
+browser session costs tens of seconds a notebook).
 
 Run ``python benchmarks/bench_browser.py``.
 """
@@ -16,7 +15,6 @@ Run ``python benchmarks/bench_browser.py``.
 from __future__ import annotations
 
 import json
-import re
 import statistics
 import sys
 import tempfile
@@ -63,31 +61,6 @@ def slider_latencies(context, notebook: Path, home: Path) -> tuple[list[float], 
             page.close()
 
 
-_CLOSING = re.compile(r"^\s*(?:#.*|for \w+ in [^:]+:|\w+\.close\(\)(?:\s*#.*)?)?\s*$")
-
-
-def _without_closing(notebook: Path, folder: Path) -> tuple[Path, int]:
-    """A copy of `notebook` without its cells that only close views (and how many).
-
-    Voilà runs every cell, so a notebook that ends by closing its views would show
-    none of them; the copy keeps them open to be measured.
-    """
-    nb = json.loads(notebook.read_text())
-
-    def closing(cell: dict) -> bool:
-        source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
-        lines = source.splitlines()
-        return (cell["cell_type"] == "code" and ".close()" in source
-                and all(_CLOSING.match(line) for line in lines))
-
-    kept = [cell for cell in nb["cells"] if not closing(cell)]
-    dropped = len(nb["cells"]) - len(kept)
-    nb["cells"] = kept
-    path = folder / notebook.name
-    path.write_text(json.dumps(nb))
-    return path, dropped
-
-
 def _small_app(folder: Path) -> Path:
     cells = ["from labkit.render.scenes.getting_started import LitScene\n"
              "from labkit.widgets import LiveView",
@@ -122,16 +95,14 @@ def rows(quick: bool = False) -> list[Row]:
                           f"{len(times)}/{len(POSITIONS)}", baseline or float("nan"),
                           target=TARGET_S))
         for notebook in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")):
-            served, dropped = _without_closing(notebook, home)
-            note = " (close cell cut)" if dropped else ""
             try:
-                times, name = slider_latencies(context, served, home / notebook.stem)
+                times, name = slider_latencies(context, notebook, home / notebook.stem)
             except Exception as exc:  # one notebook's trouble is its own row
                 result.append(Row(f"browser: {notebook.stem} — {type(exc).__name__}: "
                                   f"{str(exc).splitlines()[0][:50]}", float("nan")))
                 continue
             label = (f"browser: {notebook.stem[:2]} '{name}' → new pixels, "
-                     f"{len(times)}/{len(POSITIONS)}{note}")
+                     f"{len(times)}/{len(POSITIONS)}")
             result.append(Row(label, statistics.median(times) if times else float("nan"),
                               target=TARGET_S, baseline=baseline,
                               baseline_name="two-cell app"))

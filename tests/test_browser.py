@@ -89,23 +89,8 @@ def drive_notebook(lab: servers.Server, browser, name: str, *, slider: str, to: 
         timings["run_all_s"] = time.perf_counter() - start
         assert any(c["type"] == "code" for c in cells)
 
-        # The live view; a notebook that closes its views at the end gets the first view
-        # cell run again, as a student scrolling back up would.
-        try:
-            view = live_view(page, slider, timeout=5)
-        except Exception:
-            makers = [c for c in cells if c["type"] == "code" and "LiveView(" in c["source"]]
-            assert makers, f"{name} has no cell that makes a LiveView"
-            for cell in makers:
-                nb.run_cell(cell["index"])
-                try:
-                    view = live_view(page, slider, timeout=10)
-                    timings["view_rerun_cell"] = cell["index"]
-                    break
-                except Exception:
-                    continue
-            else:
-                raise AssertionError(f"no live view with a slider described {slider!r}")
+        # The notebooks keep their views open to the end, as a student finds them.
+        view = live_view(page, slider, timeout=10)
         figures = slider_changes_picture(view, slider, to, artifacts,
                                                  wait=SLIDER_LATENCY_S + 3)
         timings.update(figures)

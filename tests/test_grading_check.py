@@ -48,6 +48,7 @@ def test_wrong_function_gets_partial_credit_and_shows_input_expected_got_and_hin
     assert "light behind the surface: failed" in text
     assert "expected: 0.0" in text and "got:      -1.0" in text
     assert "clamp at 0" in text
+    assert "np.float64" not in text  # inputs read as numbers
     html = report._repr_html_()
     assert "labkit-feedback partial" in html and "labkit-case failed" in html
 

@@ -18,7 +18,17 @@ _COLOURS = {"passed": "#1b7f3b", "failed": "#b3261e", "error": "#b3261e",
             "not attempted": "#6b6b6b"}
 
 
+def _tidy(value: object) -> object:
+    """numpy scalars as plain numbers, so inputs read ``0.707``, not ``np.float64(0.707)``."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (list, tuple)):
+        return type(value)(_tidy(v) for v in value)
+    return value
+
+
 def _short(value: object, limit: int = 300) -> str:
+    value = _tidy(value)
     if isinstance(value, np.ndarray):
         with np.printoptions(precision=4, suppress=True, threshold=24, edgeitems=3):
             text = repr(value) if value.size <= 24 else (

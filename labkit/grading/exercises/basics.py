@@ -7,7 +7,7 @@ import numpy as np
 from labkit import basics
 from labkit.grading.exercise import Case, Exercise
 
-_s = np.sqrt(0.5)
+_s = float(np.sqrt(0.5))
 
 EXERCISES = [
     Exercise(
