@@ -12,7 +12,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-__all__ = ["Row", "machine_line", "median_time", "print_rows"]
+__all__ = ["Row", "machine_line", "median_time", "paired_medians", "print_rows",
+           "vtk_startup"]
 
 
 def median_time(func: Callable[[], object], *, repeat: int = 7, warmup: int = 1) -> float:
@@ -25,6 +26,34 @@ def median_time(func: Callable[[], object], *, repeat: int = 7, warmup: int = 1)
         func()
         times.append(time.perf_counter() - start)
     return statistics.median(times)
+
+
+def paired_medians(funcs: list[Callable[[], object]], repeat: int, *, warmup: int = 0
+                   ) -> list[float]:
+    """Median wall times of `funcs`, timed turn about (a, b, a, b, …) so that a busy
+    moment of the machine hurts each alike; `warmup` untimed rounds first."""
+    for _ in range(warmup):
+        for func in funcs:
+            func()
+    times: list[list[float]] = [[] for _ in funcs]
+    for _ in range(repeat):
+        for func, into in zip(funcs, times, strict=True):
+            start = time.perf_counter()
+            func()
+            into.append(time.perf_counter() - start)
+    return [statistics.median(t) for t in times]
+
+
+def vtk_startup() -> float:
+    """Seconds to import VTK and PyVista's plotting and draw a first 64² window: what a
+    kernel pays once, before its first scene, reported as a row of its own."""
+    start = time.perf_counter()
+    from labkit.render.plotter import grab, make_plotter
+
+    plotter = make_plotter((64, 64))
+    grab(plotter)
+    plotter.close()
+    return time.perf_counter() - start
 
 
 @dataclass

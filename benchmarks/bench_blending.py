@@ -21,32 +21,19 @@ Run ``python benchmarks/bench_blending.py [--quick]``.
 from __future__ import annotations
 
 import itertools
-import statistics
 import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _common import Row, print_rows
+from _common import Row, paired_medians, print_rows, vtk_startup
 
 __all__ = ["rows"]
 
 UPDATE_TARGET = 0.040
 PEELING_TARGET = 0.250
 FIRST_FRAME_TARGET = 1.0
-
-
-def _paired(a: Callable[[], object], b: Callable[[], object], repeat: int
-            ) -> tuple[float, float]:
-    """Medians of `a` and `b` timed turn about, so a busy moment hurts both alike."""
-    times: tuple[list[float], list[float]] = ([], [])
-    for _ in range(repeat):
-        for func, into in ((a, times[0]), (b, times[1])):
-            start = time.perf_counter()
-            func()
-            into.append(time.perf_counter() - start)
-    return statistics.median(times[0]), statistics.median(times[1])
 
 
 def _first(make: Callable[[], object]) -> float:
@@ -69,9 +56,10 @@ def rows(quick: bool = False) -> list[Row]:
     angles = itertools.cycle(range(0, 360, 7))
     out: list[Row] = []
 
+    out.append(Row("03: VTK start-up (import, first window; once per kernel)", vtk_startup()))
     cold = _first(CubetScene)
     warm = _first(CubetScene)
-    out.append(Row("03 cubet: first frame, first in process (512²)", cold,
+    out.append(Row("03 cubet: first frame, first scene in the kernel (512²)", cold,
                    target=FIRST_FRAME_TARGET))
     out.append(Row("03 cubet: first frame, new scene", warm, target=FIRST_FRAME_TARGET))
 
@@ -79,8 +67,8 @@ def rows(quick: bool = False) -> list[Row]:
                                                         depth_test=False) as flat:
         cubet.render()
         flat.render()
-        on, off = _paired(lambda: cubet.render(theta_y=next(angles)),
-                          lambda: flat.render(theta_y=next(angles)), n)
+        on, off = paired_medians([lambda: cubet.render(theta_y=next(angles)),
+                                  lambda: flat.render(theta_y=next(angles))], n)
     out.append(Row("03 cubet: update, depth test on", on, target=UPDATE_TARGET, baseline=off,
                    baseline_name="depth test off"))
 
@@ -90,9 +78,9 @@ def rows(quick: bool = False) -> list[Row]:
 
         for name in ("sorted", "depth read-only", "depth peeling", "VTK default (OIT)"):
             method(name)()   # compile each pipeline once
-        sorted_, unsorted = _paired(method("sorted"), method("depth read-only"), n)
-        peel, sorted_2 = _paired(method("depth peeling"), method("sorted"), n)
-        oit, sorted_3 = _paired(method("VTK default (OIT)"), method("sorted"), n)
+        sorted_, unsorted = paired_medians([method("sorted"), method("depth read-only")], n)
+        peel, sorted_2 = paired_medians([method("depth peeling"), method("sorted")], n)
+        oit, sorted_3 = paired_medians([method("VTK default (OIT)"), method("sorted")], n)
         start = time.perf_counter()
         truth_runs = 3 if quick else 5
         for _ in range(truth_runs):
@@ -112,8 +100,9 @@ def rows(quick: bool = False) -> list[Row]:
     start_values = itertools.cycle([2.0, 3.0, 4.0, 5.0, 6.0, 7.0])
     with FogScene() as fog:
         fog.render()
-        fogged, plain = _paired(lambda: fog.render(fog=True, start=next(start_values)),
-                                lambda: fog.render(fog=False, start=next(start_values)), n)
+        fogged, plain = paired_medians(
+            [lambda: fog.render(fog=True, start=next(start_values)),
+             lambda: fog.render(fog=False, start=next(start_values))], n)
     out.append(Row("03 fog: update, shader fog", fogged, target=UPDATE_TARGET, baseline=plain,
                    baseline_name="fog off"))
 
@@ -129,9 +118,9 @@ def rows(quick: bool = False) -> list[Row]:
             for name in ("MSAA", "supersampling", "FXAA"):
                 with Sized(name) as scene:
                     scene.render()
-                    value, base = _paired(lambda s=scene: s.render(angle=next(line_angles)),
-                                          lambda p=plain_aa: p.render(angle=next(line_angles)),
-                                          n)
+                    value, base = paired_medians(
+                        [lambda s=scene: s.render(angle=next(line_angles)),
+                         lambda p=plain_aa: p.render(angle=next(line_angles))], n)
                 out.append(Row(f"03 antialiasing: {name} update, {note}", value,
                                target=UPDATE_TARGET if size == 512 else None, baseline=base,
                                baseline_name="none"))

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _common import Row, median_time, print_rows
+from _common import Row, median_time, print_rows, vtk_startup
 
 __all__ = ["rows"]
 
@@ -58,13 +58,7 @@ def _notebook_seconds() -> float:
 
 
 def rows(quick: bool = False) -> list[Row]:
-    start = time.perf_counter()
-    from labkit.render.plotter import grab, make_plotter
-
-    warm = make_plotter((64, 64))  # VTK's import and first window: once per kernel
-    grab(warm)
-    warm.close()
-    startup_s = time.perf_counter() - start
+    startup_s = vtk_startup()
 
     from labkit import envmap
     from labkit.render.scenes import envmap as scenes

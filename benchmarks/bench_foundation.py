@@ -14,14 +14,12 @@ Run ``python benchmarks/bench_foundation.py [--quick]``.
 from __future__ import annotations
 
 import itertools
-import statistics
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _common import Row, print_rows
+from _common import Row, paired_medians, print_rows
 
 __all__ = ["rows"]
 
@@ -49,24 +47,12 @@ def _bare_cube_frame() -> None:
         plotter.close()
 
 
-def _paired(a: Callable[[], object], b: Callable[[], object], repeat: int
-            ) -> tuple[float, float]:
-    """Medians of `a` and `b` timed turn about, so a busy moment hurts both alike."""
-    times: tuple[list[float], list[float]] = ([], [])
-    for _ in range(repeat):
-        for func, into in ((a, times[0]), (b, times[1])):
-            start = time.perf_counter()
-            func()
-            into.append(time.perf_counter() - start)
-    return statistics.median(times[0]), statistics.median(times[1])
-
-
 def rows(quick: bool = False) -> list[Row]:
     """First-frame and per-update rows of the 00 view (``quick``: fewer repeats)."""
     import warnings
 
     start = time.perf_counter()
-    import pyvista  # noqa: F401  (what a notebook's setup cell pays, timed apart)
+    import pyvista.plotting  # noqa: F401  (what a notebook's setup cell pays, timed apart)
 
     from labkit.render import make_plotter  # noqa: F401
     from labkit.render.scenes.getting_started import LitScene
@@ -77,7 +63,7 @@ def rows(quick: bool = False) -> list[Row]:
     start = time.perf_counter()
     _first_frame()
     cold = time.perf_counter() - start
-    first, bare = _paired(_first_frame, _bare_cube_frame, repeat)
+    first, bare = paired_medians([_first_frame, _bare_cube_frame], repeat)
 
     angles = itertools.cycle(range(0, 360, 7))
     updates = 10 if quick else 40
@@ -90,14 +76,14 @@ def rows(quick: bool = False) -> list[Row]:
             for _ in range(2):  # warm both
                 view.set(rotation=next(angles))
                 scene.render(rotation=next(angles))
-            update, render_only = _paired(lambda: view.set(rotation=next(angles)),
-                                          lambda: scene.render(rotation=next(angles)),
-                                          updates)
+            update, render_only = paired_medians(
+                [lambda: view.set(rotation=next(angles)),
+                 lambda: scene.render(rotation=next(angles))], updates)
         assert view.renders >= updates, "LiveView.set did not render each update"
     finally:
         view.close()
     return [
-        Row("00 view: import pyvista + labkit.render + widgets", imports),
+        Row("00 view: import pyvista's plotting + labkit.render + widgets", imports),
         Row("00 view: first frame, first in process (512²)", cold, target=FIRST_FRAME_TARGET,
             baseline=bare, baseline_name="bare cube"),
         Row(f"00 view: first frame, new scene (median of {repeat})", first,

@@ -13,34 +13,19 @@ Run ``python benchmarks/bench_imaging.py [--quick]``.
 
 from __future__ import annotations
 
-import statistics
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _common import Row, median_time, print_rows
+from _common import Row, median_time, paired_medians, print_rows
 
 __all__ = ["rows"]
 
 UPDATE_TARGET = 0.040          # a slider move of a 512² view, as in the other lectures
 FIRST_FRAME_TARGET = 1.0
-
-
-def _paired(funcs: list[Callable[[], object]], repeat: int) -> list[float]:
-    """Medians of `funcs` timed turn about, so a busy moment hurts all alike."""
-    for func in funcs:
-        func()
-    times: list[list[float]] = [[] for _ in funcs]
-    for _ in range(repeat):
-        for func, into in zip(funcs, times, strict=True):
-            start = time.perf_counter()
-            func()
-            into.append(time.perf_counter() - start)
-    return [statistics.median(t) for t in times]
 
 
 def rows(quick: bool = False) -> list[Row]:
@@ -64,9 +49,9 @@ def rows(quick: bool = False) -> list[Row]:
             gpu.set_texture("image", big)
             gpu.run()
 
-        glsl, glsl_upload, ours, theirs = _paired(
+        glsl, glsl_upload, ours, theirs = paired_medians(
             [gpu.run, upload_and_run, lambda: imaging.sobel(big),
-             lambda: skimage.filters.sobel(big)], repeat)
+             lambda: skimage.filters.sobel(big)], repeat, warmup=1)
     out += [
         Row("Sobel 1024², GLSL pass + 8-bit read-back", glsl, baseline=ours,
             baseline_name="numpy"),
@@ -94,8 +79,9 @@ def rows(quick: bool = False) -> list[Row]:
     B = rng.standard_normal((512, 512)).astype(np.float32)
     with MatrixAdder(A.shape) as plain, MatrixAdder(A.shape, packed=True) as packed:
         assert np.array_equal(plain.add(A, B), A + B) and np.array_equal(packed.add(A, B), A + B)
-        t_plain, t_packed, t_numpy = _paired(
-            [lambda: plain.add(A, B), lambda: packed.add(A, B), lambda: A + B], repeat)
+        t_plain, t_packed, t_numpy = paired_medians(
+            [lambda: plain.add(A, B), lambda: packed.add(A, B), lambda: A + B], repeat,
+            warmup=1)
     out += [
         Row("GPGPU add 512² float32, one value a texel (exact)", t_plain, baseline=t_numpy,
             baseline_name="numpy A+B"),
