@@ -250,3 +250,17 @@ def test_one_line_code_is_code_and_plain_names_are_files(plotter) -> None:
     assert tuple(labkit.render.grab(plotter)[32, 32]) == (0, 255, 0)
     with pytest.raises(FileNotFoundError, match="no shader"):
         effect.replace(stage="fragment", tag="//VTK::Light::Impl", code="missing_name.frag")
+
+
+def test_raw_grab_is_gl_order_rgba(plotter) -> None:
+    import pyvista as pv
+
+    plotter.add_mesh(pv.Plane(center=(0, 1, 0), i_size=4, j_size=2), color="red", lighting=False)
+    plotter.camera_position = [(0, 0, 5), (0, 0, 0), (0, 1, 0)]
+    plotter.enable_parallel_projection()
+    plotter.camera.parallel_scale = 2
+    top_first = labkit.render.grab(plotter, alpha=True)
+    raw = labkit.render.grab(plotter, raw=True)
+    assert raw.shape == (64, 64, 4)
+    assert np.array_equal(raw[::-1], top_first)
+    assert tuple(raw[60, 32, :3]) == (255, 0, 0)  # the plane is up: the end of GL's rows

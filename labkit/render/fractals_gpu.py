@@ -91,11 +91,14 @@ class _CountsScene(Scene):
         if tuple(plotter.window_size) != (width, height):
             plotter.window_size = [width, height]
         self.quad.set_view(center=center, size=size, max_iter=max_iter, mode="counts")
-        rgb = grab(plotter, context="mandelbrot(method='glsl')")
-        if rgb.shape[:2] != (height, width):
-            raise RuntimeError(f"the shader window is {rgb.shape[1]}×{rgb.shape[0]} pixels; "
+        # GL's row order is already the contract's (rows along +y): no flips, no copies
+        rgba = grab(plotter, raw=True, context="mandelbrot(method='glsl')")
+        if rgba.shape[:2] != (height, width):
+            raise RuntimeError(f"the shader window is {rgba.shape[1]}×{rgba.shape[0]} pixels; "
                                f"asked for {width}×{height}")
-        counts = rgb[::-1, :, 0].astype(np.int64) + 256 * rgb[::-1, :, 1].astype(np.int64)
+        counts = rgba[..., 1].astype(np.int64)
+        counts *= 256
+        counts += rgba[..., 0]
         return counts
 
 

@@ -119,9 +119,14 @@ def _check(context: str) -> None:
                               f"{body.strip()[:400]}. Run `labkit doctor` for the fix.")
 
 
-def grab(plotter: Any, *, alpha: bool = False, context: str = "") -> np.ndarray:
+def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str = ""
+         ) -> np.ndarray:
     """Render `plotter` and return its pixels, ``(H, W, 3)`` (or 4 with `alpha`) uint8,
     top row first.
+
+    With `raw`, the ``(H, W, 4)`` RGBA pixels as GL keeps them, bottom row first, without
+    a copy: a view of VTK's buffer that the next grab overwrites. For code that reads
+    numbers out of a frame at once (a shader's results) and wants rows along +y.
 
     Raises
     ------
@@ -161,5 +166,8 @@ def grab(plotter: Any, *, alpha: bool = False, context: str = "") -> np.ndarray:
     reader.Update()
     image = reader.GetOutput()
     width, height, _ = image.GetDimensions()
-    pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(height, width, 4)[::-1]
+    pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(height, width, 4)
+    if raw:
+        return pixels
+    pixels = pixels[::-1]
     return np.ascontiguousarray(pixels if alpha else pixels[..., :3])

@@ -37,28 +37,45 @@ vec4 labkitEscapeColour(vec2 fragCoord)
   float x2 = z.x * z.x;
   float y2 = z.y * z.y;
   float v = x2 + y2;
-  float vStop = v;
-  // Four iterations between branches: after escaping, |z| stays far below float32's
-  // limit for four more steps, and count keeps the first iteration that escaped.
-  for (int k = 0; k < maxIter; k += 4)
+  // Four plain iterations between tests: a point that has not escaped has |z| <= 2, so
+  // four more steps stay far below float32's limit. Only the block in which it escapes
+  // is replayed step by step, to find the first iteration past |z|^2 > 4.
+  int k = 0;
+  for (; k + 4 <= maxIter; k += 4)
   {
+    vec2 start = z;
+    float startX2 = x2;
+    float startY2 = y2;
     for (int i = 0; i < 4; ++i)
     {
       z.y = 2.0 * z.x * z.y + c.y;
       z.x = x2 - y2 + c.x;
       x2 = z.x * z.x;
       y2 = z.y * z.y;
-      v = x2 + y2;
-      bool live = count == maxIter && k + i < maxIter;
-      vStop = live ? v : vStop;
-      count = (live && v > 4.0) ? k + i : count;
     }
-    if (count < maxIter)
+    v = x2 + y2;
+    if (!(v <= 4.0))  // escaped in this block (a NaN counts as escaped too)
     {
+      z = start;
+      x2 = startX2;
+      y2 = startY2;
       break;
     }
   }
-  v = vStop;
+  // The escaping block, or the last maxIter % 4 iterations, one step at a time.
+  for (; k < maxIter; ++k)
+  {
+    z.y = 2.0 * z.x * z.y + c.y;
+    z.x = x2 - y2 + c.x;
+    x2 = z.x * z.x;
+    y2 = z.y * z.y;
+    v = x2 + y2;
+    if (v > 4.0)
+    {
+      count = k;
+      break;
+    }
+  }
   if (mode == 0)
   {
     return vec4(float(count - 256 * (count / 256)) / 255.0, float(count / 256) / 255.0, 0.0, 1.0);
