@@ -33,10 +33,11 @@ class EscapeQuad:
     """A window-filling quad whose fragment shader runs the escape-time iteration.
 
     Add it to a plotter with ``EscapeQuad(plotter)`` (once, in a scene's ``build``),
-    then call :meth:`set_view` before each render.
+    then call :meth:`set_view` before each render. ``counts_only=True`` compiles the
+    shader for mode "counts" alone (the read-back path), without the colourings.
     """
 
-    def __init__(self, plotter: Any) -> None:
+    def __init__(self, plotter: Any, *, counts_only: bool = False) -> None:
         import pyvista as pv
 
         from labkit.render.effects import GLSLEffect, read_shader
@@ -49,8 +50,9 @@ class EscapeQuad:
         self.effect = GLSLEffect(
             self.actor,
             replacements=[
-                dict(stage="fragment", tag="//VTK::Light::Dec", code=read_shader(
-                    "fractals_escape")),
+                dict(stage="fragment", tag="//VTK::Light::Dec",
+                     code=("#define LABKIT_COUNTS_ONLY\n" if counts_only else "")
+                     + read_shader("fractals_escape")),
                 dict(stage="fragment", tag="//VTK::Light::Impl",
                      code="fragOutput0 = labkitEscapeColour(gl_FragCoord.xy);\n"),
             ])
@@ -81,7 +83,7 @@ class _CountsScene(Scene):
     background = "black"
 
     def build(self, plotter: Any) -> None:
-        self.quad = EscapeQuad(plotter)
+        self.quad = EscapeQuad(plotter, counts_only=True)
 
     def counts(self, width: int, height: int, *, center: ArrayLike, size: float,
                max_iter: int) -> NDArray[np.int64]:

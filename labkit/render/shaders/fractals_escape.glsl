@@ -76,6 +76,11 @@ vec4 labkitEscapeColour(vec2 fragCoord)
       break;
     }
   }
+#ifdef LABKIT_COUNTS_ONLY
+  // The read-back window is compiled without the colourings: llvmpipe would pay for
+  // every branch on `mode` as if it were taken.
+  return vec4(float(count - 256 * (count / 256)) / 255.0, float(count / 256) / 255.0, 0.0, 1.0);
+#else
   if (mode == 0)
   {
     return vec4(float(count - 256 * (count / 256)) / 255.0, float(count / 256) / 255.0, 0.0, 1.0);
@@ -96,4 +101,5 @@ vec4 labkitEscapeColour(vec2 fragCoord)
     return vec4(labkitSmooth(count, v), 1.0);
   }
   return vec4(vec3(float(count) / float(maxIter)), 1.0);
+#endif
 }
