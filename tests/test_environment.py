@@ -65,3 +65,13 @@ def test_conda_vtk_is_the_osmesa_build() -> None:
 
 def test_python_bounds_agree() -> None:
     assert _pyproject()["project"]["requires-python"] == _conda_specs()["python"]
+
+
+def test_top_level_is_the_course_layout() -> None:
+    import subprocess
+
+    tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True,
+                             check=True).stdout.split()
+    top = {path.split("/")[0] for path in tracked}
+    assert top == {".ci", ".gitignore", "README.md", "benchmarks", "data", "environment.yml",
+                   "labkit", "notebooks", "pyproject.toml", "tests"}
