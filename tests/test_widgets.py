@@ -199,3 +199,26 @@ def test_a_drag_moves_the_sliders_of_a_scene_that_aims_its_camera_by_them() -> N
         assert view.controls["level"].value == 255 and view.controls["tilt"].value == -80
     finally:
         view.close()
+
+
+class Slow(Counting):
+    """Every frame takes 60 ms, as a heavy scene on a slow machine would."""
+
+    def update(self, **params):
+        time.sleep(0.06)
+        super().update(**params)
+
+
+def test_events_are_taken_while_a_frame_is_drawn_and_merged_into_the_next() -> None:
+    view = LiveView(Slow(), threaded=True)
+    try:
+        start = time.perf_counter()
+        for level in range(1, 41):  # a 200 ms drag, 40 events
+            view.set(level=level)
+            time.sleep(0.005)
+        taking = time.perf_counter() - start
+        assert taking < 0.6, f"the events waited for renders: {taking:.2f} s for 40"
+        assert tuple(view.frame()[32, 32]) == (40, 40, 40)
+        assert view.renders <= 8, f"{view.renders} renders of 60 ms for a 200 ms drag"
+    finally:
+        view.close()

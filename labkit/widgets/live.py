@@ -1,8 +1,10 @@
 """``LiveView``: a scene in a notebook, re-rendered as its controls move.
 
 One off-screen plotter per view, reused for every frame. Control events only record
-the newest parameters; a worker thread renders whenever the scene is behind, so a fast
-drag costs one render per frame the machine can make, never a queue of stale ones.
+the newest parameters, under a lock no render holds, so the kernel goes on taking events
+while a frame is drawn; a worker thread renders whenever the scene is behind, with every
+change that arrived meanwhile at once. A fast drag costs one render per frame the machine
+can make, never a queue of stale ones.
 """
 
 from __future__ import annotations
@@ -81,8 +83,12 @@ class LiveView:
         self.threaded = threaded
         self.renders = 0
         self.last_render_s = 0.0
-        self._lock = threading.RLock()
-        self._wake = threading.Condition(self._lock)
+        # Two locks: _state (held for microseconds) guards the pending changes and the
+        # versions; _render (held while a frame is drawn) guards the scene and its plotter.
+        self._state = threading.Lock()
+        self._wake = threading.Condition(self._state)
+        self._render = threading.RLock()
+        self._pending: dict[str, Any] = {}
         self._wanted = 0  # version of the newest parameters
         self._shown = -1  # version of the frame on screen
         self._frame: np.ndarray | None = None
@@ -113,18 +119,24 @@ class LiveView:
 
     # -- events -----------------------------------------------------------------------
     def _changed(self, name: str, value: Any) -> None:
-        with self._lock:
-            self.scene.set(**{name: value})
-            self._request()
+        if name not in self.scene.params:
+            self.scene.set(**{name: value})  # the scene's error, naming its parameters
+        with self._state:
+            self._pending[name] = value
+        self._request()
+
+    def _current(self, name: str) -> Any:
+        with self._state:
+            return self._pending.get(name, self.scene.params.get(name))
 
     def _press(self, control: Button) -> None:
-        with self._lock:
-            value = self.scene.press(control)
-            widget = self.controls.get(control.name)
-            if widget is not None and widget.value != value:
-                widget.value = value  # its observer requests the render
-            else:
-                self._request()
+        value = control.pressed(self._current(control.name))
+        widget = self.controls.get(control.name)
+        if widget is not None:
+            if widget.value != value:
+                widget.value = value  # its observer records the change
+        else:
+            self._changed(control.name, value)
 
     def _attach_orbit(self) -> Any:
         try:
@@ -151,39 +163,55 @@ class LiveView:
     def orbit(self, dx: float, dy: float) -> None:
         """A mouse drag of (dx, dy) pixels: the scene turns its camera or its sliders
         (see :meth:`labkit.render.Scene.orbit`)."""
-        with self._lock:
+        with self._render:
+            self._apply_pending()
             changes = self.scene.orbit(dx, dy)
-            if changes:
-                self.set(**changes)
-            else:
-                self._request()
+        if changes:
+            self.set(**changes)
+        else:
+            self._request()
 
     # -- rendering --------------------------------------------------------------------
     def _request(self) -> None:
-        self._wanted += 1
+        with self._state:
+            self._wanted += 1
+            if self.threaded:
+                if self._worker is None or not self._worker.is_alive():
+                    self._worker = threading.Thread(target=self._work, daemon=True,
+                                                    name="labkit-live-view")
+                    self._worker.start()
+                self._wake.notify_all()
         if not self.threaded:
             self._render_now()
-            return
-        if self._worker is None or not self._worker.is_alive():
-            self._worker = threading.Thread(target=self._work, name="labkit-live-view",
-                                            daemon=True)
-            self._worker.start()
-        self._wake.notify_all()
 
     def _work(self) -> None:
-        with self._lock:
-            while not self._closed:
-                if self._shown >= self._wanted:
+        while True:
+            with self._state:
+                while not self._closed and self._shown >= self._wanted:
                     if not self._wake.wait(timeout=5.0) and self._shown >= self._wanted:
-                        return  # idle: let the thread end; the next change starts another
-                    continue
-                self._render_now()
+                        # idle: let the thread end; the next change starts another
+                        self._worker = None
+                        return
+                if self._closed:
+                    return
+            self._render_now()
+
+    def _apply_pending(self) -> int:
+        """Hand the changes recorded so far to the scene; returns their version."""
+        with self._state:
+            changes, self._pending = self._pending, {}
+            version = self._wanted
+        if changes:
+            self.scene.set(**changes)
+        return version
 
     def _render_now(self) -> None:
-        with self._lock:
+        with self._render:
             if self._closed:
                 return
-            version = self._wanted
+            version = self._apply_pending()
+            if self._shown >= version and self._frame is not None:
+                return  # another thread drew this version already
             start = time.perf_counter()
             try:
                 frame = self.scene.render()
@@ -221,8 +249,10 @@ class LiveView:
         Raises the error of the last render, if it failed (a shader that does not
         compile, say).
         """
-        with self._lock:
-            if self._shown < self._wanted:
+        with self._render:
+            with self._state:
+                behind = self._shown < self._wanted
+            if behind:
                 self._render_now()
             if self._error is not None:
                 raise self._error
@@ -231,9 +261,10 @@ class LiveView:
 
     def close(self) -> None:
         """Close the plotter and the widgets."""
-        with self._lock:
+        with self._state:
             self._closed = True
             self._wake.notify_all()
+        with self._render:
             self.scene.close()
         if self._orbit is not None:
             self._orbit.close()
