@@ -132,7 +132,7 @@ def attach_bump_shader(actor: Any, fragment: str, uniforms: dict[str, Any],
         dict(stage="fragment", tag="//VTK::PositionVC::Dec", code=_FS_DEC),
         dict(stage="fragment", tag="//VTK::Light::Impl", code=fragment),
         # VTK would modulate our colour by its textures afterwards: nothing to do there
-        dict(stage="fragment", tag="//VTK::TCoord::Impl", code="\n"),
+        dict(stage="fragment", tag="//VTK::TCoord::Impl", code=""),
     ], uniforms=uniforms)
     for name, texture in textures.items():
         effect.set_texture(name, texture)
