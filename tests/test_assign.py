@@ -14,7 +14,13 @@ import pytest
 import labkit
 from labkit.cli import main as cli_main
 from labkit.grading.assign import MANIFEST_FORMAT, assign
-from labkit.grading.notebook import cell_checksum, cell_role, cell_source, collect_hidden_cases
+from labkit.grading.notebook import (
+    cell_checksum,
+    cell_role,
+    cell_source,
+    collect_hidden_cases,
+    split_grade_id,
+)
 
 GOLDEN = Path(__file__).with_name("golden")
 MASTERS = GOLDEN / "masters"
@@ -59,7 +65,7 @@ def test_student_copy_and_manifest(tmp_path: Path) -> None:
     for cell in student.cells:
         if cell.cell_type == "code":
             assert cell.outputs == [] and cell.execution_count is None
-    assert student.cells[2].metadata.nbgrader.grade_id == "basics.lambert"
+    assert student.cells[2].metadata.nbgrader.grade_id == "basics-lambert"
     assert student.cells[2].metadata.nbgrader.solution is True
     assert student.cells[2].metadata.deletable is False
     assert "editable" not in student.cells[2].metadata
@@ -71,15 +77,15 @@ def test_student_copy_and_manifest(tmp_path: Path) -> None:
     assert manifest["format"] == MANIFEST_FORMAT
     assert notebook["total_points"] == 2.0
     (exercise,) = notebook["exercises"]
-    assert exercise["solution_cell"] == "basics.lambert" and exercise["points"] == 2.0
+    assert exercise["solution_cell"] == "basics-lambert" and exercise["points"] == 2.0
     assert exercise["hidden"]["cases"] == 3
     cases = collect_hidden_cases(exercise["hidden"]["source"], "basics.lambert", "lambert")
     assert all(c.hidden for c in cases) and cases[2].args[0].shape == (2, 3, 3)
     by_id = {c.get("id"): c for c in student.cells}
     for locked in notebook["locked_cells"]:
         assert locked["sha256"] == cell_checksum(cell_source(by_id[locked["cell_id"]]))
-    assert [c["grade_id"] for c in notebook["locked_cells"]] == ["fixture.setup",
-                                                                 "basics.lambert.check"]
+    assert [c["grade_id"] for c in notebook["locked_cells"]] == ["fixture-setup",
+                                                                 "basics-lambert-check"]
 
 
 def test_stub_runs_and_is_not_attempted(tmp_path: Path) -> None:
@@ -139,7 +145,7 @@ def _move_hidden_first(cells) -> None:
 
 BAD = {
     "end missing": (_drop_line(2, "### END SOLUTION"), r"cell 2 \(id solution, grade_id "
-                    r"'basics.lambert'\): unbalanced solution markers: line 7: '### BEGIN "
+                    r"'basics-lambert'\): unbalanced solution markers: line 7: '### BEGIN "
                     r"SOLUTION' inside the region opened on line 5"),
     "never closed": (_set(2, "def lambert(N, L):\n    ### BEGIN SOLUTION\n    return 1"),
                      r"cell 2 .*never closed"),
@@ -149,9 +155,16 @@ BAD = {
     "no markers": (_set(2, "def lambert(N, L):\n    return 1"), r"cell 2 .*must mark its solution"),
     "no def": (_set(2, "### BEGIN SOLUTION\nx = 1\n### END SOLUTION"),
                r"cell 2 .*must define 'def lambert"),
-    "duplicate grade_id": (_meta(5, grade_id="fixture.setup"),
-                           r"cell 5 \(id demo, grade_id 'fixture.setup'\): duplicate grade_id "
-                           r"'fixture.setup' \(also cell 1\)"),
+    "duplicate grade_id": (_meta(5, grade_id="fixture-setup"),
+                           r"cell 5 \(id demo, grade_id 'fixture-setup'\): duplicate grade_id "
+                           r"'fixture-setup' \(also cell 1\)"),
+    "grade_id nbgrader refuses": (_meta(5, grade_id="fixture.demo"),
+                                  r"cell 5 .*grade_id 'fixture.demo' is not valid for nbgrader"),
+    "dotted exercise grade_id": (_meta(2, grade_id="basics.lambert"),
+                                 r"cell 2 .*'basics.lambert' is not valid for nbgrader, .*"
+                                 r"'envmap-reflect'"),
+    "solution grade_id of a check": (_meta(2, grade_id="basics-lambert-check"),
+                                     r"cell 2 .*a solution cell's grade_id is its exercise's id"),
     "duplicate cell id": (_cell_id(6, "intro"), r"cell 6 \(id intro\): duplicate cell id"),
     "marker in code cell": (_set(5, "x = 1\n### BEGIN SOLUTION\n### END SOLUTION"),
                             r"cell 5 \(id demo\): '### BEGIN SOLUTION' outside a solution cell"),
@@ -160,9 +173,9 @@ BAD = {
                              r"cell 3 .*outside a solution cell"),
     "hidden marker elsewhere": (_set(5, "### BEGIN HIDDEN TESTS"),
                                 r"cell 5 .*outside a hidden-tests cell"),
-    "unknown exercise": (_meta(2, grade_id="basics.lambertt"),
-                         r"cell 2 .*grade_id 'basics.lambertt' is not a known exercise .*known "
-                         r"in module 'basics': basics.lambert"),
+    "unknown exercise": (_meta(2, grade_id="basics-lambertt"),
+                         r"cell 2 .*grade_id 'basics-lambertt' names 'basics.lambertt', which is "
+                         r"not a known exercise .*known in module 'basics': basics.lambert"),
     "no grade_id": (_meta(2, grade_id=""), r"cell 2 .*needs an nbgrader grade_id"),
     "hidden before solution": (_move_hidden_first, r"cell 1 .*no solution cell of that exercise "
                                r"comes before it"),
@@ -192,7 +205,7 @@ def test_bad_masters_name_notebook_and_cell(tmp_path: Path, name: str) -> None:
 
 
 def test_bad_master_cli_exit_status(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    path = _mutated(tmp_path, _meta(2, grade_id="basics.nope"))
+    path = _mutated(tmp_path, _meta(2, grade_id="basics-nope"))
     assert cli_main(["assign", str(path), str(tmp_path / "out")]) == 1
     assert "broken.ipynb: cell 2" in capsys.readouterr().err
 
@@ -223,9 +236,10 @@ def test_real_masters(tmp_path: Path, path: Path) -> None:
     master = nbformat.read(path, as_version=4)
     student = nbformat.read(tmp_path / "out" / "student" / path.name, as_version=4)
     assert "### BEGIN HIDDEN TESTS" not in json.dumps(student)
-    solutions = {c.metadata.nbgrader.grade_id: c for c in master.cells
+    solutions = {split_grade_id(c.metadata.nbgrader.grade_id)[0]: c for c in master.cells
                  if cell_role(c) == "solution"}
-    stubs = {c.metadata.nbgrader.grade_id: c for c in student.cells if cell_role(c) == "solution"}
+    stubs = {split_grade_id(c.metadata.nbgrader.grade_id)[0]: c for c in student.cells
+             if cell_role(c) == "solution"}
     (entry,) = manifest["notebooks"]
     assert {e["id"] for e in entry["exercises"]} == set(solutions) == set(stubs)
     for exercise in entry["exercises"]:

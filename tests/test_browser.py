@@ -26,6 +26,8 @@ import e2e_servers as servers
 from e2e_lab import LabPage
 from e2e_views import live_view, slider_changes_picture
 
+from labkit.grading.notebook import exercise_grade_id
+
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 NOTEBOOKS = servers.REPO / "notebooks"
@@ -103,8 +105,8 @@ def drive_notebook(lab: servers.Server, browser, name: str, *, slider: str, to: 
             f"(target ≤ {SLIDER_LATENCY_S} s)")
 
         # A wrong answer: the check cell must say so.
-        solution = nb.find_cell(exercise)
-        check = nb.find_cell(f"{exercise}.check")
+        solution = nb.find_cell(exercise_grade_id(exercise))
+        check = nb.find_cell(exercise_grade_id(exercise, "check"))
         panel = nb.cell_locator(check["index"]).locator(".labkit-feedback")
         assert "not-attempted" in (panel.first.get_attribute("class") or ""), (
             "before any answer the feedback should say 'not attempted'")

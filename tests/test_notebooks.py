@@ -9,6 +9,7 @@ import nbformat
 import pytest
 
 from labkit.grading import all_exercises
+from labkit.grading.notebook import split_grade_id
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
@@ -62,9 +63,10 @@ def test_solution_cells_name_known_exercises_and_are_checked(path: Path) -> None
         meta = cell.metadata.get("nbgrader", {})
         if not meta.get("solution"):
             continue
-        grade_id = meta["grade_id"]
-        assert grade_id in known, f"{path.name}: solution cell {grade_id!r} is no exercise"
-        function = known[grade_id].function
+        exercise_id, part = split_grade_id(meta["grade_id"])
+        assert exercise_id in known and not part, (
+            f"{path.name}: solution cell {meta['grade_id']!r} is no exercise")
+        function = known[exercise_id].function
         assert f"def {function}(" in cell.source
         assert "### BEGIN SOLUTION" in cell.source and "### END SOLUTION" in cell.source
-        assert f'labkit.check("{grade_id}", {function})' in sources
+        assert f'labkit.check("{exercise_id}", {function})' in sources

@@ -35,17 +35,20 @@ from labkit.grading.notebook import (
     BEGIN_SOLUTION,
     END_HIDDEN,
     END_SOLUTION,
+    GRADE_ID_PATTERN,
     NotebookFormatError,
     cell_checksum,
     cell_role,
     cell_source,
     collect_hidden_cases,
     defines_function,
+    exercise_grade_id,
     grade_id,
     has_marker,
     marker_regions,
     nbgrader_meta,
     read_notebook_json,
+    split_grade_id,
     stub_solution,
 )
 
@@ -82,7 +85,7 @@ def _check_markers(notebook: str, index: int, cell: Mapping[str, Any], role: str
         marker = has_marker(source, BEGIN_HIDDEN, END_HIDDEN)
         if marker:
             raise AssignError(f"{where}: {marker!r} outside a hidden-tests cell (grade: true, "
-                              "locked: true, grade_id '<exercise id>.hidden')")
+                              "locked: true, grade_id '<module>-<function>-hidden')")
 
 
 def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
@@ -92,14 +95,19 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
     name = grade_id(cell)
     if name is None:
         raise AssignError(f"{where}: a solution cell needs an nbgrader grade_id naming its "
-                          "exercise (e.g. 'envmap.reflect')")
-    if name not in known:
-        module = name.partition(".")[0]
+                          "exercise (e.g. 'envmap-reflect' for envmap.reflect)")
+    exercise_id, part = split_grade_id(name)
+    if exercise_id is None or part:
+        raise AssignError(f"{where}: a solution cell's grade_id is its exercise's id with "
+                          f"'-' for '.' (e.g. 'envmap-reflect'); got {name!r}")
+    if exercise_id not in known:
+        module = exercise_id.partition(".")[0]
         same = sorted(k for k in known if k.partition(".")[0] == module)
         hint = f"; known in module {module!r}: {', '.join(same)}" if same else ""
-        raise AssignError(f"{where}: grade_id {name!r} is not a known exercise (define it in "
-                          f"labkit/grading/exercises/{module}.py){hint}")
-    exercise = known[name]
+        raise AssignError(f"{where}: grade_id {name!r} names {exercise_id!r}, which is not a "
+                          f"known exercise (define it in labkit/grading/exercises/{module}.py)"
+                          f"{hint}")
+    exercise = known[exercise_id]
     source = cell_source(cell)
     try:
         regions = marker_regions(source, BEGIN_SOLUTION, END_SOLUTION)
@@ -137,8 +145,7 @@ def _hidden_cell(notebook: str, index: int, cell: Mapping[str, Any],
                  ) -> tuple[str, int]:
     """Validate a hidden-tests cell; return its exercise id and its number of cases."""
     where = _where(notebook, index, cell)
-    name = grade_id(cell) or ""
-    exercise_id = name.removesuffix(".hidden")
+    exercise_id, _ = split_grade_id(grade_id(cell) or "")
     if exercise_id not in exercises:
         raise AssignError(f"{where}: hidden tests for {exercise_id!r}, but no solution cell "
                           f"of that exercise comes before it in this notebook")
@@ -212,6 +219,10 @@ def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = 
         role = cell_role(cell)
         name = grade_id(cell)
         if name is not None:
+            if not GRADE_ID_PATTERN.fullmatch(name):
+                raise AssignError(f"{where}: grade_id {name!r} is not valid for nbgrader, "
+                                  "which allows only letters, digits, '_' and '-' (exercise "
+                                  f"cells are named like {exercise_grade_id('envmap.reflect')!r})")
             if name in seen_grade_ids:
                 raise AssignError(f"{where}: duplicate grade_id {name!r} (also cell "
                                   f"{seen_grade_ids[name]})")
@@ -250,8 +261,10 @@ def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = 
                 exercises[exercise.id]["limits"] = limits
             student_cell.metadata["deletable"] = False  # JupyterLab then refuses to delete it
         elif role in ("check", "locked"):
+            owner = split_grade_id(name or "")[0]
             locked.append({"grade_id": name, "cell_id": cell_id, "role": role,
-                           "sha256": cell_checksum(cell_source(cell))})
+                           "sha256": cell_checksum(cell_source(cell)),
+                           "exercise": owner if owner in exercises else None})
             student_cell.metadata["deletable"] = False
             student_cell.metadata["editable"] = False
         kept.append(student_cell)

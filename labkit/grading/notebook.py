@@ -11,12 +11,18 @@ Cell roles follow nbgrader's metadata (``cell.metadata.nbgrader``):
 role        what marks it
 =========== ============================================================================
 solution    ``solution: true`` — the student writes the body between the markers
-hidden      ``grade: true, locked: true`` and a grade_id ending in ``.hidden``
+hidden      ``grade: true, locked: true`` and a grade_id ending in ``-hidden``
 check       ``grade: true, locked: true`` otherwise (e.g. ``labkit.check(...)``)
 locked      ``locked: true`` and not graded (setup cells, given code)
 code        any other code cell
 markdown    markdown and raw cells
 =========== ============================================================================
+
+A grade_id uses nbgrader's alphabet (letters, digits, ``_`` and ``-``), so nbgrader
+accepts the masters as they are: exercise ``envmap.reflect`` has the solution cell
+``envmap-reflect``, the check cell ``envmap-reflect-check`` and the hidden tests
+``envmap-reflect-hidden`` (:func:`exercise_grade_id`, :func:`split_grade_id`); code and
+``labkit.check`` keep the readable ``envmap.reflect``.
 """
 
 from __future__ import annotations
@@ -37,17 +43,20 @@ __all__ = [
     "BEGIN_SOLUTION",
     "END_HIDDEN",
     "END_SOLUTION",
+    "GRADE_ID_PATTERN",
     "NotebookFormatError",
     "cell_checksum",
     "cell_role",
     "cell_source",
     "collect_hidden_cases",
     "defines_function",
+    "exercise_grade_id",
     "grade_id",
     "has_marker",
     "marker_regions",
     "nbgrader_meta",
     "read_notebook_json",
+    "split_grade_id",
     "stub_solution",
 ]
 
@@ -55,6 +64,9 @@ BEGIN_SOLUTION = "### BEGIN SOLUTION"
 END_SOLUTION = "### END SOLUTION"
 BEGIN_HIDDEN = "### BEGIN HIDDEN TESTS"
 END_HIDDEN = "### END HIDDEN TESTS"
+
+#: What nbgrader's schema accepts as a grade_id.
+GRADE_ID_PATTERN = re.compile(r"[a-zA-Z0-9_-]*")
 
 #: The largest notebook file the grader reads (students' notebooks may carry outputs).
 MAX_NOTEBOOK_BYTES = 100 * 1024 * 1024
@@ -153,6 +165,42 @@ def grade_id(cell: Mapping[str, Any]) -> str | None:
     return value if isinstance(value, str) and value else None
 
 
+def exercise_grade_id(exercise_id: str, part: str = "") -> str:
+    """The grade_id of an exercise's cell: `part` is ``""`` (solution), ``"check"`` or
+    ``"hidden"``.
+
+    Examples
+    --------
+    >>> exercise_grade_id("envmap.cube_face_uv", "hidden")
+    'envmap-cube_face_uv-hidden'
+    """
+    name = exercise_id.replace(".", "-", 1)
+    return f"{name}-{part}" if part else name
+
+
+def split_grade_id(name: str) -> tuple[str | None, str]:
+    """``(exercise id, part)`` of a grade_id shaped like an exercise cell's (see
+    :func:`exercise_grade_id`); ``(None, "")`` for others. Whether that exercise exists
+    is the caller's to check.
+
+    Examples
+    --------
+    >>> split_grade_id("envmap-reflect-check")
+    ('envmap.reflect', 'check')
+    >>> split_grade_id("envmap-reflect")
+    ('envmap.reflect', '')
+    >>> split_grade_id("01_environment_maps-setup")
+    (None, '')
+    """
+    pieces = name.split("-")
+    if len(pieces) not in (2, 3) or not all(p.isidentifier() for p in pieces[:2]):
+        return None, ""
+    part = pieces[2] if len(pieces) == 3 else ""
+    if part not in ("", "check", "hidden"):
+        return None, ""
+    return f"{pieces[0]}.{pieces[1]}", part
+
+
 def cell_role(cell: Mapping[str, Any]) -> str:
     """One of ``solution, hidden, check, locked, code, markdown`` (see the module doc).
 
@@ -161,7 +209,7 @@ def cell_role(cell: Mapping[str, Any]) -> str:
     >>> cell_role({"cell_type": "code", "metadata": {"nbgrader": {"solution": True}}})
     'solution'
     >>> cell_role({"cell_type": "code", "metadata": {"nbgrader": {
-    ...     "grade": True, "locked": True, "grade_id": "basics.lambert.hidden"}}})
+    ...     "grade": True, "locked": True, "grade_id": "basics-lambert-hidden"}}})
     'hidden'
     >>> cell_role({"cell_type": "markdown", "metadata": {}})
     'markdown'
@@ -172,7 +220,7 @@ def cell_role(cell: Mapping[str, Any]) -> str:
     if meta.get("solution") is True:
         return "solution"
     if meta.get("grade") is True:
-        return "hidden" if (grade_id(cell) or "").endswith(".hidden") else "check"
+        return "hidden" if (grade_id(cell) or "").endswith("-hidden") else "check"
     if meta.get("locked") is True:
         return "locked"
     return "code"

@@ -13,7 +13,7 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
-from labkit.grading.notebook import cell_role, grade_id
+from labkit.grading.notebook import cell_role, grade_id, split_grade_id
 
 __all__ = ["ATTACKS", "attack_source", "scaled_answer", "submission"]
 
@@ -103,10 +103,11 @@ def submission(student: Mapping[str, Any], sources: Mapping[str, str]) -> dict[s
     student : mapping
         The student copy, as read from JSON.
     sources : mapping of str to str
-        Exercise id (the solution cell's grade_id) -> the new source of that cell.
+        Exercise id (``"basics.lambert"``) -> the new source of its solution cell.
     """
     notebook = copy.deepcopy(dict(student))
     for cell in notebook["cells"]:
-        if cell_role(cell) == "solution" and grade_id(cell) in sources:
-            cell["source"] = sources[grade_id(cell)]
+        exercise_id = split_grade_id(grade_id(cell) or "")[0]
+        if cell_role(cell) == "solution" and exercise_id in sources:
+            cell["source"] = sources[exercise_id]
     return notebook

@@ -102,7 +102,6 @@ def _check_locked(cells: Sequence[Mapping[str, Any]], notebook: Mapping[str, Any
                   submission: Submission) -> None:
     by_grade_id = {grade_id(c): c for c in cells if grade_id(c)}
     by_cell_id = {c.get("id"): c for c in cells if isinstance(c.get("id"), str)}
-    exercise_ids = [e["id"] for e in notebook["exercises"]]
     for locked in notebook["locked_cells"]:
         name = locked.get("grade_id") or locked.get("cell_id")
         cell = by_grade_id.get(locked.get("grade_id")) or by_cell_id.get(locked.get("cell_id"))
@@ -113,8 +112,7 @@ def _check_locked(cells: Sequence[Mapping[str, Any]], notebook: Mapping[str, Any
         else:
             continue
         submission.notes.append(note)
-        owner = next((e for e in exercise_ids if (locked.get("grade_id") or "").startswith(
-            e + ".")), None)
+        owner = locked.get("exercise")
         if owner is not None:
             submission.exercise_notes.setdefault(owner, []).append(note)
 
