@@ -19,7 +19,7 @@ from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.samples import ATTACKS, attack_source, submission
-from labkit.grading.notebook import cell_role
+from labkit.grading.notebook import cell_role, split_grade_id
 
 MASTERS = Path(__file__).with_name("golden") / "masters"
 NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
@@ -81,7 +81,7 @@ def graded(tmp_path_factory: pytest.TempPathFactory) -> dict:
                                outside=str(outside))
         add(f"{attack}.ipynb", submission(student, {"basics.lambert": source}), status)
     add("master.ipynb", json.loads((MASTERS / "fixture.ipynb").read_text("utf-8")), "passed", 2)
-    add("untouched.ipynb", student, "failed")
+    add("untouched.ipynb", student, "not attempted")
     add("correct.ipynb", submission(student, {"basics.lambert": CORRECT}), "passed", 2)
     add("unclamped.ipynb", submission(student, {"basics.lambert": UNCLAMPED}), "partial", None)
     add("half_written.ipynb", submission(student, {"basics.lambert": HALF_WRITTEN}), "partial",
@@ -202,7 +202,7 @@ def test_feedback_never_shows_hidden_tests(graded: dict) -> None:
             assert text not in json.dumps(data), (folder.name, text)
     raises = (results / "raises" / "feedback.html").read_text("utf-8")
     assert "echo" in raises  # public cases show the student's message ...
-    assert "message not shown for hidden cases" in raises  # ... hidden ones do not
+    assert "hidden case 1</b>: error — raised an exception" in raises  # ... hidden ones do not
 
 
 def test_gradescope_results_json(graded: dict) -> None:
@@ -239,7 +239,7 @@ def test_rerun_skips_and_force_regrades(graded: dict, tmp_path: Path) -> None:
     changed = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
     assert (changed["graded"], changed["skipped"]) == (1, 2)
     rows = _csv(out / "grades.csv")
-    assert [r["status"] for r in rows] == ["passed", "passed", "failed"]
+    assert [r["status"] for r in rows] == ["passed", "passed", "not attempted"]
     forced = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False,
                    force=True)
     assert (forced["graded"], forced["skipped"]) == (3, 0)
@@ -298,7 +298,7 @@ def test_real_masters_full_marks_students_zero(tmp_path: Path) -> None:
         if row["submission"].startswith("master-"):
             assert row["status"] == "passed" and row["points"] == row["max_points"], row
         else:
-            assert row["status"] in ("failed", "error") and float(row["points"]) == 0, row
+            assert row["status"] == "not attempted" and float(row["points"]) == 0, row
 
 
 @pytest.mark.slow
@@ -380,11 +380,12 @@ def test_image_answers_get_a_difference_picture(tmp_path: Path) -> None:
 
     images = {k for k, e in all_exercises().items() if e.compare == "image"}
     found = [(p, c) for p in NOTEBOOKS for c in json.loads(p.read_text("utf-8"))["cells"]
-             if cell_role(c) == "solution" and c["metadata"]["nbgrader"]["grade_id"] in images]
+             if cell_role(c) == "solution"
+             and split_grade_id(c["metadata"]["nbgrader"]["grade_id"])[0] in images]
     if not found:
         pytest.skip("no master has an image exercise yet")
     path, cell = found[0]
-    exercise_id = cell["metadata"]["nbgrader"]["grade_id"]
+    exercise_id = split_grade_id(cell["metadata"]["nbgrader"]["grade_id"])[0]
     function = exercise_id.partition(".")[2]
     source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
     assign(path, tmp_path / "bundle")
@@ -423,7 +424,7 @@ def test_another_file_with_the_same_name_later_keeps_both(graded: dict, tmp_path
     grade(graded["autograder"], [tmp_path / "bob"], out, limits=LIMITS, progress=False)
     folders = sorted(p.name for p in out.iterdir() if p.is_dir())
     assert folders[0] == "hw" and folders[1].startswith("hw-") and len(folders) == 2
-    assert sorted(r["status"] for r in _csv(out / "grades.csv")) == ["failed", "passed"]
+    assert sorted(r["status"] for r in _csv(out / "grades.csv")) == ["not attempted", "passed"]
 
 
 def test_grading_goes_on_without_landlock() -> None:

@@ -84,9 +84,13 @@ def test_plain_refuses_objects_and_copies_arrays() -> None:
 def test_hidden_cases_do_not_show_inputs_or_hints() -> None:
     secret = Case(([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]), hint="the secret hint")
     report = labkit.check("basics.lambert", unclamped, cases=[secret], hidden=True)
-    assert report.status == "failed"
-    assert "input" not in str(report) and "secret hint" not in str(report)
-    assert "input" not in report._repr_html_()
+    assert report.status == "partial"  # the public cases are graded with the hidden ones
+    text = str(report)
+    hidden_part = text[text.index("hidden case 1"):]
+    assert hidden_part.splitlines() == ["hidden case 1: failed — wrong value"]
+    assert "secret hint" not in text
+    html = report._repr_html_()
+    assert "secret hint" not in html and "input" not in html[html.index("hidden case 1"):]
 
 
 def test_nan_answer_fails() -> None:

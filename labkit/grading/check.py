@@ -2,32 +2,123 @@
 
 from __future__ import annotations
 
-import traceback
-from collections.abc import Callable, Iterable
+import contextlib
+import signal
+import sys
+import threading
+import time
+import warnings
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from labkit.grading.exercise import Case
+from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
-from labkit.grading.judge import call_case, expected_answer, judge
+from labkit.grading.judge import call_case, expected_answer
 from labkit.grading.registry import get_exercise
+from labkit.grading.scoring import (
+    DEFAULT_TIMEOUT,
+    Score,
+    error_text,
+    hidden_case,
+    judge_answer,
+    run_failed,
+    score,
+)
 
 __all__ = ["check", "solution_or_reference"]
 
 
-def _error_text(exc: BaseException) -> str:
-    where = traceback.extract_tb(exc.__traceback__)
-    line = f" (line {where[-1].lineno} of {where[-1].name})" if where else ""
-    return f"{type(exc).__name__}: {exc}{line}"
+class _OutOfTime(BaseException):
+    """Raised into the student's function when the exercise's time is up."""
+
+
+@contextlib.contextmanager
+def _deadline(seconds: float) -> Iterator[None]:
+    """Interrupt the calls after `seconds` (SIGALRM; only where that works: the main
+    thread of a Unix process, as in a Jupyter kernel)."""
+    usable = hasattr(signal, "setitimer") and threading.current_thread() is \
+        threading.main_thread()
+    if not usable:
+        yield
+        return
+
+    def _alarm(signum: int, frame: Any) -> None:
+        raise _OutOfTime
+
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
+         max_points: float, timeout: float, quiet: bool) -> Report:
+    """Call `func` on each case and score the answers as ``labkit grade`` does."""
+    report = Report(exercise.id, max_points=max_points)
+    filename = getattr(getattr(func, "__code__", None), "co_filename", None)
+    expected = [expected_answer(exercise, case) for case in cases]
+    started = time.monotonic()
+    verdict: Score | None = None
+    # nbgrader gives a grade cell 0 points for any output on stderr (numpy's warnings
+    # too), which labkit grade never sees: a grade cell keeps the student's stderr apart.
+    quieted = contextlib.redirect_stderr(sys.stdout) if quiet else contextlib.nullcontext()
+    try:
+        with quieted, warnings.catch_warnings(), _deadline(timeout):
+            if quiet:
+                warnings.simplefilter("ignore")
+            for index, case in enumerate(cases):
+                try:
+                    kind, value = "ok", call_case(func, case)
+                except Exception as exc:  # the student's bug is what we report
+                    kind, value = "error", error_text(exc, filename)
+                report.outcomes.append(judge_answer(exercise, case, index, kind, value,
+                                                    expected[index]))
+                if report.outcomes[0].status == "not attempted":
+                    break
+                if time.monotonic() - started > timeout:
+                    raise _OutOfTime
+    except _OutOfTime:
+        verdict = run_failed("timeout", exercise.function, f"did not finish within "
+                             f"{timeout:g} s (an infinite loop?)")
+    except MemoryError:
+        verdict = run_failed("memory", exercise.function, "ran out of memory")
+    if verdict is None:
+        verdict = score(cases, report.outcomes, max_points)
+    else:
+        report.outcomes.clear()
+    report.status, report.points, report.message = verdict.status, verdict.points, \
+        verdict.message
+    return report
 
 
 def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] | None = None,
-          hidden: bool = False) -> Report:
+          hidden: bool = False, timeout: float = DEFAULT_TIMEOUT) -> Report:
     """Run the exercise's public cases (or `cases`) on `func` and report.
 
     The report shows each case passed or failed, the failing input, expected vs got and
-    a hint; in Jupyter it renders as HTML. A stub that still raises
-    ``NotImplementedError`` is reported as "not attempted". With ``hidden=True`` the
-    inputs of failing cases are not shown (the master notebooks' hidden tests).
+    a hint; in Jupyter it renders as HTML. Status and points follow the one rule of
+    :mod:`labkit.grading.scoring`, as ``labkit grade`` scores: a stub that still raises
+    ``NotImplementedError`` is "not attempted" (0 points).
+
+    ``hidden=True`` is the master notebook's hidden-tests cell: `cases` are the hidden
+    cases, graded together with the public ones exactly as ``labkit grade`` grades them,
+    their inputs never shown; the report's plain-text form is then its points, which is
+    how an nbgrader grade cell reports partial credit.
+
+    Parameters
+    ----------
+    exercise_id : str
+        ``"<module>.<function>"``, e.g. ``"envmap.reflect"``.
+    func : callable
+        The student's function.
+    cases : iterable of Case, optional
+        Instead of the public cases; with ``hidden=True``, the hidden cases.
+    hidden : bool, default: False
+    timeout : float, default: 10
+        Seconds all the calls may take together ("timeout", 0 points, beyond).
 
     Examples
     --------
@@ -40,24 +131,15 @@ def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] |
     if not callable(func):
         raise TypeError(f"func must be your function (e.g. {exercise.function}); got "
                         f"{func!r}")
-    chosen = tuple(exercise.cases if cases is None else cases)
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0:
+        raise ValueError(f"timeout must be a positive number of seconds; got {timeout!r}")
     if hidden:
-        chosen = tuple(Case(c.args, c.kwargs, c.name, "", c.raises, True) for c in chosen)
-    report = Report(exercise_id, max_points=exercise.points)
-    for index, case in enumerate(chosen):
-        expected = expected_answer(exercise, case)
-        try:
-            got = call_case(func, case)
-        except Exception as exc:  # the student's bug is what we report
-            outcome = judge(exercise, case, index, error=_error_text(exc), expected=expected)
-        else:
-            outcome = judge(exercise, case, index, got=got, expected=expected)
-        report.outcomes.append(outcome)
-        if outcome.status == "not attempted":
-            break
-    passed = sum(o.passed for o in report.outcomes)
-    attempted = report.status != "not attempted"
-    report.points = exercise.points * passed / len(chosen) if attempted else 0.0
+        chosen = exercise.cases + tuple(hidden_case(c, i + 1)
+                                        for i, c in enumerate(cases or ()))
+    else:
+        chosen = tuple(exercise.cases if cases is None else cases)
+    report = _run(exercise, func, chosen, float(exercise.points), float(timeout), hidden)
+    report.grade_cell = hidden
     return report
 
 

@@ -48,24 +48,22 @@ def _png_data_uri(image: np.ndarray) -> str:
 
 @dataclass
 class Report:
-    """What ``check`` found: one :class:`Outcome` per case, and a summary."""
+    """What ``check`` found: one :class:`Outcome` per case run, and the exercise's score
+    (status, points, message) from :func:`labkit.grading.scoring.score`.
+
+    A report of hidden tests (``grade_cell=True``) is what an nbgrader grade cell shows:
+    its plain-text form is its points, which nbgrader reads as partial credit, and its
+    HTML form the feedback.
+    """
 
     exercise_id: str
     outcomes: list[Outcome] = field(default_factory=list)
     points: float = 0.0
     max_points: float = 0.0
     note: str = ""
-
-    @property
-    def status(self) -> str:
-        statuses = {o.status for o in self.outcomes}
-        if not self.outcomes or "not attempted" in statuses:
-            return "not attempted"
-        if statuses == {"passed"}:
-            return "passed"
-        if "passed" in statuses:
-            return "partial"
-        return "error" if "error" in statuses else "failed"
+    status: str = "not attempted"
+    message: str = ""
+    grade_cell: bool = False
 
     @property
     def passed(self) -> bool:
@@ -78,9 +76,9 @@ class Report:
         return ", ".join(parts)
 
     def summary(self) -> str:
-        passed = sum(o.passed for o in self.outcomes)
-        return (f"{self.exercise_id}: {self.status} — {passed}/{len(self.outcomes)} cases "
-                f"passed")
+        text = (f"{self.exercise_id}: {self.status} — {self.points:.3g}/{self.max_points:g} "
+                "points")
+        return f"{text}; {self.message}" if self.message else text
 
     def __str__(self) -> str:
         lines = [self.summary()]
@@ -98,11 +96,10 @@ class Report:
                     lines.append(f"      got:      {_short(outcome.got)}")
                 if outcome.case.hint:
                     lines.append(f"      hint:     {outcome.case.hint}")
-            if outcome.status == "not attempted":
-                break
         return "\n".join(lines)
 
-    __repr__ = __str__
+    def __repr__(self) -> str:
+        return repr(float(self.points)) if self.grade_cell else str(self)
 
     def _repr_html_(self) -> str:
         status = self.status
@@ -135,8 +132,6 @@ class Report:
                 f"<b>{label}</b>: {html.escape(outcome.status)}"
                 f"{' — ' + detail if detail else ''}"
                 f"<div style='color:#222;margin-left:1.5em'>{extra}</div></li>")
-            if outcome.status == "not attempted":
-                break
         note = f"<p>{html.escape(self.note)}</p>" if self.note else ""
         return (f"<div class='labkit-feedback {status.replace(' ', '-')}' "
                 f"style='border-left:4px solid {colour};padding:4px 10px'>"

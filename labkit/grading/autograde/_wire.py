@@ -63,8 +63,11 @@ def _to_tree(value: Any, depth: int) -> Any:
     if isinstance(value, dict):
         return {"__dict__": [[str(k), _to_tree(v, depth + 1)] for k, v in value.items()]}
     if isinstance(value, np.ndarray) and value.dtype.kind in "biuf":
+        # ascontiguousarray makes a 0-d array 1-d: the shape is restored (an answer of
+        # shape () must stay a shape () answer, as labkit.check judges it)
         array = np.ascontiguousarray(value, dtype=value.dtype.newbyteorder("<")
-                                     if value.dtype.byteorder == ">" else value.dtype)
+                                     if value.dtype.byteorder == ">" else value.dtype
+                                     ).reshape(value.shape)
         if array.dtype.str not in _DTYPES:
             array = array.astype(np.float64)
         return {"__nd__": [array.dtype.str, list(array.shape),

@@ -4,7 +4,8 @@ The :class:`Bundle` is what ``labkit assign`` wrote (the manifest), joined with 
 registered :class:`~labkit.grading.Exercise` records; expected answers are computed once
 by the references, in this trusted process. :func:`grade_submission` sends each
 exercise's cell and inputs to a :class:`~labkit.grading.autograde.pool.Worker` and
-judges the plain answers that come back with :func:`labkit.grading.judge.judge`.
+scores the plain answers that come back by the one rule of :mod:`labkit.grading.scoring`,
+as ``labkit.check`` scores them in the notebook.
 """
 
 from __future__ import annotations
@@ -23,20 +24,17 @@ from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
-from labkit.grading.judge import Outcome, expected_answer, judge
+from labkit.grading.judge import Outcome, expected_answer
 from labkit.grading.notebook import collect_hidden_cases
+from labkit.grading.scoring import RUN_FAILURES, hidden_case, judge_answer, run_failed, score
 
 __all__ = ["STATUSES", "Bundle", "BundleError", "ExerciseResult", "SubmissionResult",
            "grade_submission"]
 
 #: Every status a row of grades.csv can have.
-STATUSES = ("passed", "partial", "failed", "error", "timeout", "crashed", "memory", "missing",
-            "invalid")
+STATUSES = ("passed", "partial", "failed", "error", "not attempted", "timeout", "crashed",
+            "memory", "missing", "invalid")
 
-# Messages about a hidden case that are safe to show (they reveal neither input nor
-# expected value); anything else becomes "wrong answer".
-_SAFE_HIDDEN = ("largest difference", "expected shape", "answer contains NaN",
-                "answer must be numbers", "expected a tuple", "should raise")
 
 
 class BundleError(ValueError):
@@ -130,8 +128,7 @@ class Bundle:
                 hidden = entry.get("hidden")
                 hidden_cases = collect_hidden_cases(hidden["source"], entry["id"],
                                                     entry["function"]) if hidden else ()
-                hidden_cases = tuple(Case(c.args, c.kwargs, f"hidden case {i + 1}", "",
-                                          c.raises, True) for i, c in enumerate(hidden_cases))
+                hidden_cases = tuple(hidden_case(c, i + 1) for i, c in enumerate(hidden_cases))
                 graded = _Graded(entry, exercise, exercise.cases + hidden_cases,
                                  len(hidden_cases))
                 _prepare(graded)
@@ -192,50 +189,10 @@ def _has_unplain(value: Any) -> str | None:
 
 def _outcome(graded: _Graded, index: int, kind: str, value: Any) -> Outcome:
     case, exercise = graded.cases[index], graded.exercise
-    expected = graded.expected[index]
-    if kind == "error":
-        text = value
-        if case.hidden:  # a student's message could quote the hidden input back
-            name, _, rest = text.partition(":")
-            where = rest[rest.rfind(" (line "):] if " (line " in rest else ""
-            text = f"{name}: (message not shown for hidden cases){where}"
-        outcome = judge(exercise, case, index, error=text, expected=expected)
-        if outcome.status == "not attempted" and index > 0:  # a part left unwritten
-            outcome = Outcome(case, index, "error", "raised NotImplementedError (a part of "
-                              "the function is not written yet)", expected=expected)
-        return outcome
-    unplain = _has_unplain(value)
+    unplain = _has_unplain(value) if kind == "ok" else None
     if unplain:
-        return Outcome(case, index, "failed", f"answer must be numbers, arrays or tuples of "
-                       f"them; got {unplain}", expected=expected)
-    outcome = judge(exercise, case, index, got=value, expected=expected)
-    if case.hidden and outcome.status == "failed" and not outcome.message.startswith(
-            _SAFE_HIDDEN):
-        outcome.message = "wrong answer"
-    return outcome
-
-
-def _summarise(graded: _Graded, report: Report) -> tuple[str, str]:
-    outcomes = report.outcomes
-    if outcomes and outcomes[0].status == "not attempted":
-        return "failed", "not attempted (the stub still raises NotImplementedError)"
-    passed = sum(o.passed for o in outcomes)
-    total = len(graded.cases)
-    if passed == total:
-        status = "passed"
-    elif passed:
-        status = "partial"
-    else:
-        status = "error" if any(o.status == "error" for o in outcomes) else "failed"
-    public = len(graded.cases) - graded.hidden_count
-    public_passed = sum(o.passed for o in outcomes if not o.case.hidden)
-    text = f"{passed}/{total} cases passed (public {public_passed}/{public}"
-    text += f", hidden {passed - public_passed}/{graded.hidden_count})" if graded.hidden_count \
-        else ")"
-    failing = next((o for o in outcomes if not o.passed), None)
-    if failing is not None:
-        text += f"; {failing.case.label(failing.index)}: {failing.message or failing.status}"
-    return status, text
+        kind, value = "unplain", unplain
+    return judge_answer(exercise, case, index, kind, value, graded.expected[index])
 
 
 def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits: Limits
@@ -253,18 +210,18 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
                     memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb)
     run = worker.run(source, exercise.function, calls, limits)
     if run.status != "ok":
-        return ExerciseResult(exercise.id, 0.0, points, run.status,
-                              f"{exercise.function}() {run.message}"
-                              if run.status not in ("missing", "error") else run.message,
+        verdict = run_failed(run.status if run.status in RUN_FAILURES else "crashed",
+                             exercise.function, run.message)
+        return ExerciseResult(exercise.id, 0.0, points, verdict.status, verdict.message,
                               seconds=run.seconds)
     report = Report(exercise.id, max_points=points)
     for index, (kind, value) in enumerate(run.answers):
         report.outcomes.append(_outcome(graded, index, kind, value))
-    status, message = _summarise(graded, report)
-    passed = sum(o.passed for o in report.outcomes)
-    report.points = points * passed / len(graded.cases)
-    result = ExerciseResult(exercise.id, report.points, points, status, message, report,
-                            run.seconds)
+    verdict = score(graded.cases, report.outcomes, points)
+    report.status, report.points, report.message = verdict.status, verdict.points, \
+        verdict.message
+    result = ExerciseResult(exercise.id, report.points, points, verdict.status,
+                            verdict.message, report, run.seconds)
     if run.cell_error:
         result.notes.append(f"the cell raised {run.cell_error.split(' (line')[0]} after "
                             f"defining {exercise.function}(); the function was still graded")

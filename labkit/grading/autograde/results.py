@@ -26,7 +26,7 @@ __all__ = ["GRADER_VERSION", "atomic_write", "done_rows", "fingerprint", "rows_o
            "safe_name", "write_grades_csv", "write_submission"]
 
 #: Part of every fingerprint: bump it when grading changes, so reruns regrade.
-GRADER_VERSION = "1"
+GRADER_VERSION = "2"
 _COLUMNS = ("submission", "exercise", "points", "max_points", "status", "message")
 
 
