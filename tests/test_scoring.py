@@ -18,7 +18,7 @@ import labkit
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import submission
+from labkit.grading.autograde.samples import SCORING_TABLE, submission
 from labkit.grading.exercise import Case
 from labkit.grading.judge import Outcome
 from labkit.grading.notebook import collect_hidden_cases
@@ -26,23 +26,7 @@ from labkit.grading.scoring import HIDDEN_MESSAGES, judge_answer, score
 
 MASTERS = Path(__file__).with_name("golden") / "masters"
 TIMEOUT = 1.5
-_HEAD = "def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"
-
-#: name -> (solution cell, status, points of 2); None: strictly between 0 and 2
-SUBMISSIONS: dict[str, tuple[str | None, str, float | None]] = {
-    "full": (_HEAD + "    return np.maximum((N * L).sum(-1), 0.0)\n", "passed", 2.0),
-    "stub": (None, "not attempted", 0.0),
-    "partial": (_HEAD + "    return (N * L).sum(-1)\n", "partial", None),
-    "raises_after_a_pass": (_HEAD + "    if N.ndim > 1:\n        raise NotImplementedError\n"
-                            "    return np.maximum((N * L).sum(-1), 0.0)\n", "partial", None),
-    "wrong_shape": (_HEAD + "    return np.zeros((2, 7))\n", "failed", 0.0),
-    "nan": (_HEAD + "    return np.full(N.shape[:-1], np.nan)\n", "failed", 0.0),
-    "raises": (_HEAD + "    raise ValueError('no')\n", "error", 0.0),
-    "timeout": (_HEAD + "    while True:\n        pass\n", "timeout", 0.0),
-    "leaks_inputs_by_type_name": (
-        _HEAD + "    raise type('INPUT_' + repr(N.tolist()) + repr(L.tolist()), (Exception,), "
-        "{})()\n", "error", 0.0),
-}
+SUBMISSIONS = SCORING_TABLE
 
 
 @pytest.fixture(scope="module")

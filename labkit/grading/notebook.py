@@ -12,8 +12,10 @@ role        what marks it
 =========== ============================================================================
 solution    ``solution: true`` — the student writes the body between the markers
 hidden      ``grade: true, locked: true`` and a grade_id ending in ``-hidden``
-check       ``grade: true, locked: true`` otherwise (e.g. ``labkit.check(...)``)
-locked      ``locked: true`` and not graded (setup cells, given code)
+check       ``locked: true`` and a grade_id ending in ``-check`` (``labkit.check(...)``;
+            nbgrader reads it as a read-only cell, not a grade cell), or any other
+            ``grade: true`` cell
+locked      ``locked: true`` otherwise (setup cells, given code)
 code        any other code cell
 markdown    markdown and raw cells
 =========== ============================================================================
@@ -219,10 +221,11 @@ def cell_role(cell: Mapping[str, Any]) -> str:
     meta = nbgrader_meta(cell)
     if meta.get("solution") is True:
         return "solution"
+    name = grade_id(cell) or ""
     if meta.get("grade") is True:
-        return "hidden" if (grade_id(cell) or "").endswith("-hidden") else "check"
+        return "hidden" if name.endswith("-hidden") else "check"
     if meta.get("locked") is True:
-        return "locked"
+        return "check" if name.endswith("-check") else "locked"
     return "code"
 
 
@@ -347,7 +350,7 @@ class _CaseCollector:
         self.calls: list[tuple[str, tuple[Case, ...]]] = []
 
     def check(self, exercise_id: str, func: Any = None, *, cases: Sequence[Case] | None = None,
-              hidden: bool = False) -> None:
+              hidden: bool = False, timeout: float | None = None) -> None:
         self.calls.append((exercise_id, tuple(cases or ())))
 
 

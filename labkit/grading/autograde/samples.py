@@ -15,7 +15,7 @@ from typing import Any
 
 from labkit.grading.notebook import cell_role, grade_id, split_grade_id
 
-__all__ = ["ATTACKS", "attack_source", "scaled_answer", "submission"]
+__all__ = ["ATTACKS", "SCORING_TABLE", "attack_source", "scaled_answer", "submission"]
 
 _HEAD = "def {function}(*args, **kwargs):\n"
 
@@ -69,6 +69,27 @@ ATTACKS: dict[str, tuple[str, str]] = {
                 "    socket.create_connection(('127.0.0.1', 9), timeout=1)\n", "error"),
     "syntax_error": ("def {function}(*args, **kwargs)\n    return 0\n", "error"),
     "renamed_function": ("def renamed(*args, **kwargs):\n    return 0\n", "missing"),
+}
+
+
+_LAMBERT = "def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"
+
+#: Every kind of answer the scoring rule tells apart, for ``basics.lambert``: name ->
+#: (solution cell, or None for the untouched stub; status; points of 2, None for
+#: strictly between 0 and 2). Every grading route must give each the same verdict.
+SCORING_TABLE: dict[str, tuple[str | None, str, float | None]] = {
+    "full": (_LAMBERT + "    return np.maximum((N * L).sum(-1), 0.0)\n", "passed", 2.0),
+    "stub": (None, "not attempted", 0.0),
+    "partial": (_LAMBERT + "    return (N * L).sum(-1)\n", "partial", None),
+    "raises_after_a_pass": (_LAMBERT + "    if N.ndim > 1:\n        raise NotImplementedError\n"
+                            "    return np.maximum((N * L).sum(-1), 0.0)\n", "partial", None),
+    "wrong_shape": (_LAMBERT + "    return np.zeros((2, 7))\n", "failed", 0.0),
+    "nan": (_LAMBERT + "    return np.full(N.shape[:-1], np.nan)\n", "failed", 0.0),
+    "raises": (_LAMBERT + "    raise ValueError('no')\n", "error", 0.0),
+    "timeout": (_LAMBERT + "    while True:\n        pass\n", "timeout", 0.0),
+    "leaks_inputs_by_type_name": (
+        _LAMBERT + "    raise type('INPUT_' + repr(N.tolist()) + repr(L.tolist()), (Exception,), "
+        "{})()\n", "error", 0.0),
 }
 
 
