@@ -213,11 +213,12 @@ def pseudo_color(img: ArrayLike) -> NDArray[np.float64]:
     ----------
     img : (H, W) or (H, W, 3|4) array_like
         A luminance image (used for all three channels, as a luminance texture is read),
-        or an RGB(A) image whose channels are mapped as the shader maps them.
+        or an RGB(A) image whose r, g, b are mapped as the shader maps them.
 
     Returns
     -------
-    (H, W, 3) or (H, W, 4) ndarray of float64
+    (H, W, 3) ndarray of float64, or (H, W, 4) for an RGBA `img`
+        The mapped colours; an RGBA image keeps its α channel unchanged.
 
     Examples
     --------
@@ -226,6 +227,8 @@ def pseudo_color(img: ArrayLike) -> NDArray[np.float64]:
            [0.25, 0.5 , 0.75],
            [0.5 , 1.  , 0.5 ],
            [1.  , 0.  , 0.  ]])
+    >>> pseudo_color(np.array([[[0.2, 0.2, 0.2, 0.4]]]))[0, 0]   # α passes through
+    array([0.2, 0.4, 0.8, 0.4])
     """
     image = as_image("img", img)
     if image.ndim == 2:

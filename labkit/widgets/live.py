@@ -9,6 +9,7 @@ can make, never a queue of stale ones.
 
 from __future__ import annotations
 
+import base64
 import html
 import threading
 import time
@@ -272,5 +273,18 @@ class LiveView:
         for widget in (self.image, self.status, *self.controls.values()):
             widget.close()
 
+    def still(self) -> bytes:
+        """The frame on screen, encoded as the view sends it (JPEG or PNG bytes)."""
+        return self.image.value
+
     def _repr_mimebundle_(self, **kwargs: Any) -> Any:
-        return self.widget._repr_mimebundle_(**kwargs)
+        # The widget, and beside it the frame on screen as a plain image: a page with
+        # no kernel and no widget state (GitHub, nbviewer, nbconvert's HTML) shows that
+        # instead of "VBox(...)". It is the frame at the time the view is displayed.
+        bundle = self.widget._repr_mimebundle_(**kwargs)
+        data, metadata = bundle if isinstance(bundle, tuple) else (bundle, {})
+        data = dict(data or {})
+        if self.image.value:
+            data[f"image/{self.format}"] = base64.b64encode(self.image.value).decode("ascii")
+        data["text/plain"] = f"<LiveView of {type(self.scene).__name__}>"
+        return (data, metadata) if metadata else data

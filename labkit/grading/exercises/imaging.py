@@ -59,6 +59,9 @@ EXERCISES = [
             Case((_small,), name="random 6×7 luminance image",
                  hint="The result has shape (H, W, 3)."),
             Case((_rgb,), name="an RGB image maps channel by channel"),
+            Case((np.dstack([_rgb, np.full(_rgb.shape[:2], 0.4)]),),
+                 name="an RGBA image keeps its α",
+                 hint="Map r, g, b; the fourth channel passes through unchanged."),
         ),
     ),
     Exercise(
