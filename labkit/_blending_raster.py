@@ -240,13 +240,16 @@ def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: 
         One straight RGBA colour per polygon; α = 1 is opaque.
     shape : (int, int)
         ``(height, width)``.
-    background : (3,) array_like, default: white
+    background : (3,) or (4,) array_like, default: white
+        The clear colour. With four components the canvas α is kept too and blended with
+        the same factors, as WebGL's ``gl.blendFunc`` does (α' = αs·αs + (1 − αs)·αd):
+        the α a page compositor reads (:func:`canvas_on_page`).
     mode : {"sorted", "depth test", "depth read-only", "no depth test"}
 
     Returns
     -------
-    (height, width, 3) ndarray
-        Colours in [0, 1].
+    (height, width, 3) or (height, width, 4) ndarray
+        Colours in [0, 1], with the canvas α when `background` has four components.
 
     Examples
     --------
@@ -257,6 +260,16 @@ def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: 
     >>> image = composite_polygons([blue, red], [[0, 0, 1, .5], [1, 0, 0, .5]], (1, 1))
     >>> np.round(image[0, 0] * 255)
     array([128.,  64., 191.])
+
+    cubet's canvas α after one and two faces of α 0.5 over an opaque clear colour:
+
+    >>> faces = [red, blue]
+    >>> composite_polygons(faces[:1], [[1, 0, 0, .5]], (1, 1), background=(.5, .5, .5, 1))[0, 0]
+    array([0.75, 0.25, 0.25, 0.75])
+    >>> two = composite_polygons(faces, [[1, 0, 0, .5], [1, 1, 0, .5]], (1, 1),
+    ...                          background=(.5, .5, .5, 1))
+    >>> float(two[0, 0, 3])
+    0.625
     """
     polys = _polygons3(polygons)
     rgba = as_finite_array("colors", colors, ndim=2)
@@ -268,14 +281,18 @@ def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: 
     check_choice("mode", mode, COMPOSITE_MODES)
     height, width = _shape(shape)
     bg = as_finite_array("background", background)
-    if bg.shape != (3,):
-        raise ValueError(f"background must be one RGB colour of shape (3,); got {bg.shape}")
-    image = np.broadcast_to(bg, (height, width, 3)).copy()
+    if bg.shape not in ((3,), (4,)):
+        raise ValueError(f"background must be one RGB or RGBA colour of shape (3,) or (4,); "
+                         f"got {bg.shape}")
+    channels = bg.shape[0]
+    image = np.broadcast_to(bg, (height, width, channels)).copy()
     frags = [_fragments(p, height, width) for p in polys]
+    # the colour each polygon blends in: its RGB, and (for the canvas α) its α
+    paints = rgba if channels == 4 else rgba[:, :3]
 
     def paint(k: int, where: NDArray) -> None:
         alpha = rgba[k, 3]
-        image[where] = alpha * rgba[k, :3] + (1 - alpha) * image[where]
+        image[where] = alpha * paints[k] + (1 - alpha) * image[where]
 
     if mode == "sorted":
         if not frags:
@@ -288,7 +305,7 @@ def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: 
             if not valid.any():
                 break              # empty layers come last: nothing more to composite
             src = rgba[k]                                        # (H, W, 4)
-            mixed = src[..., 3:] * src[..., :3] + (1 - src[..., 3:]) * image
+            mixed = src[..., 3:] * src[..., :channels] + (1 - src[..., 3:]) * image
             image = np.where(valid, mixed, image)
         return image
     zbuf = np.full((height, width), np.inf)

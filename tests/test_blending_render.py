@@ -126,6 +126,36 @@ def test_cubet_rotates_two_degrees_a_frame(cubet) -> None:
     assert _close(image, cubet.ground_truth("depth test")) > 0.99
 
 
+def test_cubet_as_the_page_shows_it_turns_the_orange_overlap_pale_yellow(cubet) -> None:
+    frame = cubet.render(rotating=False, view="frame buffer")
+    page = cubet.render(view="as the page shows it")
+    try:
+        # red then yellow over grey: frame buffer (0.875, 0.625, 0.125), canvas α 0.625
+        orange = np.abs(frame.astype(int) - (223, 159, 32)).max(-1) <= 2
+        assert orange.mean() > 0.05
+        assert (np.abs(page[orange].astype(int) - (255, 255, 128)).max(-1) <= 1).all()
+        alpha = cubet.canvas_alpha()
+        clear = alpha == 1.0
+        # (a few pixels on the cube's outline are covered in one rasteriser, not the other)
+        assert clear.mean() > 0.3 and (page[clear] == 128).all(-1).mean() > 0.99, (
+            "the opaque clear colour shows as it is")
+        assert _close(page, cubet.ground_truth("depth test")) > 0.99
+        assert set(np.round(np.unique(alpha), 4)) <= {1.0, 0.75, 0.625, 0.5625, 0.5312,
+                                                       0.5156, 0.5078}
+    finally:
+        cubet.set(view="frame buffer")
+
+
+@pytest.mark.parametrize("alpha", [0.2, 0.8, 1.0])
+def test_cubet_alpha_slider_sets_every_face(cubet, alpha: float) -> None:
+    try:
+        for depth_test, mode in ((True, "depth test"), (False, "no depth test")):
+            image = cubet.render(rotating=False, alpha=alpha, depth_test=depth_test)
+            assert _close(image, cubet.ground_truth(mode)) > 0.99, (alpha, mode)
+    finally:
+        cubet.set(alpha=0.5, depth_test=True)
+
+
 def test_cubet_canvas_on_a_white_page() -> None:
     from labkit.blending import blend, canvas_on_page
 
@@ -249,3 +279,22 @@ def test_depth_peeling_with_multisampling_renders_nothing() -> None:
         blank = scene.render()
         assert scene.plotter.renderer.GetLastRenderingUsedDepthPeeling()
         assert blank.std() == 0   # VTK reports peeling done and draws nothing
+
+
+def test_antialias_comparison_moves_every_method_with_the_sliders() -> None:
+    from labkit.render.scenes.blending import AntialiasComparison, AntialiasScene
+
+    with AntialiasComparison() as view:
+        first = view.render(angle=10.0, width=1.0)
+        assert first.shape[:2] == view.size[::-1]
+        turned = view.render(angle=40.0)
+        assert np.abs(first.astype(int) - turned).max() > 100
+        with AntialiasScene("none") as alone:
+            single = alone.render(angle=40.0, width=1.0)
+            exact = alone.coverage()
+        np.testing.assert_array_equal(view.reference(), exact)
+        # the first panel (under its caption) is the one-sample frame itself
+        top = turned.shape[0] // 2 - single.shape[0] - 3
+        panel = turned[top:top + single.shape[0], :single.shape[1]]
+        assert (np.abs(panel.astype(int) - single) <= 1).mean() > 0.999
+        assert view.orbit(-20, 0) == {"angle": 50.0}

@@ -12,7 +12,7 @@ from labkit.render.controls import Control, Slider
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
-__all__ = ["AA_METHODS", "AntialiasScene"]
+__all__ = ["AA_METHODS", "AntialiasComparison", "AntialiasScene"]
 
 #: Method name → what VTK does.
 AA_METHODS = {"none": "one sample per pixel",
@@ -86,3 +86,56 @@ class AntialiasScene(Scene):
                                  polygon_coverage(self.triangle(), shape))
         grey = np.round((1.0 - covered) * 255).astype(np.uint8)
         return np.repeat(grey[..., None], 3, axis=-1)
+
+
+class AntialiasComparison(Scene):
+    """Every antialiasing method beside the exact coverage, live: the line's ``angle``
+    and ``width`` sliders move all five pictures at once.
+
+    The top row shows each whole frame; the bottom row zooms `zoom`× into the middle of
+    the line, where the methods differ. One plotter per method (the setting is fixed
+    when a window is made); :meth:`reference` is the exact-coverage picture.
+    """
+
+    orbit_params = ("angle", None)
+    _CROP = 32
+
+    def __init__(self, *, zoom: int = 5, **params: Any) -> None:
+        self.zoom = zoom
+        self.views = {method: AntialiasScene(method) for method in AA_METHODS}
+        super().__init__(**params)
+        width, height = AntialiasScene.size
+        panels = len(AA_METHODS) + 1
+        # two rows of captioned panels, as labelled_row lays them out
+        self.size = (panels * width + 6 * (panels - 1), 2 * (height + 24) + 6)
+
+    def controls(self) -> list[Control]:
+        return AntialiasScene().controls()
+
+    def build(self, plotter: Any) -> None:  # pragma: no cover - draws with its own scenes
+        raise NotImplementedError("AntialiasComparison renders through one scene per method")
+
+    def reference(self) -> np.ndarray:
+        """The exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
+        first = next(iter(self.views.values()))
+        first.set(**self.params)
+        return first.coverage()
+
+    def render(self, **changes: Any) -> np.ndarray:
+        from labkit.render.scenes.blending.figures import _stack, labelled_row
+
+        self.set(**changes)
+        frames = {m: view.render(**self.params) for m, view in self.views.items()}
+        frames["exact coverage"] = self.reference()
+        a, b = next(iter(self.views.values())).line_ends()
+        centre = np.round((a + b) / 2).astype(int)
+        half, limit = self._CROP // 2, AntialiasScene.size[0] - self._CROP
+        x0, y0 = (int(np.clip(c - half, 0, limit)) for c in centre)
+        crops = [np.kron(f[y0:y0 + self._CROP, x0:x0 + self._CROP],
+                         np.ones((self.zoom, self.zoom, 1), np.uint8)) for f in frames.values()]
+        return _stack([labelled_row(list(frames.values()), list(frames)),
+                       labelled_row(crops, [f"{m}, {self.zoom}×" for m in frames])])
+
+    def close(self) -> None:
+        for view in self.views.values():
+            view.close()

@@ -148,6 +148,18 @@ def _cubet_depth_on() -> np.ndarray:
         return scene.render()
 
 
+@figure("blend_cubet_page.png", lecture="03",
+        description="cubet's frame buffer beside what a white page shows of the canvas "
+                    "(premultiplied alpha, the canvas α lowered by the blending)")
+def _cubet_page() -> np.ndarray:
+    from labkit.render.scenes.blending.cubet import CUBET_VIEWS, CubetScene
+
+    with CubetScene(rotating=False) as scene:
+        frames = [scene.render(view=view) for view in CUBET_VIEWS]
+    return labelled_row(frames, ["frame buffer (what the views read back)",
+                                 "as the page shows it (orange → 255, 255, 128)"])
+
+
 @figure("blend_cubet_sorted.png", lecture="03",
         description="the same cube with depthMask(false) and faces sorted back to front")
 def _cubet_sorted() -> np.ndarray:
