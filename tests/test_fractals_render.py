@@ -186,3 +186,21 @@ def test_julia_scene_agrees_with_numpy():
     assert (np.abs(gpu - cpu) <= 1).mean() >= 0.99
     grey = np.round(255 * cpu / 100).astype(int)
     assert (np.abs(image[::-1, :, 0].astype(int) - grey) <= 3).mean() >= 0.98
+
+
+def test_mandelbrot_as_coded_draws_only_the_top_right_quarter() -> None:
+    from labkit.render.scenes.fractals import MandelbrotScene
+
+    with MandelbrotScene() as scene:
+        full = scene.render()
+        coded = scene.render(as_coded=True)
+        reference = scene.reference()
+        again = scene.render(as_coded=False)
+    height, width = full.shape[:2]
+    quarter = np.s_[:height // 2, width // 2:]
+    np.testing.assert_array_equal(coded[quarter], full[quarter])
+    outside = np.ones((height, width), bool)
+    outside[quarter] = False
+    assert (coded[outside] == 255).all(), "the rest keeps the white clear colour"
+    assert (np.abs(coded.astype(int) - reference).max(-1) <= 2).mean() > 0.999
+    np.testing.assert_array_equal(again, full)

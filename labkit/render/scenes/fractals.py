@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from labkit import fractals
-from labkit.render.controls import Control, Dropdown, Slider
+from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.fractals_gpu import EscapeQuad
 from labkit.render.gallery import figure
 from labkit.render.plotter import place_camera
@@ -41,7 +41,12 @@ class MandelbrotScene(Scene):
     Parameters: ``cx``, ``cy`` (the view's centre), ``size`` (its width; the lecture's
     ``scale`` is ``1/size``), ``max_iter``, ``colouring`` (one of
     :data:`labkit.fractals.COLOURINGS`) and ``method`` (``"glsl"`` float32 shader or
-    ``"numpy"`` float64 on the CPU).
+    ``"numpy"`` float64 on the CPU), ``as_coded``.
+
+    ``as_coded=True`` draws the quad where the lecture's code puts it: its corners
+    (0, 0), (1, 0), (1, 1), (0, 1) in clip coordinates cover the top-right quarter of
+    the canvas only, and the rest keeps the white clear colour. The shader reads
+    ``gl_FragCoord``, so the quarter shows exactly that part of the full-canvas picture.
     """
 
     size = (512, 512)
@@ -57,22 +62,38 @@ class MandelbrotScene(Scene):
             Slider("max_iter", 10, 1000, 100, step=10, description="max iterations"),
             Dropdown("colouring", fractals.COLOURINGS, "mandelbrot2", description="colouring"),
             Dropdown("method", ("glsl", "numpy"), "glsl", description="method"),
+            Toggle("as_coded", False,
+                   description="as coded: the quad covers the top-right quarter"),
         ]
 
     def build(self, plotter: Any) -> None:
         self.quad = EscapeQuad(plotter)
 
     def update(self, *, cx: float, cy: float, size: float, max_iter: int, colouring: str,
-               **_: Any) -> None:
+               as_coded: bool, **_: Any) -> None:
         self.quad.set_view(center=(cx, cy), size=size, max_iter=int(max_iter), mode=colouring)
+        # The quad is 8 × 8 around the origin and the window spans [−1, 1]²: scaled to
+        # 1 × 1 and moved to (½, ½) it covers clip coordinates [0, 1]², the lecture's quad.
+        self.quad.actor.scale = (0.125, 0.125, 1.0) if as_coded else (1.0, 1.0, 1.0)
+        self.quad.actor.position = (0.5, 0.5, 0.0) if as_coded else (0.0, 0.0, 0.0)
+        self.plotter.set_background("white" if as_coded else self.background)
+
+    def reference(self) -> np.ndarray:
+        """The float64 CPU picture of the current view, ``(H, W, 3)`` uint8, top row first."""
+        p = self.params
+        width, height = self.size
+        frame = numpy_frame(width, height, center=(p["cx"], p["cy"]), size=p["size"],
+                            max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        if p["as_coded"]:
+            outside = np.ones((height, width), bool)
+            outside[:height // 2, width // 2:] = False
+            frame[outside] = 255
+        return frame
 
     def render(self, **changes: Any) -> np.ndarray:
         self.set(**changes)
-        p = self.params
-        if p["method"] == "numpy":
-            width, height = self.size
-            return numpy_frame(width, height, center=(p["cx"], p["cy"]), size=p["size"],
-                               max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        if self.params["method"] == "numpy":
+            return self.reference()
         return super().render()
 
 
