@@ -175,3 +175,21 @@ def test_live_view_play_and_slider() -> None:
         assert _agreement(scene.cpu_reference(), expected, 0) == 1.0
     finally:
         view.close()
+
+
+def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
+    from labkit import bumpmap
+    from labkit.render.scenes.bumpmap import BumpSquareScene, light_position, shade_square
+
+    with BumpSquareScene() as scene:
+        raised = scene.render(theta=60.0)
+        coded = scene.render(as_coded=True)
+        twin = scene.cpu_reference()
+        assert (np.abs(coded.astype(int) - twin).max(-1) <= 8).mean() > 0.999
+        scene.set(as_coded=False)
+    sunken = bumpmap.encode_normals(
+        bumpmap.height_to_normals(-bumpmap.square_heights(), difference="backward")[:256, :256])
+    expected = shade_square(sunken, light_position(np.radians(60.0)), size=512)
+    assert (np.abs(coded.astype(int) - expected).max(-1) <= 8).mean() > 0.999
+    rim = np.abs(raised.astype(int) - coded).max(-1) > 40
+    assert rim.mean() > 0.002, "the rims facing the light and away from it swap"

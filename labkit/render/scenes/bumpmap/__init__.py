@@ -9,7 +9,11 @@ play control adds the lecture's 0.01 rad a frame on top, as ``bumpMap.js`` does 
 from __future__ import annotations
 
 from labkit._bumpmap_reference import SQUARE_FRAME, light_position, shade_square, square_hit
-from labkit.render.scenes.bumpmap._common import RADIANS_PER_FRAME, square_normal_map
+from labkit.render.scenes.bumpmap._common import (
+    RADIANS_PER_FRAME,
+    coded_normal_map,
+    square_normal_map,
+)
 from labkit.render.scenes.bumpmap.orange import OrangeScene
 from labkit.render.scenes.bumpmap.photo import ImageBumpScene
 from labkit.render.scenes.bumpmap.square import (
@@ -19,5 +23,5 @@ from labkit.render.scenes.bumpmap.square import (
 )
 
 __all__ = ["RADIANS_PER_FRAME", "SQUARE_FRAME", "BumpSquareScene", "ImageBumpScene",
-           "NormalTextureScene", "OrangeScene", "VertexFragmentScene", "light_position",
-           "shade_square", "square_hit", "square_normal_map"]
+           "NormalTextureScene", "OrangeScene", "VertexFragmentScene", "coded_normal_map",
+           "light_position", "shade_square", "square_hit", "square_normal_map"]

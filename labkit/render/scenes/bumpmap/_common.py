@@ -23,7 +23,7 @@ from labkit.render.effects import read_shader
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
-__all__ = ["RADIANS_PER_FRAME", "square_normal_map"]
+__all__ = ["RADIANS_PER_FRAME", "coded_normal_map", "square_normal_map"]
 
 RADIANS_PER_FRAME = 0.01  # bumpMap.js: light angle 0.01 t, t += 1 a frame
 _DIFFERENCES = (("forward (bumpMap.js)", "forward"), ("backward (slides)", "backward"),
@@ -38,6 +38,25 @@ def square_normal_map(difference: str = "forward") -> np.ndarray:
     """The lecture's normal texture: 256×256 RGB8 from the 257×257 raised square."""
     normals = bumpmap.height_to_normals(bumpmap.square_heights(), difference=difference)
     return bumpmap.encode_normals(normals[:256, :256])
+
+
+@lru_cache(maxsize=1)
+def coded_normal_map() -> np.ndarray:
+    """The normal texture as ``bumpMap.js`` builds and lays it out, in our texel layout.
+
+    bumpMap.js stores ``normals[i][j] = (d_ij − d_(i+1)j, d_ij − d_i(j+1), 1)`` with row
+    ``i`` uploaded under ``UNPACK_FLIP_Y`` (``i = 0`` at t = 1), runs s along +z and t
+    along +x, and reads it through the frame T = +x, B = N × T = −z. Our texel (row along
+    1 − z, column along x) therefore reads its texel ``[255 − column, 255 − row]``, which
+    is the normal map of the *sunken* square −d: the raised square of the code's heights
+    shows as a dent.
+    """
+    d = bumpmap.square_heights()
+    coded = np.stack([d[:256, :256] - d[1:, :256], d[:256, :256] - d[:256, 1:],
+                      np.ones((256, 256))], axis=-1)
+    coded /= np.linalg.norm(coded, axis=-1, keepdims=True)
+    row, column = np.mgrid[0:256, 0:256]
+    return bumpmap.encode_normals(coded[255 - column, 255 - row])
 
 
 def _square_effect(actor: Any, normal_texture: Any, height_texture: Any = None) -> Any:

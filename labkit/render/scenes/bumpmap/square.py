@@ -9,7 +9,7 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit._bumpmap_reference import FOCAL_POINT, KD, SQUARE_FRAME, light_position, shade_square
-from labkit.render.controls import Control, Dropdown
+from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.gallery import figure
 from labkit.render.scenes.bumpmap._common import (
     _DIFFERENCES,
@@ -17,6 +17,7 @@ from labkit.render.scenes.bumpmap._common import (
     _lecture_camera,
     _square_effect,
     _TurningLight,
+    coded_normal_map,
     square_normal_map,
 )
 
@@ -27,17 +28,26 @@ class BumpSquareScene(_TurningLight):
     """The lecture's ``bumpMap`` demo: one square, per-fragment diffuse in tangent space.
 
     Parameters: ``theta`` (degrees; the light is at (5.5 sin θ, 2, 5.5 cos θ)),
-    ``frame`` (the play control) and ``difference`` (how the normals were computed).
+    ``frame`` (the play control), ``difference`` (how the normals were computed) and
+    ``as_coded``: the texture exactly as ``bumpMap.js`` lays it out, which shades the
+    raised square as a sunken one (:func:`coded_normal_map`).
     """
 
     def controls(self) -> list[Control]:
         return [*self._light_controls(),
-                Dropdown("difference", _DIFFERENCES, "forward", description="differences")]
+                Dropdown("difference", _DIFFERENCES, "forward", description="differences"),
+                Toggle("as_coded", False,
+                       description="as coded (bumpMap.js's texture layout: a sunken square)")]
+
+    def normal_map(self, difference: str, as_coded: bool) -> np.ndarray:
+        """The 256×256 RGB8 normal texture these parameters shade with."""
+        return coded_normal_map() if as_coded else square_normal_map(difference)
 
     def build(self, plotter: Any) -> None:
         from labkit.render.bumpmap_textures import rgb_texture, square_mesh
 
         self.textures = {name: rgb_texture(square_normal_map(name)) for _, name in _DIFFERENCES}
+        self.textures["as coded"] = rgb_texture(coded_normal_map())
         actor = plotter.add_mesh(square_mesh(), color="white")
         self.effect = _square_effect(actor, self.textures["forward"])
         self._shown = "forward"
@@ -48,15 +58,17 @@ class BumpSquareScene(_TurningLight):
         :meth:`render` must match. Played frames count as in the last render."""
         params = {**self.params, **changes}
         angle = float(np.radians(params["theta"])) + getattr(self, "_spin", 0.0)
-        return shade_square(square_normal_map(params["difference"]), light_position(angle),
-                            size=self.size[1])
+        return shade_square(self.normal_map(params["difference"], params["as_coded"]),
+                            light_position(angle), size=self.size[1])
 
-    def update(self, *, theta: float, frame: int, difference: str, **_: Any) -> None:
+    def update(self, *, theta: float, frame: int, difference: str, as_coded: bool,
+               **_: Any) -> None:
         self.light = light_position(self._angle(theta, frame))
         self.effect.set_uniforms(lightPositionMC=self.light)
-        if difference != self._shown:
-            self.effect.set_texture("normalMap", self.textures[difference])
-            self._shown = difference
+        shown = "as coded" if as_coded else difference
+        if shown != self._shown:
+            self.effect.set_texture("normalMap", self.textures[shown])
+            self._shown = shown
 
 
 class VertexFragmentScene(_TurningLight):
