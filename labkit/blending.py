@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from labkit._blending_oit import oit_weight, weighted_blended_oit
 from labkit._blending_raster import (
     back_to_front,
     composite_polygons,
@@ -45,12 +46,14 @@ __all__ = [
     "coverage_union",
     "fog_factor",
     "line_coverage",
+    "oit_weight",
     "over",
     "over_premultiplied",
     "polygon_coverage",
     "premultiply",
     "quantize",
     "unpremultiply",
+    "weighted_blended_oit",
 ]
 
 #: Every factor ``gl.blendFunc`` accepts, in the order of the GL specification's table.

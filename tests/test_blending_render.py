@@ -220,10 +220,11 @@ def test_gallery_figures_are_registered_and_render() -> None:
     from labkit.render.gallery import _check_image, figures
 
     names = {"blend_factor_grid.png", "blend_cubet_depth_on.png", "blend_cubet_sorted.png",
-             "blend_peeling.png", "blend_fog.png", "blend_antialias.png"}
+             "blend_peeling.png", "blend_fog.png", "blend_antialias.png",
+             "blend_cubet_page.png"}
     found = {name: fig for name, fig in figures().items() if fig.lecture == "03"}
     assert set(found) == names
-    for name in ("blend_cubet_sorted.png", "blend_factor_grid.png"):
+    for name in ("blend_cubet_sorted.png", "blend_factor_grid.png", "blend_cubet_page.png"):
         _check_image(name, found[name].make())
 
 
@@ -298,3 +299,28 @@ def test_antialias_comparison_moves_every_method_with_the_sliders() -> None:
         panel = turned[top:top + single.shape[0], :single.shape[1]]
         assert (np.abs(panel.astype(int) - single) <= 1).mean() > 0.999
         assert view.orbit(-20, 0) == {"angle": 50.0}
+
+
+@pytest.mark.parametrize(("geometry", "opaque_core"), [("two quads", False), ("cube", True),
+                                                       ("cube", False)])
+def test_weighted_blended_oit_on_the_gpu_matches_its_numpy_twin(translucency, geometry: str,
+                                                                opaque_core: bool) -> None:
+    image = translucency.render(method="weighted blended OIT", geometry=geometry,
+                                opaque_core=opaque_core, theta_x=45, theta_y=45, theta_z=45)
+    assert _close(image, translucency.weighted_reference(), tol=2) > 0.995
+    if geometry == "two quads":
+        # blue (nearer, weight 0.5·3000·(1 − 0.467)³) and red (depth 0.533): the average
+        # leans to blue but keeps more red than *over* does
+        np.testing.assert_allclose(image[image.shape[0] // 2, image.shape[1] // 2],
+                                   [140, 64, 178], atol=1)
+
+
+def test_weighted_blended_oit_is_closer_than_vtks_average_but_not_exact(translucency) -> None:
+    errors = {}
+    for method in ("VTK default (OIT)", "weighted blended OIT", "depth peeling"):
+        image = translucency.render(method=method, geometry="cube", opaque_core=True,
+                                    theta_x=30, theta_y=50, theta_z=20)
+        errors[method] = np.abs(image.astype(int) - translucency.ground_truth()).max(-1).mean()
+    assert errors["depth peeling"] < 1.0 < errors["weighted blended OIT"]
+    assert errors["weighted blended OIT"] < 0.6 * errors["VTK default (OIT)"]
+    translucency.set(method="sorted")

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from labkit.render.plotter import place_camera
 
-__all__ = ["CUBE_COLORS", "CUBE_FACES", "FLIP_Z", "cube_mesh", "cubet_rotation",
+__all__ = ["CUBE_COLORS", "CUBE_FACES", "FLIP_Z", "NDC_DEPTH_RANGE", "cube_mesh", "cubet_rotation",
            "ndc_camera", "polydata", "to_ndc", "user_matrix"]
 
 _CORNERS = np.array([
@@ -87,6 +87,11 @@ def polydata(faces: NDArray, colors: NDArray) -> Any:
 def cube_mesh() -> Any:
     """The lecture's cube as a mesh of six quads in draw order."""
     return polydata(CUBE_FACES, CUBE_COLORS)
+
+
+#: The clip-space z of window depth 0 and 1 under :func:`ndc_camera`: the camera sits at
+#: distance 5 from z = 0 with near and far planes at 2 and 8, so depth = (z + 3) / 6.
+NDC_DEPTH_RANGE = (-3.0, 3.0)
 
 
 def ndc_camera(plotter: Any) -> None:

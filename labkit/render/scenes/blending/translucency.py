@@ -1,9 +1,11 @@
-"""Translucency done five ways, beside the numpy ground truth.
+"""Translucency done six ways, beside the numpy ground truth.
 
 The same geometry (cubet's cube, optionally with an opaque core, or two overlapping
 quads) drawn with the depth test as cubet does, with the depth mask read-only, sorted
-back to front, with depth peeling and with VTK's default order-independent
-transparency (a weighted average, order-independent but not correct).
+back to front, with depth peeling, with VTK's default order-independent transparency
+(a weighted average, order-independent but not correct) and with weighted blended OIT
+(McGuire & Bavoil 2013, :mod:`labkit.render.scenes.blending.wboit`), whose depth
+weights bring the average closer to the sorted answer.
 """
 
 from __future__ import annotations
@@ -12,12 +14,13 @@ from typing import Any
 
 import numpy as np
 
-from labkit.blending import back_to_front, composite_polygons
+from labkit.blending import back_to_front, composite_polygons, weighted_blended_oit
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.scene import Scene
 from labkit.render.scenes.blending._cube import (
     CUBE_COLORS,
     CUBE_FACES,
+    NDC_DEPTH_RANGE,
     cubet_rotation,
     ndc_camera,
     polydata,
@@ -25,7 +28,10 @@ from labkit.render.scenes.blending._cube import (
     user_matrix,
 )
 
-__all__ = ["METHODS", "QUAD_COLORS", "QUAD_FACES", "TranslucencyScene"]
+__all__ = ["DEPTH_RANGE", "METHODS", "QUAD_COLORS", "QUAD_FACES", "TranslucencyScene"]
+
+#: The clip-space z at window depth 0 and 1 under :func:`ndc_camera` (the weights read it).
+DEPTH_RANGE = NDC_DEPTH_RANGE
 
 #: Method name → what it does, in the order the figures show them.
 METHODS = {
@@ -34,6 +40,7 @@ METHODS = {
     "sorted": "depth read-only, translucent faces sorted back to front",
     "depth peeling": "VTK's depth peeling (exact, several passes)",
     "VTK default (OIT)": "VTK's weighted-average order-independent transparency",
+    "weighted blended OIT": "McGuire-Bavoil 2013: two float targets, depth-weighted sums",
 }
 #: Two quads in clip space: red farther (z = 0.2), blue nearer (z = −0.2), overlapping.
 QUAD_FACES = np.array([
@@ -77,6 +84,9 @@ class TranslucencyScene(Scene):
         # and the lecture draws opaque polygons before translucent ones.
         self.core = plotter.add_mesh(polydata(CUBE_FACES * _CORE_SCALE, _CORE_COLORS),
                                      scalars="rgb", rgb=True, show_scalar_bar=False)
+        self.oit_effects = [GLSLEffect(self.core, replacements=[dict(
+            stage="fragment", tag="//VTK::Light::Impl", code="blending_oit_opaque.frag")],
+            uniforms={"oitPass": 0})]
         self.meshes: dict[str, Any] = {}
         self.actors: dict[tuple[str, bool], Any] = {}
         for name, faces, colors in (("cube", CUBE_FACES, CUBE_COLORS),
@@ -90,6 +100,13 @@ class TranslucencyScene(Scene):
             self.actors[name, True] = tested
             self.actors[name, False] = plotter.add_mesh(mesh, scalars="rgb", rgb=True,
                                                         opacity=0.5, show_scalar_bar=False)
+            # weighted blended OIT: the same translucent faces with the passes' shader
+            weighted = plotter.add_mesh(mesh, scalars="rgb", rgb=True, opacity=0.5,
+                                        show_scalar_bar=False)
+            self.oit_effects.append(GLSLEffect(weighted, replacements=[dict(
+                stage="fragment", tag="//VTK::Light::Impl", code="blending_wboit.frag")],
+                uniforms={"oitPass": 0}))
+            self.actors[name, "weighted"] = weighted
         # Depth peeling needs an alpha channel; it is switched on per frame in update.
         plotter.ren_win.SetAlphaBitPlanes(1)
         plotter.renderer.SetMaximumNumberOfPeels(8)
@@ -142,11 +159,31 @@ class TranslucencyScene(Scene):
         mesh.points[:] = np.asarray(faces)[order].reshape(-1, 3)
         mesh.cell_data["rgb"][:] = np.round(colors[order, :3] * 255).astype(np.uint8)
         mesh.Modified()
+        kind = {"depth test": True, "weighted blended OIT": "weighted"}.get(method, False)
         for (name, tested), actor in self.actors.items():
-            actor.visibility = name == geometry and tested == (method == "depth test")
+            actor.visibility = name == geometry and tested == kind
             actor.user_matrix = matrix
         self.core.visibility = bool(opaque_core and geometry == "cube")
         self.core.user_matrix = matrix
+
+    def render(self, **changes: Any) -> np.ndarray:
+        self.set(**changes)
+        if self.params["method"] != "weighted blended OIT":
+            return super().render()
+        from labkit.render.scenes.blending.wboit import render_weighted_blended
+
+        self.open()
+        self.update(**self.params)
+        return render_weighted_blended(self.plotter, self.oit_effects, self._background(),
+                                       context=type(self).__name__)
+
+    def weighted_reference(self) -> np.ndarray:
+        """What weighted blended OIT gives for this scene, computed in numpy (the same
+        arithmetic as the GPU passes), ``(H, W, 3)`` uint8: the twin of that method."""
+        faces, colors = self.polygons()
+        image = weighted_blended_oit(faces, colors, self.size[::-1],
+                                     background=self._background(), depth_range=DEPTH_RANGE)
+        return np.round(image * 255).astype(np.uint8)
 
     def ground_truth(self) -> np.ndarray:
         """The correct image ``(H, W, 3)`` uint8: per-pixel sorted compositing in numpy."""
