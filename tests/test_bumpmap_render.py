@@ -103,18 +103,29 @@ def test_per_vertex_misses_the_bump_per_fragment_does_not() -> None:
     assert _agreement(fine[:, :512], expected) >= 0.98  # texel-sized triangles catch up
 
 
-def test_orange_follows_the_light_the_baked_one_does_not() -> None:
+def test_orange_follows_the_light_the_photo_keeps_its_dimples() -> None:
+    # The photo sphere sits 491 px to the right of the bump-mapped one.
+    def pair(frame: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return frame[:, 20:500].astype(int), frame[:, 511:991].astype(int)
+
     with scenes.OrangeScene() as scene:
         front = scene.render(theta=0.0)
         side = scene.render(theta=90.0)
         rebaked = scene.render(baked_at=90.0)
-    bumped_front, bumped_side = front[:, :512].astype(int), side[:, :512].astype(int)
-    baked_front, baked_side = front[:, 512:].astype(int), side[:, 512:].astype(int)
-    assert np.abs(bumped_front - bumped_side).max(axis=-1).mean() > 10
-    assert _agreement(baked_front.astype(np.uint8), baked_side.astype(np.uint8), 2) > 0.999
-    # light at +x: the right half of the bump-mapped orange is the lit one
-    assert bumped_side[200:312, 290:400].mean() > 2 * bumped_side[200:312, 110:220].mean()
-    assert _agreement(rebaked[:, 512:], front[:, 512:], 8) < 0.9
+    bumped, photo = pair(front)
+    disc = bumped.min(-1) < 250
+    # under the light it was taken in, the photo on a lit sphere is the bump-mapped orange
+    assert (np.abs(bumped - photo).max(-1)[disc] <= 8).mean() > 0.9
+    bumped, photo = pair(side)
+    assert np.abs(pair(front)[0] - bumped).max(axis=-1).mean() > 10
+    # light at +x: on both spheres the right side is lit, the terminator moved on both
+    lit, dark = np.s_[200:312, 270:380], np.s_[200:312, 90:200]
+    assert bumped[lit].mean() > 2 * bumped[dark].mean()
+    assert photo[lit].mean() > 2 * photo[dark].mean()
+    # ... but in the shadow the photo's dimples keep the light and shade of the photo
+    assert photo[dark][..., 0].std() > 3 * bumped[dark][..., 0].std() + 1
+    np.testing.assert_array_less(np.abs(pair(rebaked)[0] - pair(rebaked)[1]).max(-1)[disc]
+                                 .mean(), 4)
 
 
 def test_image_bumps_strength_and_emboss() -> None:

@@ -35,7 +35,14 @@ def _orange_light(angle: float) -> np.ndarray:
 
 
 def _bake_orange(normals: np.ndarray, light: np.ndarray) -> np.ndarray:
-    """The texture-of-shading: the orange's colours for one light, as RGB8 texels."""
+    """A photograph of the dimpled peel taken with the light at `light`, as RGB8 texels
+    holding half its colour (see ``bumpmap_photo.frag``).
+
+    The photo is the orange's colour times the dimples' shading relative to the smooth
+    sphere's under that light: lit by the same light on a smooth sphere it gives exactly
+    the bump-mapped picture; lit by any other, the smooth shading is right and the
+    dimples' light and shade stay where they were.
+    """
     height, width = normals.shape[:2]
     u = 2 * np.pi * (np.arange(width) + 0.5) / width
     v = np.pi * ((np.arange(height) + 0.5) / height - 0.5)
@@ -44,17 +51,21 @@ def _bake_orange(normals: np.ndarray, light: np.ndarray) -> np.ndarray:
     world = np.einsum("...ji,...j->...i", frame, normals)  # tangent → world: frameᵀ n
     to_light = light - p
     to_light /= np.linalg.norm(to_light, axis=-1, keepdims=True)
-    kd = np.maximum(np.sum(world * to_light, axis=-1), 0.0)
-    colour = _ORANGE * (_ORANGE_AMBIENT + _ORANGE_DIFFUSE * kd)[..., None]
-    return np.round(255 * np.clip(colour, 0, 1)).astype(np.uint8)
+    smooth = p / np.linalg.norm(p, axis=-1, keepdims=True)
+    bumped = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(world * to_light, -1), 0)
+    plain = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(smooth * to_light, -1), 0)
+    photo = _ORANGE * (bumped / plain)[..., None]
+    return np.round(255 * np.clip(photo / 2, 0, 1)).astype(np.uint8)
 
 
 class OrangeScene(_TurningLight):
-    """The slides' orange: a dimple normal map (left) against the same dimples' shading
-    baked into a colour texture for a light at ``baked_at`` degrees (right).
+    """The slides' orange: a dimple normal map (left) against a photograph of the same
+    dimpled peel, taken with the light at ``baked_at`` degrees, on a lit sphere (right).
 
-    While the light turns the bump-mapped orange follows it; the baked one keeps its
-    old shadows: "will not be correct if we move viewer or light".
+    Both spheres are lit by the same turning light, so on both the terminator moves. On
+    the left every dimple follows the light; on the right the dimples keep the light and
+    shade of the photograph: "will not be correct if we move viewer or light". At
+    ``theta == baked_at`` the two agree.
     """
 
     size = (1024, 512)
@@ -80,15 +91,22 @@ class OrangeScene(_TurningLight):
             {"normalMap": rgb_texture(encoded, interpolate=True)})
         self.baked_texture = rgb_texture(_bake_orange(normals, _orange_light(0.0)),
                                          interpolate=True)
-        baked = plotter.add_mesh(sphere.copy(), texture=self.baked_texture, lighting=False)
+        baked = plotter.add_mesh(sphere.copy(), color="white")
         baked.position = (1.15, 0.0, 0.0)
+        self.photo_effect = attach_bump_shader(
+            baked, read_shader("bumpmap_photo.frag"),
+            dict(lightPositionMC=_orange_light(0.0), ambientLevel=_ORANGE_AMBIENT,
+                 diffuseLevel=_ORANGE_DIFFUSE),
+            {"photoMap": self.baked_texture})
         for actor in (bumped, baked):  # closed surfaces: skip the back half (2× faster)
             actor.GetProperty().BackfaceCullingOn()
         self._baked_at = 0.0
         place_camera(plotter, (0, -8, 1.6), up=(0, 0, 1), ortho=1.2, clipping=(1.0, 20.0))
 
     def update(self, *, theta: float, frame: int, baked_at: float, **_: Any) -> None:
-        self.effect.set_uniforms(lightPositionMC=_orange_light(self._angle(theta, frame)))
+        light = _orange_light(self._angle(theta, frame))
+        self.effect.set_uniforms(lightPositionMC=light)
+        self.photo_effect.set_uniforms(lightPositionMC=light)
         if baked_at != self._baked_at:
             from vtkmodules.util.numpy_support import vtk_to_numpy
 
@@ -108,7 +126,8 @@ def _bump_orange() -> np.ndarray:
 
 
 @figure("bump_baked_vs_bump.png", lecture="02",
-        description="bump map (left) vs shading baked for θ = 0 (right), light moved to 90°")
+        description="bump map (left) vs a photo of the peel taken at θ = 0 on a lit sphere "
+                    "(right), light moved to 90°")
 def _bump_baked_vs_bump() -> np.ndarray:
     with OrangeScene() as scene:
         return scene.render(theta=90.0, baked_at=0.0)
