@@ -27,4 +27,6 @@ dependencies:
   - voila >=0.5
   - pip
   - pip:
+      # not on conda-forge: ctypes over the system's libseccomp.so.2 (the grader's sandbox)
+      - pyseccomp >=0.1.2
       - --no-deps -e .

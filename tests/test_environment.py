@@ -31,7 +31,9 @@ def _conda_specs() -> dict[str, str]:
     specs = {}
     text = (ROOT / "environment.yml").read_text()
     for line in text.partition("dependencies:")[2].splitlines():
-        match = re.fullmatch(r"\s{2}- ([A-Za-z0-9_.\-]+)(?:\s+(\S+))?(?:\s+(\S+))?\s*", line)
+        # conda packages (two spaces in), and pip-only ones under "- pip:" (six)
+        match = re.fullmatch(r"(?:\s{2}|\s{6})- ([A-Za-z0-9_.][A-Za-z0-9_.\-]*)"
+                             r"(?:\s+(\S+))?(?:\s+(\S+))?\s*", line)
         if match:
             specs[match[1].lower()] = match[2] or ""
     return specs

@@ -436,7 +436,7 @@ def test_grading_goes_on_without_landlock() -> None:
                          "    return len(os.listdir('.')) + x\n", "f", [((1,), {})], LIMITS)
     assert run.status == "ok" and run.answers == [("ok", 3)]  # mine.txt and output.txt
     assert any(layer.startswith("no-landlock") for layer in run.sandbox)
-    assert "seccomp" in run.sandbox
+    assert "seccomp-allowlist" in run.sandbox
 
 
 def test_unwritable_results_is_reported_not_a_traceback(

@@ -2,21 +2,23 @@
 
 Applied in the forked child, in this order, and never undone:
 
-1. its own process group (so the grader can kill it and anything it started);
+1. namespaces (:func:`enter_namespaces`, root only, before its last fork): its own
+   network (no interface but a loopback that is down: nothing is reachable), its own
+   System V IPC (whatever it made dies with it) and its own process ids (it is process
+   1 of a namespace and sees no other process);
 2. resource limits: CPU seconds, address space (memory), file size (output floods),
    processes, no core dumps;
-3. when running as root: every capability dropped (root without capabilities is bound
-   by the process limit and cannot regain them on ``exec``);
+3. when running as root: a user id of its own (so the kernel itself refuses calls on
+   any other process, and the process limit binds) and every capability dropped;
 4. ``no_new_privs`` and a Landlock ruleset (Linux ≥ 5.13): read-only access to the
    Python installation and labkit, full access to its own fresh working directory only,
    no TCP, no signals to processes outside the sandbox. The autograder's folder is in
    none of these, so it cannot be read even by name;
-5. a seccomp filter under which fork, vfork, clone and clone3 kill the process (no
-   fork bombs, no threads: the process limit alone does not bind root) and signals to
-   other processes, ptrace and cross-process memory access fail.
+5. a seccomp allow-list (:mod:`labkit.grading.autograde._seccomp`).
 
-Linux only (it forks); each layer that the kernel lacks is skipped and reported by
-:func:`enter_sandbox`, so the grader can say what protected a run.
+Linux only (it forks); each layer that the kernel (or the grader's user) lacks is
+skipped and reported as ``no-<layer> (why)``, so the grader can say what protected a
+run.
 """
 
 from __future__ import annotations
@@ -29,16 +31,12 @@ import sys
 from collections.abc import Iterable
 from pathlib import Path
 
-__all__ = ["enter_sandbox", "landlock_abi", "readable_roots"]
+from labkit.grading.autograde._seccomp import install_filter
+
+__all__ = ["enter_namespaces", "enter_sandbox", "landlock_abi", "own_uid", "readable_roots"]
 
 _SYS_LANDLOCK = {"x86_64": (444, 445, 446), "aarch64": (444, 445, 446)}
-# seccomp, per machine: (audit arch, calls that end the process: clone, fork, vfork,
-# clone3; calls that fail: kill, tkill, tgkill, rt_sigqueueinfo, rt_tgsigqueueinfo,
-# pidfd_send_signal, ptrace, process_vm_readv, process_vm_writev)
-_SECCOMP = {"x86_64": (0xC000003E, (56, 57, 58, 435),
-                       (62, 200, 234, 129, 297, 424, 101, 310, 311)),
-            "aarch64": (0xC00000B7, (220, 435), (129, 130, 131, 138, 240, 424, 117, 270, 271))}
-_PR_SET_SECCOMP, _SECCOMP_MODE_FILTER = 22, 2
+_CLONE_NEWNET, _CLONE_NEWIPC, _CLONE_NEWPID = 0x40000000, 0x08000000, 0x20000000
 _PR_SET_NO_NEW_PRIVS = 38
 _PR_CAPBSET_DROP = 24
 _PR_SET_SECUREBITS = 28
@@ -46,6 +44,8 @@ _PR_CAP_AMBIENT = 47
 _PR_CAP_AMBIENT_CLEAR_ALL = 4
 _SECBIT_NOROOT_ALL = 0x1 | 0x2 | 0x4 | 0x8  # NOROOT, its lock, NO_SETUID_FIXUP, its lock
 _CAP_VERSION_3 = 0x20080522
+#: Each fork server's children run as this plus the server's process id (when root).
+UID_BASE = 1_500_000_000
 
 # Landlock access rights (linux/landlock.h)
 _FS_EXECUTE, _FS_WRITE_FILE, _FS_READ_FILE, _FS_READ_DIR = 1, 2, 4, 8
@@ -101,19 +101,54 @@ def _set_limits(memory_mb: float, cpu_seconds: float, fsize_mb: float) -> None:
     resource.setrlimit(resource.RLIMIT_NPROC, (1, 1))
 
 
-def _drop_capabilities() -> bool:
+def own_uid(readable: Iterable[str]) -> tuple[int | None, str]:
+    """The user id this fork server's children take, or None and why not.
+
+    Only root can change user; the folders student code reads must then be readable by
+    any user (a Python installation normally is).
+    """
     if os.geteuid() != 0:
-        return False
+        return None, "no-own-uid (the grader does not run as root)"
+    for root in readable:
+        mode = os.stat(root).st_mode
+        if mode & 0o005 != 0o005 and os.path.isdir(root):
+            return None, f"no-own-uid ({root} is not readable by other users)"
+    return UID_BASE + os.getpid(), "own-uid"
+
+
+def enter_namespaces() -> tuple[bool, str]:
+    """Unshare network, IPC and process ids; True when the caller must fork once more.
+
+    A new process-id namespace takes effect for the caller's next child, which is
+    process 1 there. Needs root (no user namespace is made).
+    """
+    if os.geteuid() != 0:
+        return False, "no-namespaces (the grader does not run as root)"
+    if _libc.unshare(_CLONE_NEWNET | _CLONE_NEWIPC | _CLONE_NEWPID) != 0:
+        error = ctypes.get_errno()
+        return False, f"no-namespaces ({os.strerror(error)})"
+    return True, "namespaces (net, ipc, pid)"
+
+
+def _drop_privileges(uid: int | None) -> list[str]:
+    if os.geteuid() != 0:
+        return []
     _libc.prctl(_PR_SET_SECUREBITS, _SECBIT_NOROOT_ALL, 0, 0, 0)
     for cap in range(64):
         if _libc.prctl(_PR_CAPBSET_DROP, cap, 0, 0, 0) != 0:
             break
     _libc.prctl(_PR_CAP_AMBIENT, _PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0)
+    layers = []
+    if uid is not None:
+        os.setgroups([])
+        os.setresgid(uid, uid, uid)
+        os.setresuid(uid, uid, uid)
+        layers.append(f"own-uid {uid}")
     header = (ctypes.c_uint32 * 2)(_CAP_VERSION_3, 0)
     data = (ctypes.c_uint32 * 6)()
     if _libc.capset(header, data) != 0:
         raise OSError(ctypes.get_errno(), "capset failed: " + os.strerror(ctypes.get_errno()))
-    return True
+    return [*layers, "capabilities-dropped"]
 
 
 def _landlock(abi: int, workdir: str, readable: Iterable[str]) -> None:
@@ -156,78 +191,35 @@ def _landlock(abi: int, workdir: str, readable: Iterable[str]) -> None:
     os.close(ruleset)
 
 
-class _SockFilter(ctypes.Structure):
-    _fields_ = (("code", ctypes.c_uint16), ("jt", ctypes.c_uint8), ("jf", ctypes.c_uint8),
-                ("k", ctypes.c_uint32))
-
-
-class _SockFprog(ctypes.Structure):
-    _fields_ = (("len", ctypes.c_ushort), ("filter", ctypes.POINTER(_SockFilter)))
-
-
-def _seccomp_filter() -> bool:
-    """A seccomp filter for what student code has no business doing.
-
-    fork, vfork, clone and clone3 end the process (SIGSYS): the process limit
-    (RLIMIT_NPROC) does not bind root, so this is what stops a fork bomb (or a thread)
-    whoever runs the grader, at once rather than at the time limit. Signalling other
-    processes, ptrace and reading or writing another process's memory fail with EPERM
-    (Landlock already confines these where the kernel has it).
-    """
-    machine = os.uname().machine
-    if machine not in _SECCOMP:
-        return False
-    arch, end, refuse = _SECCOMP[machine]
-    load, jeq, jge, ret = 0x20, 0x15, 0x35, 0x06
-    allow, kill, eperm = 0x7FFF0000, 0x80000000, 0x00050000 | 1
-    program = [(load, 0, 0, 4), (jeq, 1, 0, arch), (ret, 0, 0, kill), (load, 0, 0, 0)]
-    if machine == "x86_64":  # the x32 ABI numbers its system calls differently
-        program += [(jge, 0, 1, 0x40000000), (ret, 0, 0, kill)]
-    for numbers, action in ((end, kill), (refuse, eperm)):
-        for number in numbers:  # "if nr == number: return action"
-            program += [(jeq, 0, 1, number), (ret, 0, 0, action)]
-    program.append((ret, 0, 0, allow))
-    filters = (_SockFilter * len(program))(*[_SockFilter(*op) for op in program])
-    prog = _SockFprog(len(program), filters)
-    if _libc.prctl(_PR_SET_SECCOMP, _SECCOMP_MODE_FILTER, ctypes.byref(prog), 0, 0) != 0:
-        raise OSError(ctypes.get_errno(), "prctl(PR_SET_SECCOMP) failed")
-    return True
-
-
 def enter_sandbox(workdir: str, *, memory_mb: float, cpu_seconds: float, fsize_mb: float,
-                  readable: Iterable[str], abi: int) -> list[str]:
+                  readable: Iterable[str], abi: int, uid: int | None = None) -> list[str]:
     """Confine the calling (forked) process; return the names of the layers applied.
 
-    The process group, the working directory, the resource limits, dropping
-    capabilities and ``no_new_privs`` must succeed (OSError otherwise: the caller must
-    then not run student code); Landlock and seccomp are applied where the kernel
-    allows, and a ``no-...`` entry in the result says where it did not.
+    The working directory, the resource limits, the user id and
+    dropping capabilities and ``no_new_privs`` must succeed (OSError otherwise: the
+    caller must then not run student code); Landlock and seccomp are applied where the
+    kernel allows, and a ``no-...`` entry in the result says where it did not.
     """
     layers = []
-    try:
-        os.setpgid(0, 0)
-    except OSError:
-        pass  # the fork server already made us a group leader
-    os.chdir(workdir)
+    os.chdir(workdir)  # the process group is the fork server's child's: not left
     _set_limits(memory_mb, cpu_seconds, fsize_mb)
     layers.append("rlimits")
-    if _drop_capabilities():
-        layers.append("no-capabilities")
+    layers += _drop_privileges(uid)
     if _libc.prctl(_PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0:
         raise OSError(ctypes.get_errno(), "prctl(PR_SET_NO_NEW_PRIVS) failed")
     # The next two depend on the kernel (and a container's seccomp profile); where one
     # cannot be applied, grading goes on and the grader reports which layers held.
     if abi > 0:
         try:
-            _landlock(abi, workdir, readable)
+            _landlock(abi, ".", readable)  # by the open cwd: no search rights needed
             layers.append(f"landlock-abi{abi}")
         except OSError as exc:
             layers.append(f"no-landlock ({exc.strerror or exc})")
     else:
         layers.append("no-landlock (kernel without Landlock: files are not isolated)")
     try:
-        if _seccomp_filter():
-            layers.append("seccomp")
+        install_filter()
+        layers.append("seccomp-allowlist")
     except OSError as exc:
         layers.append(f"no-seccomp ({exc.strerror or exc})")
     return layers

@@ -4,6 +4,12 @@ What crosses between the trusted grader and the sandboxed worker is numbers, str
 None, booleans, lists, tuples, dicts with string keys and numeric numpy arrays. Anything
 else a student's function returns is sent as ``{"__object__": "<type name>"}`` — the
 grader sees a type name, never an object whose methods could lie about its value.
+
+The worker's side is student-controlled (its code can reach the socket and write raw
+frames), so the grader reads at most `limit` bytes per message (what the answer can be)
+and :func:`decode` refuses a message with more than :data:`MAX_VALUES` JSON values
+before parsing it: decoding costs memory and time in proportion to the bytes read.
+Answers therefore travel compactly: a long list of numbers is sent as an array.
 """
 
 from __future__ import annotations
@@ -19,11 +25,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_MESSAGE", "Unplain", "WireError", "decode", "encode", "recv_message",
+__all__ = ["MAX_MESSAGE", "MAX_VALUES", "Unplain", "WireError", "decode", "encode", "recv_message",
            "recv_message_with_fds", "send_message"]
 
 #: The largest message either side accepts (an answer of 64 M float64 values).
 MAX_MESSAGE = 768 * 2**20
+#: The most JSON values (counted by their separators) a message may hold.
+MAX_VALUES = 200_000
+_LONG_LIST = 64  # a list of numbers at least this long travels as an array
 _HEADER = struct.Struct("!Q")
 _DTYPES = frozenset("|b1 |i1 <i2 <i4 <i8 |u1 <u2 <u4 <u8 <f2 <f4 <f8".split())
 _MAX_DEPTH = 8
@@ -45,7 +54,15 @@ class Unplain:
         return f"<{self.type_name}>"
 
 
-def _to_tree(value: Any, depth: int) -> Any:
+def _as_array(value: list) -> np.ndarray | None:
+    try:
+        array = np.array(value)
+    except (ValueError, TypeError, OverflowError, RecursionError, MemoryError):
+        return None
+    return array if array.dtype.kind in "biuf" else None
+
+
+def _to_tree(value: Any, depth: int, compact: bool = False) -> Any:
     if depth > _MAX_DEPTH:
         return {"__object__": "nested too deeply"}
     if value is None or type(value) in (bool, str):
@@ -56,12 +73,17 @@ def _to_tree(value: Any, depth: int) -> Any:
         return int(value)
     if isinstance(value, (float, np.floating)):
         return float(value)
+    if compact and isinstance(value, list) and len(value) >= _LONG_LIST:
+        array = _as_array(value)
+        if array is not None:
+            value = array
     if isinstance(value, tuple):
-        return {"__tuple__": [_to_tree(v, depth + 1) for v in value]}
+        return {"__tuple__": [_to_tree(v, depth + 1, compact) for v in value]}
     if isinstance(value, list):
-        return [_to_tree(v, depth + 1) for v in value]
+        return [_to_tree(v, depth + 1, compact) for v in value]
     if isinstance(value, dict):
-        return {"__dict__": [[str(k), _to_tree(v, depth + 1)] for k, v in value.items()]}
+        return {"__dict__": [[str(k), _to_tree(v, depth + 1, compact)]
+                             for k, v in value.items()]}
     if isinstance(value, np.ndarray) and value.dtype.kind in "biuf":
         # ascontiguousarray makes a 0-d array 1-d: the shape is restored (an answer of
         # shape () must stay a shape () answer, as labkit.check judges it)
@@ -75,15 +97,18 @@ def _to_tree(value: Any, depth: int) -> Any:
     return {"__object__": type(value).__name__}
 
 
-def encode(value: Any) -> bytes:
+def encode(value: Any, *, compact: bool = False) -> bytes:
     """Encode plain data as JSON bytes (NaN and infinities included).
+
+    With `compact`, lists of 64 numbers or more are sent as arrays (the judge treats a
+    list of numbers as the array it makes, so nothing changes for grading).
 
     Examples
     --------
     >>> decode(encode((1, [2.5, None], np.arange(3))))
     (1, [2.5, None], array([0, 1, 2]))
     """
-    return json.dumps(_to_tree(value, 0), separators=(",", ":")).encode("utf-8")
+    return json.dumps(_to_tree(value, 0, compact), separators=(",", ":")).encode("utf-8")
 
 
 def _from_tree(tree: Any, depth: int) -> Any:
@@ -114,8 +139,16 @@ def _from_tree(tree: Any, depth: int) -> Any:
     raise WireError(f"unexpected value in message: {str(tree)[:80]}")
 
 
-def decode(data: bytes) -> Any:
-    """Decode what :func:`encode` wrote; raises :class:`WireError` for anything else."""
+def decode(data: bytes, *, max_values: int | None = MAX_VALUES) -> Any:
+    """Decode what :func:`encode` wrote; raises :class:`WireError` for anything else.
+
+    A message with more than `max_values` JSON values is refused unparsed (None: no
+    limit, for what the trusted grader sends).
+    """
+    values = data.count(b",") + data.count(b"[") + data.count(b"{")
+    if max_values is not None and values > max_values:
+        raise WireError(f"message holds {values} values or more; at most {max_values} "
+                        "(return an array, not a long list)")
     try:
         tree = json.loads(data)
     except (ValueError, RecursionError) as exc:

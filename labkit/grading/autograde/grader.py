@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from labkit.grading.autograde._wire import Unplain, decode, encode
-from labkit.grading.autograde.pool import Limits, Worker
+from labkit.grading.autograde.pool import Limits, Worker, answer_limit
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
@@ -28,8 +28,11 @@ from labkit.grading.judge import Outcome, expected_answer
 from labkit.grading.notebook import collect_hidden_cases
 from labkit.grading.scoring import RUN_FAILURES, hidden_case, judge_answer, run_failed, score
 
-__all__ = ["STATUSES", "Bundle", "BundleError", "ExerciseResult", "SubmissionResult",
-           "grade_submission"]
+__all__ = ["STATUSES", "USES_REFERENCE", "Bundle", "BundleError", "ExerciseResult",
+           "SubmissionResult", "grade_submission"]
+
+#: The note on an exercise that called labkit's reference of itself.
+USES_REFERENCE = "uses labkit's reference"
 
 #: Every status a row of grades.csv can have.
 STATUSES = ("passed", "partial", "failed", "error", "not attempted", "timeout", "crashed",
@@ -53,6 +56,7 @@ class _Graded:
     _lock: threading.Lock = field(default_factory=threading.Lock)
 
     _calls: list[bytes] | None = None
+    _answer_limits: list[int] | None = None
 
     @property
     def expected(self) -> list[Any]:
@@ -70,6 +74,15 @@ class _Graded:
                 self._calls = [encode([tuple(c.args), dict(c.kwargs)]) for c in self.cases]
             return self._calls
 
+    @property
+    def answer_limits(self) -> list[int]:
+        """The most bytes read for each case's answer (a multiple of the reference's)."""
+        expected = self.expected
+        with self._lock:
+            if self._answer_limits is None:
+                self._answer_limits = [answer_limit(e) for e in expected]
+            return self._answer_limits
+
 
 def _prepare(graded: _Graded) -> None:
     """Compute the expected answers and encode the inputs now: a case the reference
@@ -86,6 +99,7 @@ def _prepare(graded: _Graded) -> None:
                               "dicts or numeric arrays")
     graded.expected  # noqa: B018  (computed once, here)
     graded.calls  # noqa: B018
+    graded.answer_limits  # noqa: B018
 
 
 class Bundle:
@@ -207,8 +221,14 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
     calls = graded.calls
     own = entry.get("limits") or {}
     limits = Limits(timeout=own.get("timeout", limits.timeout),
-                    memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb)
-    run = worker.run(source, exercise.function, calls, limits)
+                    memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb,
+                    disk_mb=limits.disk_mb)
+    run = worker.run(source, exercise.function, calls, limits, exercise=exercise.id,
+                     answer_limits=graded.answer_limits)
+    if run.uses_reference and run.status in ("ok", "error"):
+        return ExerciseResult(exercise.id, 0.0, points, "failed", USES_REFERENCE + (
+            f": {exercise.function}() called labkit's own {exercise.id}, which answers "
+            "nothing while it is graded"), seconds=run.seconds)
     if run.status != "ok":
         verdict = run_failed(run.status if run.status in RUN_FAILURES else "crashed",
                              exercise.function, run.message)

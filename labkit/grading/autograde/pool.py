@@ -17,7 +17,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -28,15 +28,26 @@ __all__ = ["Limits", "TaskResult", "Worker"]
 _START_TIMEOUT = 120.0  # seconds for a fork server to import numpy and labkit
 _REPORT_TIMEOUT = 10.0  # seconds for the server to report a child's pid or its end
 _MAX_ANSWER = 128 * 2**20  # bytes: a bigger answer is refused, not read
+_MAX_REPLY = 64 * 2**10  # bytes: the sandbox's report, the cell's reply, an error
+_MAX_NOTES = 100  # "uses the reference" notes read before an answer, at most
 
 
 @dataclass(frozen=True)
 class Limits:
-    """Per-exercise limits: wall-clock `timeout` (s), `memory_mb`, largest file `fsize_mb`."""
+    """Per-exercise limits: wall-clock `timeout` (s), `memory_mb`, largest file
+    `fsize_mb`, and `disk_mb` in total in its working folder."""
 
     timeout: float = 10.0
     memory_mb: float = 512.0
     fsize_mb: float = 8.0
+    disk_mb: float = 256.0
+
+
+def answer_limit(expected: Any) -> int:
+    """The most bytes the grader reads for an answer to a case whose reference answer is
+    `expected`: 16 times its size as a message (a float64 image for a uint8 one is 8
+    times), plus 64 KB for a message."""
+    return min(16 * len(encode(expected)) + _MAX_REPLY, _MAX_ANSWER)
 
 
 @dataclass
@@ -56,6 +67,7 @@ class TaskResult:
     seconds: float = 0.0
     maxrss_kb: int = 0
     sandbox: tuple[str, ...] = ()
+    uses_reference: bool = False
 
 
 def _scrubbed_env(landlock: bool = True) -> dict[str, str]:
@@ -114,6 +126,7 @@ class Worker:
         self.close()
         ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         workdir = tempfile.mkdtemp(prefix="worker-", dir=self._scratch)
+        os.chmod(workdir, 0o711)  # a child under its own uid may pass through, not list
         self._process = subprocess.Popen(
             [sys.executable, "-s", "-m", "labkit.grading.autograde.worker",
              str(theirs.fileno())],
@@ -157,14 +170,17 @@ class Worker:
 
     # -- one exercise ----------------------------------------------------------------
     def run(self, source: str, function: str,
-            calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits | None = None
+            calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits | None = None,
+            *, exercise: str | None = None, answer_limits: Sequence[int] | None = None
             ) -> TaskResult:
         """Run a cell in a fresh sandboxed child, then call `function` on each input.
 
         Each call is ``(args, kwargs)``, or those already encoded with
         :func:`~labkit.grading.autograde._wire.encode` as ``[args, kwargs]`` (the grader
         encodes each case once for the whole class). When the first call raises
-        ``NotImplementedError`` (the untouched stub) no more calls are made.
+        ``NotImplementedError`` (the untouched stub) no more calls are made. While it
+        runs, the reference of `exercise` (an exercise id) answers nothing; the
+        answer to call ``i`` may be at most ``answer_limits[i]`` bytes.
         """
         limits = Limits() if limits is None else limits
         self._collect_end()
@@ -175,7 +191,7 @@ class Worker:
             ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
             try:
                 request = {"memory_mb": limits.memory_mb, "fsize_mb": limits.fsize_mb,
-                           "cpu_seconds": limits.timeout}
+                           "cpu_seconds": limits.timeout, "disk_mb": limits.disk_mb}
                 send_message(self._control, encode(request), fds=[theirs.fileno()])
                 pid = decode(recv_message(self._control,
                                           deadline=time.monotonic() + _REPORT_TIMEOUT))["pid"]
@@ -188,17 +204,13 @@ class Worker:
                     return TaskResult("crashed", f"the grading worker failed twice ({exc})")
             finally:
                 theirs.close()
-        result = self._converse(ours, pid, source, function, calls, limits, started)
+        task = {"source": source, "function": function, "exercise": exercise}
+        result = self._converse(ours, pid, task, calls, limits, started, answer_limits)
         ours.close()
         result.seconds = time.monotonic() - started
         self.last_sandbox = result.sandbox or self.last_sandbox
-        if result.status in ("ok", "missing", "error"):
-            # The child said goodbye: read how it ended later (it is exiting while the
-            # grader judges), only for its peak memory.
-            self._end_pending = True
-            return result
-        end = self._read_end()
-        result.maxrss_kb = int(end.get("maxrss_kb", 0))
+        end = self._read_end()  # how it ended, and whether its folder filled up
+        result.maxrss_kb = _number(end.get("maxrss_kb"))
         if result.status == "died":
             if "signal" in end:
                 result.status, result.message = _describe_signal(end["signal"], limits)
@@ -206,6 +218,10 @@ class Worker:
                 result.status = "crashed"
                 result.message = (f"exited with status {end.get('code', '?')} (os._exit, or "
                                   "the process crashed)")
+        if end.get("disk_full") is True and result.status != "timeout":
+            result.status, result.message = "crashed", (
+                f"filled its working folder (more than the {limits.disk_mb:g} MB disk quota; "
+                "'labkit grade --disk MB' changes it)")
         return result
 
     def _read_end(self) -> dict[str, Any]:
@@ -218,63 +234,84 @@ class Worker:
             self.start()
             return {}
         end = end if isinstance(end, dict) else {}
-        self.peak_child_kb = max(self.peak_child_kb, int(end.get("maxrss_kb", 0)))
+        self.peak_child_kb = max(self.peak_child_kb, _number(end.get("maxrss_kb")))
         return end
 
     def _collect_end(self) -> None:
         if self._end_pending and self._control is not None:
             self._read_end()
 
-    def _converse(self, sock: socket.socket, pid: int, source: str, function: str,
+    def _converse(self, sock: socket.socket, pid: int, task: dict[str, Any],
                   calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits,
-                  started: float
-                  ) -> TaskResult:
+                  started: float, answer_limits: Sequence[int] | None) -> TaskResult:
         deadline = started + limits.timeout
         result = TaskResult("ok")
+        function = task["function"]
+
+        def receive(limit: int) -> dict[str, Any]:
+            for _ in range(_MAX_NOTES):
+                reply = decode(recv_message(sock, deadline=deadline, limit=limit))
+                if not isinstance(reply, dict) or reply.keys() != {"uses_reference"}:
+                    return reply if isinstance(reply, dict) else {"not an answer": True}
+                result.uses_reference = True
+            raise WireError("too many messages")
+
         try:
-            # The source goes at once (the child reads it once confined); one reply says
-            # how the sandbox and the cell went.
-            send_message(sock, encode({"source": source, "function": function}))
-            reply = decode(recv_message(sock, deadline=deadline))
-            if isinstance(reply, dict) and "sandbox_error" in reply:
+            # The source goes at once (the child reads it once confined); its first
+            # message, sent before any student code ran, says how the sandbox went.
+            send_message(sock, encode(task))
+            first = decode(recv_message(sock, deadline=deadline, limit=_MAX_REPLY))
+            if isinstance(first, dict) and isinstance(first.get("sandbox_error"), str):
                 _kill(pid)
-                return TaskResult("crashed", f"the sandbox failed: {reply['sandbox_error']}")
-            if isinstance(reply, dict):
-                result.sandbox = tuple(reply.get("ready", ()))
+                return TaskResult("crashed", f"the sandbox failed: {first['sandbox_error']}")
+            if not isinstance(first, dict) or not isinstance(first.get("sandbox"), list):
+                raise WireError("the sandbox did not report")
+            result.sandbox = tuple(str(layer)[:200] for layer in first["sandbox"][:20])
+            reply = receive(_MAX_REPLY)
             if _end_of_run(reply, result):
                 return result
-            result.cell_error = reply.get("cell_error")
-            if not reply.get("defined"):
+            cell_error = reply.get("cell_error")
+            result.cell_error = None if cell_error is None else str(cell_error)[:400]
+            if reply.get("defined") is not True:
                 send_message(sock, encode("done"))
                 if result.cell_error:  # e.g. a syntax error: the cell is there, but broken
-                    return TaskResult("error", f"the cell raised {result.cell_error} before "
-                                      f"defining {function}()", cell_error=result.cell_error)
-                return TaskResult("missing", f"the cell does not define a function "
-                                  f"{function}()")
-            for call in calls:
+                    return replace(result, status="error", message=(
+                        f"the cell raised {result.cell_error} before defining {function}()"))
+                return replace(result, status="missing",
+                               message=f"the cell does not define a function {function}()")
+            for index, call in enumerate(calls):
                 send_message(sock, call if isinstance(call, bytes) else encode(
                     [tuple(call[0]), dict(call[1])]))
-                reply = decode(recv_message(sock, deadline=deadline, limit=_MAX_ANSWER))
+                limit = answer_limits[index] if answer_limits is not None else _MAX_ANSWER
+                reply = receive(limit)
                 if _end_of_run(reply, result):
                     return result
-                if "ok" in reply:
+                if "ok" in reply and len(reply) == 1:
                     result.answers.append(("ok", reply["ok"]))
-                else:
-                    result.answers.append(("error", str(reply.get("error", "?"))[:400]))
-                    if len(result.answers) == 1 and str(reply.get("error", "")).startswith(
+                elif isinstance(reply.get("error"), str) and len(reply) == 1:
+                    result.answers.append(("error", reply["error"][:400]))
+                    if len(result.answers) == 1 and reply["error"].startswith(
                             "NotImplementedError"):
                         break  # the untouched stub: the other cases would say the same
+                else:
+                    raise WireError("a reply that is neither an answer nor an error")
             send_message(sock, encode("done"))
         except TimeoutError:
             _kill(pid)
-            return TaskResult("timeout", f"did not finish within {limits.timeout:g} s "
-                              "(an infinite loop?)")
+            return replace(result, status="timeout", answers=[], message=(
+                f"did not finish within {limits.timeout:g} s (an infinite loop?)"))
         except WireError as exc:
             _kill(pid)
-            return TaskResult("crashed", f"sent something that is not an answer ({exc})")
+            return replace(result, status="crashed", answers=[],
+                           message=f"sent something that is not an answer ({exc})")
         except (EOFError, ConnectionError, BrokenPipeError):
-            return TaskResult("died")
+            return replace(result, status="died", answers=[])
         return result
+
+
+def _number(value: Any) -> int:
+    return int(value) if isinstance(value, (int, float)) and not isinstance(value, bool) \
+        and 0 <= value < 2**63 else 0
 
 
 def _end_of_run(reply: Any, result: TaskResult) -> bool:
@@ -283,10 +320,13 @@ def _end_of_run(reply: Any, result: TaskResult) -> bool:
         result.status, result.message = "crashed", "sent something that is not an answer"
         return True
     if "memory" in reply:
-        result.status, result.message = "memory", str(reply["memory"])
+        result.status, result.message = "memory", str(reply["memory"])[:400]
         return True
     if "crashed" in reply:
-        result.status, result.message = "crashed", str(reply["crashed"])
+        result.status, result.message = "crashed", str(reply["crashed"])[:400]
+        return True
+    if "not an answer" in reply:
+        result.status, result.message = "crashed", "sent something that is not an answer"
         return True
     return False
 

@@ -7,10 +7,18 @@ bundle is and never sees a test input.
 
 For each exercise the grader sends a request carrying a fresh socket (the *task*
 channel); the server forks a child, reports its pid, waits for it and reports how it
-ended (exit code or signal, peak memory). The child confines itself (see
-:mod:`labkit.grading.autograde._sandbox`), then talks to the grader alone over the task
-channel: it receives the cell's source and runs it, then one call's inputs at a time,
-and sends back each answer as plain data (:mod:`labkit.grading.autograde._wire`).
+ended (exit code or signal, peak memory, whether its folder filled up). The child
+enters its own namespaces and forks once more (the grandchild is process 1 of a fresh
+process-id namespace), confines itself (see :mod:`labkit.grading.autograde._sandbox`)
+and says which layers hold *before* any student code runs; then it talks to the grader
+alone over the task channel: it receives the cell's source and runs it, then one call's
+inputs at a time, and sends back each answer as plain data
+(:mod:`labkit.grading.autograde._wire`). The exercise's own reference is trapped first
+(:mod:`labkit.grading._guard`): a call to it is reported to the grader and answers
+nothing.
+
+As root the server also lives in a mount namespace of its own and gives each exercise a
+tmpfs of ``disk_mb`` as its working folder (:mod:`labkit.grading.autograde._disk`).
 """
 
 from __future__ import annotations
@@ -19,8 +27,8 @@ import builtins
 import gc
 import importlib
 import os
+import resource
 import select
-import shutil
 import signal
 import socket
 import sys
@@ -31,7 +39,15 @@ from typing import Any
 
 import numpy as np
 
-from labkit.grading.autograde._sandbox import enter_sandbox, landlock_abi, readable_roots
+from labkit.grading._guard import UsesReferenceError, trap_reference
+from labkit.grading.autograde._disk import mount_folder, private_mounts, release_folder
+from labkit.grading.autograde._sandbox import (
+    enter_namespaces,
+    enter_sandbox,
+    landlock_abi,
+    own_uid,
+    readable_roots,
+)
 from labkit.grading.autograde._wire import (
     decode,
     encode,
@@ -92,7 +108,7 @@ def _short_repr(value: Any) -> str:
 
 def _send(sock: socket.socket, reply: dict[str, Any]) -> None:
     try:
-        payload = encode(reply)
+        payload = encode(reply, compact=True)
     except MemoryError:
         payload = _MEMORY_MESSAGE
     except Exception as exc:
@@ -101,11 +117,11 @@ def _send(sock: socket.socket, reply: dict[str, Any]) -> None:
 
 
 def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable: list[str],
-           abi: int) -> None:
+           abi: int, uid: int | None, outer_layers: list[str]) -> None:
     try:
         layers = enter_sandbox(workdir, memory_mb=request["memory_mb"],
                                cpu_seconds=request["cpu_seconds"], fsize_mb=request["fsize_mb"],
-                               readable=readable, abi=abi)
+                               readable=readable, abi=abi, uid=uid)
         output = os.open("output.txt", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
         os.dup2(output, 1)
         os.dup2(output, 2)
@@ -113,7 +129,17 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     except Exception as exc:
         send_message(sock, encode({"sandbox_error": _error_text(exc)}))
         return
-    task = decode(recv_message(sock))
+    # Said before any student code runs: nothing the cell sends later can change it.
+    send_message(sock, encode({"sandbox": outer_layers + layers}))
+    task = decode(recv_message(sock), max_values=None)
+
+    def refuse(exercise_id: str, args: tuple, kwargs: dict) -> Any:
+        send_message(sock, encode({"uses_reference": exercise_id}))
+        raise UsesReferenceError(f"labkit's reference of {exercise_id} cannot be used to "
+                                 "answer it")
+
+    if task.get("exercise"):
+        trap_reference(task["exercise"], refuse)
     namespace: dict[str, Any] = {"__name__": "__main__", "__builtins__": builtins, "np": np}
     cell_error = None
     try:
@@ -127,9 +153,9 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     except BaseException as exc:
         cell_error = _error_text(exc)
     function = namespace.get(task["function"])
-    _send(sock, {"ready": layers, "defined": callable(function), "cell_error": cell_error})
+    _send(sock, {"defined": callable(function), "cell_error": cell_error})
     while True:
-        message = decode(recv_message(sock))
+        message = decode(recv_message(sock), max_values=None)
         if message == "done":
             return
         args, kwargs = message
@@ -146,6 +172,44 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
             send_message(sock, _MEMORY_MESSAGE)
             return
         _send(sock, reply)
+
+
+def _run_child(sock: socket.socket, workdir: str, request: dict[str, Any],
+               readable: list[str], abi: int, uid: int | None, outer: list[str]) -> int:
+    """In the forked child: namespaces, then the sandboxed grandchild.
+
+    In a new process-id namespace the first child is its init, which the kernel spares
+    the signals it sends itself (a CPU or file-size limit would not end it), so that
+    one only waits; the second is the sandbox. This process ends the way the sandbox
+    did (same exit code, or killed by the same signal), so the fork server's report
+    reads as if it were one.
+    """
+    os.setpgid(0, 0)
+    fork_again, layer = enter_namespaces()
+    if not fork_again:
+        _child(sock, workdir, request, readable, abi, uid, [*outer, layer])
+        return 0
+    init = os.fork()
+    if init == 0:
+        sock.close()
+        while True:
+            signal.pause()
+    pid = os.fork()
+    if pid == 0:
+        _child(sock, workdir, request, readable, abi, uid, [*outer, layer])
+        return 0
+    sock.close()
+    _, status = os.waitpid(pid, 0)
+    os.kill(init, signal.SIGKILL)
+    os.waitpid(init, 0)
+    if os.WIFSIGNALED(status):
+        number = os.WTERMSIG(status)
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        signal.signal(number, signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, [number])
+        os.kill(os.getpid(), number)
+        return 128 + number
+    return os.waitstatus_to_exitcode(status)
 
 
 def _exit_report(status: int, usage: Any) -> dict[str, Any]:
@@ -201,6 +265,10 @@ def serve(control: socket.socket) -> None:
     loaded = _preload()
     readable = readable_roots()
     abi = landlock_abi()
+    uid, uid_layer = own_uid(readable)
+    why_not = private_mounts()
+    outer = [uid_layer] if uid is None else []
+    outer.append(f"no-disk-quota ({why_not})" if why_not else "")
     gc.collect()
     gc.freeze()  # children then share the preloaded pages instead of copying them
     with open("/proc/self/status") as f:
@@ -216,6 +284,17 @@ def serve(control: socket.socket) -> None:
             return
         request = decode(payload)
         workdir = tempfile.mkdtemp(prefix="task-", dir=base)
+        if uid is not None:
+            os.chown(workdir, uid, uid)
+        layers = [layer for layer in outer if layer]
+        quota = not why_not
+        if quota:
+            try:
+                mount_folder(workdir, float(request["disk_mb"]), uid)
+                layers.append(f"disk-quota {float(request['disk_mb']):g} MB")
+            except OSError as exc:
+                quota = False
+                layers.append(f"no-disk-quota ({exc.strerror or exc})")
         pid = os.fork()
         if pid == 0:
             code = 0
@@ -223,7 +302,8 @@ def serve(control: socket.socket) -> None:
                 control.close()
                 signal.signal(signal.SIGPIPE, signal.SIG_DFL)
                 signal.signal(signal.SIGXFSZ, signal.SIG_DFL)  # a flood ends the child
-                _child(socket.socket(fileno=fds[0]), workdir, request, readable, abi)
+                code = _run_child(socket.socket(fileno=fds[0]), workdir, request, readable,
+                                  abi, uid, layers)
             except BaseException:
                 code = 70
             os._exit(code)
@@ -235,11 +315,13 @@ def serve(control: socket.socket) -> None:
             pass  # the child already did it, or is already gone
         send_message(control, encode({"pid": pid}))
         if not _await_child(pid, control, float(request["cpu_seconds"]) + _GRACE_SECONDS):
+            release_folder(workdir, quota)
             return  # the grader is gone: so are the child and this server
         _, status, usage = os.wait4(pid, 0)
         _kill_group(pid)  # anything it left behind
-        shutil.rmtree(workdir, ignore_errors=True)
-        send_message(control, encode(_exit_report(status, usage)))
+        report = _exit_report(status, usage)
+        report["disk_full"] = release_folder(workdir, quota)
+        send_message(control, encode(report))
 
 
 if __name__ == "__main__":

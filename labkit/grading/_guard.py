@@ -1,0 +1,121 @@
+"""While an exercise is checked or graded, labkit's own answer to it is not available.
+
+Every exercise's reference ships in the package (``labkit.envmap.reflect`` is the
+reference of ``envmap.reflect``), so a student's function could just call it. A guard
+swaps the reference function's code object for a trap: every way of reaching that one
+function object — any module path, the registry, ``solution_or_reference``, an alias
+saved before grading — then runs the trap instead, which reports the call and raises
+:class:`UsesReferenceError`. Other exercises' references are untouched, so they stay
+usable as building blocks.
+
+In the grader's sandboxed child the trap is installed for good (that process grades one
+exercise and ends); in the notebook, :func:`guarded` installs it only around the
+student's calls, and outside them (or on other threads) the reference works as usual.
+
+Examples
+--------
+>>> from labkit import basics
+>>> with guarded("basics.lambert") as calls:
+...     try:
+...         basics.lambert([0, 0, 1], [0, 0, 1])
+...     except UsesReferenceError as exc:
+...         print(exc)
+labkit's reference basics.lambert cannot answer while basics.lambert is checked
+>>> calls, float(basics.lambert([0, 0, 1], [0, 0, 1]))
+([1], 1.0)
+"""
+
+from __future__ import annotations
+
+import threading
+import types
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+__all__ = ["UsesReferenceError", "guarded", "trap_reference"]
+
+_HOOK = "__labkit_reference_trap__"
+_TRAP_SOURCE = f"def trap(*args, **kwargs):\n    return {_HOOK}(KEY, args, kwargs)\n"
+_lock = threading.Lock()
+_active: dict[str, tuple[types.FunctionType, types.CodeType, Any, list[int]]] = {}
+
+
+class UsesReferenceError(Exception):
+    """Raised by labkit's reference of the exercise being checked or graded."""
+
+
+def _functions(exercise_id: str) -> list[types.FunctionType]:
+    from labkit.grading.registry import get_exercise
+
+    found, function = [], get_exercise(exercise_id).reference
+    while isinstance(function, types.FunctionType) and function not in found:
+        found.append(function)
+        function = getattr(function, "__wrapped__", None)
+    return found
+
+
+def _trap_code(original: types.CodeType, key: str) -> types.CodeType:
+    namespace: dict[str, Any] = {}
+    exec(compile(_TRAP_SOURCE.replace("KEY", repr(key)), original.co_filename, "exec"),
+         namespace)
+    names = {"co_name": original.co_name, "co_firstlineno": original.co_firstlineno}
+    if hasattr(original, "co_qualname"):  # Python 3.11+
+        names["co_qualname"] = original.co_qualname
+    return namespace["trap"].__code__.replace(**names)
+
+
+def _is_trapped(function: types.FunctionType) -> bool:
+    return _HOOK in function.__code__.co_names
+
+
+def trap_reference(exercise_id: str, hook: Callable[[str, tuple, dict], Any]) -> int:
+    """Replace the reference of `exercise_id`, for good, by ``hook(exercise_id, args,
+    kwargs)``; return how many function objects were trapped (0: nothing to trap)."""
+    functions = _functions(exercise_id)
+    for function in functions:
+        function.__globals__[_HOOK] = hook
+        if _is_trapped(function):
+            continue
+        function.__code__ = _trap_code(function.__code__, exercise_id)
+    return len(functions)
+
+
+@contextmanager
+def guarded(exercise_id: str) -> Iterator[list[int]]:
+    """Within the block, on this thread, the exercise's reference raises
+    :class:`UsesReferenceError`; the yielded list counts the calls it refused."""
+    functions = _functions(exercise_id)
+    calls: list[int] = []
+    owner = threading.get_ident()
+    saved = []
+    with _lock:
+        for number, function in enumerate(functions):
+            if _is_trapped(function):  # already guarded (a check inside a check)
+                continue
+            key = f"{exercise_id}#{number}"
+            working = types.FunctionType(function.__code__, function.__globals__,
+                                         function.__name__, function.__defaults__,
+                                         function.__closure__)
+            working.__kwdefaults__ = function.__kwdefaults__
+            _active[key] = (working, function.__code__, owner, calls)
+            function.__globals__[_HOOK] = _notebook_hook
+            saved.append((key, function, function.__code__))
+            function.__code__ = _trap_code(function.__code__, key)
+    try:
+        yield calls
+    finally:
+        with _lock:
+            for key, function, code in saved:
+                function.__code__ = code
+                _active.pop(key, None)
+
+
+def _notebook_hook(key: str, args: tuple, kwargs: dict) -> Any:
+    working, _, owner, calls = _active[key]
+    if threading.get_ident() != owner:
+        return working(*args, **kwargs)
+    calls.append(1)
+    exercise_id = key.partition("#")[0]
+    raise UsesReferenceError(f"labkit's reference {exercise_id} cannot answer while "
+                             f"{exercise_id} is checked")
