@@ -11,9 +11,10 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
+from labkit.grading._guard import guarded
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
-from labkit.grading.judge import call_case, expected_answer
+from labkit.grading.judge import Outcome, call_case, expected_answer
 from labkit.grading.registry import get_exercise
 from labkit.grading.scoring import (
     DEFAULT_TIMEOUT,
@@ -24,6 +25,10 @@ from labkit.grading.scoring import (
     run_failed,
     score,
 )
+
+#: What a report says when the function called labkit's own answer to the exercise.
+USES_REFERENCE = ("uses labkit's reference: your function called labkit's own "
+                  "{id}, which answers nothing while {id} is checked or graded (0 points)")
 
 __all__ = ["check", "solution_or_reference"]
 
@@ -62,6 +67,7 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
     expected = [expected_answer(exercise, case) for case in cases]
     started = time.monotonic()
     verdict: Score | None = None
+    uses_reference = ""
     # nbgrader gives a grade cell 0 points for any output on stderr (numpy's warnings
     # too), which labkit grade never sees: a grade cell keeps the student's stderr apart.
     quieted = contextlib.redirect_stderr(sys.stdout) if quiet else contextlib.nullcontext()
@@ -70,10 +76,16 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
             if quiet:
                 warnings.simplefilter("ignore")
             for index, case in enumerate(cases):
-                try:
-                    kind, value = "ok", call_case(func, case)
-                except Exception as exc:  # the student's bug is what we report
-                    kind, value = "error", error_text(exc, filename)
+                with guarded(exercise.id) as refused:  # labkit's own answer is not one
+                    try:
+                        kind, value = "ok", call_case(func, case)
+                    except Exception as exc:  # the student's bug is what we report
+                        kind, value = "error", error_text(exc, filename)
+                if refused:
+                    uses_reference = USES_REFERENCE.format(id=exercise.id)
+                    report.outcomes.append(Outcome(case, index, "failed", uses_reference,
+                                                   expected=expected[index]))
+                    continue
                 report.outcomes.append(judge_answer(exercise, case, index, kind, value,
                                                     expected[index]))
                 if report.outcomes[0].status == "not attempted":
@@ -85,9 +97,11 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
                              f"{timeout:g} s (an infinite loop?)")
     except MemoryError:
         verdict = run_failed("memory", exercise.function, "ran out of memory")
+    if verdict is None and uses_reference:
+        verdict = Score("failed", 0.0, uses_reference)
     if verdict is None:
         verdict = score(cases, report.outcomes, max_points)
-    else:
+    elif not uses_reference:
         report.outcomes.clear()
     report.status, report.points, report.message = verdict.status, verdict.points, \
         verdict.message

@@ -37,6 +37,9 @@ def plain(value: Any, *, _depth: int = 0) -> Any:
         raise NotPlainError("answer is nested too deeply (more than 4 levels)")
     if value is None or isinstance(value, (bool, str)):
         return value
+    if type(value) is int and not -2**63 <= value < 2**64:
+        return float(value) if abs(value) < 2**1023 else float("inf") if value > 0 else \
+            float("-inf")  # a number numpy holds: judged by its value, not refused
     if type(value) in (int, float) or isinstance(value, (np.integer, np.floating, np.bool_)):
         return value.item() if isinstance(value, np.generic) else value
     if type(value) is tuple:
@@ -161,7 +164,16 @@ def judge(exercise: Exercise, case: Case, index: int, *, got: Any = None,
         got = plain(got)
     except NotPlainError as exc:
         return Outcome(case, index, "failed", str(exc), expected=expected)
-    ok, message, picture = _compare(exercise, expected, got)
+    except (ValueError, TypeError, OverflowError, MemoryError, RecursionError) as exc:
+        return Outcome(case, index, "failed", f"answer cannot be read as numbers "
+                       f"({type(exc).__name__})", expected=expected)
+    try:
+        ok, message, picture = _compare(exercise, expected, got)
+    except (ValueError, TypeError, OverflowError, FloatingPointError, MemoryError,
+            RecursionError) as exc:  # e.g. an object array numpy cannot subtract
+        return Outcome(case, index, "failed", f"answer cannot be compared with the "
+                       f"reference's ({type(exc).__name__}: it is not plain numbers of the "
+                       "expected kind)", expected=expected)
     return Outcome(case, index, "passed" if ok else "failed", message, expected=expected, got=got,
                    diff_image=picture)
 

@@ -143,7 +143,7 @@ def _drop_privileges(uid: int | None) -> list[str]:
         os.setgroups([])
         os.setresgid(uid, uid, uid)
         os.setresuid(uid, uid, uid)
-        layers.append(f"own-uid {uid}")
+        layers.append("own-uid")
     header = (ctypes.c_uint32 * 2)(_CAP_VERSION_3, 0)
     data = (ctypes.c_uint32 * 6)()
     if _libc.capset(header, data) != 0:

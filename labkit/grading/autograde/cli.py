@@ -8,9 +8,7 @@ import hashlib
 import json
 import os
 import queue
-import shutil
 import sys
-import tempfile
 import threading
 import time
 from collections.abc import Sequence
@@ -26,13 +24,16 @@ from labkit.grading.autograde.grader import (
 from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.progress import Progress, summary_table
 from labkit.grading.autograde.results import (
+    clean_text,
     done_rows,
     fingerprint,
+    remove_temporary_files,
     rows_of,
     safe_name,
     write_grades_csv,
     write_submission,
 )
+from labkit.grading.autograde.scratch import scratch_folder
 
 __all__ = ["find_submissions", "grade", "main"]
 
@@ -76,11 +77,15 @@ def _names(paths: Sequence[Path]) -> list[tuple[str, str]]:
     result = []
     for path, folder in zip(paths, folders, strict=True):
         if folders.count(folder) > 1:
-            folder = f"{folder}-{hashlib.sha1(str(path).encode()).hexdigest()[:8]}"
+            folder = f"{folder}-{_short_hash(path)}"
             result.append((f"{path.parent.name}/{path.name}", folder))
         else:
             result.append((path.name, folder))
     return result
+
+
+def _short_hash(path: Path) -> str:
+    return hashlib.sha1(os.fsencode(path)).hexdigest()[:8]
 
 
 def _own_folder(results: Path, folder: str, path: Path) -> str:
@@ -89,8 +94,8 @@ def _own_folder(results: Path, folder: str, path: Path) -> str:
         record = json.loads((results / folder / "grade.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return folder
-    if isinstance(record, dict) and record.get("path") not in (None, str(path)):
-        return f"{folder}-{hashlib.sha1(str(path).encode()).hexdigest()[:8]}"
+    if isinstance(record, dict) and record.get("path") not in (None, clean_text(path)):
+        return f"{folder}-{_short_hash(path)}"
     return folder
 
 
@@ -132,13 +137,13 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             continue
         records.pop(folder, None)
         todo.append((path, name, folder, print_))
+    remove_temporary_files(results)
     bar = Progress(len(paths), done=skipped, enabled=progress, stream=stream)
     lock = threading.Lock()
     started = time.monotonic()
-    scratch = Path(tempfile.mkdtemp(prefix="labkit-grade-"))
     workers: list[Worker] = []
     stats: dict[str, Any] = {"graded": 0, "skipped": skipped, "peak_child_kb": 0,
-                             "restarts": 0, "sandbox": (), "worker_rss_kb": 0}
+                             "restarts": 0, "sandbox": (), "worker_rss_kb": 0, "failed": []}
     last_csv = [time.monotonic()]
     write_errors: list[str] = []
     work: queue.Queue[tuple[Path, str, str, str]] = queue.Queue()
@@ -154,59 +159,71 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             try:
                 result = grade_submission(bundle, worker, path, name=name, limits=limits)
             except Exception as exc:  # a grader bug must not stop the class being graded
-                result = SubmissionResult(name, str(path), None, invalid=(
-                    f"the grader failed on this file ({type(exc).__name__}: {exc}); please "
-                    "report it"), max_points=bundle.max_points())
-                print(f"labkit grade: warning: {result.invalid}", file=sys.stderr)
+                result = SubmissionResult(name, clean_text(path), None, error=clean_text(
+                    f"the grader failed on this file ({type(exc).__name__}: {exc}); it is "
+                    "graded again at the next run"), max_points=bundle.max_points())
+                print(f"labkit grade: warning: {name!a}: {result.error}", file=sys.stderr)
             try:
                 write_submission(results / folder, result, print_)
-                with lock:
-                    records[folder] = {"submission": name, "rows": rows_of(result)}
-                    stats["graded"] += 1
-                    bar.advance()
-                    if time.monotonic() - last_csv[0] > 2.0:
+                rows = rows_of(result)
+            except Exception as exc:  # a full disk, a folder made read-only, a bug
+                message = (f"cannot write the results in {results / folder} "
+                           f"({getattr(exc, 'strerror', None) or exc})")
+                write_errors.append(clean_text(message))
+                result = SubmissionResult(name, clean_text(path), None, error=clean_text(
+                    message), max_points=result.max_points)
+                rows = rows_of(result)
+            with lock:
+                records[folder] = {"submission": name, "rows": rows}
+                stats["graded"] += result.error is None
+                if result.error:
+                    stats["failed"].append(name)
+                bar.advance()
+                if time.monotonic() - last_csv[0] > 2.0:
+                    try:
                         write_grades_csv(results, list(records.values()))
-                        last_csv[0] = time.monotonic()
-            except OSError as exc:  # a full disk, a folder made read-only: stop cleanly
-                write_errors.append(f"cannot write the results in {results} "
-                                    f"({exc.strerror or exc})")
-                return
+                    except OSError:
+                        pass  # written again at the end, and reported then
+                    last_csv[0] = time.monotonic()
 
-    try:
-        if todo:
-            count = max(1, min(jobs, len(todo)))
-            workers = [Worker(scratch) for _ in range(count)]
-            failures: list[BaseException] = []
-
-            def start(worker: Worker) -> None:
-                try:
-                    worker.start()
-                except BaseException as exc:
-                    failures.append(exc)
-
-            starters = [threading.Thread(target=start, args=(w,)) for w in workers]
-            for thread in starters:
-                thread.start()
-            for thread in starters:
-                thread.join()
-            if failures:
-                raise failures[0]
-            threads = [threading.Thread(target=run, args=(w,), daemon=True) for w in workers]
-            for thread in threads:
-                thread.start()
-            for thread in threads:
-                thread.join()
-    finally:
-        for worker in workers:
-            worker.close()  # first: it reads the last child's report
-            stats["peak_child_kb"] = max(stats["peak_child_kb"], worker.peak_child_kb)
-            stats["restarts"] += worker.restarts
-            stats["worker_rss_kb"] = max(stats["worker_rss_kb"], worker.info.get("rss_kb", 0))
-        shutil.rmtree(scratch, ignore_errors=True)
+    with scratch_folder() as scratch:
         try:
-            write_grades_csv(results, list(records.values()))
-        except OSError as exc:
-            write_errors.append(f"cannot write {results / 'grades.csv'} ({exc.strerror or exc})")
+            if todo:
+                count = max(1, min(jobs, len(todo)))
+                workers = [Worker(scratch) for _ in range(count)]
+                failures: list[BaseException] = []
+
+                def start(worker: Worker) -> None:
+                    try:
+                        worker.start()
+                    except BaseException as exc:
+                        failures.append(exc)
+
+                starters = [threading.Thread(target=start, args=(w,)) for w in workers]
+                for thread in starters:
+                    thread.start()
+                for thread in starters:
+                    thread.join()
+                if failures:
+                    raise failures[0]
+                threads = [threading.Thread(target=run, args=(w,), daemon=True)
+                           for w in workers]
+                for thread in threads:
+                    thread.start()
+                for thread in threads:
+                    thread.join()
+        finally:
+            for worker in workers:
+                worker.close()
+                stats["peak_child_kb"] = max(stats["peak_child_kb"], worker.peak_child_kb)
+                stats["restarts"] += worker.restarts
+                stats["worker_rss_kb"] = max(stats["worker_rss_kb"],
+                                             worker.info.get("rss_kb", 0))
+            try:
+                write_grades_csv(results, list(records.values()))
+            except OSError as exc:
+                write_errors.append(f"cannot write {results / 'grades.csv'} "
+                                    f"({exc.strerror or exc})")
     bar.finish()
     if write_errors:
         raise UsageError(write_errors[0])
@@ -215,6 +232,9 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     stats["workers"] = len(workers)
     stats["sandbox"] = _sandbox_layers(workers)
     stats["warnings"] = _warnings(bundle.folder, stats["sandbox"])
+    stats["warnings"] += [f"{len(stats['failed'])} submission(s) could not be graded (their "
+                          "rows say why); a rerun grades exactly those again"] \
+        if stats["failed"] else []
     return stats
 
 
@@ -231,10 +251,12 @@ def _warnings(autograder: Path, layers: Sequence[str]) -> list[str]:
 
 
 def _sandbox_layers(workers: Sequence[Worker]) -> tuple[str, ...]:
+    """The layers that held, in order; one a worker lacked is reported as missing."""
+    seen: dict[str, None] = {}
     for worker in workers:
-        if worker.last_sandbox:
-            return worker.last_sandbox
-    return ()
+        for layer in worker.sandbox_seen:
+            seen.setdefault(layer)
+    return tuple(seen)
 
 
 def _positive(kind: type) -> Any:
@@ -247,14 +269,16 @@ def _positive(kind: type) -> Any:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``labkit grade ...``; 0 whenever grading ran, 2 for misuse."""
+    """``labkit grade ...``; 0 when every submission was graded, 1 when some could not be
+    (their rows say why; a rerun retries them), 2 for misuse."""
     parser = argparse.ArgumentParser(
         prog="labkit grade",
         description="Grade student notebooks against what 'labkit assign' wrote to "
                     "OUT/autograder. Each exercise runs in its own sandboxed process.",
         epilog="Writes RESULTS/grades.csv and, per submission, RESULTS/<name>/results.json "
                "(Gradescope) and feedback.html. A rerun skips what is already graded. Exit "
-               "status 0 whenever grading ran, 2 for misuse.")
+               "status 0 when every submission was graded, 1 when some could not be (a "
+               "rerun retries exactly those), 2 for misuse.")
     parser.add_argument("autograder", metavar="AUTOGRADER_DIR",
                         help="the folder 'labkit assign' wrote as OUT/autograder")
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
@@ -266,13 +290,17 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="wall-clock limit per exercise (default: %(default)s)")
     parser.add_argument("--memory", type=_positive(float), default=512.0, metavar="MB",
                         help="memory limit per exercise (default: %(default)s)")
+    parser.add_argument("--disk", type=_positive(float), default=256.0, metavar="MB",
+                        help="disk space per exercise, all files together (default: "
+                             "%(default)s)")
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
     try:
         stats = grade(args.autograder, args.submissions, args.out, jobs=args.jobs,
-                      limits=Limits(timeout=args.timeout, memory_mb=args.memory),
+                      limits=Limits(timeout=args.timeout, memory_mb=args.memory,
+                                    disk_mb=args.disk),
                       force=args.force, progress=not args.quiet)
     except (BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
@@ -297,4 +325,4 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"peak memory: fork server {stats['worker_rss_kb'] / 1024:.0f} MB resident, "
                   f"largest exercise process {stats['peak_child_kb'] / 1024:.0f} MB; "
                   f"worker restarts: {stats['restarts']}")
-    return 0
+    return 1 if stats["failed"] else 0

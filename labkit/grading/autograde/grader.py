@@ -171,7 +171,7 @@ class ExerciseResult:
 
 @dataclass
 class SubmissionResult:
-    """Every exercise of one submission (or why it is invalid)."""
+    """Every exercise of one submission (or why it is invalid, or could not be graded)."""
 
     name: str
     path: str
@@ -182,6 +182,8 @@ class SubmissionResult:
     max_points: float = 0.0
     seconds: float = 0.0
     peak_child_kb: int = 0
+    #: Why the grader could not grade (or write) it: an ``error`` row, retried next run.
+    error: str | None = None
 
     @property
     def points(self) -> float:

@@ -10,6 +10,7 @@ and the server is restarted if it ever went down.
 from __future__ import annotations
 
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -118,7 +119,8 @@ class Worker:
         self.restarts = 0
         self.peak_child_kb = 0
         self.last_sandbox: tuple[str, ...] = ()
-        self._end_pending = False
+        self.sandbox_seen: dict[str, None] = {}  # every layer any run reported, in order
+        self._own_scratch = scratch is None
 
     # -- the fork server -------------------------------------------------------------
     def start(self) -> None:
@@ -142,13 +144,6 @@ class Worker:
 
     def close(self) -> None:
         """Stop the fork server."""
-        if self._end_pending and self._control is not None:
-            try:  # the last child's peak memory, if the server still says it
-                end = decode(recv_message(self._control, deadline=time.monotonic() + 2.0))
-                self.peak_child_kb = max(self.peak_child_kb, int(end.get("maxrss_kb", 0)))
-            except (OSError, EOFError, TimeoutError, WireError, AttributeError, ValueError):
-                pass
-        self._end_pending = False
         if self._control is not None:
             self._control.close()
             self._control = None
@@ -167,6 +162,8 @@ class Worker:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+        if self._own_scratch:
+            shutil.rmtree(self._scratch, ignore_errors=True)
 
     # -- one exercise ----------------------------------------------------------------
     def run(self, source: str, function: str,
@@ -183,7 +180,6 @@ class Worker:
         answer to call ``i`` may be at most ``answer_limits[i]`` bytes.
         """
         limits = Limits() if limits is None else limits
-        self._collect_end()
         if self._control is None:
             self.start()
         started = time.monotonic()
@@ -209,6 +205,7 @@ class Worker:
         ours.close()
         result.seconds = time.monotonic() - started
         self.last_sandbox = result.sandbox or self.last_sandbox
+        self.sandbox_seen.update(dict.fromkeys(result.sandbox))
         end = self._read_end()  # how it ended, and whether its folder filled up
         result.maxrss_kb = _number(end.get("maxrss_kb"))
         if result.status == "died":
@@ -226,7 +223,6 @@ class Worker:
 
     def _read_end(self) -> dict[str, Any]:
         """The fork server's report of how the last child ended (restart it if silent)."""
-        self._end_pending = False
         try:
             end = decode(recv_message(self._control, deadline=time.monotonic() + _REPORT_TIMEOUT))
         except (OSError, EOFError, TimeoutError, WireError):
@@ -236,10 +232,6 @@ class Worker:
         end = end if isinstance(end, dict) else {}
         self.peak_child_kb = max(self.peak_child_kb, _number(end.get("maxrss_kb")))
         return end
-
-    def _collect_end(self) -> None:
-        if self._end_pending and self._control is not None:
-            self._read_end()
 
     def _converse(self, sock: socket.socket, pid: int, task: dict[str, Any],
                   calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits,

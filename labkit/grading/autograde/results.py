@@ -22,11 +22,47 @@ from typing import Any
 
 from labkit.grading.autograde.grader import SubmissionResult
 
-__all__ = ["GRADER_VERSION", "atomic_write", "done_rows", "fingerprint", "rows_of",
-           "safe_name", "write_grades_csv", "write_submission"]
+__all__ = ["GRADER_VERSION", "atomic_write", "clean_text", "done_rows", "fingerprint",
+           "remove_temporary_files", "rows_of", "safe_name", "write_grades_csv",
+           "write_submission"]
 
 #: Part of every fingerprint: bump it when grading changes, so reruns regrade.
-GRADER_VERSION = "2"
+GRADER_VERSION = "3"
+_TEMPORARY = (".results.json.", ".feedback.html.", ".grade.json.", ".grades.csv.")
+
+
+def clean_text(text: object) -> str:
+    """`text` as a string any file can hold: what UTF-8 cannot encode (a lone surrogate
+    from a student's message, a file name that is not UTF-8) is written as an escape.
+
+    Examples
+    --------
+    >>> clean_text("caf\\u00e9 \\ud800")
+    'café \\\\ud800'
+    """
+    return str(text).encode("utf-8", "backslashreplace").decode("utf-8")
+
+
+def _clean_tree(value: Any) -> Any:
+    if isinstance(value, str):
+        return clean_text(value)
+    if isinstance(value, dict):
+        return {clean_text(k): _clean_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_clean_tree(v) for v in value]
+    return value
+
+
+def _json_bytes(value: Any) -> bytes:
+    return json.dumps(_clean_tree(value), indent=1, ensure_ascii=False).encode("utf-8")
+
+
+def remove_temporary_files(results: Path) -> None:
+    """Remove what a grader killed while writing left behind (see :func:`atomic_write`)."""
+    for folder in (results, *(p for p in results.iterdir() if p.is_dir())):
+        for path in folder.glob(".*"):
+            if path.name.startswith(_TEMPORARY) and path.is_file():
+                path.unlink(missing_ok=True)
 _COLUMNS = ("submission", "exercise", "points", "max_points", "status", "message")
 
 
@@ -63,9 +99,11 @@ def fingerprint(submission: Path, bundle_sha256: str) -> str:
     """sha256 of the submission's bytes, the bundle's manifest and the grader version."""
     digest = hashlib.sha256()
     try:
-        digest.update(submission.read_bytes())
+        with open(submission, "rb") as f:  # in pieces: a big file costs no memory
+            while chunk := f.read(1 << 20):
+                digest.update(chunk)
     except OSError as exc:
-        digest.update(repr(exc).encode())
+        digest.update(repr(exc).encode("utf-8", "backslashreplace"))
     digest.update(bundle_sha256.encode() + GRADER_VERSION.encode())
     return digest.hexdigest()
 
@@ -76,13 +114,16 @@ def _format_points(value: float) -> str:
 
 def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
     """The grades.csv rows of one submission."""
-    if result.invalid:
-        return [{"submission": result.name, "exercise": "", "points": "0",
-                 "max_points": _format_points(result.max_points), "status": "invalid",
-                 "message": result.invalid}]
-    return [{"submission": result.name, "exercise": e.exercise,
-             "points": _format_points(e.points), "max_points": _format_points(e.max_points),
-             "status": e.status, "message": e.message} for e in result.exercises]
+    if result.error or result.invalid:
+        rows = [{"submission": result.name, "exercise": "", "points": "0",
+                 "max_points": _format_points(result.max_points),
+                 "status": "error" if result.error else "invalid",
+                 "message": result.error or result.invalid}]
+    else:
+        rows = [{"submission": result.name, "exercise": e.exercise,
+                 "points": _format_points(e.points), "max_points": _format_points(e.max_points),
+                 "status": e.status, "message": e.message} for e in result.exercises]
+    return [{key: clean_text(value) for key, value in row.items()} for row in rows]
 
 
 def _results_json(result: SubmissionResult) -> dict[str, Any]:
@@ -97,7 +138,7 @@ def _results_json(result: SubmissionResult) -> dict[str, Any]:
                       "status": "passed" if exercise.status == "passed" else "failed",
                       "output": output, "visibility": "visible",
                       "tags": [exercise.status]})
-    output = result.invalid or "\n".join(result.notes)
+    output = result.error or result.invalid or "\n".join(result.notes)
     return {"score": round(result.points, 6), "execution_time": round(result.seconds, 3),
             "output": output, "visibility": "visible", "stdout_visibility": "hidden",
             "tests": tests}
@@ -113,9 +154,9 @@ def _feedback_html(result: SubmissionResult) -> str:
     title = html.escape(f"Feedback: {result.name}")
     parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title}"
              f"</title><style>{_STYLE}</style></head><body><h1>{title}</h1>"]
-    if result.invalid:
+    if result.error or result.invalid:
         parts.append(f"<p class='status'>This file could not be graded: "
-                     f"{html.escape(result.invalid)}</p>")
+                     f"{html.escape(result.error or result.invalid)}</p>")
     else:
         parts.append(f"<p class='status'>Score: {result.points:.4g} / "
                      f"{result.max_points:.4g}</p>")
@@ -136,17 +177,21 @@ def _feedback_html(result: SubmissionResult) -> str:
 
 
 def write_submission(folder: Path, result: SubmissionResult, fingerprint_: str) -> None:
-    """Write results.json, feedback.html and (last) grade.json into `folder`."""
+    """Write results.json, feedback.html and (last) grade.json into `folder`.
+
+    A submission the grader could not grade (`result.error`) gets no fingerprint, so the
+    next run grades it again.
+    """
     folder.mkdir(parents=True, exist_ok=True)
-    atomic_write(folder / "results.json",
-                 json.dumps(_results_json(result), indent=1, ensure_ascii=False).encode())
-    atomic_write(folder / "feedback.html", _feedback_html(result).encode())
-    record = {"submission": result.name, "path": result.path, "fingerprint": fingerprint_,
+    atomic_write(folder / "results.json", _json_bytes(_results_json(result)))
+    atomic_write(folder / "feedback.html",
+                 _feedback_html(result).encode("utf-8", "backslashreplace"))
+    record = {"submission": result.name, "path": result.path,
+              "fingerprint": None if result.error else fingerprint_,
               "notebook": result.notebook, "score": result.points,
               "max_points": result.max_points, "rows": rows_of(result),
               "seconds": result.seconds}
-    atomic_write(folder / "grade.json", json.dumps(record, indent=1,
-                                                   ensure_ascii=False).encode())
+    atomic_write(folder / "grade.json", _json_bytes(record))
 
 
 def done_rows(folder: Path, fingerprint_: str) -> dict[str, Any] | None:
@@ -167,4 +212,4 @@ def write_grades_csv(results: Path, records: Iterable[dict[str, Any]]) -> None:
     writer.writeheader()
     for record in sorted(records, key=lambda r: r["submission"]):
         writer.writerows(record["rows"])
-    atomic_write(results / "grades.csv", buffer.getvalue().encode("utf-8"))
+    atomic_write(results / "grades.csv", buffer.getvalue().encode("utf-8", "backslashreplace"))

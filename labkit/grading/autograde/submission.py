@@ -23,7 +23,13 @@ from labkit.grading.notebook import (
     read_notebook_json,
 )
 
-__all__ = ["Located", "Submission", "load_submission"]
+__all__ = ["MAX_VALUES", "Located", "Submission", "count_values", "load_submission"]
+
+#: The most JSON values (counted by their separators) a notebook may hold: about 25 MB
+#: of Python objects at worst. Cells, sources and ordinary outputs (a picture is one
+#: string) stay far below; 95 MB of nested lists would have taken 2.6 GB to parse.
+MAX_VALUES = 400_000
+_CHUNK = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -117,6 +123,16 @@ def _check_locked(cells: Sequence[Mapping[str, Any]], notebook: Mapping[str, Any
             submission.exercise_notes.setdefault(owner, []).append(note)
 
 
+def count_values(path: str | Path, stop: int = MAX_VALUES) -> int:
+    """How many JSON values the file holds at most (its ``,``, ``[`` and ``{``), read
+    in 1 MB pieces and stopped past `stop`: bounded memory whatever the file."""
+    count = 0
+    with open(path, "rb") as f:
+        while count <= stop and (chunk := f.read(_CHUNK)):
+            count += chunk.count(b",") + chunk.count(b"[") + chunk.count(b"{")
+    return count
+
+
 def load_submission(path: str | Path, notebooks: Sequence[Mapping[str, Any]]) -> Submission:
     """Read and inspect a submission against the bundle's `notebooks` (manifest entries).
 
@@ -125,6 +141,10 @@ def load_submission(path: str | Path, notebooks: Sequence[Mapping[str, Any]]) ->
     """
     submission = Submission(Path(path))
     try:
+        if count_values(path) > MAX_VALUES:
+            submission.invalid = (f"the notebook holds more than {MAX_VALUES} JSON values "
+                                  "(huge outputs?); clear its outputs and submit it again")
+            return submission
         data = read_notebook_json(path)
     except NotebookFormatError as exc:
         submission.invalid = str(exc)
