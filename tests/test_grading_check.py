@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import types
+
 import numpy as np
 import pytest
 
@@ -173,5 +175,9 @@ def test_every_registered_exercise_passes_its_own_reference() -> None:
     found = all_exercises()
     assert "basics.lambert" in found
     for exercise_id, exercise in found.items():
-        report = labkit.check(exercise_id, exercise.reference)
+        ref = exercise.reference  # a copy: the reference itself is refused while checked
+        copy = types.FunctionType(ref.__code__, ref.__globals__, ref.__name__, ref.__defaults__)
+        copy.__kwdefaults__ = ref.__kwdefaults__
+        report = labkit.check(exercise_id, copy)
         assert report.status == "passed", str(report)
+        assert labkit.check(exercise_id, ref).note.startswith("uses labkit's reference")

@@ -174,7 +174,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                     message), max_points=result.max_points)
                 rows = rows_of(result)
             with lock:
-                records[folder] = {"submission": name, "rows": rows}
+                records[folder] = {"submission": clean_text(name), "rows": rows}
                 stats["graded"] += result.error is None
                 if result.error:
                     stats["failed"].append(name)

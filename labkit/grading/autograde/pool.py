@@ -262,6 +262,8 @@ class Worker:
             reply = receive(_MAX_REPLY)
             if _end_of_run(reply, result):
                 return result
+            if reply.keys() != {"defined", "cell_error"}:
+                raise WireError("the cell's run did not report")
             cell_error = reply.get("cell_error")
             result.cell_error = None if cell_error is None else str(cell_error)[:400]
             if reply.get("defined") is not True:

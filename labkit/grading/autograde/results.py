@@ -39,8 +39,14 @@ def clean_text(text: object) -> str:
     --------
     >>> clean_text("caf\\u00e9 \\ud800")
     'café \\\\ud800'
+    >>> clean_text(os.fsdecode(b"caf\\xe9.ipynb"))  # a Latin-1 file name
+    'caf\\\\xe9.ipynb'
     """
-    return str(text).encode("utf-8", "backslashreplace").decode("utf-8")
+    text = str(text)
+    try:  # a file name's undecodable bytes come back as themselves, then escaped
+        return text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+    except UnicodeEncodeError:
+        return text.encode("utf-8", "backslashreplace").decode("utf-8")
 
 
 def _clean_tree(value: Any) -> Any:
