@@ -59,7 +59,7 @@ def make_class(folder: Path, count: int = SUBMISSIONS, *, seed: int = 2026) -> t
     """Assign the lecture and write `count` submissions; return (autograder, submissions)."""
     from labkit.grading.assign import assign
     from labkit.grading.autograde.samples import submission
-    from labkit.grading.notebook import cell_role, cell_source, grade_id
+    from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
     lecture = _lecture()
     assign(lecture, folder / "bundle")
@@ -67,7 +67,7 @@ def make_class(folder: Path, count: int = SUBMISSIONS, *, seed: int = 2026) -> t
     student = json.loads((folder / "bundle" / "student" / lecture.name).read_text("utf-8"))
     manifest = json.loads((folder / "bundle" / "autograder" / "manifest.json").read_text())
     functions = {e["id"]: e["function"] for e in manifest["notebooks"][0]["exercises"]}
-    solutions = {grade_id(c): cell_source(c) for c in master["cells"]
+    solutions = {split_grade_id(grade_id(c))[0]: cell_source(c) for c in master["cells"]
                  if cell_role(c) == "solution"}
     random.seed(seed)
     subs = folder / "submissions"

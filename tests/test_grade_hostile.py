@@ -18,6 +18,7 @@ import os
 import shutil
 import socket
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -27,7 +28,7 @@ from labkit.grading.autograde import grade
 from labkit.grading.autograde.escapes import escape_source
 from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.samples import submission
-from labkit.grading.notebook import cell_role, cell_source, grade_id
+from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
 pytestmark = pytest.mark.skipif(not os.path.exists("/proc/sysvipc/shm"),
                                 reason="needs Linux")
@@ -73,7 +74,16 @@ def _remove_shm(ids: set[int]) -> None:
 
 
 @pytest.fixture(scope="session")
-def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict:
+def udp_listener() -> Iterator[socket.socket]:
+    """Where the network attack sends what it saw (nothing may arrive)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as listener:
+        listener.bind(("127.0.0.1", 0))
+        listener.setblocking(False)
+        yield listener
+
+
+@pytest.fixture(scope="session")
+def hostile(tmp_path_factory: pytest.TempPathFactory, udp_listener: socket.socket) -> dict:
     if not LECTURE.exists():
         pytest.skip("lecture 1 is not written yet")
     root = tmp_path_factory.mktemp("hostile")
@@ -83,12 +93,10 @@ def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict:
     points = {e["id"]: float(e["points"]) for e in manifest["notebooks"][0]["exercises"]}
     master = json.loads(LECTURE.read_text(encoding="utf-8"))
     student = json.loads((root / "bundle" / "student" / LECTURE.name).read_text("utf-8"))
-    solutions = {grade_id(c): cell_source(c) for c in master["cells"]
+    solutions = {split_grade_id(grade_id(c))[0]: cell_source(c) for c in master["cells"]
                  if cell_role(c) == "solution"}
     functions = {e["id"]: e["function"] for e in manifest["notebooks"][0]["exercises"]}
-    listener = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    listener.bind(("127.0.0.1", 0))
-    listener.setblocking(False)
+    listener = udp_listener
     port = listener.getsockname()[1]
     subs = root / "submissions"
     subs.mkdir()
@@ -130,7 +138,6 @@ def hostile(tmp_path_factory: pytest.TempPathFactory) -> dict:
         leaked = listener.recv(100)
     except BlockingIOError:
         leaked = b""
-    listener.close()
     with open(root / "results" / "grades.csv", newline="", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
     by = {(r["submission"], r["exercise"]): r for r in rows}

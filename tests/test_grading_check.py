@@ -180,4 +180,4 @@ def test_every_registered_exercise_passes_its_own_reference() -> None:
         copy.__kwdefaults__ = ref.__kwdefaults__
         report = labkit.check(exercise_id, copy)
         assert report.status == "passed", str(report)
-        assert labkit.check(exercise_id, ref).note.startswith("uses labkit's reference")
+        assert "uses labkit's reference" in labkit.check(exercise_id, ref).message

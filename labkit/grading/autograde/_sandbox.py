@@ -2,10 +2,10 @@
 
 Applied in the forked child, in this order, and never undone:
 
-1. namespaces (:func:`enter_namespaces`, root only, before its last fork): its own
-   network (no interface but a loopback that is down: nothing is reachable), its own
-   System V IPC (whatever it made dies with it) and its own process ids (it is process
-   1 of a namespace and sees no other process);
+1. namespaces, entered once by its fork server (:func:`enter_namespaces`, root only):
+   a network of its own (no interface but a loopback that is down: nothing is
+   reachable), System V IPC apart from the machine's (gone with the server) and process
+   ids of its own (the server is process 1 there; nothing else of the machine is seen);
 2. resource limits: CPU seconds, address space (memory), file size (output floods),
    processes, no core dumps;
 3. when running as root: a user id of its own (so the kernel itself refuses calls on
@@ -31,20 +31,22 @@ import sys
 from collections.abc import Iterable
 from pathlib import Path
 
-from labkit.grading.autograde._seccomp import install_filter
+from labkit.grading.autograde._seccomp import load_filter
 
-__all__ = ["enter_namespaces", "enter_sandbox", "landlock_abi", "own_uid", "readable_roots"]
+__all__ = ["enter_namespaces", "enter_sandbox", "landlock_abi", "own_uid", "readable_roots",
+           "set_parent_death_signal"]
 
 _SYS_LANDLOCK = {"x86_64": (444, 445, 446), "aarch64": (444, 445, 446)}
 _CLONE_NEWNET, _CLONE_NEWIPC, _CLONE_NEWPID = 0x40000000, 0x08000000, 0x20000000
 _PR_SET_NO_NEW_PRIVS = 38
+_PR_SET_PDEATHSIG = 1
 _PR_CAPBSET_DROP = 24
 _PR_SET_SECUREBITS = 28
 _PR_CAP_AMBIENT = 47
 _PR_CAP_AMBIENT_CLEAR_ALL = 4
 _SECBIT_NOROOT_ALL = 0x1 | 0x2 | 0x4 | 0x8  # NOROOT, its lock, NO_SETUID_FIXUP, its lock
 _CAP_VERSION_3 = 0x20080522
-#: Each fork server's children run as this plus the server's process id (when root).
+#: Each fork server's children run as this plus its process id on the machine (root).
 UID_BASE = 1_500_000_000
 
 # Landlock access rights (linux/landlock.h)
@@ -101,8 +103,9 @@ def _set_limits(memory_mb: float, cpu_seconds: float, fsize_mb: float) -> None:
     resource.setrlimit(resource.RLIMIT_NPROC, (1, 1))
 
 
-def own_uid(readable: Iterable[str]) -> tuple[int | None, str]:
-    """The user id this fork server's children take, or None and why not.
+def own_uid(readable: Iterable[str], key: int) -> tuple[int | None, str]:
+    """The user id this fork server's children take (made of `key`, unique on the
+    machine while the server runs), or None and why not.
 
     Only root can change user; the folders student code reads must then be readable by
     any user (a Python installation normally is).
@@ -113,11 +116,11 @@ def own_uid(readable: Iterable[str]) -> tuple[int | None, str]:
         mode = os.stat(root).st_mode
         if mode & 0o005 != 0o005 and os.path.isdir(root):
             return None, f"no-own-uid ({root} is not readable by other users)"
-    return UID_BASE + os.getpid(), "own-uid"
+    return UID_BASE + key, "own-uid"
 
 
 def enter_namespaces() -> tuple[bool, str]:
-    """Unshare network, IPC and process ids; True when the caller must fork once more.
+    """Unshare network, IPC and process ids (the fork server, once); True when done.
 
     A new process-id namespace takes effect for the caller's next child, which is
     process 1 there. Needs root (no user namespace is made).
@@ -128,6 +131,11 @@ def enter_namespaces() -> tuple[bool, str]:
         error = ctypes.get_errno()
         return False, f"no-namespaces ({os.strerror(error)})"
     return True, "namespaces (net, ipc, pid)"
+
+
+def set_parent_death_signal() -> None:
+    """SIGKILL this process when its parent ends."""
+    _libc.prctl(_PR_SET_PDEATHSIG, 9, 0, 0, 0)
 
 
 def _drop_privileges(uid: int | None) -> list[str]:
@@ -192,8 +200,12 @@ def _landlock(abi: int, workdir: str, readable: Iterable[str]) -> None:
 
 
 def enter_sandbox(workdir: str, *, memory_mb: float, cpu_seconds: float, fsize_mb: float,
-                  readable: Iterable[str], abi: int, uid: int | None = None) -> list[str]:
+                  readable: Iterable[str], abi: int, uid: int | None = None,
+                  seccomp: bytes | str = "not compiled") -> list[str]:
     """Confine the calling (forked) process; return the names of the layers applied.
+
+    `seccomp` is the compiled filter (:func:`~labkit.grading.autograde._seccomp.
+    compile_filter`), or why there is none.
 
     The working directory, the resource limits, the user id and
     dropping capabilities and ``no_new_privs`` must succeed (OSError otherwise: the
@@ -217,8 +229,11 @@ def enter_sandbox(workdir: str, *, memory_mb: float, cpu_seconds: float, fsize_m
             layers.append(f"no-landlock ({exc.strerror or exc})")
     else:
         layers.append("no-landlock (kernel without Landlock: files are not isolated)")
+    if isinstance(seccomp, str):
+        layers.append(f"no-seccomp ({seccomp})")
+        return layers
     try:
-        install_filter()
+        load_filter(seccomp)
         layers.append("seccomp-allowlist")
     except OSError as exc:
         layers.append(f"no-seccomp ({exc.strerror or exc})")

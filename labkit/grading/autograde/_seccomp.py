@@ -13,11 +13,14 @@ on the process itself, and ``pidfd_*``, ``kcmp``, ``process_madvise``,
 ``process_vm_readv/writev``, ``ioprio_set`` and ``migrate_pages`` not at all.
 
 The filter is built with `pyseccomp <https://pypi.org/project/pyseccomp/>`_ (ctypes
-over the system's ``libseccomp.so.2``), which knows each machine's system-call numbers.
+over the system's ``libseccomp.so.2``), which knows each machine's system-call numbers,
+once in the fork server (:func:`compile_filter`, ~70 ms); each child loads the compiled
+program with one ``prctl`` (:func:`load_filter`).
 """
 
 from __future__ import annotations
 
+import ctypes
 import errno
 import os
 
@@ -27,7 +30,7 @@ try:  # loaded in the fork server: it looks for the library, which a child could
 except (ImportError, OSError) as exc:  # no pyseccomp, or no libseccomp.so.2 under it
     _sc, _MISSING = None, f"libseccomp is not available ({exc})"
 
-__all__ = ["ALLOWED", "install_filter"]
+__all__ = ["ALLOWED", "compile_filter", "load_filter"]
 
 #: Calls allowed whatever their arguments.
 ALLOWED = (
@@ -73,21 +76,21 @@ _IOCTLS = (0x5401, 0x5413, 0x541B, 0x5421, 0x5450, 0x5451)  # TCGETS TIOCGWINSZ 
 #                                                              FIONBIO FIONCLEX FIOCLEX
 _PR_GET_NAME, _PR_SET_NAME, _PR_GET_DUMPABLE = 16, 15, 3
 _PRIO_PROCESS = 0
+_PR_SET_SECCOMP, _SECCOMP_MODE_FILTER = 22, 2
 
 
-def install_filter() -> None:
-    """Load the filter into the calling process (for good: it cannot be undone).
+def compile_filter(me: int | None) -> bytes:
+    """The filter as a BPF program, for a process whose id is `me` (None: unknown, and
+    then it may not signal itself either).
 
     Raises
     ------
     OSError
-        When libseccomp is missing or the kernel refuses the filter; the caller then
-        reports the layer as missing.
+        When libseccomp is missing; the caller then reports the layer as missing.
     """
     sc = _sc
     if sc is None:
         raise OSError(errno.ENOSYS, _MISSING)
-    me = os.getpid()
     rules = sc.SyscallFilter(sc.ERRNO(errno.EPERM))
     for name in ALLOWED:
         try:
@@ -106,13 +109,41 @@ def install_filter() -> None:
     # calls that name a process: only itself (0 means "the caller" for most of them)
     for name in ("prlimit64", "sched_getaffinity", "sched_setaffinity", "getpgid",
                  "sched_getattr"):
-        for pid in {0, me}:
+        for pid in {0, me} - {None}:
             rules.add_rule(sc.ALLOW, name, sc.Arg(0, sc.EQ, pid))
     for name in ("getpriority", "setpriority"):
         rules.add_rule(sc.ALLOW, name, sc.Arg(0, sc.EQ, _PRIO_PROCESS), sc.Arg(1, sc.EQ, 0))
-    for name in ("kill", "tkill"):
-        rules.add_rule(sc.ALLOW, name, sc.Arg(0, sc.EQ, me))
-    for name in ("tgkill", "rt_tgsigqueueinfo"):
-        rules.add_rule(sc.ALLOW, name, sc.Arg(0, sc.EQ, me), sc.Arg(1, sc.EQ, me))
-    rules.add_rule(sc.ALLOW, "rt_sigqueueinfo", sc.Arg(0, sc.EQ, me))
-    rules.load()
+    if me is not None:
+        for name in ("kill", "tkill", "rt_sigqueueinfo"):
+            rules.add_rule(sc.ALLOW, name, sc.Arg(0, sc.EQ, me))
+        for name in ("tgkill", "rt_tgsigqueueinfo"):
+            rules.add_rule(sc.ALLOW, name, sc.Arg(0, sc.EQ, me), sc.Arg(1, sc.EQ, me))
+    read, write = os.pipe()
+    try:
+        with os.fdopen(write, "wb", closefd=False) as target:
+            rules.export_bpf(target)
+        os.close(write)
+        write = -1
+        chunks = []
+        while chunk := os.read(read, 1 << 16):
+            chunks.append(chunk)
+    finally:
+        os.close(read)
+        if write >= 0:
+            os.close(write)
+    return b"".join(chunks)
+
+
+class _SockFprog(ctypes.Structure):
+    _fields_ = (("len", ctypes.c_ushort), ("filter", ctypes.c_void_p))
+
+
+def load_filter(program: bytes) -> None:
+    """Load a program from :func:`compile_filter` into the calling process, for good
+    (``no_new_privs`` must already be set)."""
+    buffer = ctypes.create_string_buffer(program, len(program))
+    prog = _SockFprog(len(program) // 8, ctypes.cast(buffer, ctypes.c_void_p))
+    libc = ctypes.CDLL(None, use_errno=True)
+    if libc.prctl(_PR_SET_SECCOMP, _SECCOMP_MODE_FILTER, ctypes.byref(prog), 0, 0) != 0:
+        error = ctypes.get_errno()
+        raise OSError(error, f"prctl(PR_SET_SECCOMP) failed: {os.strerror(error)}")

@@ -182,7 +182,6 @@ class Worker:
         limits = Limits() if limits is None else limits
         if self._control is None:
             self.start()
-        started = time.monotonic()
         for attempt in range(2):  # a server that died between exercises is restarted once
             ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
             try:
@@ -200,6 +199,7 @@ class Worker:
                     return TaskResult("crashed", f"the grading worker failed twice ({exc})")
             finally:
                 theirs.close()
+        started = time.monotonic()  # the child exists: its clock starts (not a restart's)
         task = {"source": source, "function": function, "exercise": exercise}
         result = self._converse(ours, pid, task, calls, limits, started, answer_limits)
         ours.close()
@@ -233,6 +233,17 @@ class Worker:
         self.peak_child_kb = max(self.peak_child_kb, _number(end.get("maxrss_kb")))
         return end
 
+    def _kill(self, pid: int) -> None:
+        """End the running child: through its server when `pid` is in the server's
+        process-id namespace (the number means another process here), else directly."""
+        if not self.info.get("pid_namespace"):
+            _kill(pid)
+            return
+        try:
+            send_message(self._control, encode({"kill": pid}))
+        except OSError:
+            pass  # the server is gone, and its namespace with it
+
     def _converse(self, sock: socket.socket, pid: int, task: dict[str, Any],
                   calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits,
                   started: float, answer_limits: Sequence[int] | None) -> TaskResult:
@@ -254,7 +265,7 @@ class Worker:
             send_message(sock, encode(task))
             first = decode(recv_message(sock, deadline=deadline, limit=_MAX_REPLY))
             if isinstance(first, dict) and isinstance(first.get("sandbox_error"), str):
-                _kill(pid)
+                self._kill(pid)
                 return TaskResult("crashed", f"the sandbox failed: {first['sandbox_error']}")
             if not isinstance(first, dict) or not isinstance(first.get("sandbox"), list):
                 raise WireError("the sandbox did not report")
@@ -291,11 +302,11 @@ class Worker:
                     raise WireError("a reply that is neither an answer nor an error")
             send_message(sock, encode("done"))
         except TimeoutError:
-            _kill(pid)
+            self._kill(pid)
             return replace(result, status="timeout", answers=[], message=(
                 f"did not finish within {limits.timeout:g} s (an infinite loop?)"))
         except WireError as exc:
-            _kill(pid)
+            self._kill(pid)
             return replace(result, status="crashed", answers=[],
                            message=f"sent something that is not an answer ({exc})")
         except (EOFError, ConnectionError, BrokenPipeError):

@@ -27,7 +27,6 @@ import builtins
 import gc
 import importlib
 import os
-import resource
 import select
 import signal
 import socket
@@ -47,7 +46,9 @@ from labkit.grading.autograde._sandbox import (
     landlock_abi,
     own_uid,
     readable_roots,
+    set_parent_death_signal,
 )
+from labkit.grading.autograde._seccomp import compile_filter
 from labkit.grading.autograde._wire import (
     decode,
     encode,
@@ -56,7 +57,7 @@ from labkit.grading.autograde._wire import (
     send_message,
 )
 
-__all__ = ["PRELOADED", "serve"]
+__all__ = ["PRELOADED", "main", "serve"]
 
 #: Imported once in the server so a child starts with them (students' cells may use them).
 PRELOADED = ("numpy.linalg", "numpy.random", "numpy.fft", "numpy.polynomial", "math", "cmath",
@@ -117,11 +118,11 @@ def _send(sock: socket.socket, reply: dict[str, Any]) -> None:
 
 
 def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable: list[str],
-           abi: int, uid: int | None, outer_layers: list[str]) -> None:
+           abi: int, uid: int | None, outer_layers: list[str], seccomp: bytes | str) -> None:
     try:
         layers = enter_sandbox(workdir, memory_mb=request["memory_mb"],
                                cpu_seconds=request["cpu_seconds"], fsize_mb=request["fsize_mb"],
-                               readable=readable, abi=abi, uid=uid)
+                               readable=readable, abi=abi, uid=uid, seccomp=seccomp)
         output = os.open("output.txt", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
         os.dup2(output, 1)
         os.dup2(output, 2)
@@ -174,44 +175,6 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
         _send(sock, reply)
 
 
-def _run_child(sock: socket.socket, workdir: str, request: dict[str, Any],
-               readable: list[str], abi: int, uid: int | None, outer: list[str]) -> int:
-    """In the forked child: namespaces, then the sandboxed grandchild.
-
-    In a new process-id namespace the first child is its init, which the kernel spares
-    the signals it sends itself (a CPU or file-size limit would not end it), so that
-    one only waits; the second is the sandbox. This process ends the way the sandbox
-    did (same exit code, or killed by the same signal), so the fork server's report
-    reads as if it were one.
-    """
-    os.setpgid(0, 0)
-    fork_again, layer = enter_namespaces()
-    if not fork_again:
-        _child(sock, workdir, request, readable, abi, uid, [*outer, layer])
-        return 0
-    init = os.fork()
-    if init == 0:
-        sock.close()
-        while True:
-            signal.pause()
-    pid = os.fork()
-    if pid == 0:
-        _child(sock, workdir, request, readable, abi, uid, [*outer, layer])
-        return 0
-    sock.close()
-    _, status = os.waitpid(pid, 0)
-    os.kill(init, signal.SIGKILL)
-    os.waitpid(init, 0)
-    if os.WIFSIGNALED(status):
-        number = os.WTERMSIG(status)
-        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-        signal.signal(number, signal.SIG_DFL)
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, [number])
-        os.kill(os.getpid(), number)
-        return 128 + number
-    return os.waitstatus_to_exitcode(status)
-
-
 def _exit_report(status: int, usage: Any) -> dict[str, Any]:
     report: dict[str, Any] = {"maxrss_kb": int(usage.ru_maxrss),
                               "cpu_seconds": usage.ru_utime + usage.ru_stime}
@@ -223,10 +186,12 @@ def _exit_report(status: int, usage: Any) -> dict[str, Any]:
 
 
 def _await_child(pid: int, control: socket.socket, limit: float) -> bool:
-    """Wait until the child ends; kill it past `limit` s. False if the grader went away.
+    """Wait until the child ends; kill it past `limit` s or when the grader says so.
+    False if the grader went away.
 
-    The grader enforces the time limit itself; this is for when it cannot, e.g. it was
-    killed while a child slept: the child must not outlive it for long.
+    The grader enforces the time limit itself (it asks for the kill); the limit here is
+    for when it cannot, e.g. it was killed while a child slept: the child must not
+    outlive it for long.
     """
     try:
         pidfd = os.pidfd_open(pid)
@@ -245,10 +210,12 @@ def _await_child(pid: int, control: socket.socket, limit: float) -> bool:
             for fd, _ in poller.poll(remaining * 1000):
                 if fd == pidfd:
                     return True
-                if not control.recv(1, socket.MSG_PEEK):  # nothing is sent mid-run: EOF
+                if not control.recv(1, socket.MSG_PEEK):  # the grader is gone
                     _kill_group(pid)
                     os.wait4(pid, 0)
                     return False
+                recv_message_with_fds(control)  # mid-run, the grader asks only this:
+                _kill_group(pid)  # "kill it" (its process ids are this namespace's)
     finally:
         os.close(pidfd)
 
@@ -260,22 +227,32 @@ def _kill_group(pid: int) -> None:
         pass
 
 
-def serve(control: socket.socket) -> None:
-    """Answer the grader's requests on `control` until it closes the connection."""
+def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked for)",
+          mounts: str | None = "not asked for", key: int | None = None) -> None:
+    """Answer the grader's requests on `control` until it closes the connection.
+
+    `namespaces` and `mounts` say how :func:`main` set the server up (``mounts``: None
+    when it has a mount namespace of its own, else why not); `key` makes the children's
+    user id (the server's process id on the machine).
+    """
     loaded = _preload()
     readable = readable_roots()
     abi = landlock_abi()
-    uid, uid_layer = own_uid(readable)
-    why_not = private_mounts()
-    outer = [uid_layer] if uid is None else []
-    outer.append(f"no-disk-quota ({why_not})" if why_not else "")
+    uid, uid_layer = own_uid(readable, os.getpid() if key is None else key)
+    try:
+        seccomp: bytes | str = compile_filter(None)
+    except OSError as exc:
+        seccomp = exc.strerror or str(exc)
+    outer = [namespaces, *([uid_layer] if uid is None else [])]
+    outer.append(f"no-disk-quota ({mounts})" if mounts else "")
     gc.collect()
     gc.freeze()  # children then share the preloaded pages instead of copying them
     with open("/proc/self/status") as f:
         rss_kb = next((int(line.split()[1]) for line in f if line.startswith("VmRSS")), 0)
     send_message(control, encode({"ready": True, "pid": os.getpid(), "landlock": abi,
                                   "rss_kb": rss_kb, "preloaded": loaded,
-                                  "vtk_loaded": "vtk" in sys.modules}))
+                                  "vtk_loaded": "vtk" in sys.modules,
+                                  "pid_namespace": not namespaces.startswith("no-")}))
     base = os.getcwd()
     while True:
         try:
@@ -283,11 +260,13 @@ def serve(control: socket.socket) -> None:
         except (EOFError, ConnectionError):
             return
         request = decode(payload)
+        if not fds:
+            continue  # a kill that came after its child had ended
         workdir = tempfile.mkdtemp(prefix="task-", dir=base)
         if uid is not None:
             os.chown(workdir, uid, uid)
         layers = [layer for layer in outer if layer]
-        quota = not why_not
+        quota = not mounts
         if quota:
             try:
                 mount_folder(workdir, float(request["disk_mb"]), uid)
@@ -302,8 +281,9 @@ def serve(control: socket.socket) -> None:
                 control.close()
                 signal.signal(signal.SIGPIPE, signal.SIG_DFL)
                 signal.signal(signal.SIGXFSZ, signal.SIG_DFL)  # a flood ends the child
-                code = _run_child(socket.socket(fileno=fds[0]), workdir, request, readable,
-                                  abi, uid, layers)
+                os.setpgid(0, 0)
+                _child(socket.socket(fileno=fds[0]), workdir, request, readable, abi, uid,
+                       layers, seccomp)
             except BaseException:
                 code = 70
             os._exit(code)
@@ -324,5 +304,27 @@ def serve(control: socket.socket) -> None:
         send_message(control, encode(report))
 
 
+def main(fd: int) -> None:
+    """The server's process: namespaces first (root), then :func:`serve`.
+
+    In its own network, IPC, mount and process-id namespaces, the server forks once:
+    the child is process 1 of the new namespace and serves; this process waits for it.
+    Each exercise's child then has no network, System V IPC apart from the machine's,
+    and sees no process but the server's (and its mounts never reach the machine).
+    """
+    control = socket.socket(fileno=fd)
+    key = os.getpid()  # this process's id on the machine: the children's uid is made of it
+    entered, namespaces = enter_namespaces()
+    mounts = private_mounts()
+    if entered:
+        server = os.fork()
+        if server:
+            control.close()
+            _, status = os.waitpid(server, 0)
+            os._exit(os.waitstatus_to_exitcode(status) & 0xFF)
+        set_parent_death_signal()
+    serve(control, namespaces, mounts, key)
+
+
 if __name__ == "__main__":
-    serve(socket.socket(fileno=int(sys.argv[1])))
+    main(int(sys.argv[1]))
