@@ -7,6 +7,8 @@ helper from another cell), with a fixed seed. ``labkit grade --jobs 2`` grades t
 (the command, start-up included, median of 3 runs with ``--force``). The baseline is
 nbgrader's way: the submission with its hidden-tests cells put back, executed top to
 bottom in a fresh Jupyter kernel with nbclient; a subset is timed and scaled to 100.
+Targets: at least 10 submissions a second with two workers, the fork server under 60 MB
+resident, whatever sandbox layers the machine allows (printed with the table).
 
 Run ``python benchmarks/bench_grading.py [--quick]`` (quick: 50 submissions, one run,
 one baseline notebook).
@@ -132,6 +134,8 @@ def rows(quick: bool = False) -> list[Row]:
         report = runs[-1][1]
         per_notebook = statistics.median(_baseline_seconds(subs, baseline_count))
     baseline = per_notebook * count
+    sandbox = re.search(r"^sandbox: (.*)$", report, flags=re.MULTILINE)
+    print(f"sandbox: {sandbox.group(1) if sandbox else '(not reported)'}")
     peak = _PEAK.search(report)
     server_mb, child_mb = (float(peak.group(1)), float(peak.group(2))) if peak else (0.0, 0.0)
     name = _lecture().stem[:2]
@@ -144,7 +148,7 @@ def rows(quick: bool = False) -> list[Row]:
         Row("grading: speed-up over a kernel per notebook", baseline / ours, unit="×",
             target=20.0, at_most=False),
         Row("grading: nbclient, one notebook in a fresh kernel", per_notebook),
-        Row("grading: peak memory, fork server (resident)", server_mb, unit=" MB"),
+        Row("grading: peak memory, fork server (resident)", server_mb, unit=" MB", target=60.0),
         Row("grading: peak memory, largest exercise process", child_mb, unit=" MB"),
     ]
 

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from labkit.grading.notebook import (
+    MAX_NOTEBOOK_BYTES,
     NotebookFormatError,
     cell_checksum,
     cell_source,
@@ -141,7 +142,7 @@ def load_submission(path: str | Path, notebooks: Sequence[Mapping[str, Any]]) ->
     """
     submission = Submission(Path(path))
     try:
-        if count_values(path) > MAX_VALUES:
+        if Path(path).stat().st_size <= MAX_NOTEBOOK_BYTES and count_values(path) > MAX_VALUES:
             submission.invalid = (f"the notebook holds more than {MAX_VALUES} JSON values "
                                   "(huge outputs?); clear its outputs and submit it again")
             return submission

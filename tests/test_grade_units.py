@@ -1,0 +1,126 @@
+"""Units of the hardened grader: the judge on odd answers, the wire's bounds, the
+reference trap, the warnings, the scratch folders and escaped text."""
+
+from __future__ import annotations
+
+import os
+import threading
+
+import numpy as np
+import pytest
+
+from labkit.grading import all_exercises
+from labkit.grading._guard import UsesReferenceError, guarded, trap_reference
+from labkit.grading.autograde._wire import MAX_VALUES, WireError, decode, encode
+from labkit.grading.judge import expected_answer, judge
+
+ODD = [10**40, -10**400, (10**40, 0.5, 0.5), [10**40, 1], np.array([10**40, 1], dtype=object),
+       np.array([1, "a"], dtype=object), float("nan"), (float("nan"),) * 3, [[1, 2], [3]],
+       {"a": 1}, np.zeros((0,)), np.full((3, 3), np.inf), True, "x", None, [None, 1.0],
+       (1, (2, (3, (4, (5, (6,)))))), np.array([1 + 2j]), [1e308, -1e308],
+       np.array([2**63], dtype=np.uint64), ((),), [[]], np.ones((2,) * 10), 2**63]
+
+
+@pytest.mark.parametrize("exercise_id", sorted(all_exercises()))
+def test_the_judge_fails_odd_answers_case_by_case(exercise_id: str) -> None:
+    exercise = all_exercises()[exercise_id]
+    for index, case in enumerate(exercise.cases):
+        expected = expected_answer(exercise, case)
+        for value in ODD:
+            outcome = judge(exercise, case, index, got=value, expected=expected)
+            assert outcome.status in ("passed", "failed"), (index, value)
+
+
+def test_a_message_with_too_many_values_is_refused_unparsed() -> None:
+    with pytest.raises(WireError, match="values"):
+        decode(b"[" + b"[]," * MAX_VALUES + b"[]]")
+    assert len(decode(b"[" + b"[]," * 10 + b"[]]")) == 11
+    assert decode(b"[" + b"[]," * MAX_VALUES + b"[]]", max_values=None)[0] == []
+
+
+def test_answers_send_long_lists_of_numbers_as_arrays() -> None:
+    value = [float(i) for i in range(1000)]
+    compact = encode(value, compact=True)
+    assert compact.count(b",") < 10  # one value for the grader to count, not 1000
+    back = decode(compact)
+    assert isinstance(back, np.ndarray) and back.tolist() == value
+    assert decode(encode([1, 2], compact=True)) == [1, 2]  # short lists stay lists
+
+
+def test_the_guard_refuses_on_its_thread_only() -> None:
+    from labkit import basics
+
+    answers = []
+    with guarded("basics.lambert") as refused:
+        with pytest.raises(UsesReferenceError):
+            basics.lambert([0, 0, 1], [0, 0, 1])
+        other = threading.Thread(target=lambda: answers.append(
+            float(basics.lambert([0, 0, 1], [0, 0, 1]))))
+        other.start()
+        other.join()
+    assert refused == [1] and answers == [1.0]
+    assert float(basics.lambert([0, 0, 1], [0, 0, 1])) == 1.0
+
+
+def test_the_trap_for_good_reports_every_alias() -> None:
+    """What the sandboxed child does (in a fork, so this process keeps its reference)."""
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            from labkit import basics
+            from labkit.grading import get_exercise, solution_or_reference
+
+            saved = basics.lambert
+            trap_reference("basics.lambert", lambda key, a, k: os.write(write, b"R") and None)
+            answers = [saved([0, 0, 1], [0, 0, 1]), get_exercise("basics.lambert").reference(
+                [0, 0, 1], [0, 0, 1])]
+
+            def stub(N, L):
+                raise NotImplementedError
+
+            answers.append(solution_or_reference("basics.lambert", stub)([0, 0, 1], [0, 0, 1]))
+            os._exit(0 if answers == [None, None, None] else 1)
+        finally:
+            os._exit(2)
+    os.close(write)
+    _, status = os.waitpid(pid, 0)
+    calls = os.read(read, 100)
+    os.close(read)
+    assert os.waitstatus_to_exitcode(status) == 0
+    assert calls.count(b"R") >= 3
+
+
+def test_a_layer_named_no_something_is_not_a_warning(tmp_path) -> None:
+    from labkit.grading.autograde.cli import _warnings
+
+    found = _warnings(tmp_path, ("rlimits", "capabilities-dropped", "own-uid",
+                                 "no-landlock (old kernel)"))
+    assert found == ["no-landlock (old kernel)"]
+
+
+def test_stale_scratch_folders_are_removed_live_ones_kept(tmp_path) -> None:
+    import fcntl
+
+    from labkit.grading.autograde.scratch import PREFIX, remove_stale
+
+    stale, live = tmp_path / f"{PREFIX}stale", tmp_path / f"{PREFIX}live"
+    for folder in (stale, live):
+        folder.mkdir()
+        (folder / ".lock").touch()
+        (folder / "worker-x").mkdir()
+    handle = os.open(live / ".lock", os.O_RDWR)
+    fcntl.flock(handle, fcntl.LOCK_EX)
+    try:
+        assert remove_stale(tmp_path) == [stale]
+    finally:
+        os.close(handle)
+    assert live.exists() and not stale.exists()
+
+
+def test_text_utf8_cannot_hold_is_escaped() -> None:
+    from labkit.grading.autograde.results import clean_text
+
+    assert clean_text("\ud800!") == "\\ud800!"
+    assert clean_text(os.fsdecode(b"caf\xe9")) == "caf\\xe9"
+    assert clean_text("Zoë") == "Zoë"
