@@ -124,3 +124,14 @@ def test_text_utf8_cannot_hold_is_escaped() -> None:
     assert clean_text("\ud800!") == "\\ud800!"
     assert clean_text(os.fsdecode(b"caf\xe9")) == "caf\\xe9"
     assert clean_text("Zoë") == "Zoë"
+
+
+def test_a_cell_imports_what_the_server_did_not_preload() -> None:
+    """The sandbox leaves the Python installation readable (the own-uid layer is skipped
+    where it lies under a folder other users cannot enter, such as /root)."""
+    from labkit.grading.autograde.pool import Limits, Worker
+
+    source = "def f(x):\n    import csv, textwrap, encodings.idna\n    return x\n"
+    with Worker() as worker:
+        run = worker.run(source, "f", [((7,), {})], Limits(timeout=30))
+    assert (run.status, run.answers) == ("ok", [("ok", 7)]), run

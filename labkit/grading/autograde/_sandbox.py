@@ -113,10 +113,22 @@ def own_uid(readable: Iterable[str], key: int) -> tuple[int | None, str]:
     if os.geteuid() != 0:
         return None, "no-own-uid (the grader does not run as root)"
     for root in readable:
-        mode = os.stat(root).st_mode
-        if mode & 0o005 != 0o005 and os.path.isdir(root):
+        if not _open_to_others(root):
             return None, f"no-own-uid ({root} is not readable by other users)"
     return UID_BASE + key, "own-uid"
+
+
+def _open_to_others(path: str) -> bool:
+    """Whether any user can read `path`: every folder above it searchable by others
+    (``/root`` usually is not, and a Python installed under it then is not either)."""
+    path = os.path.realpath(path)
+    try:
+        mode = os.stat(path).st_mode
+        folders = [os.stat(p).st_mode for p in Path(path).parents]
+    except OSError:
+        return False
+    need = 0o005 if os.path.isdir(path) else 0o004
+    return mode & need == need and all(m & 0o001 for m in folders)
 
 
 def enter_namespaces() -> tuple[bool, str]:
