@@ -81,7 +81,7 @@ def square_hit(size: int = 512) -> tuple[NDArray[np.float64], NDArray[np.bool_]]
 
 
 def shade_square(normal_rgb: ArrayLike, light: ArrayLike, *, size: int = 512,
-                 background: float = 1.0) -> NDArray[np.uint8]:
+                 background: float = 1.0, ambient: float = 0.0) -> NDArray[np.uint8]:
     """The demo's frame computed on the CPU: ``(size, size, 3)`` uint8 grey.
 
     Parameters
@@ -93,6 +93,8 @@ def shade_square(normal_rgb: ArrayLike, light: ArrayLike, *, size: int = 512,
     size : int, default: 512
     background : float, default: 1.0
         Grey outside the square (white).
+    ambient : float, default: 0.0
+        Added to the diffuse grey, clamped to 1 (bumpMap has none, bumpMap2 0.2).
 
     Examples
     --------
@@ -113,7 +115,7 @@ def shade_square(normal_rgb: ArrayLike, light: ArrayLike, *, size: int = 512,
     normals = bumpmap.decode_normals(rgb)[row, col]
     to_light = light - points
     L = np.einsum("ij,...j->...i", SQUARE_FRAME, to_light)
-    grey = bumpmap.diffuse_tangent_space(normals, L, kd=KD)
+    grey = np.minimum(ambient + bumpmap.diffuse_tangent_space(normals, L, kd=KD), 1.0)
     grey = np.where(inside, grey, background)
     value = np.round(255 * grey).astype(np.uint8)
     return np.repeat(value[..., None], 3, axis=-1)

@@ -32,6 +32,7 @@ from labkit._bumpmap_surfaces import (
     sphere_patch,
     tangent_frame,
 )
+from labkit._bumpmap_terrain import terrain_heights
 from labkit._validation import (
     as_finite_array,
     as_vectors,
@@ -56,6 +57,7 @@ __all__ = [
     "sphere_patch",
     "square_heights",
     "tangent_frame",
+    "terrain_heights",
 ]
 
 #: Finite differences :func:`height_gradient` offers: the slides' backward difference

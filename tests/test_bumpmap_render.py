@@ -204,3 +204,30 @@ def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
     assert (np.abs(coded.astype(int) - expected).max(-1) <= 8).mean() > 0.999
     rim = np.abs(raised.astype(int) - coded).max(-1) > 40
     assert rim.mean() > 0.002, "the rims facing the light and away from it swap"
+
+
+def test_bumpmap2_terrain_matches_numpy_at_the_lectures_eye_and_keeps_texels_as_it_moves(
+        ) -> None:
+    from labkit.render.scenes.bumpmap import TerrainBumpScene
+
+    with TerrainBumpScene() as scene:
+        lecture = scene.render(theta=60.0)
+        assert _agreement(lecture, scene.reference(), 8) > 0.995
+        assert {c.description for c in scene.controls()} >= {"θ +5°", "θ −5°", "φ +5°",
+                                                              "φ −5°"}
+        theta, phi = scene.params["eye_theta"], scene.params["eye_phi"]
+        moved = scene.render(eye_theta=theta + 30.0, eye_phi=phi + 25.0)
+        assert np.abs(moved.astype(int) - lecture).max(-1).mean() > 10   # another view
+        # diffuse light ignores the eye: the focal point's pixel keeps its texel's grey
+        nearby = {scene.texel_grey(0.5 + ds, 0.5 + dt) for ds in (-0.002, 0.002)
+                  for dt in (-0.002, 0.002)}
+        assert min(abs(int(moved[256, 256, 0]) - g) for g in nearby) <= 2
+        scene.set(eye_theta=theta, eye_phi=phi)
+
+
+def test_terrain_heights_are_an_island() -> None:
+    d = bumpmap.terrain_heights(129, relief=10.0)
+    assert d.shape == (129, 129) and d.max() == 10.0 and d.min() == 0.0
+    assert d[0].max() == 0.0 and d[64, 64] > 0, "sea at the border, land in the middle"
+    with pytest.raises(ValueError, match="relief must be > 0"):
+        bumpmap.terrain_heights(relief=0.0)

@@ -10,13 +10,16 @@ from __future__ import annotations
 import importlib
 import pkgutil
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["Figure", "figure", "figures", "render_gallery"]
+__all__ = ["Figure", "figure", "figures", "render_gallery", "side_by_side"]
 
 
 @dataclass(frozen=True)
@@ -90,3 +93,51 @@ def render_gallery(outdir: str | Path, *, only: list[str] | None = None,
             log(f"  {fig.filename:40s} {image.shape[1]}×{image.shape[0]}  "
                 f"{time.perf_counter() - start:5.2f} s")
     return written
+
+
+@lru_cache(maxsize=4)
+def _font(size: int) -> object:
+    # Pillow's built-in bitmap font has no Greek (an α came out as a box); matplotlib,
+    # a dependency, ships DejaVu Sans, which has.
+    from matplotlib import font_manager
+    from PIL import ImageFont
+
+    return ImageFont.truetype(font_manager.findfont("DejaVu Sans"), size=size)
+
+
+def side_by_side(panels: Sequence[NDArray[np.uint8]], captions: Sequence[str], *,
+                 gap: int = 8, font_size: int = 14) -> NDArray[np.uint8]:
+    """``(H, W, 3)`` uint8 panels in a row on white, each under its caption.
+
+    Shorter panels are padded below; a caption wider than its panel widens the column
+    and the panel is centred in it. :func:`labkit.widgets.show` lays out its pictures
+    with this, and side-by-side gallery figures too.
+
+    Examples
+    --------
+    >>> side_by_side([np.zeros((4, 40, 3), np.uint8)] * 2, ["a", "b"], gap=2).shape
+    (26, 82, 3)
+    """
+    from PIL import Image, ImageDraw
+
+    if len(panels) != len(captions):
+        raise ValueError(f"captions must have one entry per panel ({len(panels)}); got "
+                         f"{len(captions)}")
+    tallest = max(p.shape[0] for p in panels)
+    top = font_size + 8 if any(captions) else 0
+    font: Any = _font(font_size) if top else None
+    widths = []
+    for panel, caption in zip(panels, captions, strict=True):
+        text = int(np.ceil(font.getlength(caption))) + 8 if font is not None and caption else 0
+        widths.append(max(panel.shape[1], text))
+    canvas = Image.new("RGB", (sum(widths) + gap * (len(panels) - 1), tallest + top),
+                       (255, 255, 255))
+    draw = ImageDraw.Draw(canvas)
+    x = 0
+    for panel, caption, width in zip(panels, captions, widths, strict=True):
+        canvas.paste(Image.fromarray(np.ascontiguousarray(panel[..., :3])),
+                     (x + (width - panel.shape[1]) // 2, top))
+        if caption:
+            draw.text((x + 4, 3), caption, fill="black", font=font)
+        x += width + gap
+    return np.asarray(canvas)

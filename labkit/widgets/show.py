@@ -15,7 +15,6 @@ from __future__ import annotations
 import base64
 import io
 from collections.abc import Sequence
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -25,19 +24,6 @@ from numpy.typing import ArrayLike, NDArray
 from labkit._validation import check_int, check_positive
 
 __all__ = ["Picture", "difference", "show"]
-
-_WHITE = 255
-
-
-@lru_cache(maxsize=4)
-def _font(size: int) -> Any:
-    # Pillow's built-in bitmap font has no Greek (an α came out as a box); matplotlib,
-    # a dependency, ships DejaVu Sans, which has.
-    from matplotlib import font_manager
-    from PIL import ImageFont
-
-    return ImageFont.truetype(font_manager.findfont("DejaVu Sans"), size=size)
-
 
 def _as_rgb(name: str, image: ArrayLike) -> NDArray[np.uint8]:
     """One panel as ``(H, W, 3)`` uint8: grey is repeated, alpha dropped, floats in [0, 1]
@@ -170,31 +156,10 @@ def show(*images: ArrayLike, captions: Sequence[str] | None = None, y_up: bool =
     if height is not None:
         height = check_int("height", height, minimum=1)
         panels = [_scaled(p, height) for p in panels]
-    return Picture(_lay_out(panels, captions, gap, int(check_positive("font_size", font_size))),
-                   captions)
+    from labkit.render.gallery import side_by_side
 
-
-def _lay_out(panels: list[NDArray[np.uint8]], captions: list[str], gap: int,
-             font_size: int) -> NDArray[np.uint8]:
-    from PIL import Image, ImageDraw
-
-    tallest = max(p.shape[0] for p in panels)
-    top = font_size + 8 if any(captions) else 0
-    font = _font(font_size) if top else None
-    widths = []
-    for panel, caption in zip(panels, captions, strict=True):
-        text = int(np.ceil(font.getlength(caption))) + 8 if font is not None and caption else 0
-        widths.append(max(panel.shape[1], text))
-    canvas = Image.new("RGB", (sum(widths) + gap * (len(panels) - 1), tallest + top),
-                       (_WHITE,) * 3)
-    draw = ImageDraw.Draw(canvas)
-    x = 0
-    for panel, caption, width in zip(panels, captions, widths, strict=True):
-        canvas.paste(Image.fromarray(panel), (x + (width - panel.shape[1]) // 2, top))
-        if caption:
-            draw.text((x + 4, 3), caption, fill="black", font=font)
-        x += width + gap
-    return np.asarray(canvas)
+    return Picture(side_by_side(panels, captions, gap=gap,
+                                font_size=int(check_positive("font_size", font_size))), captions)
 
 
 def difference(a: ArrayLike, b: ArrayLike, *, tolerance: int = 8

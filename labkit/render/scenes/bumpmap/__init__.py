@@ -21,7 +21,9 @@ from labkit.render.scenes.bumpmap.square import (
     NormalTextureScene,
     VertexFragmentScene,
 )
+from labkit.render.scenes.bumpmap.terrain import TerrainBumpScene, terrain_normal_map
 
 __all__ = ["RADIANS_PER_FRAME", "SQUARE_FRAME", "BumpSquareScene", "ImageBumpScene",
-           "NormalTextureScene", "OrangeScene", "VertexFragmentScene", "coded_normal_map",
-           "light_position", "shade_square", "square_hit", "square_normal_map"]
+           "NormalTextureScene", "OrangeScene", "TerrainBumpScene", "VertexFragmentScene",
+           "coded_normal_map", "light_position", "shade_square", "square_hit",
+           "square_normal_map", "terrain_normal_map"]

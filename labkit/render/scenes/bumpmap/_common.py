@@ -73,7 +73,7 @@ def _square_effect(actor: Any, normal_texture: Any, height_texture: Any = None) 
 def _square_uniforms(light: np.ndarray) -> dict[str, Any]:
     T, B, N = SQUARE_FRAME
     return dict(lightPositionMC=light, frameT=T, frameB=B, frameN=N, diffuseProduct=KD,
-                normalScale=1.0, embossMode=0, texelSize=1.0 / 256)
+                ambientProduct=0.0, normalScale=1.0, embossMode=0, texelSize=1.0 / 256)
 
 
 def _lecture_camera(plotter: Any, *, focal_point: Any = FOCAL_POINT,
