@@ -2,8 +2,10 @@
 
 Every file is written to a temporary name in its folder and renamed into place, so a
 reader (or a grader killed mid-run) never sees half a file. Per submission,
-``grade.json`` is written last: it records the rows and a fingerprint of the submission
-and the bundle, and a rerun skips a submission whose fingerprint still matches.
+``grade.json`` is written last: it records the rows, each exercise's run time and case
+verdicts (what :mod:`~labkit.grading.autograde.report` reads back) and a fingerprint of
+the submission and the bundle, and a rerun skips a submission whose fingerprint still
+matches.
 """
 
 from __future__ import annotations
@@ -16,14 +18,15 @@ import json
 import os
 import re
 import tempfile
+import time
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 from labkit.grading.autograde.grader import SubmissionResult
 
-__all__ = ["GRADER_VERSION", "atomic_write", "clean_text", "done_rows", "fingerprint",
-           "remove_temporary_files", "rows_of", "safe_name", "write_grades_csv",
+__all__ = ["GRADER_VERSION", "atomic_write", "clean_text", "done_rows", "exercise_details",
+           "fingerprint", "remove_temporary_files", "rows_of", "safe_name", "write_grades_csv",
            "write_submission"]
 
 #: Part of every fingerprint: bump it when grading changes, so reruns regrade.
@@ -182,6 +185,21 @@ def _feedback_html(result: SubmissionResult) -> str:
     return "".join(parts)
 
 
+def exercise_details(result: SubmissionResult) -> list[dict[str, Any]]:
+    """Per exercise what the class report needs: status, points, seconds and each case's
+    verdict, with the message feedback shows (never a case's inputs or expected value)."""
+    details = []
+    for exercise in result.exercises:
+        outcomes = exercise.report.outcomes if exercise.report is not None else []
+        details.append({
+            "exercise": exercise.exercise, "status": exercise.status,
+            "points": exercise.points, "max_points": exercise.max_points,
+            "seconds": round(exercise.seconds, 4), "message": exercise.message,
+            "cases": [{"name": o.case.label(o.index), "hidden": o.case.hidden,
+                       "status": o.status, "message": o.message} for o in outcomes]})
+    return details
+
+
 def write_submission(folder: Path, result: SubmissionResult, fingerprint_: str) -> None:
     """Write results.json, feedback.html and (last) grade.json into `folder`.
 
@@ -196,7 +214,9 @@ def write_submission(folder: Path, result: SubmissionResult, fingerprint_: str) 
               "fingerprint": None if result.error else fingerprint_,
               "notebook": result.notebook, "score": result.points,
               "max_points": result.max_points, "rows": rows_of(result),
-              "seconds": result.seconds}
+              "seconds": result.seconds, "invalid": result.invalid,
+              "graded_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+              "exercises": exercise_details(result)}
     atomic_write(folder / "grade.json", _json_bytes(record))
 
 
