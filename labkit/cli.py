@@ -1,4 +1,4 @@
-"""The ``labkit`` command: doctor, gallery, assign, grade.
+"""The ``labkit`` command: doctor, gallery, assign, grade, report.
 
 Each subcommand imports what it needs only when it runs, so ``labkit --help`` is instant.
 """
@@ -18,6 +18,8 @@ _COMMANDS = {
     "gallery": ("labkit.render.gallery_cli", "render every lecture's key figures to PNG"),
     "assign": ("labkit.grading.assign", "write student copies and the autograder bundle"),
     "grade": ("labkit.grading.autograde", "grade student notebooks against the bundle"),
+    "report": ("labkit.grading.autograde.report", "rebuild the class report of a results "
+               "folder"),
 }
 
 

@@ -5,7 +5,9 @@ Student code runs only in sandboxed children of a pre-loaded fork server
 limits; inputs go in and answers come out as plain data, and are judged here, in the
 trusted process (:mod:`~labkit.grading.autograde.grader`). Results are Gradescope's
 ``results.json``, a ``feedback.html`` per student and one ``grades.csv``
-(:mod:`~labkit.grading.autograde.results`), written atomically; a rerun resumes.
+(:mod:`~labkit.grading.autograde.results`), written atomically; a rerun resumes. The
+class report, ``report.html`` and ``summary.json``, is made from what is written
+(:mod:`~labkit.grading.autograde.report`).
 
 ``grade`` and ``main`` load on first use, so the fork server (which imports this package
 on its way to :mod:`~labkit.grading.autograde.worker`) carries none of the grader.

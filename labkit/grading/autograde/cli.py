@@ -235,7 +235,24 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     stats["warnings"] += [f"{len(stats['failed'])} submission(s) could not be graded (their "
                           "rows say why); a rerun grades exactly those again"] \
         if stats["failed"] else []
+    stats["report"] = _class_report(results, bundle, stats, limits)
     return stats
+
+
+def _class_report(results: Path, bundle: Bundle, stats: dict[str, Any], limits: Limits
+                  ) -> Path | None:
+    """Record the run and write RESULTS/report.html; the grades are safe whatever happens."""
+    from labkit.grading.autograde.report import record_run, write_report
+
+    try:
+        record_run(results, bundle, stats, {"timeout": limits.timeout,
+                                            "memory_mb": limits.memory_mb})
+        write_report(results)
+    except Exception as exc:  # a report bug must not turn a finished grading into an error
+        stats["warnings"].append(f"the class report was not written ({type(exc).__name__}: "
+                                 f"{exc}); the grades are; try 'labkit report {results}'")
+        return None
+    return results / "report.html"
 
 
 def _warnings(autograder: Path, layers: Sequence[str]) -> list[str]:
@@ -275,7 +292,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="labkit grade",
         description="Grade student notebooks against what 'labkit assign' wrote to "
                     "OUT/autograder. Each exercise runs in its own sandboxed process.",
-        epilog="Writes RESULTS/grades.csv and, per submission, RESULTS/<name>/results.json "
+        epilog="Writes RESULTS/grades.csv, the class report RESULTS/report.html (its "
+               "figures in summary.json) and, per submission, RESULTS/<name>/results.json "
                "(Gradescope) and feedback.html. A rerun skips what is already graded. Exit "
                "status 0 when every submission was graded, 1 when some could not be (a "
                "rerun retries exactly those), 2 for misuse.")
@@ -319,6 +337,8 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"{rate:.1f}/s with {stats['workers']} worker(s); results in {args.out}")
         if stats["sandbox"]:
             print(f"sandbox: {', '.join(stats['sandbox'])}")
+        if stats["report"]:
+            print(f"class report: {stats['report']}")
         for warning in stats["warnings"]:
             print(f"labkit grade: warning: {warning}", file=sys.stderr)
         if stats["workers"]:
