@@ -71,3 +71,14 @@ class ImageRegression:
 @pytest.fixture
 def image_regression(request: pytest.FixtureRequest) -> ImageRegression:
     return ImageRegression(request.config.getoption("--regenerate-images"))
+
+
+@pytest.fixture(scope="session")
+def graded_class(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    """60 submissions with known mistakes, graded once (see tests/grading_class.py)."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    import grading_class
+
+    return grading_class.grade_class(tmp_path_factory.mktemp("class"))

@@ -3,19 +3,23 @@
 :func:`submission` turns a student copy into a student's notebook by writing the given
 source into an exercise's solution cell. :data:`ATTACKS` holds solution cells that try
 each thing a grader must survive; each is written for any function name and signature
-(``def {function}(*args, **kwargs)``).
+(``def {function}(*args, **kwargs)``). :func:`synthetic_results` writes what grading a
+large class would leave in RESULTS, without grading, for the class report's benchmark.
 """
 
 from __future__ import annotations
 
 import copy
+import random
 import re
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from labkit.grading.notebook import cell_role, grade_id, split_grade_id
 
-__all__ = ["ATTACKS", "SCORING_TABLE", "attack_source", "scaled_answer", "submission"]
+__all__ = ["ATTACKS", "SCORING_TABLE", "attack_source", "scaled_answer", "submission",
+           "synthetic_results"]
 
 _HEAD = "def {function}(*args, **kwargs):\n"
 
@@ -132,3 +136,90 @@ def submission(student: Mapping[str, Any], sources: Mapping[str, str]) -> dict[s
         if cell_role(cell) == "solution" and exercise_id in sources:
             cell["source"] = sources[exercise_id]
     return notebook
+
+
+# outcome -> weight, for synthetic_results
+_OUTCOMES = {"passed": 50, "partial": 25, "failed": 10, "not attempted": 6, "error": 3,
+             "timeout": 3, "crashed": 2, "missing": 1}
+
+
+def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], points: float,
+                        unfair: bool) -> Any:
+    from labkit.grading.autograde.grader import ExerciseResult
+    from labkit.grading.feedback import Report
+    from labkit.grading.judge import Outcome
+
+    kind = rng.choices(list(_OUTCOMES), list(_OUTCOMES.values()))[0]
+    seconds = rng.uniform(0.01, 0.2)
+    if kind in ("timeout", "crashed", "missing"):
+        message = {"timeout": "did not finish within 10 s (an infinite loop?)",
+                   "crashed": "crashed (segmentation fault)", "missing": "no cell defines it"}
+        return ExerciseResult(exercise, 0.0, points, kind, message[kind],
+                              seconds=0.0 if kind == "missing" else seconds)
+    report = Report(exercise, max_points=points)
+    for index, case in enumerate(cases):
+        ok = kind == "passed" or (kind == "partial" and rng.random() < 0.6)
+        if unfair and index == len(cases) - 1:
+            ok = rng.random() < 0.1
+        if kind == "not attempted":
+            report.outcomes.append(Outcome(case, index, "not attempted", "not attempted yet"))
+            break
+        if kind == "error":
+            report.outcomes.append(Outcome(case, index, "error", "raised ValueError: (message "
+                                           "not shown for hidden cases)" if case.hidden else
+                                           f"raised ValueError: bad input {index}"))
+        else:
+            report.outcomes.append(Outcome(case, index, "passed" if ok else "failed", "" if ok
+                                           else f"largest difference {rng.random():.3g} "
+                                                "(tolerance 1e-06)"))
+    passed = sum(o.passed for o in report.outcomes)
+    report.points = points * passed / len(cases)
+    status = ("not attempted" if kind == "not attempted" else "passed" if passed == len(cases)
+              else "partial" if passed else "error" if kind == "error" else "failed")
+    status = "failed" if status == "not attempted" else status
+    message = f"{passed}/{len(cases)} cases passed"
+    return ExerciseResult(exercise, report.points, points, status, message, report, seconds)
+
+
+def synthetic_results(folder: str | Path, count: int, *, seed: int = 0, notebooks: int = 3,
+                      exercises: int = 5, cases: int = 8) -> Path:
+    """Write what ``labkit grade --out folder`` would leave for `count` made-up
+    submissions (records, feedback pages, runs.json), without grading any.
+
+    `notebooks` lectures of `exercises` exercises each, `cases` cases per exercise (the
+    last three hidden); outcomes are drawn with a fixed seed; 2% of the files are not
+    notebooks; the last hidden case of each lecture's first exercise is one that nearly
+    everybody fails. Returns `folder`.
+    """
+    from labkit.grading.autograde.grader import SubmissionResult
+    from labkit.grading.autograde.report import append_run
+    from labkit.grading.autograde.results import write_submission
+    from labkit.grading.exercise import Case
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    rng = random.Random(seed)
+    labels = [Case(name=f"case {i + 1}") if i < cases - 3 else
+              Case(name=f"hidden case {i - cases + 4}", hidden=True) for i in range(cases)]
+    catalogue = [{"name": f"lecture{n}", "total_points": 2.0 * exercises, "exercises": [
+        {"id": f"lecture{n}.exercise{e}", "points": 2.0,
+         "cases": [{"name": c.name, "hidden": c.hidden} for c in labels]}
+        for e in range(exercises)]} for n in range(notebooks)]
+    for number in range(count):
+        name = f"student{number:04d}"
+        notebook = rng.choice(catalogue)
+        result = SubmissionResult(f"{name}.ipynb", f"/submissions/{name}.ipynb",
+                                  notebook["name"], max_points=notebook["total_points"])
+        if rng.random() < 0.02:
+            result.notebook, result.invalid = None, "invalid JSON at line 1, column 2"
+        else:
+            result.exercises = [_synthetic_exercise(rng, e["id"], labels, 2.0, index == 0)
+                                for index, e in enumerate(notebook["exercises"])]
+        result.seconds = sum(e.seconds for e in result.exercises)
+        write_submission(folder / name, result, "synthetic")
+    append_run(folder, {"started_at": "2026-01-01T00:00:00Z", "seconds": count / 10,
+                        "submissions": count, "graded": count, "skipped": 0, "workers": 2,
+                        "sandbox": ["rlimits", "seccomp"], "limits": {"timeout": 10.0,
+                                                                      "memory_mb": 512.0},
+                        "labkit": "synthetic", "notebooks": catalogue})
+    return folder
