@@ -19,7 +19,7 @@ from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.samples import attack_source, submission
-from labkit.grading.notebook import cell_role, grade_id
+from labkit.grading.notebook import cell_role, grade_id, split_grade_id
 
 __all__ = ["CLASS", "EXPECTED", "HIDDEN_INPUT_TEXTS", "grade_class", "make_class"]
 
@@ -62,9 +62,10 @@ EXPECTED = {
         "cases": {"light straight above": (44, 47), "light behind the surface": (33, 47),
                   "two normals at once": (38, 47), "hidden case 1": (44, 47),
                   "hidden case 2": (33, 47), "hidden case 3": (38, 47)},
-        "failures": {"largest difference # (tolerance #)": 11,
-                     "expected shape (#,); got shape ()": 6,
-                     "raised an exception (not shown for hidden cases)": 3,
+        # a hidden case speaks the fixed vocabulary: "wrong value", not the difference
+        "failures": {"largest difference # (tolerance #)": 11, "wrong value": 11,
+                     "expected shape (#,); got shape ()": 6, "wrong shape": 6,
+                     "raised an exception": 3,
                      "lambert() did not finish within # s (an infinite loop?)": 2},
     },
     "envmap.reflect": {
@@ -72,8 +73,8 @@ EXPECTED = {
                      "missing": 7},
         "cases": {"head-on mirror": (33, 44), "two at once": (30, 44),
                   "hidden case 1": (33, 44), "hidden case 3": (30, 44)},
-        "failures": {"largest difference # (tolerance #)": 11,
-                     "raised an exception (not shown for hidden cases)": 3},
+        "failures": {"largest difference # (tolerance #)": 11, "wrong value": 11,
+                     "raised an exception": 3},
     },
 }
 HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN", "0.6, -0.8",
@@ -83,7 +84,7 @@ HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN", "0.6, 
 def _cell(source: str, grade_id_: str, **nbgrader: Any) -> dict[str, Any]:
     meta = {"grade": False, "grade_id": grade_id_, "locked": True, "schema_version": 3,
             "solution": False, **nbgrader}
-    return {"cell_type": "code", "execution_count": None, "id": grade_id_.replace(".", "-"),
+    return {"cell_type": "code", "execution_count": None, "id": grade_id_,
             "metadata": {"nbgrader": meta}, "outputs": [], "source": source}
 
 
@@ -100,12 +101,11 @@ def _master(folder: Path) -> Path:
               "    labkit.Case((np.array([[1.0, 0.0, -1.0], [0.0, 0.5, -0.5]]), "
               "np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]))),\n])\n### END HIDDEN TESTS\n")
     at = next(i for i, c in enumerate(master["cells"]) if c["cell_type"] == "code"
-              and not (grade_id(c) or "").startswith("basics.") and i > 2)
+              and not (grade_id(c) or "").startswith("basics-") and i > 2)
     master["cells"][at:at] = [
-        _cell(solution, "envmap.reflect", locked=False, solution=True),
-        _cell('labkit.check("envmap.reflect", reflect)', "envmap.reflect.check", grade=True,
-              points=0),
-        _cell(hidden, "envmap.reflect.hidden", grade=True, points=2)]
+        _cell(solution, "envmap-reflect", locked=False, solution=True),
+        _cell('labkit.check("envmap.reflect", reflect)', "envmap-reflect-check"),
+        _cell(hidden, "envmap-reflect-hidden", grade=True, points=2)]
     path = folder / "class.ipynb"
     path.write_text(json.dumps(master, indent=1, ensure_ascii=False), encoding="utf-8")
     return path
@@ -128,7 +128,8 @@ def make_class(folder: Path) -> tuple[Path, Path]:
         notebook = submission(student, sources)
         if reflect == "deleted":
             notebook["cells"] = [c for c in notebook["cells"] if not (
-                cell_role(c) == "solution" and grade_id(c) == "envmap.reflect")]
+                cell_role(c) == "solution"
+                and split_grade_id(grade_id(c) or "")[0] == "envmap.reflect")]
         for _ in range(count):
             number += 1
             name = f"s{number:02d}_{lambert or 'stub'}_{reflect or 'stub'}.ipynb"

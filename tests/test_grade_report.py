@@ -69,14 +69,15 @@ def test_failures_are_grouped_with_numbers_normalised(graded_class: dict) -> Non
     exercises = _exercises(_summary(graded_class["results"]))
     lambert = {f["pattern"]: f for f in exercises["basics.lambert"]["failures"]}
     unclamped = lambert["largest difference # (tolerance #)"]
-    assert unclamped["cases"] == ["light behind the surface", "hidden case 2"]
-    assert unclamped["message"] == "largest difference 0.6–1 (tolerance 1e-06)"
+    assert unclamped["cases"] == ["light behind the surface"]
+    assert unclamped["message"] == "largest difference 1 (tolerance 1e-06)"
+    assert lambert["wrong value"]["cases"] == ["hidden case 2"]
     assert unclamped["example"]["feedback"].endswith("/feedback.html")
     example = graded_class["results"] / unclamped["example"]["feedback"]
     assert "largest difference" in example.read_text(encoding="utf-8")
-    missing = {f["pattern"]: f for f in exercises["envmap.reflect"]["failures"]}
-    assert missing["no cell defines reflect() (the solution cell 'envmap.reflect' was "
-                   "deleted or renamed)"]["students"] == 7
+    (missing,) = [f for f in exercises["envmap.reflect"]["failures"]
+                  if f["pattern"].startswith("no cell defines reflect()")]
+    assert missing["students"] == 7 and missing["cases"] == []
 
 
 def test_students_table_puts_the_ungradable_first(graded_class: dict) -> None:
@@ -104,7 +105,7 @@ def test_the_run_is_recorded(graded_class: dict) -> None:
 def test_the_page_has_every_part(graded_class: dict) -> None:
     page = (graded_class["results"] / "report.html").read_text(encoding="utf-8")
     for part in ("What is missing", "envmap.reflect: missing from 7 notebook(s)",
-                 "basics.lambert", "hidden case 3", "largest difference 0.6–1",
+                 "basics.lambert", "hidden case 3", "largest difference 1 (",
                  "not graded: the file is empty", "Grading runs", "rlimits",
                  "median run time", "Content-Security-Policy"):
         assert part in page, part
@@ -121,7 +122,7 @@ def test_report_shows_nothing_hidden(graded_class: dict) -> None:
     # the raising students echo their inputs: public ones may show, hidden ones may not
     page = (results / "report.html").read_text(encoding="utf-8")
     assert "raised ValueError: echo" in page
-    assert "raised an exception (not shown for hidden cases)" in page
+    assert "<code>raised an exception</code>" in page
 
 
 def test_a_hidden_exception_type_never_reaches_the_report(tmp_path: Path) -> None:
@@ -133,8 +134,8 @@ def test_a_hidden_exception_type_never_reaches_the_report(tmp_path: Path) -> Non
     record["exercises"] = [{"exercise": "lecture0.exercise0", "status": "error", "points": 0,
                             "max_points": 2, "seconds": 0.1, "message": "", "cases": [
                                 {"name": "hidden case 1", "hidden": True, "status": "error",
-                                 "message": "raised INPUT_0.1234: (message not shown for "
-                                            "hidden cases)"}]}]
+                                 "message": "raised INPUT_0.1234: (an older labkit kept "
+                                            "the type name)"}]}]
     record_path.write_text(json.dumps(record))
     write_report(results)
     for name in ("report.html", "summary.json"):

@@ -4,9 +4,10 @@ Per exercise: how many submissions of its notebook had each outcome (:data:`OUTC
 the distribution of points, the median time its code ran, each case's pass rate, and
 the commonest failure messages, grouped with their numbers normalised. Per student: the
 total and each exercise's outcome. The report shows no more than feedback does: a
-hidden case appears by its label ("hidden case 2") with feedback's message, and an
-exception a hidden case raised reads "raised an exception", never by its type name
-(which the student's code chooses).
+hidden case appears by its label ("hidden case 2") with a message of the fixed hidden
+vocabulary (:data:`labkit.grading.scoring.HIDDEN_MESSAGES`); a recorded message outside
+it (a record from an older labkit) is replaced by the vocabulary's word for its status,
+so nothing the student's code wrote, and nothing of the case's input, shows.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from labkit.grading.autograde.report_data import (
     _number,
     _text,
 )
+from labkit.grading.scoring import HIDDEN_MESSAGES
 
 __all__ = ["OUTCOMES", "SUMMARY_FORMAT", "normalise", "outcome_of", "summarise"]
 
@@ -41,8 +43,7 @@ _OUTCOME_OF_STATUS = {"timeout": "timed out", "memory": "out of memory"}
 _TOP_FAILURES = 8
 _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?(?!\w)")
 _SLOT = "\ue000"  # where a number was, in a grouping key
-_HIDDEN_RAISED = "raised an exception (not shown for hidden cases)"
-_UNWRITTEN = "raised NotImplementedError (a part of the function is not written yet)"
+_HIDDEN_FALLBACK = {"error": "raised an exception", "not attempted": HIDDEN_MESSAGES[-1]}
 
 
 def normalise(message: str) -> str:
@@ -69,8 +70,9 @@ def outcome_of(record: ExerciseRecord) -> str:
 
 def _shown(case: dict[str, Any]) -> str:
     message = " ".join((case["message"] or case["status"]).split())
-    if case["hidden"] and message.startswith("raised ") and message != _UNWRITTEN:
-        return _HIDDEN_RAISED
+    if case["hidden"] and message not in HIDDEN_MESSAGES:
+        # a record older than the fixed vocabulary: say no more than the vocabulary would
+        return _HIDDEN_FALLBACK.get(case["status"], "wrong value")
     return message
 
 

@@ -148,6 +148,7 @@ def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], poi
     from labkit.grading.autograde.grader import ExerciseResult
     from labkit.grading.feedback import Report
     from labkit.grading.judge import Outcome
+    from labkit.grading.scoring import score
 
     kind = rng.choices(list(_OUTCOMES), list(_OUTCOMES.values()))[0]
     seconds = rng.uniform(0.01, 0.2)
@@ -165,20 +166,18 @@ def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], poi
             report.outcomes.append(Outcome(case, index, "not attempted", "not attempted yet"))
             break
         if kind == "error":
-            report.outcomes.append(Outcome(case, index, "error", "raised ValueError: (message "
-                                           "not shown for hidden cases)" if case.hidden else
-                                           f"raised ValueError: bad input {index}"))
+            report.outcomes.append(Outcome(case, index, "error", "raised an exception"
+                                           if case.hidden else f"raised ValueError: bad {index}"))
+        elif ok:
+            report.outcomes.append(Outcome(case, index, "passed", "passed" if case.hidden else ""))
         else:
-            report.outcomes.append(Outcome(case, index, "passed" if ok else "failed", "" if ok
+            report.outcomes.append(Outcome(case, index, "failed", "wrong value" if case.hidden
                                            else f"largest difference {rng.random():.3g} "
                                                 "(tolerance 1e-06)"))
-    passed = sum(o.passed for o in report.outcomes)
-    report.points = points * passed / len(cases)
-    status = ("not attempted" if kind == "not attempted" else "passed" if passed == len(cases)
-              else "partial" if passed else "error" if kind == "error" else "failed")
-    status = "failed" if status == "not attempted" else status
-    message = f"{passed}/{len(cases)} cases passed"
-    return ExerciseResult(exercise, report.points, points, status, message, report, seconds)
+    verdict = score(cases, report.outcomes, points)
+    report.points = verdict.points
+    return ExerciseResult(exercise, verdict.points, points, verdict.status, verdict.message,
+                          report, seconds)
 
 
 def synthetic_results(folder: str | Path, count: int, *, seed: int = 0, notebooks: int = 3,
