@@ -244,6 +244,7 @@ def _class_report(results: Path, bundle: Bundle, stats: dict[str, Any], limits: 
     """Record the run and write RESULTS/report.html; the grades are safe whatever happens."""
     from labkit.grading.autograde.report import record_run, write_report
 
+    started = time.monotonic()
     try:
         record_run(results, bundle, stats, {"timeout": limits.timeout,
                                             "memory_mb": limits.memory_mb})
@@ -252,6 +253,8 @@ def _class_report(results: Path, bundle: Bundle, stats: dict[str, Any], limits: 
         stats["warnings"].append(f"the class report was not written ({type(exc).__name__}: "
                                  f"{exc}); the grades are; try 'labkit report {results}'")
         return None
+    finally:
+        stats["report_seconds"] = time.monotonic() - started
     return results / "report.html"
 
 
@@ -338,7 +341,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if stats["sandbox"]:
             print(f"sandbox: {', '.join(stats['sandbox'])}")
         if stats["report"]:
-            print(f"class report: {stats['report']}")
+            print(f"class report: {stats['report']} ({stats['report_seconds']:.1f} s)")
         for warning in stats["warnings"]:
             print(f"labkit grade: warning: {warning}", file=sys.stderr)
         if stats["workers"]:

@@ -1,8 +1,11 @@
 """The class report's figures as plain data: what ``summary.json`` holds.
 
 Per exercise: how many submissions of its notebook had each outcome (:data:`OUTCOMES`),
-the distribution of points, the median time its code ran, each case's pass rate, and
-the commonest failure messages, grouped with their numbers normalised. Per student: the
+the distribution of points, the median time its code ran, each case's pass rate (of the
+submissions whose code ran that case; a case *stands out* when under half pass it and
+its rate lies 25 points or more below the median of the exercise's other cases, as an
+unfair hidden case would), and the commonest failure messages, grouped with their
+numbers normalised (:func:`normalise`), each with one student to look at. Per student: the
 total and each exercise's outcome. The report shows no more than feedback does: a
 hidden case appears by its label ("hidden case 2") with a message of the fixed hidden
 vocabulary (:data:`labkit.grading.scoring.HIDDEN_MESSAGES`); a recorded message outside
