@@ -98,7 +98,8 @@ def test_the_run_is_recorded(graded_class: dict) -> None:
     (run,) = _summary(graded_class["results"])["runs"]
     assert run["graded"] == 60 and run["skipped"] == 0 and run["workers"] == 2
     assert "rlimits" in run["sandbox"] and run["labkit"]
-    assert run["limits"] == {"timeout": LIMITS.timeout, "memory_mb": LIMITS.memory_mb}
+    assert run["limits"] == {"timeout": LIMITS.timeout, "memory_mb": LIMITS.memory_mb,
+                             "disk_mb": LIMITS.disk_mb}
     assert 0 < run["seconds"] < 300 and run["started_at"].endswith("Z")
 
 

@@ -247,7 +247,8 @@ def _class_report(results: Path, bundle: Bundle, stats: dict[str, Any], limits: 
     started = time.monotonic()
     try:
         record_run(results, bundle, stats, {"timeout": limits.timeout,
-                                            "memory_mb": limits.memory_mb})
+                                            "memory_mb": limits.memory_mb,
+                                            "disk_mb": limits.disk_mb})
         write_report(results)
     except Exception as exc:  # a report bug must not turn a finished grading into an error
         stats["warnings"].append(f"the class report was not written ({type(exc).__name__}: "

@@ -125,7 +125,9 @@ def _student(folder: Path, record: Any) -> StudentRecord:
     student.max_points = _number(record.get("max_points"))
     rows = [r for r in record.get("rows") or () if isinstance(r, dict)] \
         if isinstance(record.get("rows"), list) else []
-    reason = _text(record.get("invalid"))
+    reason = _text(record.get("invalid")) or (
+        f"the grader could not grade it: {_text(record['error'])}" if record.get("error")
+        else "")
     whole = [r for r in rows if not _text(r.get("exercise"))]  # a row for the whole file
     if not reason and whole and len(whole) == len(rows):
         status = _text(whole[0].get("status")) or "invalid"

@@ -143,6 +143,13 @@ def _students(summary: Mapping[str, Any]) -> str:
     return "".join(parts) + f"<p class='muted'>{legend}. Click a heading to sort.</p>"
 
 
+def _limits(limits: Mapping[str, Any]) -> str:
+    parts = [f"{limits['timeout']} s" if "timeout" in limits else "",
+             f"{limits['memory_mb']} MB memory" if "memory_mb" in limits else "",
+             f"{limits['disk_mb']} MB disk" if "disk_mb" in limits else ""]
+    return _e(", ".join(p for p in parts if p) or "not recorded")
+
+
 def _runs(runs: list[Mapping[str, Any]]) -> str:
     if not runs:
         return "<p class='muted'>No run is recorded in runs.json.</p>"
@@ -151,13 +158,13 @@ def _runs(runs: list[Mapping[str, Any]]) -> str:
              "<th>limits per exercise</th><th>labkit</th></tr>"]
     for run in list(reversed(runs))[:20]:
         limits = run.get("limits") or {}
+        layers = ", ".join(map(str, run.get("sandbox") or ()))
         parts.append(
             f"<tr><td>{_e(run.get('started_at', '?'))}</td><td class='num'>"
             f"{_seconds(run.get('seconds'))}</td><td>{_e(run.get('graded', '?'))} graded, "
             f"{_e(run.get('skipped', '?'))} already graded</td><td class='num'>"
-            f"{_e(run.get('workers', '?'))}</td><td>{_e(', '.join(run.get('sandbox') or ()))}"
-            f"</td><td>{_e(limits.get('timeout', '?'))} s, {_e(limits.get('memory_mb', '?'))} MB"
-            f"</td><td>{_e(run.get('labkit', '?'))}</td></tr>")
+            f"{_e(run.get('workers', '?'))}</td><td>{_e(layers)}"
+            f"</td><td>{_limits(limits)}</td><td>{_e(run.get('labkit', '?'))}</td></tr>")
     more = f"<p class='muted'>and {len(runs) - 20} earlier run(s)</p>" if len(runs) > 20 else ""
     return "".join(parts) + "</table>" + more
 

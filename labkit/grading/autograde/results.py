@@ -214,7 +214,7 @@ def write_submission(folder: Path, result: SubmissionResult, fingerprint_: str) 
               "fingerprint": None if result.error else fingerprint_,
               "notebook": result.notebook, "score": result.points,
               "max_points": result.max_points, "rows": rows_of(result),
-              "seconds": result.seconds, "invalid": result.invalid,
+              "seconds": result.seconds, "invalid": result.invalid, "error": result.error,
               "graded_at": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
               "exercises": exercise_details(result)}
     atomic_write(folder / "grade.json", _json_bytes(record))
