@@ -167,6 +167,20 @@ def test_labkit_report_rebuilds_the_same_figures(graded_class: dict, tmp_path: P
     assert (results / "report.html").is_file()
 
 
+def test_no_report_leaves_the_report_alone(graded_class: dict, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    one = next(graded_class["submissions"].glob("s01_*.ipynb"))
+    out = tmp_path / "one"
+    assert cli_main(["grade", str(graded_class["autograder"]), str(one), "--out", str(out),
+                     "--jobs", "1", "--no-report", "--quiet"]) == 0
+    assert (out / "grades.csv").is_file()
+    assert not [p for p in ("report.html", "summary.json", "runs.json") if (out / p).exists()]
+    assert cli_main(["report", str(out), "--quiet"]) == 0  # later, from what is there
+    assert _summary(out)["submissions"]["graded"] == 1
+    assert "no runs.json" in "\n".join(_summary(out)["missing"])
+    capsys.readouterr()
+
+
 def test_labkit_report_misuse(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert cli_main(["report", str(tmp_path / "nowhere")]) == 2
     assert "does not exist" in capsys.readouterr().err

@@ -101,8 +101,11 @@ def _own_folder(results: Path, folder: str, path: Path) -> str:
 
 def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | Path, *,
           jobs: int = 1, limits: Limits | None = None, force: bool = False,
-          progress: bool = True, stream: Any = None) -> dict[str, Any]:
+          progress: bool = True, stream: Any = None, report: bool = True) -> dict[str, Any]:
     """Grade `submissions` against the bundle; write RESULTS; return run statistics.
+
+    With `report` (the default) the run is recorded in RESULTS/runs.json and the class
+    report, RESULTS/report.html and summary.json, is rewritten at the end.
 
     Raises
     ------
@@ -235,7 +238,9 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     stats["warnings"] += [f"{len(stats['failed'])} submission(s) could not be graded (their "
                           "rows say why); a rerun grades exactly those again"] \
         if stats["failed"] else []
-    stats["report"] = _class_report(results, bundle, stats, limits)
+    stats["report"], stats["report_seconds"] = None, 0.0
+    if report:
+        stats["report"] = _class_report(results, bundle, stats, limits)
     return stats
 
 
@@ -318,12 +323,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    parser.add_argument("--no-report", action="store_true",
+                        help="skip the class report (report.html, summary.json, runs.json), "
+                             "e.g. when each run grades one submission; 'labkit report "
+                             "RESULTS' writes it later from what is there")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
     try:
         stats = grade(args.autograder, args.submissions, args.out, jobs=args.jobs,
                       limits=Limits(timeout=args.timeout, memory_mb=args.memory,
                                     disk_mb=args.disk),
-                      force=args.force, progress=not args.quiet)
+                      force=args.force, progress=not args.quiet, report=not args.no_report)
     except (BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
         return 2

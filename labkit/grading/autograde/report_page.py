@@ -144,9 +144,13 @@ def _students(summary: Mapping[str, Any]) -> str:
 
 
 def _limits(limits: Mapping[str, Any]) -> str:
-    parts = [f"{limits['timeout']} s" if "timeout" in limits else "",
-             f"{limits['memory_mb']} MB memory" if "memory_mb" in limits else "",
-             f"{limits['disk_mb']} MB disk" if "disk_mb" in limits else ""]
+    def number(key: str) -> str:
+        value = limits[key]
+        return f"{value:g}" if isinstance(value, (int, float)) else str(value)
+
+    parts = [f"{number('timeout')} s" if "timeout" in limits else "",
+             f"{number('memory_mb')} MB memory" if "memory_mb" in limits else "",
+             f"{number('disk_mb')} MB disk" if "disk_mb" in limits else ""]
     return _e(", ".join(p for p in parts if p) or "not recorded")
 
 
