@@ -80,6 +80,12 @@ def _preload() -> list[str]:
             loaded.append(name)
         except Exception:  # a lecture module not written yet, or one that cannot load
             continue
+    try:  # the exercises too: each child traps its exercise's reference through them
+        from labkit.grading.registry import all_exercises
+
+        all_exercises()
+    except Exception:
+        pass
     return loaded
 
 
