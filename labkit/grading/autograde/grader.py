@@ -227,7 +227,7 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
                     disk_mb=limits.disk_mb)
     run = worker.run(source, exercise.function, calls, limits, exercise=exercise.id,
                      answer_limits=graded.answer_limits)
-    if run.uses_reference and run.status in ("ok", "error"):
+    if run.uses_reference:  # whatever else it did
         return ExerciseResult(exercise.id, 0.0, points, "failed", USES_REFERENCE + (
             f": {exercise.function}() called labkit's own {exercise.id}, which answers "
             "nothing while it is graded"), seconds=run.seconds)
