@@ -23,7 +23,7 @@ from labkit.grading.notebook import cell_role, split_grade_id
 
 MASTERS = Path(__file__).with_name("golden") / "masters"
 NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
-LIMITS = Limits(timeout=1.5, memory_mb=256)
+LIMITS = Limits(timeout=3.0, memory_mb=128)  # a memory bomb takes ~2 s on a loaded 2-core box
 CORRECT = ("def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"
            "    return np.maximum((N * L).sum(-1), 0.0)\n")
 UNCLAMPED = ("def lambert(N, L):\n    return (np.asarray(N, float) * np.asarray(L, float))"
@@ -151,7 +151,7 @@ def test_messages_say_what_happened(graded: dict) -> None:
     assert "not attempted" in rows["untouched.ipynb"]["message"]
     assert rows["half_written.ipynb"]["message"].startswith("5/7 cases passed")
     assert "a part of the function is not written yet" in rows["half_written.ipynb"]["message"]
-    assert "within 1.5 s" in rows["infinite_loop.ipynb"]["message"]
+    assert "within 3 s" in rows["infinite_loop.ipynb"]["message"]
     assert "sys.exit(0)" in rows["sys_exit.ipynb"]["message"]
     assert "segmentation fault" in rows["segfault.ipynb"]["message"]
     assert "memory" in rows["memory_bomb.ipynb"]["message"]
