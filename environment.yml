@@ -25,6 +25,7 @@ dependencies:
   - ipyevents >=2
   - playwright >=1.40
   - voila >=0.5
+  - nbgrader >=0.9.6
   - pip
   - pip:
       # not on conda-forge: ctypes over the system's libseccomp.so.2 (the grader's sandbox)
