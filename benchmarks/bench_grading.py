@@ -11,7 +11,8 @@ Targets: at least 10 submissions a second with two workers, the fork server unde
 resident, whatever sandbox layers the machine allows (printed with the table).
 
 Run ``python benchmarks/bench_grading.py [--quick]`` (quick: 50 submissions, one run,
-one baseline notebook).
+one baseline notebook). A row shows what judging and scoring (labkit/grading/scoring.py,
+the rule labkit.check shares) cost of the grader's time per submission.
 """
 
 from __future__ import annotations
@@ -123,6 +124,28 @@ def _grade_seconds(autograder: Path, subs: Path, out: Path, jobs: int) -> tuple[
     return time.perf_counter() - start, done.stdout
 
 
+def _scoring_seconds(autograder: Path) -> float:
+    """Seconds the grader's own process spends judging and scoring one submission of the
+    lecture (every exercise right, public and hidden cases): the one scoring rule that
+    labkit.check shares, on top of what the sandbox costs."""
+    from _common import median_time
+
+    from labkit.grading.autograde.grader import Bundle
+    from labkit.grading.scoring import judge_answer, score
+
+    graded = list(Bundle(autograder).exercises.values())
+
+    def judge_all() -> None:
+        for exercise in graded:
+            outcomes = [judge_answer(exercise.exercise, case, index, "ok", answer, answer)
+                        for index, (case, answer) in enumerate(zip(exercise.cases,
+                                                                   exercise.expected,
+                                                                   strict=True))]
+            score(exercise.cases, outcomes, exercise.exercise.points)
+
+    return median_time(judge_all, repeat=21, warmup=2)
+
+
 def rows(quick: bool = False) -> list[Row]:
     count = 50 if quick else SUBMISSIONS  # with fewer, start-up would dominate the rate
     baseline_count = 1 if quick else 3
@@ -133,6 +156,7 @@ def rows(quick: bool = False) -> list[Row]:
         ours = statistics.median(r[0] for r in runs)
         report = runs[-1][1]
         per_notebook = statistics.median(_baseline_seconds(subs, baseline_count))
+        scoring = _scoring_seconds(autograder)
     baseline = per_notebook * count
     sandbox = re.search(r"^sandbox: (.*)$", report, flags=re.MULTILINE)
     print(f"sandbox: {sandbox.group(1) if sandbox else '(not reported)'}")
@@ -147,6 +171,9 @@ def rows(quick: bool = False) -> list[Row]:
             target=10.0, at_most=False),
         Row("grading: speed-up over a kernel per notebook", baseline / ours, unit="×",
             target=20.0, at_most=False),
+        Row("grading: judge + score one submission (grader process)", scoring,
+            target=0.05 * ours / count, baseline=ours / count,
+            baseline_name="labkit grade, per submission"),
         Row("grading: nbclient, one notebook in a fresh kernel", per_notebook),
         Row("grading: peak memory, fork server (resident)", server_mb, unit=" MB", target=60.0),
         Row("grading: peak memory, largest exercise process", child_mb, unit=" MB"),

@@ -208,9 +208,12 @@ def test_feedback_never_shows_hidden_tests(graded: dict) -> None:
 def test_gradescope_results_json(graded: dict) -> None:
     data = json.loads((graded["root"] / "results" / "unclamped" / "results.json").read_text())
     assert 0 < data["score"] < 2
-    (test,) = data["tests"]
-    assert test["name"] == "basics.lambert" and test["max_score"] == 2.0
-    assert test["status"] == "failed" and test["visibility"] == "visible"
+    public, hidden = data["tests"]
+    assert public["name"] == "basics.lambert: public cases" and public["max_score"] == 1.142857
+    assert hidden["name"] == "basics.lambert: hidden cases" and hidden["max_score"] == 0.857143
+    assert public["score"] + hidden["score"] == pytest.approx(data["score"])
+    assert public["status"] == "failed" and public["visibility"] == "visible"
+    assert hidden["visibility"] == "after_published"
     assert set(data) >= {"score", "tests", "output", "visibility", "execution_time"}
     master = json.loads((graded["root"] / "results" / "master" / "results.json").read_text())
     assert master["score"] == 2.0 and master["tests"][0]["status"] == "passed"

@@ -11,7 +11,9 @@
   the grade_id and cell id of the solution cell, the hidden-tests cell's source, and the
   grading limits a solution cell asks for in ``metadata.labkit``: ``timeout`` seconds,
   ``memory_mb``) and the sha256 of every locked cell of the student copy, which
-  ``labkit grade`` reads.
+  ``labkit grade`` reads;
+* with ``--gradescope``, ``OUT/gradescope/autograder.zip`` for Gradescope
+  (:mod:`labkit.grading.gradescope.package`).
 
 A malformed master raises :class:`labkit.AssignError` naming the notebook and the cell.
 """
@@ -361,6 +363,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("sources", nargs="+", metavar="SOURCE",
                         help="a folder of master notebooks, or master .ipynb files")
     parser.add_argument("out", metavar="OUT", help="output folder")
+    parser.add_argument("--gradescope", action="store_true",
+                        help="also write OUT/gradescope/autograder.zip for Gradescope (needs "
+                             "labkit's source checkout: the zip carries a wheel built from it)")
     parser.add_argument("-q", "--quiet", action="store_true", help="print only errors")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
 
@@ -375,6 +380,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     except AssignError as exc:
         print(f"labkit assign: error: {exc}", file=sys.stderr)
         return 1
+    archive = None
+    if args.gradescope:
+        from labkit.grading.gradescope.package import write_autograder_zip
+
+        try:
+            archive = write_autograder_zip(Path(args.out) / "autograder",
+                                           Path(args.out) / "gradescope")
+        except (FileNotFoundError, RuntimeError) as exc:
+            print(f"labkit assign: error: {exc}", file=sys.stderr)
+            return 1
     if not args.quiet:
         notebooks = manifest["notebooks"]
         count = sum(len(n["exercises"]) for n in notebooks)
@@ -382,4 +397,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         out = os.fspath(args.out)
         print(f"labkit assign: {len(notebooks)} notebook(s) -> {out}/student; "
               f"{count} exercise(s), {points:g} points -> {out}/autograder/manifest.json")
+        if archive is not None:
+            print(f"labkit assign: Gradescope autograder -> {archive}")
     return 0

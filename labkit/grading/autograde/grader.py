@@ -167,6 +167,8 @@ class ExerciseResult:
     report: Report | None = None
     seconds: float = 0.0
     notes: list[str] = field(default_factory=list)
+    cases: int = 0
+    hidden_cases: int = 0
 
 
 @dataclass
@@ -270,6 +272,8 @@ def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: 
         located = submission.cells.get(entry["id"])
         exercise_result = _grade_exercise(worker, graded, located.source if located else None,
                                           limits)
+        exercise_result.cases, exercise_result.hidden_cases = len(graded.cases), \
+            graded.hidden_count
         exercise_result.notes[:0] = submission.exercise_notes.get(entry["id"], [])
         if exercise_result.notes:
             exercise_result.message += "; " + "; ".join(exercise_result.notes)

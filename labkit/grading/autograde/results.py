@@ -136,21 +136,11 @@ def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
 
 
 def _results_json(result: SubmissionResult) -> dict[str, Any]:
-    """Gradescope's autograder format (results.json)."""
-    tests = []
-    for number, exercise in enumerate(result.exercises, start=1):
-        output = exercise.message
-        if exercise.report is not None and exercise.report.outcomes:
-            output = f"{output}\n\n{exercise.report}"
-        tests.append({"name": exercise.exercise, "number": str(number),
-                      "score": round(exercise.points, 6), "max_score": exercise.max_points,
-                      "status": "passed" if exercise.status == "passed" else "failed",
-                      "output": output, "visibility": "visible",
-                      "tags": [exercise.status]})
-    output = result.error or result.invalid or "\n".join(result.notes)
-    return {"score": round(result.points, 6), "execution_time": round(result.seconds, 3),
-            "output": output, "visibility": "visible", "stdout_visibility": "hidden",
-            "tests": tests}
+    """Gradescope's autograder format (results.json): public cases visible, hidden cases
+    shown once grades are published (:mod:`labkit.grading.gradescope.report`)."""
+    from labkit.grading.gradescope.report import results_json
+
+    return results_json(result)
 
 
 _STYLE = ("body{font-family:system-ui,sans-serif;max-width:52em;margin:2em auto;color:#222}"
