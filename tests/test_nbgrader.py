@@ -4,10 +4,12 @@ Course folders in a temp dir, as ``nbgrader quickstart`` lays them out, each wit
 sqlite gradebook, no network: every master in ``notebooks/`` plus the fixture master
 (whose submissions are the table :data:`~labkit.grading.autograde.samples.SCORING_TABLE`)
 is one assignment, the lectures split over two courses that run side by side. ``nbgrader
-generate_assignment`` makes the student copies; the submissions are the masters, the
+generate_assignment`` makes the student copies. The submissions: the masters, the
 untouched copies, partly solved copies (every other exercise solved) and the table's
-fixture notebooks; ``nbgrader autograde`` grades them, and ``labkit grade`` grades the
-very same files. Then, exercise by exercise, the points must agree.
+fixture notebooks; the masters and the partly solved copies hold only their nbgrader
+cells (grading runs no demo; the untouched copies show that whole notebooks run).
+``nbgrader autograde`` grades them, and ``labkit grade`` grades the very same files.
+Then, exercise by exercise, the points must agree.
 """
 
 from __future__ import annotations
@@ -80,6 +82,15 @@ def _solutions(master: dict) -> dict[str, str]:
             if cell_role(c) == "solution"}
 
 
+def _graded_cells(notebook: dict) -> dict:
+    """Only the cells nbgrader knows (setup, solution, check, hidden tests): what grading
+    runs, since solution cells stand alone; the demos are left to the untouched copies,
+    which run whole, and to nbmake."""
+    kept = dict(notebook)
+    kept["cells"] = [c for c in notebook["cells"] if "nbgrader" in c.get("metadata", {})]
+    return kept
+
+
 def _course(folder: Path) -> Path:
     """An nbgrader course folder, as 'nbgrader quickstart' makes it, with a sqlite gradebook."""
     (folder / "source" / ASSIGNMENT).mkdir(parents=True)
@@ -124,10 +135,10 @@ def course(tmp_path_factory: pytest.TempPathFactory) -> dict:
             master = json.loads(path.read_text("utf-8"))
             released = json.loads((course / "release" / ASSIGNMENT / path.name)
                                   .read_text("utf-8"))
-            hand_in(course, "master", path.name, master)
+            hand_in(course, "master", path.name, _graded_cells(master))
             hand_in(course, "untouched", path.name, released)
             solved = dict(list(_solutions(master).items())[::2])  # every other exercise
-            hand_in(course, "partly", path.name, submission(released, solved))
+            hand_in(course, "partly", path.name, _graded_cells(submission(released, solved)))
     fixture = json.loads((courses[0] / "release" / ASSIGNMENT / "fixture.ipynb")
                          .read_text("utf-8"))
     for name, (cell, _, _) in SCORING_TABLE.items():
@@ -228,5 +239,6 @@ def test_student_copies_run_top_to_bottom_with_friendly_feedback(course: dict) -
                 assert not errors, (path.name, cell_source(cell)[:80], errors[:1])
             if cell_role(cell) == "check":
                 shown = [o for o in cell["outputs"] if o["output_type"] == "execute_result"]
-                assert shown and "labkit-feedback not-attempted" in shown[0]["data"][
-                    "text/html"], (path.name, grade_id(cell))
+                page = shown[0]["data"]["text/html"] if shown else ""
+                page = page if isinstance(page, str) else "".join(page)
+                assert "labkit-feedback not-attempted" in page, (path.name, grade_id(cell))
