@@ -37,7 +37,8 @@ __all__ = ["DEFAULT_TIMEOUT", "HIDDEN_MESSAGES", "RUN_FAILURES", "Score", "error
 #: Seconds an exercise's calls may take together, in the notebook and in ``labkit grade``.
 DEFAULT_TIMEOUT = 10.0
 
-#: Statuses of a run that ended before its answers could be judged (0 points).
+#: Statuses of a run that ended before its answers could be judged (0 points); the
+#: sandbox may name others.
 RUN_FAILURES = ("timeout", "crashed", "memory", "missing", "error")
 
 #: Everything a hidden case's message can say, whatever the student's function did.
@@ -176,7 +177,8 @@ def run_failed(status: str, function: str, message: str) -> Score:
     'reflect() did not finish within 10 s'
 
     """
-    if status not in RUN_FAILURES:
-        raise ValueError(f"status must be one of {RUN_FAILURES}; got {status!r}")
+    if status in ("ok", "passed", "partial", "failed", "not attempted"):
+        raise ValueError(f"status must say how a run ended early, e.g. {RUN_FAILURES}; got "
+                         f"{status!r}")
     text = f"{function}() {message}" if status not in ("missing", "error") else message
     return Score(status, 0.0, text)

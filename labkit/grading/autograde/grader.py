@@ -26,7 +26,7 @@ from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
 from labkit.grading.judge import Outcome, expected_answer
 from labkit.grading.notebook import collect_hidden_cases
-from labkit.grading.scoring import RUN_FAILURES, hidden_case, judge_answer, run_failed, score
+from labkit.grading.scoring import hidden_case, judge_answer, run_failed, score
 
 __all__ = ["STATUSES", "USES_REFERENCE", "Bundle", "BundleError", "ExerciseResult",
            "SubmissionResult", "grade_submission"]
@@ -234,8 +234,7 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
             f": {exercise.function}() called labkit's own {exercise.id}, which answers "
             "nothing while it is graded"), seconds=run.seconds)
     if run.status != "ok":
-        verdict = run_failed(run.status if run.status in RUN_FAILURES else "crashed",
-                             exercise.function, run.message)
+        verdict = run_failed(run.status, exercise.function, run.message)
         return ExerciseResult(exercise.id, 0.0, points, verdict.status, verdict.message,
                               seconds=run.seconds)
     report = Report(exercise.id, max_points=points)
