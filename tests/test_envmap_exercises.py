@@ -7,6 +7,7 @@ import pytest
 
 import labkit
 from labkit import envmap
+from labkit.grading._guard import reference_copy
 from labkit.grading.exercises.envmap import EXERCISES
 
 IDS = ["envmap.reflect", "envmap.cube_face_uv", "envmap.sample_cube", "envmap.refract"]
@@ -18,7 +19,7 @@ def test_the_four_exercises_exist():
 
 @pytest.mark.parametrize("exercise", EXERCISES, ids=lambda ex: ex.id)
 def test_reference_passes(exercise):
-    report = labkit.check(exercise.id, exercise.reference)
+    report = labkit.check(exercise.id, reference_copy(exercise.id))  # not refused
     assert report.status == "passed" and report.points == exercise.points
 
 

@@ -10,6 +10,7 @@ import pytest
 
 import labkit
 from labkit import fractals
+from labkit.grading._guard import reference_copy
 from labkit.grading.registry import get_exercise
 
 
@@ -288,7 +289,7 @@ EXERCISE_IDS = ["fractals.complex_square", "fractals.escape_count",
 @pytest.mark.parametrize("exercise_id", EXERCISE_IDS)
 def test_reference_passes_its_own_exercise(exercise_id):
     exercise = get_exercise(exercise_id)
-    report = labkit.check(exercise_id, exercise.reference)
+    report = labkit.check(exercise_id, reference_copy(exercise_id))  # not refused
     assert report.status == "passed", report
     assert report.points == exercise.points
 

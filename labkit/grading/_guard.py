@@ -33,7 +33,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["UsesReferenceError", "guarded", "trap_reference"]
+__all__ = ["UsesReferenceError", "guarded", "reference_copy", "trap_reference"]
 
 _HOOK = "__labkit_reference_trap__"
 _TRAP_SOURCE = f"def trap(*args, **kwargs):\n    return {_HOOK}(KEY, args, kwargs)\n"
@@ -67,6 +67,25 @@ def _trap_code(original: types.CodeType, key: str) -> types.CodeType:
 
 def _is_trapped(function: types.FunctionType) -> bool:
     return _HOOK in function.__code__.co_names
+
+
+def reference_copy(exercise_id: str) -> types.FunctionType:
+    """A copy of the exercise's reference the guard does not refuse: for a test that
+    checks the reference against its own cases (``labkit.check(id, reference)`` is, by
+    design, "uses labkit's reference").
+
+    Examples
+    --------
+    >>> import labkit
+    >>> labkit.check("basics.lambert", reference_copy("basics.lambert")).status
+    'passed'
+    """
+    function = _functions(exercise_id)[0]
+    copy = types.FunctionType(function.__code__, function.__globals__, function.__name__,
+                              function.__defaults__, function.__closure__)
+    copy.__kwdefaults__ = function.__kwdefaults__
+    copy.__doc__ = function.__doc__
+    return copy
 
 
 def trap_reference(exercise_id: str, hook: Callable[[str, tuple, dict], Any]) -> int:
