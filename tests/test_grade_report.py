@@ -143,6 +143,25 @@ def test_a_hidden_exception_type_never_reaches_the_report(tmp_path: Path) -> Non
         assert "INPUT_" not in (results / name).read_text(encoding="utf-8")
 
 
+def test_student_text_is_escaped(tmp_path: Path) -> None:
+    """A file name or a public case's message written as markup stays text."""
+    results = synthetic_results(tmp_path / "r", 5, seed=1)
+    record_path = sorted(results.glob("*/grade.json"))[1]
+    record = json.loads(record_path.read_text())
+    record["submission"] = "<script>alert('name')</script>.ipynb"
+    record["invalid"] = None
+    record["exercises"] = [{"exercise": "lecture0.exercise0", "status": "error", "points": 0,
+                            "max_points": 2, "seconds": 0.1, "message": "", "cases": [
+                                {"name": "case 1", "hidden": False, "status": "error",
+                                 "message": "raised ValueError: <img src=x onerror=alert(1)>"}]}]
+    record_path.write_text(json.dumps(record))
+    write_report(results)
+    page = (results / "report.html").read_text(encoding="utf-8")
+    assert "<script>alert" not in page and "<img src=x" not in page
+    assert "&lt;script&gt;alert(&#x27;name&#x27;)" in page and "&lt;img src=x" in page
+    assert page.count("<script>") == 1  # the page's own, allowed by its hash
+
+
 def test_a_hidden_case_nearly_everybody_fails_stands_out(tmp_path: Path) -> None:
     summary = write_report(synthetic_results(tmp_path / "r", 120, seed=3))
     for exercise in summary["exercises"]:
