@@ -45,7 +45,7 @@ def run(root: str | Path, *, timeout: float = 10.0, memory_mb: float = 512.0
     try:
         argv = [str(root / "source" / "autograder"), *map(str, notebooks), "--out",
                 str(scratch), "--jobs", "1", "--timeout", f"{timeout:g}", "--memory",
-                f"{memory_mb:g}", "--quiet"]
+                f"{memory_mb:g}", "--quiet", "--no-report"]  # one student: no class report
         status = cli.main(argv)  # labkit grade
         parts = [json.loads(p.read_text("utf-8")) for p in sorted(scratch.glob("*/results.json"))]
         output = "" if status == 0 and parts else (
