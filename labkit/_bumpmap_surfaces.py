@@ -11,8 +11,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from labkit._validation import as_finite_array, as_vectors, check_int, check_positive
 
-__all__ = ["orange_heights", "perturb_normal", "sphere_normal_map", "sphere_patch",
-           "tangent_frame"]
+__all__ = ["light_to_tangent_space", "orange_heights", "perturb_normal", "sphere_normal_map",
+           "sphere_patch", "tangent_frame"]
 
 
 def _heights(d: ArrayLike) -> NDArray[np.float64]:
@@ -92,6 +92,42 @@ def tangent_frame(p_u: ArrayLike, p_v: ArrayLike) -> NDArray[np.float64]:
     T = _unit(p_u)
     N = _unit(np.cross(p_u, p_v))
     return np.stack([T, np.cross(N, T), N], axis=-2)
+
+
+def light_to_tangent_space(p_u: ArrayLike, p_v: ArrayLike, L: ArrayLike
+                           ) -> NDArray[np.float64]:
+    """Express world vectors `L` in the tangent frame of a surface: ``(T·L, B·L, N·L)``.
+
+    The frame is :func:`tangent_frame`'s: T = unit(p_u), N = unit(p_u × p_v),
+    B = N × T. This is what ``bumpMap.js`` does to the light (and the eye) so the normal
+    map's values can be used as they are.
+
+    Parameters
+    ----------
+    p_u, p_v : (..., 3) array_like
+        The surface's tangents ∂p/∂u and ∂p/∂v (not parallel, any length).
+    L : (..., 3) array_like
+        World vectors, e.g. from the surface point to the light.
+
+    Returns
+    -------
+    (..., 3) ndarray
+
+    Examples
+    --------
+    The lecture's square (T = +x, B = −z, N = +y), light straight above:
+
+    >>> light_to_tangent_space([1, 0, 0], [0, 0, -1], [0, 2, 0]).tolist()
+    [0.0, 0.0, 2.0]
+    """
+    u, v = as_vectors("p_u", p_u, nonzero=True), as_vectors("p_v", p_v, nonzero=True)
+    if np.any(np.linalg.norm(np.cross(u, v), axis=-1) < 1e-12):
+        raise ValueError("p_u and p_v must not be parallel: p_u × p_v = 0 has no normal")
+    frame = tangent_frame(u, v)
+    vectors = as_finite_array("L", L)
+    if vectors.ndim == 0 or vectors.shape[-1] != 3:
+        raise ValueError(f"L must have shape (..., 3); got {vectors.shape}")
+    return np.einsum("...ij,...j->...i", frame, vectors)
 
 
 def sphere_patch(u: ArrayLike, v: ArrayLike, radius: float = 1.0

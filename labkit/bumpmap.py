@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from labkit._bumpmap_surfaces import (
     _heights,
     _unit,
+    light_to_tangent_space,
     orange_heights,
     perturb_normal,
     sphere_normal_map,
@@ -51,6 +52,7 @@ __all__ = [
     "height_gradient",
     "height_to_normals",
     "image_heights",
+    "light_to_tangent_space",
     "orange_heights",
     "perturb_normal",
     "sphere_normal_map",

@@ -31,6 +31,7 @@ __all__ = [
     "cube_face_uv",
     "cube_faces",
     "fresnel_schlick",
+    "normal_matrix",
     "reflect",
     "reflect_toward_viewer",
     "refract",
@@ -160,6 +161,43 @@ def refract(I: ArrayLike, N: ArrayLike, eta: ArrayLike) -> NDArray[np.float64]:
     k = 1.0 - eta * eta * (1.0 - cos_i * cos_i)
     out = eta * I - (eta * cos_i + np.sqrt(np.maximum(k, 0.0))) * N
     return np.where(k < 0.0, 0.0, out)
+
+
+def normal_matrix(M: ArrayLike) -> NDArray[np.float64]:
+    """The matrix that carries normals where `M` carries positions: ``(M₃ₓ₃⁻¹)ᵀ``.
+
+    A normal is not a position: it must stay perpendicular to the surface's tangents.
+    Tangents turn with the upper-left 3×3 of `M` (translations move points, not
+    directions); a normal n stays perpendicular to them exactly when it goes through
+    the inverse transpose. For a rotation that is the rotation itself; under a
+    non-uniform scale it is not, and the model matrix would tilt normals wrongly.
+    Angel's ``reflectionMap.js`` passes the inverse *untransposed*: for its rotations,
+    the inverse rotation.
+
+    Parameters
+    ----------
+    M : (3, 3) or (4, 4) array_like
+        A model or model-view matrix; only its upper-left 3×3 matters.
+
+    Returns
+    -------
+    (3, 3) ndarray
+
+    Examples
+    --------
+    >>> normal_matrix(np.diag([2.0, 1.0, 0.5, 1.0]))
+    array([[0.5, 0. , 0. ],
+           [0. , 1. , 0. ],
+           [0. , 0. , 2. ]])
+    """
+    matrix = as_finite_array("M", M, ndim=2)
+    if matrix.shape not in ((3, 3), (4, 4)):
+        raise ValueError(f"M must be a 3×3 or 4×4 matrix; got shape {matrix.shape}")
+    linear = matrix[:3, :3]
+    if abs(np.linalg.det(linear)) < 1e-12:
+        raise ValueError("M must be invertible: its upper-left 3×3 has determinant 0, so "
+                         "it flattens space and normals have no image")
+    return np.linalg.inv(linear).T
 
 
 def fresnel_schlick(I: ArrayLike, N: ArrayLike, eta: ArrayLike) -> NDArray[np.float64]:

@@ -10,10 +10,11 @@ from labkit import envmap
 from labkit.grading._guard import reference_copy
 from labkit.grading.exercises.envmap import EXERCISES
 
-IDS = ["envmap.reflect", "envmap.cube_face_uv", "envmap.sample_cube", "envmap.refract"]
+IDS = ["envmap.reflect", "envmap.cube_face_uv", "envmap.sample_cube", "envmap.normal_matrix",
+       "envmap.refract", "envmap.sphere_map_uv"]
 
 
-def test_the_four_exercises_exist():
+def test_the_six_exercises_exist():
     assert [ex.id for ex in EXERCISES] == IDS
 
 
@@ -57,7 +58,71 @@ def _no_tir(I, N, eta):
     return eta * I - (eta * c + np.sqrt(np.abs(k))) * N
 
 
+def _normal_matrix(M):             # a student's correct answer, written independently
+    M = np.asarray(M, float)[:3, :3]
+    if abs(np.linalg.det(M)) < 1e-12:
+        raise ValueError("M is singular")
+    return np.linalg.inv(M).T
+
+
+def _sphere_map_uv(R):
+    R = np.asarray(R, float)
+    if np.any(np.all(R == 0, axis=-1)):
+        raise ValueError("R must not be zero")
+    R = R / np.linalg.norm(R, axis=-1, keepdims=True)
+    m = 2 * np.sqrt(R[..., 0] ** 2 + R[..., 1] ** 2 + (R[..., 2] + 1) ** 2)
+    return R[..., 0] / m + 0.5, R[..., 1] / m + 0.5
+
+
+@pytest.mark.parametrize(("exercise_id", "right"), [
+    ("envmap.normal_matrix", _normal_matrix),
+    ("envmap.sphere_map_uv", _sphere_map_uv),
+])
+def test_an_independent_solution_passes(exercise_id, right):
+    report = labkit.check(exercise_id, right)
+    assert report.status == "passed"
+    assert report.points == labkit.grading.get_exercise(exercise_id).points
+
+
+def _inverse_only(M):              # reflectionMap.js: the inverse, untransposed
+    return np.linalg.inv(np.asarray(M, float)[:3, :3])
+
+
+def _model_matrix(M):              # normals through M like positions
+    return np.asarray(M, float)[:3, :3]
+
+
+def _transpose_only(M):
+    return np.asarray(M, float)[:3, :3].T
+
+
+def _sphere_no_factor_two(R):
+    R = np.asarray(R, float)
+    R = R / np.linalg.norm(R, axis=-1, keepdims=True)
+    m = np.sqrt(R[..., 0] ** 2 + R[..., 1] ** 2 + (R[..., 2] + 1) ** 2)
+    return R[..., 0] / m + 0.5, R[..., 1] / m + 0.5
+
+
+def _sphere_unnormalised(R):
+    R = np.asarray(R, float)
+    m = 2 * np.sqrt(R[..., 0] ** 2 + R[..., 1] ** 2 + (R[..., 2] + 1) ** 2)
+    return R[..., 0] / m + 0.5, R[..., 1] / m + 0.5
+
+
+def _sphere_no_half(R):
+    R = np.asarray(R, float)
+    R = R / np.linalg.norm(R, axis=-1, keepdims=True)
+    m = 2 * np.sqrt(R[..., 0] ** 2 + R[..., 1] ** 2 + (R[..., 2] + 1) ** 2)
+    return R[..., 0] / m, R[..., 1] / m
+
+
 @pytest.mark.parametrize(("exercise_id", "wrong"), [
+    ("envmap.normal_matrix", _inverse_only),
+    ("envmap.normal_matrix", _model_matrix),
+    ("envmap.normal_matrix", _transpose_only),
+    ("envmap.sphere_map_uv", _sphere_no_factor_two),
+    ("envmap.sphere_map_uv", _sphere_unnormalised),
+    ("envmap.sphere_map_uv", _sphere_no_half),
     ("envmap.reflect", _slide_reflect),
     ("envmap.cube_face_uv", _swapped_uv),
     ("envmap.sample_cube", _unclamped),

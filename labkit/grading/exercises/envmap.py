@@ -1,5 +1,5 @@
 """The exercises of ``01_environment_maps``: reflect, cube-map face selection and
-look-up, refract."""
+look-up, the normal matrix, refract, sphere-map coordinates."""
 
 from __future__ import annotations
 
@@ -9,6 +9,11 @@ from labkit import envmap
 from labkit.grading.exercise import Case, Exercise
 
 _s = float(np.sqrt(0.5))
+_ROT_X30 = envmap.rotation_xyz([30.0, 0.0, 0.0])
+_ROT_SCALE = envmap.rotation_xyz([0.0, 40.0, 20.0]) @ np.diag([1.0, 3.0, 0.5])
+_MODEL_VIEW = np.eye(4)
+_MODEL_VIEW[:3, :3] = envmap.rotation_xyz([10.0, 20.0, 30.0]) @ np.diag([2.0, 2.0, 1.0])
+_MODEL_VIEW[:3, 3] = (0.0, 0.0, -3.0)
 
 # The lecture's room: six one-texel faces, +x red ... -z magenta.
 _SIX = [[[[255, 0, 0]]], [[[0, 255, 0]]], [[[0, 0, 255]]], [[[0, 255, 255]]],
@@ -20,7 +25,7 @@ EXERCISES = [
     Exercise(
         "envmap.reflect",
         reference=envmap.reflect,
-        points=2.0,
+        points=1.0,
         hint="GLSL's reflect(I, N) is I - 2 (N·I) N, with I pointing from the eye to the "
              "surface. Sum N*I over the last axis only and keep that axis for broadcasting.",
         cases=(
@@ -56,7 +61,7 @@ EXERCISES = [
     Exercise(
         "envmap.sample_cube",
         reference=envmap.sample_cube,
-        points=3.0,
+        points=2.0,
         hint="Find (face, s, t), then take texel faces[face][j][i] with i = floor(s·n) and "
              "j = floor(t·n), clamped to 0..n-1 (nearest filtering).",
         cases=(
@@ -71,9 +76,30 @@ EXERCISES = [
         ),
     ),
     Exercise(
+        "envmap.normal_matrix",
+        reference=envmap.normal_matrix,
+        points=2.0,
+        hint="Take the upper-left 3×3 of M (translations do not move directions), invert "
+             "it and transpose: (M⁻¹)ᵀ. Raise ValueError when it cannot be inverted.",
+        cases=(
+            Case((_ROT_X30,), name="a rotation",
+                 hint="For a rotation the normal matrix is the rotation itself; the inverse "
+                      "alone (reflectionMap.js's slip) turns normals the other way."),
+            Case((np.diag([2.0, 1.0, 0.5]),), name="a non-uniform scale",
+                 hint="Squash z by ½ and a slanted normal must tilt *toward* z: "
+                      "scale normals by 2 there, not by ½."),
+            Case((_ROT_SCALE,), name="rotation times scale",
+                 hint="Here neither M, nor M⁻¹, nor Mᵀ is right: only (M⁻¹)ᵀ."),
+            Case((_MODEL_VIEW,), name="a 4×4 model-view with a translation",
+                 hint="Use M[:3, :3]: the translation column does not act on normals."),
+            Case((np.diag([1.0, 0.0, 1.0]),), name="a flattening matrix",
+                 raises="ValueError"),
+        ),
+    ),
+    Exercise(
         "envmap.refract",
         reference=envmap.refract,
-        points=2.0,
+        points=1.0,
         hint="GLSL: k = 1 - η²(1 - (N·I)²); if k < 0 return the zero vector, else "
              "η I - (η (N·I) + √k) N.",
         cases=(
@@ -86,6 +112,24 @@ EXERCISES = [
             Case((np.array([[0.0, 0.6, -0.8], [0.8, 0.0, -0.6]]), [0.0, 0.0, 1.0], 1.5),
                  name="two at once, one reflected totally",
                  hint="Use np.where(k < 0, 0, ...) so each vector gets its own answer."),
+        ),
+    ),
+    Exercise(
+        "envmap.sphere_map_uv",
+        reference=envmap.sphere_map_uv,
+        points=2.0,
+        hint="Normalise R, then m = 2·sqrt(Rx² + Ry² + (Rz + 1)²), s = Rx/m + ½, "
+             "t = Ry/m + ½ (GL_SPHERE_MAP). Return the pair (s, t).",
+        cases=(
+            Case(([0.0, 0.0, 1.0],), name="straight back to the eye",
+                 hint="R = (0, 0, 1) is the centre of the map: (½, ½)."),
+            Case(([1.0, 0.0, 0.0],), name="to the right",
+                 hint="m = 2√2 here, so s = 1/(2√2) + ½ ≈ 0.854."),
+            Case(([0.0, -0.6, 0.8],), name="down and back"),
+            Case(([0.0, 3.0, 4.0],), name="not a unit vector",
+                 hint="Normalise R first: (0, 3, 4) is the direction (0, 0.6, 0.8)."),
+            Case((np.array([[0.6, 0.0, -0.8], [0.0, 0.0, 1.0]]),), name="two at once"),
+            Case(([0.0, 0.0, 0.0],), name="zero vector", raises="ValueError"),
         ),
     ),
 ]
