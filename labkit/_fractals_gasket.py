@@ -16,6 +16,7 @@ __all__ = [
     "box_counting_dimension",
     "box_counts",
     "chaos_game",
+    "chaos_game_path",
     "chaos_game_step",
     "gasket_triangles",
 ]
@@ -100,11 +101,43 @@ def chaos_game(n: int = 5000, *, vertices: ArrayLike = GASKET_TRIANGLE,
     if p.shape != (2,):
         raise ValueError(f"start must be a point (x, y); got shape {p.shape}")
     choices = np.random.default_rng(seed).integers(0, 3, size=n)
+    return chaos_game_path(p, v, choices)
+
+
+def chaos_game_path(start: ArrayLike, vertices: ArrayLike, choices: ArrayLike
+                    ) -> NDArray[np.float64]:
+    """The chaos game for given corners: point k is halfway from point k − 1 (the first
+    from `start`) to corner ``choices[k]``.
+
+    Parameters
+    ----------
+    start : (2,) array_like
+    vertices : (3, 2) array_like
+    choices : (n,) array_like of int in {0, 1, 2}
+
+    Returns
+    -------
+    (n, 2) ndarray
+
+    Examples
+    --------
+    >>> chaos_game_path([0.0, 0.0], GASKET_TRIANGLE, [1, 1, 0]).tolist()
+    [[0.0, 0.5], [0.0, 0.75], [-0.5, -0.125]]
+    """
+    v = _triangle(vertices)
+    p = as_finite_array("start", start)
+    if p.shape != (2,):
+        raise ValueError(f"start must be a point (x, y); got shape {p.shape}")
+    picks = np.asarray(choices)
+    if picks.ndim != 1 or picks.dtype.kind not in "iu" or np.any((picks < 0) | (picks > 2)):
+        raise ValueError(f"choices must be a 1-D array of corner indices 0, 1, 2; got "
+                         f"{picks.dtype} of shape {picks.shape}")
+    n = len(picks)
     # Move k is the affine map p -> a p + b with a = 1/2, b = v/2. The points are the
     # running compositions of these maps, computed for all k at once by doubling:
     # after the step with shift s, (a_k, b_k) composes the moves k-2s+1 .. k.
     a = np.full(n, 0.5)
-    b = 0.5 * v[choices]
+    b = 0.5 * v[picks]
     shift = 1
     while shift < n:
         a_prev, b_prev = a[:-shift].copy(), b[:-shift].copy()

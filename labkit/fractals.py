@@ -31,6 +31,7 @@ from labkit._fractals_gasket import (
     box_counting_dimension,
     box_counts,
     chaos_game,
+    chaos_game_path,
     chaos_game_step,
     gasket_triangles,
 )
@@ -45,6 +46,7 @@ __all__ = [
     "box_counting_dimension",
     "box_counts",
     "chaos_game",
+    "chaos_game_path",
     "chaos_game_step",
     "colorize",
     "complex_square",

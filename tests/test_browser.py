@@ -158,12 +158,13 @@ def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
 
 @_lecture("05_fractals.ipynb")
 def test_fractals_in_jupyterlab(lab, browser, student, record_property):
-    """05: the first Mandelbrot view's Size slider re-renders; j² taken as +1 fails."""
+    """05: the first Mandelbrot view's Size slider re-renders; an escape loop that never
+    iterates fails."""
     name = "05_fractals.ipynb"
     _need(name, student)
     timings = drive_notebook(
-        lab, browser, name, slider="Size", to=0.8, exercise="fractals.complex_square",
-        wrong_body="return x * x + y * y, 2.0 * x * y",
+        lab, browser, name, slider="Size", to=0.8, exercise="fractals.escape_count",
+        wrong_body="return 0",
         artifacts=_artifacts("05_lab"))
     timings["student_copies"] = student[1]
     record_property("timings", timings)

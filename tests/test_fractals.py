@@ -282,8 +282,8 @@ def test_gasket_bad_input(call, message):
 
 # -- exercises --------------------------------------------------------------------------
 
-EXERCISE_IDS = ["fractals.complex_square", "fractals.escape_count",
-                "fractals.mandelbrot_numpy", "fractals.chaos_game_step"]
+EXERCISE_IDS = ["fractals.escape_count", "fractals.mandelbrot_numpy",
+                "fractals.chaos_game_path"]
 
 
 @pytest.mark.parametrize("exercise_id", EXERCISE_IDS)
@@ -315,11 +315,44 @@ def _wrong_mandelbrot(width, height, center=(-0.5, 0.0), size=3.0, max_iter=100)
     return fractals.mandelbrot(width, height, center=center, size=size, max_iter=max_iter)[::-1]
 
 
+def _escape_j_squared_plus_one(cx, cy, max_iter=100):   # (x + jy)² taken as x² + y² + j2xy
+    zx = zy = 0.0
+    for k in range(max_iter):
+        zx, zy = zx * zx + zy * zy + cx, 2 * zx * zy + cy
+        if zx * zx + zy * zy > 4:
+            return k
+    return max_iter
+
+
+def _escape_updated_in_place(cx, cy, max_iter=100):      # y computed from the new x
+    zx = zy = 0.0
+    for k in range(max_iter):
+        zx = zx * zx - zy * zy + cx
+        zy = 2 * zx * zy + cy
+        if zx * zx + zy * zy > 4:
+            return k
+    return max_iter
+
+
+def _path_every_move_from_start(start, vertices, choices):
+    return 0.5 * (np.asarray(start, float) + np.asarray(vertices, float)[np.asarray(choices)])
+
+
+def _path_with_start_first(start, vertices, choices):
+    p, rows = np.asarray(start, float), []
+    for corner in np.asarray(choices):
+        rows.append(p)
+        p = 0.5 * (p + np.asarray(vertices, float)[corner])
+    return np.array(rows)
+
+
 @pytest.mark.parametrize(("exercise_id", "wrong"), [
-    ("fractals.complex_square", lambda x, y: (x * x + y * y, 2 * x * y)),
     ("fractals.escape_count", _wrong_escape_count),
+    ("fractals.escape_count", _escape_j_squared_plus_one),
+    ("fractals.escape_count", _escape_updated_in_place),
     ("fractals.mandelbrot_numpy", _wrong_mandelbrot),
-    ("fractals.chaos_game_step", lambda p, v, c: np.asarray(v)[c] - np.asarray(p)),
+    ("fractals.chaos_game_path", _path_every_move_from_start),
+    ("fractals.chaos_game_path", _path_with_start_first),
 ])
 def test_wrong_answers_fail(exercise_id, wrong):
     report = labkit.check(exercise_id, wrong)

@@ -1,4 +1,4 @@
-"""The exercises of ``05_fractals``: complex arithmetic, the escape loop, numpy, the gasket."""
+"""The exercises of ``05_fractals``: the escape loop in real arithmetic, numpy, the gasket."""
 
 from __future__ import annotations
 
@@ -9,26 +9,20 @@ from labkit.grading.exercise import Case, Exercise
 
 EXERCISES = [
     Exercise(
-        "fractals.complex_square",
-        reference=fractals.complex_square,
-        points=1.0,
-        hint="(x + jy)² = x² − y² + j·2xy: return the pair (real, imag).",
-        cases=(
-            Case((0.0, 1.0), name="j squared", hint="j² = −1: the real part is −1."),
-            Case((3.0, 4.0), name="3 + 4j"),
-            Case((-1.5, 0.5), name="a negative real part"),
-            Case((np.array([1.0, 0.0, -2.0]), np.array([1.0, -3.0, 0.5])),
-                 name="three numbers at once", hint="Use array arithmetic, no loop needed."),
-        ),
-    ),
-    Exercise(
         "fractals.escape_count",
         reference=fractals.escape_count,
-        points=2.0,
+        points=3.0,
         compare="exact",
-        hint="Start at z = 0; on iteration k compute z = z² + c, and return k as soon as "
-             "|z|² > 4; return max_iter if that never happens.",
+        hint="Keep z as two reals x, y starting at 0. On iteration k set (x, y) to "
+             "(x² − y² + cx, 2xy + cy), both from the old x and y, and return k as soon "
+             "as x² + y² > 4; return max_iter if that never happens.",
         cases=(
+            Case((0.0, 1.0, 50), name="c = j stays bounded: 0, j, −1 + j, −j, −1 + j, …",
+                 hint="(x + jy)² = x² − y² + j·2xy: with a wrong sign in the real part c = j "
+                      "escapes."),
+            Case((-1.5, 0.2, 50), name="c = −1.5 + 0.2j escapes on iteration 4",
+                 hint="Compute the new x and the new y both from the old pair: updating x "
+                      "first and then y from the new x gives 3 here."),
             Case((0.0, 0.0), name="the origin is in the set"),
             Case((1.0, 0.0), name="c = 1: 1, 2, 5 escapes on iteration 2"),
             Case((3.0, 0.0, 10), name="escapes at once", hint="The very first z is 3: k = 0."),
@@ -57,17 +51,22 @@ EXERCISES = [
         ),
     ),
     Exercise(
-        "fractals.chaos_game_step",
-        reference=fractals.chaos_game_step,
+        "fractals.chaos_game_path",
+        reference=fractals.chaos_game_path,
         points=1.0,
-        hint="Each point moves halfway toward its chosen corner: (p + vertices[choice]) / 2.",
+        hint="Loop over the choices: p = (p + vertices[choices[k]]) / 2, and store each new "
+             "p as row k. The first point is already one move away from start.",
         cases=(
-            Case(([-0.25, -0.5], fractals.GASKET_TRIANGLE.tolist(), 1),
-                 name="the lecture's start point toward the top corner"),
-            Case(([[0.0, 0.0], [0.5, -0.5], [-1.0, -1.0]], fractals.GASKET_TRIANGLE.tolist(),
-                  [0, 2, 0]), name="three points at once",
-                 hint="Index the corners with the whole array of choices."),
-            Case(([0.2, 0.2], [[0, 0], [1, 0], [0, 1]], 2), name="another triangle"),
+            Case(([-0.25, -0.5], fractals.GASKET_TRIANGLE.tolist(), np.array([1])),
+                 name="one move from the lecture's start toward the top corner"),
+            Case(([-0.25, -0.5], fractals.GASKET_TRIANGLE.tolist(), np.array([0, 2, 1, 1, 0])),
+                 name="five moves", hint="Each move starts from the point the last one "
+                                         "reached, not from start."),
+            Case(([0.2, 0.2], [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], np.array([2, 2, 2, 2])),
+                 name="always the same corner: halfway, then halfway again",
+                 hint="Toward one corner the distance halves each move: 0.8, 0.4, 0.2, 0.1."),
+            Case(([0.0, 0.0], fractals.GASKET_TRIANGLE.tolist(), np.array([0, 3])),
+                 name="a corner that does not exist", raises="ValueError"),
         ),
     ),
 ]
