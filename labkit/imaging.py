@@ -33,11 +33,13 @@ __all__ = [
     "convolve",
     "convolve_by_shifts",
     "enhance",
+    "float_to_rgba8",
     "from_unorm8",
     "jitter_offsets",
     "neighbour_average",
     "pack_rgba",
     "pseudo_color",
+    "rgba8_to_float",
     "shift",
     "sinc_hat",
     "sobel",
@@ -492,6 +494,57 @@ def unpack_rgba(packed: ArrayLike) -> NDArray[np.float64]:
         raise ValueError(f"packed must have shape (H, K, 4), four scalars a texel; got "
                          f"{array.shape}")
     return array.reshape(array.shape[0], 4 * array.shape[1])
+
+
+def float_to_rgba8(x: ArrayLike) -> NDArray[np.uint8]:
+    """Store floats in [0, 1) in the four 8-bit channels of an RGBA8 texel, losslessly.
+
+    The four bytes are the first four base-256 digits of x: ``r = ⌊256x⌋ mod 256``,
+    ``g = ⌊256²x⌋ mod 256``, ``b = ⌊256³x⌋ mod 256``, ``a = ⌊256⁴x⌋ mod 256``, the most
+    significant first. That is 32 bits of fixed point: every x that is a multiple of
+    2⁻³² (float32 values of [2⁻⁸, 1) all are) comes back exactly from
+    :func:`rgba8_to_float`; others lose what lies beyond the 32nd bit. An 8-bit frame
+    buffer can then carry a GPGPU result to the CPU without the 1/510 rounding.
+
+    Parameters
+    ----------
+    x : (...) array_like of floats in [0, 1)
+
+    Returns
+    -------
+    (..., 4) ndarray of uint8
+
+    Examples
+    --------
+    >>> float_to_rgba8([0.5, 1 / 3]).tolist()
+    [[128, 0, 0, 0], [85, 85, 85, 85]]
+    """
+    values = as_finite_array("x", x)
+    if values.size and (values.min() < 0.0 or values.max() >= 1.0):
+        raise ValueError(f"x must lie in [0, 1), the range four base-256 digits hold; got "
+                         f"values from {values.min()} to {values.max()}")
+    # exact in float64: x·2³² < 2³², an integer part the mantissa holds
+    fixed = np.floor(np.ldexp(values, 32)).astype(np.uint64)
+    shifts = np.array([24, 16, 8, 0], dtype=np.uint64)
+    return ((fixed[..., None] >> shifts) & np.uint64(255)).astype(np.uint8)
+
+
+def rgba8_to_float(rgba: ArrayLike) -> NDArray[np.float64]:
+    """Undo :func:`float_to_rgba8`: ``r/256 + g/256² + b/256³ + a/256⁴``.
+
+    Examples
+    --------
+    >>> rgba8_to_float([[128, 0, 0, 0], [255, 255, 255, 255]]) == [0.5, 1 - 2.0 ** -32]
+    array([ True,  True])
+    """
+    texels = np.asarray(rgba)
+    if texels.ndim == 0 or texels.shape[-1] != 4:
+        raise ValueError(f"rgba must have shape (..., 4); got {texels.shape}")
+    if texels.dtype.kind not in "iu" or (texels.size and (texels.min() < 0
+                                                          or texels.max() > 255)):
+        raise ValueError(f"rgba must hold bytes, integers 0…255; got {texels.dtype} values")
+    weights = 256.0 ** -np.arange(1, 5)
+    return texels.astype(np.float64) @ weights
 
 
 def to_unorm8(values: ArrayLike, low: float, high: float) -> NDArray[np.uint8]:

@@ -65,30 +65,24 @@ EXERCISES = [
         ),
     ),
     Exercise(
-        "imaging.pack_rgba",
-        reference=imaging.pack_rgba,
-        points=1.0,
+        "imaging.float_to_rgba8",
+        reference=imaging.float_to_rgba8,
+        points=2.0,
         compare="exact",
-        hint="Columns 4k, 4k+1, 4k+2, 4k+3 of each row become the r, g, b, a of texel k: "
-             "a reshape to (H, W // 4, 4).",
+        hint="Take the base-256 digits of x: r = floor(256 x) mod 256, g = floor(256² x) mod "
+             "256, b = floor(256³ x) mod 256, a = floor(256⁴ x) mod 256, as uint8 along a "
+             "new last axis. Floor, never round; raise ValueError outside [0, 1).",
         cases=(
-            Case((np.arange(8.0).reshape(1, 8),), name="one row of eight"),
-            Case((np.arange(24.0).reshape(3, 8),), name="three rows"),
-            Case((np.zeros((2, 6)),), name="width 6 does not fill whole texels",
-                 raises="ValueError"),
-        ),
-    ),
-    Exercise(
-        "imaging.unpack_rgba",
-        reference=imaging.unpack_rgba,
-        points=1.0,
-        compare="exact",
-        hint="The inverse of pack_rgba: (H, K, 4) back to (H, 4K).",
-        cases=(
-            Case((np.arange(8.0).reshape(1, 2, 4),), name="two texels"),
-            Case((np.arange(24.0).reshape(2, 3, 4),), name="two rows of three texels"),
-            Case((np.zeros((2, 3, 3)),), name="three channels are not RGBA",
-                 raises="ValueError"),
+            Case((0.5,), name="one half", hint="½ is 128/256: (128, 0, 0, 0)."),
+            Case((1 / 3,), name="one third",
+                 hint="1/3 = 0.5555…₂₅₆ in base 256, 85/256 + 85/256² + …: (85, 85, 85, 85)."),
+            Case((1 - 2.0 ** -32,), name="the largest value four bytes hold",
+                 hint="Every digit is 255. Rounding instead of flooring would carry past 255."),
+            Case((np.array([[0.0, 0.25], [0.999, 2.0 ** -20]]),), name="an array of values",
+                 hint="The result has shape (..., 4): stack the four digits on a new axis."),
+            Case((1.0,), name="1 does not fit", raises="ValueError",
+                 hint="Four base-256 digits hold [0, 1): 1.0 would need a fifth."),
+            Case((-0.1,), name="negative", raises="ValueError"),
         ),
     ),
     Exercise(
