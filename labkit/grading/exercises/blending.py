@@ -50,15 +50,23 @@ EXERCISES = [
         ),
     ),
     Exercise(
-        "blending.over_premultiplied",
-        reference=blending.over_premultiplied,
-        points=1.0,
-        hint="Premultiplied over is src + (1 − α_src)·dst for all four components.",
+        "blending.over",
+        reference=blending.over,
+        points=2.0,
+        hint="Premultiply both (rgb·α, α), apply src + (1 − α_src)·dst to all four, then "
+             "divide the rgb by the new α (leave a fully transparent result as 0).",
         cases=(
-            Case(([0.5, 0.0, 0.0, 0.5], [0.0, 0.0, 1.0, 1.0]), name="half red over blue"),
-            Case(([0.0, 0.0, 0.0, 0.0], [0.2, 0.4, 0.6, 0.8]), name="nothing over something"),
-            Case(([0.1, 0.2, 0.3, 1.0], [0.9, 0.9, 0.9, 1.0]), name="opaque source"),
-            Case((np.array([[0.25, 0.25, 0.0, 0.5], [0.0, 0.1, 0.0, 0.1]]),
+            Case(([1.0, 0.0, 0.0, 0.5], [0.0, 0.0, 1.0, 1.0]), name="half red over opaque blue",
+                 hint="Over an opaque dst this is the slide's α₁R₁ + (1 − α₁)R₀."),
+            Case(([0.0, 0.0, 1.0, 0.5], [1.0, 0.0, 0.0, 0.5]),
+                 name="half blue over half red",
+                 hint="α = 0.5 + 0.5·0.5 = 0.75, and the colour is (0.25 red + 0.5 blue) / "
+                      "0.75: without dividing by α it comes out too dark."),
+            Case(([0.2, 0.4, 0.6, 0.0], [0.9, 0.9, 0.1, 0.4]), name="a transparent source",
+                 hint="α_src = 0 leaves dst as it was, colour included."),
+            Case(([0.3, 0.3, 0.3, 0.0], [0.6, 0.1, 0.1, 0.0]), name="nothing over nothing",
+                 hint="The result has α = 0: return (0, 0, 0, 0), do not divide by 0."),
+            Case((np.array([[1.0, 1.0, 0.0, 0.25], [0.0, 1.0, 0.0, 1.0]]),
                   np.array([0.5, 0.5, 0.5, 0.5])), name="arrays broadcast"),
             Case(([0.5, 0.0, 0.0, 1.5], [0.0, 0.0, 0.0, 1.0]), name="alpha above 1",
                  raises="ValueError"),
@@ -81,20 +89,6 @@ EXERCISES = [
             Case((1.0, "fog"), name="unknown mode", raises="ValueError"),
             Case((1.0, "linear"), {"start": 2.0, "end": 2.0}, name="start equals end",
                  raises="ValueError", hint="Linear fog needs end != start."),
-        ),
-    ),
-    Exercise(
-        "blending.coverage_union",
-        reference=blending.coverage_union,
-        points=1.0,
-        hint="Two fragments covering α₁ and α₂ of a pixel, placed independently, cover "
-             "α₁ + α₂ − α₁α₂ together.",
-        cases=(
-            Case((0.5, 0.5), name="two halves"),
-            Case((0.0, 0.3), name="nothing and something"),
-            Case((1.0, 0.4), name="full coverage"),
-            Case((np.array([0.1, 0.2, 0.9]), np.array([0.3, 0.2, 0.5])), name="arrays"),
-            Case((1.5, 0.2), name="coverage above 1", raises="ValueError"),
         ),
     ),
     Exercise(
