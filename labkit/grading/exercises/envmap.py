@@ -25,7 +25,7 @@ EXERCISES = [
     Exercise(
         "envmap.reflect",
         reference=envmap.reflect,
-        points=1.0,
+        points=2.0,
         hint="GLSL's reflect(I, N) is I - 2 (N·I) N, with I pointing from the eye to the "
              "surface. Sum N*I over the last axis only and keep that axis for broadcasting.",
         cases=(
@@ -117,7 +117,7 @@ EXERCISES = [
     Exercise(
         "envmap.sphere_map_uv",
         reference=envmap.sphere_map_uv,
-        points=2.0,
+        points=1.0,
         hint="Normalise R, then m = 2·sqrt(Rx² + Ry² + (Rz + 1)²), s = Rx/m + ½, "
              "t = Ry/m + ½ (GL_SPHERE_MAP). Return the pair (s, t).",
         cases=(
