@@ -14,7 +14,7 @@ import numpy as np
 from labkit import fractals
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.fractals_gpu import EscapeQuad
-from labkit.render.gallery import figure
+from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
@@ -235,7 +235,10 @@ def _zoom_figure() -> np.ndarray:
         description="size 3e-6: float32 shader (left) turns to blocks, float64 numpy (right)")
 def _precision_figure() -> np.ndarray:
     with PrecisionScene() as scene:
-        return scene.render()
+        frame = scene.render()
+    panel = PrecisionScene.panel
+    return side_by_side([frame[:, :panel], frame[:, -panel:]],
+                        ["float32 shader", "float64 numpy"])
 
 
 @figure("fractal_gasket.png", lecture="05",

@@ -11,7 +11,7 @@ import numpy as np
 from labkit import bumpmap
 from labkit.render.controls import Control, Slider
 from labkit.render.effects import read_shader
-from labkit.render.gallery import figure
+from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.scenes.bumpmap._common import _TurningLight
 
@@ -130,4 +130,6 @@ def _bump_orange() -> np.ndarray:
                     "(right), light moved to 90°")
 def _bump_baked_vs_bump() -> np.ndarray:
     with OrangeScene() as scene:
-        return scene.render(theta=90.0, baked_at=0.0)
+        frame = scene.render(theta=90.0, baked_at=0.0)
+    return side_by_side(np.hsplit(frame, 2), ["bump map, light at 90°",
+                                              "photo taken at θ = 0, lit sphere"])

@@ -10,7 +10,7 @@ import numpy as np
 from labkit import bumpmap
 from labkit._bumpmap_reference import FOCAL_POINT, KD, SQUARE_FRAME, light_position, shade_square
 from labkit.render.controls import Control, Dropdown, Toggle
-from labkit.render.gallery import figure
+from labkit.render.gallery import figure, side_by_side
 from labkit.render.scenes.bumpmap._common import (
     _DIFFERENCES,
     _SIDE,
@@ -169,11 +169,14 @@ def _bump_square() -> np.ndarray:
         description="per-vertex (left, 16×16 cells) vs per-fragment (right) lighting")
 def _bump_vertex_vs_fragment() -> np.ndarray:
     with VertexFragmentScene() as scene:
-        return scene.render(cells=16)
+        frame = scene.render(cells=16)
+    return side_by_side(np.hsplit(frame, 2), ["per vertex (Gouraud), 16×16 cells",
+                                              "per fragment (our bump shader)"])
 
 
 @figure("bump_normal_texture.png", lecture="02",
         description="our GLSL bump shader (left) and VTK's normal texture (right)")
 def _bump_normal_texture() -> np.ndarray:
     with NormalTextureScene() as scene:
-        return scene.render()
+        frame = scene.render()
+    return side_by_side(np.hsplit(frame, 2), ["our GLSL bump shader", "VTK's normal texture"])

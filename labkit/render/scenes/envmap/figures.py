@@ -5,19 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from labkit import envmap
-from labkit.render.gallery import figure
+from labkit.render.gallery import figure, side_by_side
 
 __all__: list[str] = []
-
-
-def _side_by_side(*images: np.ndarray, gap: int = 8) -> np.ndarray:
-    height = max(i.shape[0] for i in images)
-    parts = []
-    for index, image in enumerate(images):
-        if index:
-            parts.append(np.full((height, gap, 3), 255, np.uint8))
-        parts.append(image)
-    return np.hstack(parts)
 
 
 @figure("envmap_reflection_frame0.png", lecture="01",
@@ -38,7 +28,8 @@ def errata_30deg() -> np.ndarray:
     with ReflectionMap(theta_x=30) as scene:
         right = scene.render()
         coded = scene.render(as_coded=True)
-    return _side_by_side(right, coded)
+    return side_by_side([right, coded], ["correct normal matrix: centre −Y, cyan",
+                                         "as coded in the lecture: +Z, yellow"])
 
 
 @figure("envmap_sphere.png", lecture="01",
@@ -67,7 +58,8 @@ def dynamic_cubemap() -> np.ndarray:
     with DynamicCubeMap() as scene:
         static = scene.render(dynamic=False)
         dynamic = scene.render(dynamic=True)
-    return _side_by_side(static, dynamic)
+    return side_by_side([static, dynamic], ["static map: no balls in the mirror",
+                                            "dynamic cube map, six 90° cameras"])
 
 
 @figure("envmap_cross.png", lecture="01",
@@ -87,7 +79,8 @@ def parallax() -> np.ndarray:
     from labkit.render.scenes.envmap.beyond import NearbyRoom
 
     with NearbyRoom() as scene:
-        return _side_by_side(scene.render(at_infinity=True), scene.render(at_infinity=False))
+        return side_by_side([scene.render(at_infinity=True), scene.render(at_infinity=False)],
+                            ["environment at infinity", "R followed to the nearby wall"])
 
 
 @figure("envmap_concave.png", lecture="01",
@@ -97,7 +90,9 @@ def concave() -> np.ndarray:
     from labkit.render.scenes.envmap.beyond import ConcaveMirror
 
     with ConcaveMirror() as scene:
-        return _side_by_side(scene.render(), scene.software(bounces=3))
+        return side_by_side([scene.render(), scene.software(bounces=3)],
+                            ["environment mapped (GPU, one bounce)",
+                             "ray traced (CPU, three bounces)"])
 
 
 @figure("envmap_spheremap.png", lecture="01",
@@ -106,5 +101,6 @@ def sphere_map() -> np.ndarray:
     from labkit.render.scenes.envmap.beyond import SphereMapScene
 
     with SphereMapScene() as scene:
-        return _side_by_side(scene.render(), scene.render(map="lat-long", elevation=15,
-                                                           azimuth=30))
+        return side_by_side([scene.render(), scene.render(map="lat-long", elevation=15,
+                                                          azimuth=30)],
+                            ["sphere map (GL_SPHERE_MAP)", "latitude–longitude map"])
