@@ -45,7 +45,7 @@ def _first(make: Callable[[], object]) -> float:
 
 def rows(quick: bool = False) -> list[Row]:
     """The rows of lecture 3's benchmark (``quick``: fewer repeats)."""
-    from labkit.render.scenes.blending import (
+    from labkit.render.blending import (
         AntialiasScene,
         CubetScene,
         FogScene,

@@ -62,7 +62,7 @@ def slider_latencies(context, notebook: Path, home: Path) -> tuple[list[float], 
 
 
 def _small_app(folder: Path) -> Path:
-    cells = ["from labkit.render.scenes.getting_started import LitScene\n"
+    cells = ["from labkit.render.basics import LitScene\n"
              "from labkit.widgets import LiveView",
              "view = LiveView(LitScene())\nview"]
     nb = {"nbformat": 4, "nbformat_minor": 5,

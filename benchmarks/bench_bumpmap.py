@@ -53,7 +53,7 @@ def _drag(scene: object, name: str, values: np.ndarray, **fixed: object
 
 
 def rows(quick: bool = False) -> list[Row]:
-    from labkit.render.scenes import bumpmap as scenes
+    from labkit.render import bumpmap as scenes
 
     steps = 15 if quick else 40
     thetas = np.linspace(0.0, 359.0, steps)

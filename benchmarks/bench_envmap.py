@@ -61,8 +61,8 @@ def rows(quick: bool = False) -> list[Row]:
     startup_s = vtk_startup()
 
     from labkit import envmap
-    from labkit.render.scenes import envmap as scenes
-    from labkit.render.scenes.envmap._base import environment_faces
+    from labkit.render import envmap as scenes
+    from labkit.render.envmap.base import environment_faces
 
     steps = 10 if quick else 30
     angles = [float(a) for a in np.linspace(-170, 170, steps)]

@@ -28,7 +28,7 @@ UPDATE_TARGET = 0.040
 
 
 def _first_frame() -> None:
-    from labkit.render.scenes.getting_started import LitScene
+    from labkit.render.basics import LitScene
 
     with LitScene() as scene:
         scene.render()
@@ -55,7 +55,7 @@ def rows(quick: bool = False) -> list[Row]:
     import pyvista.plotting  # noqa: F401  (what a notebook's setup cell pays, timed apart)
 
     from labkit.render import make_plotter  # noqa: F401
-    from labkit.render.scenes.getting_started import LitScene
+    from labkit.render.basics import LitScene
     from labkit.widgets import LiveView
 
     imports = time.perf_counter() - start

@@ -69,7 +69,7 @@ def rows(quick: bool = False) -> list[Row]:
 
 
 def _live_rows(quick: bool) -> list[Row]:
-    from labkit.render.scenes.fractals import MandelbrotScene
+    from labkit.render.fractals import MandelbrotScene
     from labkit.widgets import LiveView
 
     start = time.perf_counter()

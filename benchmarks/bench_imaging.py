@@ -35,8 +35,8 @@ def rows(quick: bool = False) -> list[Row]:
     import skimage.transform
 
     from labkit import imaging
-    from labkit.render.imaging_gpu import OPERATORS, MatrixAdder, PingPong, TexturePass
-    from labkit.render.scenes.imaging import AccumulationScene, ImageOperatorScene
+    from labkit.render.imaging import AccumulationScene, ImageOperatorScene
+    from labkit.render.imaging.gpu import OPERATORS, MatrixAdder, PingPong, TexturePass
 
     repeat = 3 if quick else 9
     out: list[Row] = []

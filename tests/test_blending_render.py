@@ -19,7 +19,7 @@ def _close(a: np.ndarray, b: np.ndarray, tol: int = 2) -> float:
 
 @pytest.fixture(scope="module")
 def translucency():
-    from labkit.render.scenes.blending import TranslucencyScene
+    from labkit.render.blending import TranslucencyScene
 
     class Small(TranslucencyScene):
         size = (192, 192)
@@ -84,7 +84,7 @@ def test_unknown_method_lists_the_methods(translucency) -> None:
 
 @pytest.fixture(scope="module")
 def cubet():
-    from labkit.render.scenes.blending import CubetScene
+    from labkit.render.blending import CubetScene
 
     class Small(CubetScene):
         size = (256, 256)
@@ -166,7 +166,7 @@ def test_cubet_canvas_on_a_white_page() -> None:
 
 @pytest.fixture(scope="module")
 def fog():
-    from labkit.render.scenes.blending import FogScene
+    from labkit.render.blending import FogScene
 
     class Small(FogScene):
         size = (256, 256)
@@ -200,7 +200,7 @@ def test_fog_bad_input(fog) -> None:
 
 
 def test_antialiasing_methods() -> None:
-    from labkit.render.scenes.blending import AntialiasScene
+    from labkit.render.blending import AntialiasScene
 
     errors, levels = {}, {}
     for method in ("none", "supersampling", "MSAA", "FXAA"):
@@ -230,7 +230,7 @@ def test_gallery_figures_are_registered_and_render() -> None:
 
 def test_factor_grid_cells_are_blend_results() -> None:
     from labkit.blending import FACTORS, blend
-    from labkit.render.scenes.blending.figures import _grid_swatches, factor_grid
+    from labkit.render.blending.figures import _grid_swatches, factor_grid
 
     sheet = factor_grid(cell=20, gap=2)
     src, dst = _grid_swatches(20)
@@ -241,7 +241,7 @@ def test_factor_grid_cells_are_blend_results() -> None:
 
 
 def test_cubet_buttons_in_a_live_view() -> None:
-    from labkit.render.scenes.blending import CubetScene
+    from labkit.render.blending import CubetScene
     from labkit.widgets import LiveView
 
     class Small(CubetScene):
@@ -269,7 +269,7 @@ def test_cubet_buttons_in_a_live_view() -> None:
 
 def test_depth_peeling_with_multisampling_renders_nothing() -> None:
     """Why the translucency scene keeps anti-aliasing off (DESIGN.md)."""
-    from labkit.render.scenes.blending import TranslucencyScene
+    from labkit.render.blending import TranslucencyScene
 
     class Small(TranslucencyScene):
         size = (128, 128)
@@ -283,7 +283,7 @@ def test_depth_peeling_with_multisampling_renders_nothing() -> None:
 
 
 def test_antialias_comparison_moves_every_method_with_the_sliders() -> None:
-    from labkit.render.scenes.blending import AntialiasComparison, AntialiasScene
+    from labkit.render.blending import AntialiasComparison, AntialiasScene
 
     with AntialiasComparison() as view:
         first = view.render(angle=10.0, width=1.0)

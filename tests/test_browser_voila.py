@@ -46,7 +46,7 @@ def _small_app(folder: Path) -> Path:
                               "language": "python"}
     nb.cells = [
         nbformat.v4.new_markdown_cell("# A live view as an app"),
-        nbformat.v4.new_code_cell("from labkit.render.scenes.getting_started import LitScene\n"
+        nbformat.v4.new_code_cell("from labkit.render.basics import LitScene\n"
                                   "from labkit.widgets import LiveView"),
         nbformat.v4.new_code_cell("view = LiveView(LitScene())\nview"),
     ]

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from labkit import _bumpmap_reference as ref
 from labkit import bumpmap
-from labkit.render.scenes import bumpmap as scenes
+from labkit.bumpmap import reference as ref
+from labkit.render import bumpmap as scenes
 
 pytestmark = pytest.mark.render
 
@@ -30,7 +30,7 @@ def square() -> scenes.BumpSquareScene:
 def test_gpu_square_agrees_with_the_cpu(square: scenes.BumpSquareScene, theta: float,
                                         difference: str) -> None:
     image = square.render(theta=theta, difference=difference)
-    expected = ref.shade_square(scenes.square_normal_map(difference),
+    expected = ref.shade_square(ref.square_normal_map(difference),
                                 ref.light_position(np.radians(theta)))
     assert image.shape == (512, 512, 3)
     assert _agreement(image, expected) >= 0.99
@@ -72,7 +72,7 @@ def test_probe_near_edge_brighter_far_edge_darker(square: scenes.BumpSquareScene
 def test_play_advances_the_light_by_the_lectures_step() -> None:
     with scenes.BumpSquareScene() as scene:
         played = scene.render(frame=100)  # t = 100: angle 1 rad
-    expected = ref.shade_square(scenes.square_normal_map("forward"), ref.light_position(1.0))
+    expected = ref.shade_square(ref.square_normal_map("forward"), ref.light_position(1.0))
     assert _agreement(played, expected) >= 0.99
 
 
@@ -80,7 +80,7 @@ def test_play_advances_the_light_by_the_lectures_step() -> None:
 def test_vtk_normal_texture_matches_our_shader(theta: float) -> None:
     with scenes.NormalTextureScene() as scene:
         image = scene.render(theta=theta)
-    expected = ref.shade_square(scenes.square_normal_map("forward"),
+    expected = ref.shade_square(ref.square_normal_map("forward"),
                                 ref.light_position(np.radians(theta)))
     assert _agreement(image[:, :512], expected) >= 0.99  # ours
     assert _agreement(image[:, 512:], expected) >= 0.99  # VTK's normal texture + tangents
@@ -90,7 +90,7 @@ def test_vtk_normal_texture_matches_our_shader(theta: float) -> None:
 
 def test_per_vertex_misses_the_bump_per_fragment_does_not() -> None:
     light = ref.light_position(0.0)
-    expected = ref.shade_square(scenes.square_normal_map("forward"), light)
+    expected = ref.shade_square(ref.square_normal_map("forward"), light)
     near = _edge_pixels(row=63)
     with scenes.VertexFragmentScene() as scene:
         one = scene.render(theta=0.0, cells=1)
@@ -144,7 +144,7 @@ def test_image_bumps_strength_and_emboss() -> None:
 
 
 def test_rgb_texture_rejects_bad_arrays() -> None:
-    from labkit.render.bumpmap_textures import rgb_texture
+    from labkit.render.bumpmap.gpu import rgb_texture
 
     with pytest.raises(ValueError, match="uint8"):
         rgb_texture(np.zeros((4, 4, 3)))
@@ -164,7 +164,7 @@ def test_gallery_figures(name: str, image_regression) -> None:
 
 def test_heights_module_is_what_the_scenes_use() -> None:
     n = bumpmap.height_to_normals(bumpmap.square_heights(), difference="forward")
-    np.testing.assert_array_equal(scenes.square_normal_map("forward"),
+    np.testing.assert_array_equal(ref.square_normal_map("forward"),
                                   bumpmap.encode_normals(n[:256, :256]))
 
 
@@ -180,7 +180,7 @@ def test_live_view_play_and_slider() -> None:
         view.set(theta=20.0)
         for frame in (25, 50, 100):  # the play control ticking: 100 frames = 1 rad
             view.set(frame=frame)
-        expected = ref.shade_square(scenes.square_normal_map("forward"),
+        expected = ref.shade_square(ref.square_normal_map("forward"),
                                     ref.light_position(np.radians(20.0) + 1.0))
         assert _agreement(view.frame(), expected) >= 0.99
         assert _agreement(scene.cpu_reference(), expected, 0) == 1.0
@@ -190,7 +190,7 @@ def test_live_view_play_and_slider() -> None:
 
 def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
     from labkit import bumpmap
-    from labkit.render.scenes.bumpmap import BumpSquareScene, light_position, shade_square
+    from labkit.render.bumpmap import BumpSquareScene, light_position, shade_square
 
     with BumpSquareScene() as scene:
         raised = scene.render(theta=60.0)
@@ -208,7 +208,7 @@ def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
 
 def test_bumpmap2_terrain_matches_numpy_at_the_lectures_eye_and_keeps_texels_as_it_moves(
         ) -> None:
-    from labkit.render.scenes.bumpmap import TerrainBumpScene
+    from labkit.render.bumpmap import TerrainBumpScene
 
     with TerrainBumpScene() as scene:
         lecture = scene.render(theta=60.0)

@@ -7,7 +7,7 @@ import pytest
 
 from labkit import envmap
 from labkit.render.controls import Button
-from labkit.render.scenes.envmap import (
+from labkit.render.envmap import (
     ConcaveMirror,
     DynamicCubeMap,
     MirrorSphere,
@@ -196,10 +196,10 @@ def test_nearby_room_parallax():
 
 
 def test_capture_of_a_static_room_is_the_room_map():
-    from labkit.render import envmap_gl
-    from labkit.render.envmap_textures import room_faces
+    from labkit.envmap.textures import room_faces
+    from labkit.render.envmap import gpu as envmap_gl
+    from labkit.render.envmap.dynamic import capture_cube
     from labkit.render.plotter import make_plotter
-    from labkit.render.scenes.envmap.dynamic import capture_cube
 
     faces = room_faces(128)
     plotter = make_plotter((128, 128))

@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from labkit import envmap
-from labkit.render.envmap_textures import (
+from labkit.envmap.textures import (
     FACE_COLOURS,
     latlong_sky,
     room_faces,
     six_colour_faces,
 )
+from labkit.render.meshes import polydata
 
 
 def test_six_colour_faces_are_the_lectures():
@@ -68,7 +69,7 @@ def test_latlong_sky():
 
 @pytest.mark.render
 def test_gl_helpers_reject_bad_input():
-    from labkit.render import envmap_gl
+    from labkit.render.envmap import gpu as envmap_gl
 
     with pytest.raises(ValueError, match="faces must be uint8"):
         envmap_gl.cube_texture(np.zeros((6, 2, 2, 3)))
@@ -81,12 +82,12 @@ def test_gl_helpers_reject_bad_input():
 
 @pytest.mark.render
 def test_mirror_actor_settings():
-    from labkit.render import envmap_gl
+    from labkit.render.envmap import gpu as envmap_gl
     from labkit.render.plotter import make_plotter
 
     plotter = make_plotter((32, 32))
     try:
-        mesh = envmap_gl.polydata(*envmap.unit_cube())
+        mesh = polydata(*envmap.unit_cube())
         texture = envmap_gl.cube_texture(six_colour_faces())
         with pytest.raises(ValueError, match="mode must be one of"):
             envmap_gl.MirrorActor(plotter, mesh, texture, mode="glass")
@@ -100,12 +101,12 @@ def test_mirror_actor_settings():
 @pytest.mark.render
 def test_shader_error_is_reported_not_blank():
     import labkit
-    from labkit.render import envmap_gl
+    from labkit.render.envmap import gpu as envmap_gl
     from labkit.render.plotter import grab, make_plotter
 
     plotter = make_plotter((32, 32))
     try:
-        mirror = envmap_gl.MirrorActor(plotter, envmap_gl.polydata(*envmap.unit_cube()),
+        mirror = envmap_gl.MirrorActor(plotter, polydata(*envmap.unit_cube()),
                                        envmap_gl.cube_texture(six_colour_faces()))
         mirror.effect.replace(stage="fragment", tag="//VTK::Light::Impl",
                               code="//labkit\n  fragOutput0 = vec4(notDeclared, 1.0);")

@@ -58,7 +58,7 @@ def test_glsl_counts_above_255_survive_the_read_back():
 
 
 def test_glsl_window_is_reused_between_calls_and_sizes():
-    from labkit.render import fractals_gpu
+    from labkit.render.fractals import gpu as fractals_gpu
 
     fractals.mandelbrot(32, 24, method="glsl")
     plotter = fractals_gpu._scene.plotter
@@ -74,7 +74,7 @@ def test_glsl_rejects_what_the_read_back_cannot_carry():
 
 
 def test_sliders_change_uniforms_without_a_new_shader_program():
-    from labkit.render.scenes.fractals import MandelbrotScene
+    from labkit.render.fractals import MandelbrotScene
 
     with MandelbrotScene() as scene:
         first = scene.render()
@@ -86,7 +86,7 @@ def test_sliders_change_uniforms_without_a_new_shader_program():
 
 
 def test_scene_shader_and_numpy_frames_agree():
-    from labkit.render.scenes.fractals import MandelbrotScene
+    from labkit.render.fractals import MandelbrotScene
 
     with MandelbrotScene() as scene:
         view = dict(cx=-0.5, cy=0.0, size=3.0, max_iter=100)
@@ -98,7 +98,7 @@ def test_scene_shader_and_numpy_frames_agree():
 
 
 def test_lecture_view_shows_the_set_in_the_upper_right():
-    from labkit.render.scenes.fractals import MandelbrotScene
+    from labkit.render.fractals import MandelbrotScene
 
     with MandelbrotScene() as scene:
         image = scene.render()
@@ -112,7 +112,7 @@ def test_lecture_view_shows_the_set_in_the_upper_right():
 
 
 def test_precision_scene_blocks_on_the_left_only():
-    from labkit.render.scenes.fractals import PrecisionScene
+    from labkit.render.fractals import PrecisionScene
 
     with PrecisionScene() as scene:
         image = scene.render()
@@ -128,7 +128,7 @@ def test_precision_scene_blocks_on_the_left_only():
 
 
 def test_gasket_scene_modes_and_sliders():
-    from labkit.render.scenes.fractals import GasketScene
+    from labkit.render.fractals import GasketScene
 
     with GasketScene() as scene:
         dots = scene.render(mode="chaos game", points=5000)
@@ -172,7 +172,7 @@ def test_gallery_figures(filename, shrink, tolerance, image_regression):
 
 
 def test_julia_scene_agrees_with_numpy():
-    from labkit.render.scenes.fractals import JuliaScene
+    from labkit.render.fractals import JuliaScene
 
     with JuliaScene() as scene:
         image = scene.render(c_re=-0.8, c_im=0.156, size=3.2, max_iter=100, colouring="grey")
@@ -189,7 +189,7 @@ def test_julia_scene_agrees_with_numpy():
 
 
 def test_mandelbrot_as_coded_draws_only_the_top_right_quarter() -> None:
-    from labkit.render.scenes.fractals import MandelbrotScene
+    from labkit.render.fractals import MandelbrotScene
 
     with MandelbrotScene() as scene:
         full = scene.render()

@@ -12,7 +12,7 @@ import pytest
 
 from labkit.cli import main
 from labkit.render import gallery
-from labkit.render.scenes.getting_started import LitScene
+from labkit.render.basics import LitScene
 
 pytestmark = pytest.mark.render
 

@@ -8,7 +8,7 @@ import pytest
 import skimage.data
 
 from labkit import imaging
-from labkit.render import imaging_gpu as gpu
+from labkit.render.imaging import gpu
 
 pytestmark = pytest.mark.render
 
@@ -88,7 +88,7 @@ def test_pingpong_matches_numpy_bit_for_bit():
 
 
 def test_pingpong_scene_slider():
-    from labkit.render.scenes.imaging import PingPongScene
+    from labkit.render.imaging import PingPongScene
 
     with PingPongScene() as scene:
         few, many = scene.render(iterations=2), scene.render(iterations=60)
@@ -101,7 +101,7 @@ def test_vtk_sobel_is_numpy_sobel_over_8(camera):
 
 
 def test_operator_scene_switches_operators_without_rebuilding(camera):
-    from labkit.render.scenes.imaging import ImageOperatorScene
+    from labkit.render.imaging import ImageOperatorScene
 
     with ImageOperatorScene(camera) as scene:
         original = scene.render(operator="original")
@@ -114,7 +114,7 @@ def test_operator_scene_switches_operators_without_rebuilding(camera):
 
 @pytest.mark.slow
 def test_accumulation_effects(image_regression):
-    from labkit.render.scenes.imaging import AccumulationScene
+    from labkit.render.imaging import AccumulationScene
 
     with AccumulationScene() as scene:
         one = scene.render(samples=1).astype(float)

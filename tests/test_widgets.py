@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import labkit
+from labkit.render.basics import LitScene
 from labkit.render.controls import TOGGLE, Button, Dropdown, Slider, Toggle
 from labkit.render.scene import Scene
-from labkit.render.scenes.getting_started import LitScene
 from labkit.widgets import LiveView
 
 pytestmark = pytest.mark.render

@@ -93,7 +93,7 @@ def test_picture_saves_a_png(tmp_path) -> None:
 
 @pytest.mark.render
 def test_a_live_view_carries_its_frame_as_a_still_beside_the_widget() -> None:
-    from labkit.render.scenes.getting_started import LitScene
+    from labkit.render.basics import LitScene
     from labkit.widgets import LiveView
 
     view = LiveView(LitScene(), threaded=False)

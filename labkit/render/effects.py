@@ -23,21 +23,26 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["SHADER_DIR", "GLSLEffect", "read_shader"]
+__all__ = ["GLSLEffect", "read_shader"]
 
-SHADER_DIR = Path(__file__).with_name("shaders")
+RENDER_DIR = Path(__file__).parent
+
+
+def _shader_path(name: str) -> Path:
+    lecture, _, rest = name.partition("_")
+    return RENDER_DIR / lecture / "shaders" / f"{rest}.glsl"
 
 
 def read_shader(name: str | Path) -> str:
-    """Read a shader kept beside the code: ``read_shader("mandelbrot.frag")`` reads
-    ``labkit/render/shaders/mandelbrot.frag.glsl``; a path is read as it is.
+    """Read a shader kept beside its lecture's code: ``read_shader("fractals_escape")``
+    reads ``labkit/render/fractals/shaders/escape.glsl`` (the word before the first
+    underscore names the lecture); a path ending in ``.glsl`` is read as it is.
     """
-    path = Path(name)
-    if not path.suffix == ".glsl":
-        path = SHADER_DIR / f"{name}.glsl"
+    path = Path(name) if str(name).endswith(".glsl") else _shader_path(str(name))
     if not path.is_file():
-        known = ", ".join(sorted(p.name[:-5] for p in SHADER_DIR.glob("*.glsl")))
-        raise FileNotFoundError(f"no shader {str(name)!r} in {SHADER_DIR}; known: {known}")
+        known = ", ".join(sorted(f"{p.parent.parent.name}_{p.name[:-5]}"
+                                 for p in RENDER_DIR.glob("*/shaders/*.glsl")))
+        raise FileNotFoundError(f"no shader {str(name)!r} (looked for {path}); known: {known}")
     return path.read_text(encoding="utf-8")
 
 
@@ -52,8 +57,8 @@ class GLSLEffect:
     actor : vtkActor
         Usually what ``plotter.add_mesh`` returned.
     vertex, fragment : str, optional
-        Whole shaders replacing VTK's templates: a shader name under
-        ``labkit/render/shaders`` (``"envmap_reflect.frag"``) or GLSL source (anything
+        Whole shaders replacing VTK's templates: a shader name as
+        :func:`read_shader` takes it (``"envmap_mirror.frag"``) or GLSL source (anything
         that is not a plain name).
     replacements : sequence of dict, optional
         Tag replacements, each ``dict(stage=..., tag=..., code=..., replace_first=True,

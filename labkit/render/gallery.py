@@ -1,8 +1,8 @@
 """The gallery: every lecture's key figures, rendered headless to PNG.
 
-A lecture registers a figure with the :func:`figure` decorator in a module under
-:mod:`labkit.render.scenes`; the function returns the image as an ``(H, W, 3|4)`` uint8
-array. ``labkit gallery OUTDIR`` renders them all.
+A lecture registers a figure with the :func:`figure` decorator in a module of its
+package under :mod:`labkit.render` (``labkit/render/<lecture>/``); the function returns
+the image as an ``(H, W, 3|4)`` uint8 array. ``labkit gallery OUTDIR`` renders them all.
 """
 
 from __future__ import annotations
@@ -50,11 +50,15 @@ def figure(filename: str, *, lecture: str, description: str = ""
 
 
 def figures() -> dict[str, Figure]:
-    """All registered figures, importing every module under ``labkit.render.scenes``."""
-    import labkit.render.scenes as package
+    """All registered figures, importing every module of the lecture packages under
+    ``labkit.render``."""
+    import labkit.render as package
 
-    for info in pkgutil.walk_packages(package.__path__, prefix=package.__name__ + "."):
-        importlib.import_module(info.name)
+    for lecture in pkgutil.iter_modules(package.__path__, prefix=package.__name__ + "."):
+        if lecture.ispkg:
+            module = importlib.import_module(lecture.name)
+            for info in pkgutil.walk_packages(module.__path__, prefix=module.__name__ + "."):
+                importlib.import_module(info.name)
     return dict(sorted(_REGISTRY.items(), key=lambda item: (item[1].lecture, item[0])))
 
 

@@ -1,0 +1,13 @@
+"""Lecture 5, fractals: the Mandelbrot and Julia sets and the Sierpinski gasket.
+
+:mod:`~labkit.fractals.core` holds the escape counts, :mod:`~labkit.fractals.colour`
+their colourings and :mod:`~labkit.fractals.gasket` the chaos game and box counting;
+all are re-exported here.
+"""
+
+from labkit.fractals import colour, core, gasket
+from labkit.fractals.colour import *
+from labkit.fractals.core import *
+from labkit.fractals.gasket import *
+
+__all__ = [*colour.__all__, *gasket.__all__, *core.__all__]

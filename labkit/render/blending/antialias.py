@@ -1,0 +1,141 @@
+"""Antialiasing of a thin line and a polygon edge: VTK's methods beside exact coverage."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit._validation import check_choice
+from labkit.blending import coverage_union, line_coverage, polygon_coverage
+from labkit.render.controls import Control, Slider
+from labkit.render.plotter import place_camera
+from labkit.render.scene import Scene
+
+__all__ = ["AA_METHODS", "AntialiasComparison", "AntialiasScene"]
+
+#: Method name → what VTK does.
+AA_METHODS = {"none": "one sample per pixel",
+              "supersampling": "render at 3× size, average down (vtkSSAAPass)",
+              "MSAA": "8 coverage samples per pixel (llvmpipe caps at 4)",
+              "FXAA": "fast approximate antialiasing, a post-process on edges"}
+
+
+class AntialiasScene(Scene):
+    """A black line and a black triangle on white, in pixel coordinates.
+
+    ``AntialiasScene(method="MSAA")`` picks how VTK antialiases (one plotter per method,
+    since the setting is fixed when the window is made). Parameters: ``angle`` of the
+    line in degrees and its ``width`` in pixels. :meth:`coverage` is the same picture
+    from exact per-pixel coverage (what ``GL_POLYGON_SMOOTH`` aims at).
+    """
+
+    size = (160, 160)
+    lighting = None
+
+    def __init__(self, method: str = "none", **params: Any) -> None:
+        check_choice("method", method, AA_METHODS)
+        self.method = method
+        self.anti_aliasing = {"MSAA": "msaa", "supersampling": "ssaa", "FXAA": "fxaa"}.get(
+            method, False)
+        super().__init__(**params)
+
+    def controls(self) -> list[Control]:
+        return [Slider("angle", 0.0, 60.0, 14.0, step=0.5, description="line angle (°)"),
+                Slider("width", 0.25, 4.0, 1.0, step=0.25, description="line width (px)")]
+
+    # Geometry in pixel coordinates: x to the right, y down, pixel (i, j) = [j, j+1]×[i, i+1].
+    def line_ends(self) -> tuple[np.ndarray, np.ndarray]:
+        t = np.radians(self.params["angle"])
+        start = np.array([12.0, 20.0])
+        return start, start + 136.0 * np.array([np.cos(t), np.sin(t)])
+
+    def triangle(self) -> np.ndarray:
+        return np.array([[14.0, 150.0], [150.0, 96.5], [150.0, 150.0]])
+
+    def _line_polygon(self) -> np.ndarray:
+        a, b = self.line_ends()
+        d = (b - a) / np.hypot(*(b - a))
+        n = np.array([-d[1], d[0]]) * self.params["width"] / 2
+        return np.array([a + n, b + n, b - n, a - n])
+
+    def _world(self, xy: np.ndarray) -> np.ndarray:
+        height = self.size[1]
+        return np.column_stack([xy[:, 0], height - xy[:, 1], np.zeros(len(xy))])
+
+    def build(self, plotter: Any) -> None:
+        import pyvista as pv
+
+        self.line = pv.PolyData(self._world(self._line_polygon()), [4, 0, 1, 2, 3])
+        triangle = pv.PolyData(self._world(self.triangle()), [3, 0, 1, 2])
+        for mesh in (self.line, triangle):
+            plotter.add_mesh(mesh, color="black", show_scalar_bar=False)
+        width, height = self.size
+        place_camera(plotter, (width / 2, height / 2, 10.0), (width / 2, height / 2, 0.0),
+                     ortho=height / 2, clipping=(1.0, 20.0))
+
+    def update(self, **_: Any) -> None:
+        self.line.points[:] = self._world(self._line_polygon())
+        self.line.Modified()
+
+    def coverage(self) -> np.ndarray:
+        """The ideal antialiased picture ``(H, W, 3)`` uint8 from exact pixel coverage."""
+        shape = self.size[::-1]
+        a, b = self.line_ends()
+        covered = coverage_union(line_coverage(a, b, shape, width=self.params["width"]),
+                                 polygon_coverage(self.triangle(), shape))
+        grey = np.round((1.0 - covered) * 255).astype(np.uint8)
+        return np.repeat(grey[..., None], 3, axis=-1)
+
+
+class AntialiasComparison(Scene):
+    """Every antialiasing method beside the exact coverage, live: the line's ``angle``
+    and ``width`` sliders move all five pictures at once.
+
+    The top row shows each whole frame; the bottom row zooms `zoom`× into the middle of
+    the line, where the methods differ. One plotter per method (the setting is fixed
+    when a window is made); :meth:`reference` is the exact-coverage picture.
+    """
+
+    orbit_params = ("angle", None)
+    _CROP = 32
+
+    def __init__(self, *, zoom: int = 5, **params: Any) -> None:
+        self.zoom = zoom
+        self.views = {method: AntialiasScene(method) for method in AA_METHODS}
+        super().__init__(**params)
+        width, height = AntialiasScene.size
+        panels = len(AA_METHODS) + 1
+        # two rows of captioned panels, as labelled_row lays them out
+        self.size = (panels * width + 6 * (panels - 1), 2 * (height + 24) + 6)
+
+    def controls(self) -> list[Control]:
+        return AntialiasScene().controls()
+
+    def build(self, plotter: Any) -> None:  # pragma: no cover - draws with its own scenes
+        raise NotImplementedError("AntialiasComparison renders through one scene per method")
+
+    def reference(self) -> np.ndarray:
+        """The exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
+        first = next(iter(self.views.values()))
+        first.set(**self.params)
+        return first.coverage()
+
+    def render(self, **changes: Any) -> np.ndarray:
+        from labkit.render.blending.figures import _stack, labelled_row
+
+        self.set(**changes)
+        frames = {m: view.render(**self.params) for m, view in self.views.items()}
+        frames["exact coverage"] = self.reference()
+        a, b = next(iter(self.views.values())).line_ends()
+        centre = np.round((a + b) / 2).astype(int)
+        half, limit = self._CROP // 2, AntialiasScene.size[0] - self._CROP
+        x0, y0 = (int(np.clip(c - half, 0, limit)) for c in centre)
+        crops = [np.kron(f[y0:y0 + self._CROP, x0:x0 + self._CROP],
+                         np.ones((self.zoom, self.zoom, 1), np.uint8)) for f in frames.values()]
+        return _stack([labelled_row(list(frames.values()), list(frames)),
+                       labelled_row(crops, [f"{m}, {self.zoom}×" for m in frames])])
+
+    def close(self) -> None:
+        for view in self.views.values():
+            view.close()

@@ -1,0 +1,135 @@
+"""The slides' orange: a dimple normal map against the same dimples' shading baked into a
+colour texture."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from labkit import bumpmap
+from labkit.render.bumpmap.common import _TurningLight
+from labkit.render.controls import Control, Slider
+from labkit.render.effects import read_shader
+from labkit.render.gallery import figure, side_by_side
+from labkit.render.plotter import place_camera
+
+__all__ = ["OrangeScene"]
+
+
+@lru_cache(maxsize=4)
+def _orange_maps(strength: float) -> tuple[np.ndarray, np.ndarray]:
+    heights = bumpmap.orange_heights((256, 512), count=900, radius=0.055, seed=2)
+    normals = bumpmap.sphere_normal_map(heights, strength=strength)
+    return normals, bumpmap.encode_normals(normals)
+
+
+_ORANGE = np.array([1.0, 0.55, 0.1])
+_ORANGE_AMBIENT, _ORANGE_DIFFUSE = 0.15, 0.85
+_ORANGE_STRENGTH = 0.012
+
+
+def _orange_light(angle: float) -> np.ndarray:
+    return np.array([4.0 * np.sin(angle), -4.0 * np.cos(angle), 1.5])
+
+
+def _bake_orange(normals: np.ndarray, light: np.ndarray) -> np.ndarray:
+    """A photograph of the dimpled peel taken with the light at `light`, as RGB8 texels
+    holding half its colour (see ``bumpmap_photo.frag``).
+
+    The photo is the orange's colour times the dimples' shading relative to the smooth
+    sphere's under that light: lit by the same light on a smooth sphere it gives exactly
+    the bump-mapped picture; lit by any other, the smooth shading is right and the
+    dimples' light and shade stay where they were.
+    """
+    height, width = normals.shape[:2]
+    u = 2 * np.pi * (np.arange(width) + 0.5) / width
+    v = np.pi * ((np.arange(height) + 0.5) / height - 0.5)
+    p, p_u, p_v = bumpmap.sphere_patch(*np.meshgrid(u, v))
+    frame = bumpmap.tangent_frame(p_u, p_v)
+    world = np.einsum("...ji,...j->...i", frame, normals)  # tangent → world: frameᵀ n
+    to_light = light - p
+    to_light /= np.linalg.norm(to_light, axis=-1, keepdims=True)
+    smooth = p / np.linalg.norm(p, axis=-1, keepdims=True)
+    bumped = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(world * to_light, -1), 0)
+    plain = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(smooth * to_light, -1), 0)
+    photo = _ORANGE * (bumped / plain)[..., None]
+    return np.round(255 * np.clip(photo / 2, 0, 1)).astype(np.uint8)
+
+
+class OrangeScene(_TurningLight):
+    """The slides' orange: a dimple normal map (left) against a photograph of the same
+    dimpled peel, taken with the light at ``baked_at`` degrees, on a lit sphere (right).
+
+    Both spheres are lit by the same turning light, so on both the terminator moves. On
+    the left every dimple follows the light; on the right the dimples keep the light and
+    shade of the photograph: "will not be correct if we move viewer or light". At
+    ``theta == baked_at`` the two agree.
+    """
+
+    size = (1024, 512)
+
+    def controls(self) -> list[Control]:
+        return [*self._light_controls(theta=0.0),
+                Slider("baked_at", 0.0, 360.0, 0.0, step=5.0, description="baked for θ (°)")]
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.bumpmap.gpu import attach_bump_shader, rgb_texture, sphere_mesh
+
+        normals, encoded = _orange_maps(_ORANGE_STRENGTH)
+        self.normals = normals
+        # 96×48 quads leave the outline within 0.2 px of a circle at this zoom; the
+        # dimples come from the texture, not the mesh
+        sphere = sphere_mesh(1.0, 96, 48)
+        bumped = plotter.add_mesh(sphere, color="white")
+        bumped.position = (-1.15, 0.0, 0.0)
+        self.effect = attach_bump_shader(
+            bumped, read_shader("bumpmap_sphere.frag"),
+            dict(lightPositionMC=_orange_light(0.0), baseColor=_ORANGE,
+                 ambientLevel=_ORANGE_AMBIENT, diffuseLevel=_ORANGE_DIFFUSE),
+            {"normalMap": rgb_texture(encoded, interpolate=True)})
+        self.baked_texture = rgb_texture(_bake_orange(normals, _orange_light(0.0)),
+                                         interpolate=True)
+        baked = plotter.add_mesh(sphere.copy(), color="white")
+        baked.position = (1.15, 0.0, 0.0)
+        self.photo_effect = attach_bump_shader(
+            baked, read_shader("bumpmap_photo.frag"),
+            dict(lightPositionMC=_orange_light(0.0), ambientLevel=_ORANGE_AMBIENT,
+                 diffuseLevel=_ORANGE_DIFFUSE),
+            {"photoMap": self.baked_texture})
+        for actor in (bumped, baked):  # closed surfaces: skip the back half (2× faster)
+            actor.GetProperty().BackfaceCullingOn()
+        self._baked_at = 0.0
+        place_camera(plotter, (0, -8, 1.6), up=(0, 0, 1), ortho=1.2, clipping=(1.0, 20.0))
+
+    def update(self, *, theta: float, frame: int, baked_at: float, **_: Any) -> None:
+        light = _orange_light(self._angle(theta, frame))
+        self.effect.set_uniforms(lightPositionMC=light)
+        self.photo_effect.set_uniforms(lightPositionMC=light)
+        if baked_at != self._baked_at:
+            from vtkmodules.util.numpy_support import vtk_to_numpy
+
+            baked = _bake_orange(self.normals, _orange_light(np.radians(baked_at)))
+            image = self.baked_texture.GetInput()
+            pixels = vtk_to_numpy(image.GetPointData().GetScalars())
+            pixels[:] = baked.reshape(-1, 3)  # rows already run along +t in VTK's image
+            image.Modified()
+            self._baked_at = baked_at
+
+
+@figure("bump_orange.png", lecture="02",
+        description="the orange: dimples as a normal map on a sphere, light at θ = 40°")
+def _bump_orange() -> np.ndarray:
+    with OrangeScene() as scene:
+        return scene.render(theta=40.0)[:, :512]
+
+
+@figure("bump_baked_vs_bump.png", lecture="02",
+        description="bump map (left) vs a photo of the peel taken at θ = 0 on a lit sphere "
+                    "(right), light moved to 90°")
+def _bump_baked_vs_bump() -> np.ndarray:
+    with OrangeScene() as scene:
+        frame = scene.render(theta=90.0, baked_at=0.0)
+    return side_by_side(np.hsplit(frame, 2), ["bump map, light at 90°",
+                                              "photo taken at θ = 0, lit sphere"])

@@ -1,0 +1,65 @@
+"""Heights from a photograph (scikit-image's samples) on the lecture's square, and emboss."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from labkit import bumpmap
+from labkit.bumpmap.reference import light_position
+from labkit.render.bumpmap.common import _lecture_camera, _square_effect, _TurningLight
+from labkit.render.controls import Control, Dropdown, Slider
+
+__all__ = ["ImageBumpScene"]
+
+
+class ImageBumpScene(_TurningLight):
+    """Heights from a scikit-image sample photograph on the lecture's square.
+
+    ``strength`` scales the heights — in the shader, by scaling the decoded normal's x
+    and y, which is exact: normalize(k n_x, k n_y, n_z) is the normal of k·d. ``mode``
+    shows the bump-mapped square or the emboss of the same heights (two texture reads
+    a texel apart, towards the light, with gain 4 × strength).
+    """
+
+    def controls(self) -> list[Control]:
+        return [*self._light_controls(theta=45.0),
+                Slider("strength", 0.0, 4.0, 1.0, step=0.05, description="strength"),
+                Dropdown("image", bumpmap.IMAGE_NAMES, "brick", description="image"),
+                Dropdown("mode", ("bump map", "emboss"), "bump map", description="show")]
+
+    #: heights are scaled so strength 1 gives slopes up to about 45° on most images
+    height_scale = 24.0
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.bumpmap.gpu import square_mesh
+
+        self._textures: dict[str, tuple[Any, Any]] = {}
+        normal, height = self._maps("brick")
+        actor = plotter.add_mesh(square_mesh(), color="white")
+        self.effect = _square_effect(actor, normal, height)
+        self._image = "brick"
+        _lecture_camera(plotter)
+
+    def _maps(self, name: str) -> tuple[Any, Any]:
+        """The normal and height textures of one image, made once per scene."""
+        from labkit.render.bumpmap.gpu import grey_texture, rgb_texture
+
+        if name not in self._textures:
+            heights = bumpmap.image_heights(name, size=256)
+            normals = bumpmap.height_to_normals(self.height_scale * heights, 1.0,
+                                                difference="central")
+            self._textures[name] = (rgb_texture(bumpmap.encode_normals(normals),
+                                                interpolate=True),
+                                    grey_texture(heights, interpolate=True))
+        return self._textures[name]
+
+    def update(self, *, theta: float, frame: int, strength: float, image: str, mode: str,
+               **_: Any) -> None:
+        if image != self._image:
+            normal, height = self._maps(image)
+            self.effect.set_texture("normalMap", normal).set_texture("heightMap", height)
+            self._image = image
+        emboss = mode == "emboss"
+        self.effect.set_uniforms(lightPositionMC=light_position(self._angle(theta, frame)),
+                                 normalScale=float(strength) * (4.0 if emboss else 1.0),
+                                 embossMode=int(emboss))

@@ -1,0 +1,188 @@
+"""The lecture's square: the ``bumpMap`` demo, per-vertex against per-fragment lighting, and
+our shader beside VTK's own normal texture."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import bumpmap
+from labkit.bumpmap.reference import (
+    FOCAL_POINT,
+    KD,
+    SQUARE_FRAME,
+    coded_normal_map,
+    light_position,
+    shade_square,
+    square_normal_map,
+)
+from labkit.render.bumpmap.common import (
+    _DIFFERENCES,
+    _SIDE,
+    _lecture_camera,
+    _square_effect,
+    _TurningLight,
+)
+from labkit.render.controls import Control, Dropdown, Toggle
+from labkit.render.gallery import figure, side_by_side
+
+__all__ = ["BumpSquareScene", "NormalTextureScene", "VertexFragmentScene"]
+
+
+class BumpSquareScene(_TurningLight):
+    """The lecture's ``bumpMap`` demo: one square, per-fragment diffuse in tangent space.
+
+    Parameters: ``theta`` (degrees; the light is at (5.5 sin θ, 2, 5.5 cos θ)),
+    ``frame`` (the play control), ``difference`` (how the normals were computed) and
+    ``as_coded``: the texture exactly as ``bumpMap.js`` lays it out, which shades the
+    raised square as a sunken one (:func:`coded_normal_map`).
+    """
+
+    def controls(self) -> list[Control]:
+        return [*self._light_controls(),
+                Dropdown("difference", _DIFFERENCES, "forward", description="differences"),
+                Toggle("as_coded", False,
+                       description="as coded (bumpMap.js's texture layout: a sunken square)")]
+
+    def normal_map(self, difference: str, as_coded: bool) -> np.ndarray:
+        """The 256×256 RGB8 normal texture these parameters shade with."""
+        return coded_normal_map() if as_coded else square_normal_map(difference)
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+
+        self.textures = {name: rgb_texture(square_normal_map(name)) for _, name in _DIFFERENCES}
+        self.textures["as coded"] = rgb_texture(coded_normal_map())
+        actor = plotter.add_mesh(square_mesh(), color="white")
+        self.effect = _square_effect(actor, self.textures["forward"])
+        self._shown = "forward"
+        _lecture_camera(plotter)
+
+    def cpu_reference(self, **changes: Any) -> np.ndarray:
+        """The frame these parameters give, computed in numpy (no GPU): what
+        :meth:`render` must match. Played frames count as in the last render."""
+        params = {**self.params, **changes}
+        angle = float(np.radians(params["theta"])) + getattr(self, "_spin", 0.0)
+        return shade_square(self.normal_map(params["difference"], params["as_coded"]),
+                            light_position(angle), size=self.size[1])
+
+    def update(self, *, theta: float, frame: int, difference: str, as_coded: bool,
+               **_: Any) -> None:
+        self.light = light_position(self._angle(theta, frame))
+        self.effect.set_uniforms(lightPositionMC=self.light)
+        shown = "as coded" if as_coded else difference
+        if shown != self._shown:
+            self.effect.set_texture("normalMap", self.textures[shown])
+            self._shown = shown
+
+
+class VertexFragmentScene(_TurningLight):
+    """The same bump lit per vertex (left: shaded at the mesh's vertices on the CPU and
+    interpolated, Gouraud) and per fragment (right: our bump shader).
+
+    With the lecture's single polygon (``cells`` = 1) the per-vertex square shows no
+    bump at all; only when the triangles shrink to the texels does it catch up.
+    """
+
+    size = (1024, 512)
+
+    def controls(self) -> list[Control]:
+        return [*self._light_controls(theta=300.0),
+                Dropdown("cells", (1, 16, 64, 256), 64, description="cells per side")]
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+
+        encoded = square_normal_map("forward")
+        self.normals = bumpmap.decode_normals(encoded)
+        self.meshes: dict[int, Any] = {}
+        self.actors: dict[int, Any] = {}
+        for cells in (1, 16, 64, 256):
+            mesh = square_mesh(cells, offset=-_SIDE)
+            mesh.point_data["colours"] = np.zeros((mesh.n_points, 3), np.uint8)
+            actor = plotter.add_mesh(mesh, scalars="colours", rgb=True, lighting=False,
+                                     interpolate_before_map=False)
+            actor.visibility = False
+            self.meshes[cells], self.actors[cells] = mesh, actor
+        fragment = plotter.add_mesh(square_mesh(offset=_SIDE), color="white")
+        self.effect = _square_effect(fragment, rgb_texture(encoded))
+        _lecture_camera(plotter)
+
+    def update(self, *, theta: float, frame: int, cells: int, **_: Any) -> None:
+        light = light_position(self._angle(theta, frame))
+        # the fragment-lit square's model coordinates are the unit square moved by +_SIDE
+        self.effect.set_uniforms(lightPositionMC=light + _SIDE)
+        for count, actor in self.actors.items():
+            actor.visibility = count == cells
+        mesh = self.meshes[cells]
+        square = mesh.points + _SIDE
+        tcoords = np.asarray(mesh.active_texture_coordinates)
+        size = self.normals.shape[0]
+        col = np.clip((tcoords[:, 0] * size).astype(int), 0, size - 1)
+        row = np.clip((tcoords[:, 1] * size).astype(int), 0, size - 1)
+        L = (light - square) @ SQUARE_FRAME.T
+        grey = bumpmap.diffuse_tangent_space(self.normals[row, col], L, kd=KD)
+        mesh.point_data["colours"][:] = np.round(255 * grey)[:, None].astype(np.uint8)
+        mesh.Modified()
+
+
+class NormalTextureScene(_TurningLight):
+    """Our GLSL bump shader (left) and VTK's built-in normal texture (right), same map.
+
+    VTK's path needs point normals and tangents on the mesh (``square_mesh`` has both)
+    and Phong interpolation; its light is a positional VTK light at the same place
+    relative to its square.
+    """
+
+    size = (1024, 512)
+
+    def controls(self) -> list[Control]:
+        return self._light_controls(theta=30.0)
+
+    def build(self, plotter: Any) -> None:
+        import pyvista as pv
+
+        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+
+        texture = rgb_texture(square_normal_map("forward"))
+        ours = plotter.add_mesh(square_mesh(offset=-_SIDE), color="white")
+        self.effect = _square_effect(ours, texture)
+        theirs = plotter.add_mesh(square_mesh(offset=_SIDE), color="white", ambient=0.0,
+                                  diffuse=KD, specular=0.0, interpolation="phong")
+        theirs.GetProperty().SetNormalTexture(texture)
+        self.vtk_light = pv.Light(light_type="scene light", positional=True, cone_angle=180,
+                                  intensity=1.0)
+        plotter.add_light(self.vtk_light)
+        _lecture_camera(plotter)
+
+    def update(self, *, theta: float, frame: int, **_: Any) -> None:
+        light = light_position(self._angle(theta, frame))
+        # the meshes are the unit square moved by ∓_SIDE: model coordinates include it
+        self.effect.set_uniforms(lightPositionMC=light - _SIDE)
+        self.vtk_light.position = tuple(light + _SIDE)
+        self.vtk_light.focal_point = tuple(np.asarray(FOCAL_POINT) + _SIDE)
+
+
+@figure("bump_square.png", lecture="02",
+        description="bumpMap: the raised square on one polygon, light at θ = 60°")
+def _bump_square() -> np.ndarray:
+    with BumpSquareScene() as scene:
+        return scene.render(theta=60.0)
+
+
+@figure("bump_vertex_vs_fragment.png", lecture="02",
+        description="per-vertex (left, 16×16 cells) vs per-fragment (right) lighting")
+def _bump_vertex_vs_fragment() -> np.ndarray:
+    with VertexFragmentScene() as scene:
+        frame = scene.render(cells=16)
+    return side_by_side(np.hsplit(frame, 2), ["per vertex (Gouraud), 16×16 cells",
+                                              "per fragment (our bump shader)"])
+
+
+@figure("bump_normal_texture.png", lecture="02",
+        description="our GLSL bump shader (left) and VTK's normal texture (right)")
+def _bump_normal_texture() -> np.ndarray:
+    with NormalTextureScene() as scene:
+        frame = scene.render()
+    return side_by_side(np.hsplit(frame, 2), ["our GLSL bump shader", "VTK's normal texture"])

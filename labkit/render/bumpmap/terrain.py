@@ -1,0 +1,110 @@
+"""bumpMap2: the lecture's second bump demo, terrain elevations as the heights."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import bumpmap
+from labkit.bumpmap.reference import EYE, FOCAL_POINT, HALF_HEIGHT, UP, light_position
+from labkit.bumpmap.reference import shade_square as _shade_square
+from labkit.bumpmap.terrain import terrain_normal_map
+from labkit.render.bumpmap.common import _square_effect, _TurningLight
+from labkit.render.controls import Button, Control, Slider
+from labkit.render.gallery import figure
+from labkit.render.plotter import place_camera
+
+__all__ = ["TERRAIN_AMBIENT", "TerrainBumpScene"]
+
+#: bumpMap2's ambient term, added to the diffuse grey.
+TERRAIN_AMBIENT = 0.2
+_OFFSET = np.subtract(EYE, FOCAL_POINT)
+_RADIUS = float(np.linalg.norm(_OFFSET))
+#: The lecture's view, (2, 2, 2) looking at (0.5, 0, 0.5), as the orbit's angles.
+_THETA0 = float(np.degrees(np.arctan2(_OFFSET[0], _OFFSET[2])))
+_PHI0 = float(np.degrees(np.arcsin(_OFFSET[1] / _RADIUS)))
+
+
+def _nudge(step: float) -> Any:
+    return lambda value: value + step
+
+
+class TerrainBumpScene(_TurningLight):
+    """``bumpMap2``: the lecture's square with terrain elevations as heights.
+
+    The same single polygon, tangent frame and per-fragment diffuse as ``bumpMap``
+    (:class:`BumpSquareScene`), the heights an island's elevations
+    (:func:`labkit.bumpmap.terrain_heights`), an ambient term of 0.2, and the eye moved
+    round the square by θ/φ buttons (5° a press). Parameters: ``theta`` (the light's
+    angle, degrees), ``frame`` (the play control), ``eye_theta`` (azimuth about the
+    square's normal, from +z) and ``eye_phi`` (elevation above the square). Diffuse
+    light does not depend on the eye, so every texel keeps its grey as the eye moves:
+    :meth:`reference` is the frame at the lecture's view.
+    """
+
+    def controls(self) -> list[Control]:
+        return [*self._light_controls(theta=60.0),
+                Slider("eye_theta", -180.0, 180.0, round(_THETA0, 1), step=0.5,
+                       description="eye θ (°)"),
+                Slider("eye_phi", 5.0, 90.0, round(_PHI0, 1), step=0.5, description="eye φ (°)"),
+                Button("θ +5°", "eye_theta", _nudge(5.0)),
+                Button("θ −5°", "eye_theta", _nudge(-5.0)),
+                Button("φ +5°", "eye_phi", _nudge(5.0)),
+                Button("φ −5°", "eye_phi", _nudge(-5.0))]
+
+    def eye(self) -> np.ndarray:
+        """The eye's position for the current ``eye_theta`` and ``eye_phi``."""
+        theta, phi = np.radians(self.params["eye_theta"]), np.radians(self.params["eye_phi"])
+        direction = np.array([np.cos(phi) * np.sin(theta), np.sin(phi),
+                              np.cos(phi) * np.cos(theta)])
+        return np.asarray(FOCAL_POINT) + _RADIUS * direction
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+
+        actor = plotter.add_mesh(square_mesh(), color="white")
+        self.effect = _square_effect(actor, rgb_texture(terrain_normal_map()))
+        self.effect.set_uniforms(ambientProduct=TERRAIN_AMBIENT)
+
+    def update(self, *, theta: float, frame: int, **_: Any) -> None:
+        self.light = light_position(self._angle(theta, frame))
+        self.effect.set_uniforms(lightPositionMC=self.light)
+        far = 5.5 + _RADIUS
+        # looking straight down, the lecture's up (+y) is the view direction: use −z
+        up = UP if self.params["eye_phi"] < 89.0 else (0.0, 0.0, -1.0)
+        place_camera(self.plotter, self.eye(), FOCAL_POINT, up, ortho=HALF_HEIGHT,
+                     clipping=(0.01, far))
+
+    def reference(self) -> np.ndarray:
+        """The frame at the lecture's view (eye (2, 2, 2)) for the current light, in
+        numpy: ``(H, W, 3)`` uint8. Played frames count as in the last render."""
+        angle = float(np.radians(self.params["theta"])) + getattr(self, "_spin", 0.0)
+        return _shade_square(terrain_normal_map(), light_position(angle), size=self.size[1],
+                             ambient=TERRAIN_AMBIENT)
+
+    def texel_grey(self, s: float, t: float) -> int:
+        """The grey (0..255) of the texel at texture coordinates (s, t) for the current
+        light: what every view shows there, the eye's position notwithstanding."""
+        angle = float(np.radians(self.params["theta"])) + getattr(self, "_spin", 0.0)
+        normals = bumpmap.decode_normals(terrain_normal_map())
+        row, col = min(int(t * 256), 255), min(int(s * 256), 255)
+        point = np.array([s, 0.0, 1.0 - t])
+        from labkit.bumpmap.reference import KD, SQUARE_FRAME
+
+        L = SQUARE_FRAME @ (light_position(angle) - point)
+        grey = TERRAIN_AMBIENT + bumpmap.diffuse_tangent_space(normals[row, col], L, kd=KD)
+        return int(np.round(255 * min(float(grey), 1.0)))
+
+
+@figure("bump_terrain.png", lecture="02",
+        description="bumpMap2: terrain heights on the one square, ambient 0.2, light at "
+                    "θ = 60°, from the lecture's eye and after θ +30°, φ +25°")
+def _bump_terrain() -> np.ndarray:
+    from labkit.render.gallery import side_by_side
+
+    with TerrainBumpScene() as scene:
+        lecture = scene.render()
+        moved = scene.render(eye_theta=_THETA0 + 30.0, eye_phi=_PHI0 + 25.0)
+    return side_by_side([lecture, moved], ["bumpMap2, the lecture's eye (2, 2, 2)",
+                                           "eye θ +30°, φ +25°"])

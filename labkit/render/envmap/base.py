@@ -1,0 +1,129 @@
+"""What lecture 1's scenes share: a mirror mesh, its cube map, the camera, the toggles."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import envmap
+from labkit.render.controls import Control, Dropdown, Toggle
+from labkit.render.meshes import polydata
+from labkit.render.scene import Scene
+
+__all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
+           "orbit_eye"]
+
+#: The cube maps a scene can reflect.
+ENVIRONMENTS = ("six colours", "room")
+
+
+def environment_faces(name: str) -> np.ndarray:
+    """``(6, n, n, 3)`` uint8 faces of a named environment."""
+    from labkit.envmap.textures import room_faces, six_colour_faces
+
+    if name == "six colours":
+        return six_colour_faces()
+    if name == "room":
+        return room_faces(128)
+    raise ValueError(f"environment must be one of {ENVIRONMENTS}; got {name!r}")
+
+
+def orbit_eye(radius: float, theta: float, phi: float) -> tuple[np.ndarray, np.ndarray]:
+    """The lecture's orbiting eye ``r(sin θ cos φ, sin θ sin φ, cos θ)`` (degrees) and an
+    up vector that is never parallel to the view."""
+    t, p = np.radians(theta), np.radians(phi)
+    eye = radius * np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)])
+    up = np.array([0.0, 1.0, 0.0])
+    if np.linalg.norm(np.cross(eye / radius, up)) < 1e-3:
+        up = np.array([0.0, 0.0, -1.0 if eye[1] > 0 else 1.0])
+    return eye, up
+
+
+def lecture_toggles() -> list[Control]:
+    return [Toggle("eye_space", False, "eye space as in the lecture"),
+            Toggle("as_coded", False, "as coded in the lecture")]
+
+
+class MirrorScene(Scene):
+    """A mirror mesh reflecting a cube map; subclasses choose mesh, camera and controls.
+
+    Class attributes: `mesh` ("cube" or "sphere"), `eye`, `ortho` (half-height of a
+    parallel view, or None for perspective with `view_angle`), `skybox`.
+    Parameters every subclass has: ``eye_space`` and ``as_coded`` (the lecture's two
+    ways of doing it), ``environment``.
+    """
+
+    mesh = "cube"
+    eye: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    ortho: float | None = 2.0
+    view_angle = 40.0
+    skybox = False
+    mirror_mode = "reflect"  # or "refract", "phong": compiled into the mirror's shader
+    lighting = "light kit"  # the shaders read normalMC, which exists only with lights
+
+    def controls(self) -> list[Control]:
+        return [*lecture_toggles(),
+                Dropdown("environment", ENVIRONMENTS, "six colours", "environment")]
+
+    # -- building ------------------------------------------------------------------
+    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The mirror's (vertices, triangles, normals) in model coordinates."""
+        if self.mesh == "cube":
+            return envmap.unit_cube()
+        return envmap.tetrahedron_sphere(5)
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.envmap import gpu
+
+        self._plotter = plotter
+        self._textures = {name: gpu.cube_texture(environment_faces(name))
+                          for name in ENVIRONMENTS}
+        self._environment = "six colours"
+        texture = self._textures[self._environment]
+        self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
+                                            texture, mode=self.mirror_mode)
+        # The sky after the mirror, so the depth test spares the pixels the mirror covers.
+        self.sky = gpu.add_skybox(plotter, texture) if self.skybox else None
+        self.extra_build(plotter)
+        self.look(self.eye)
+
+    def extra_build(self, plotter: Any) -> None:
+        """More actors (subclasses)."""
+
+    def look(self, eye: Any, target: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0), *,
+             eye_space: bool = False) -> np.ndarray:
+        """Place the camera and tell the shaders; returns the viewing matrix."""
+        from labkit.render.envmap import gpu
+
+        view = gpu.set_camera(self._plotter, eye, target, up, ortho=self.ortho,
+                                    view_angle=self.view_angle,
+                                    clipping=(0.01, 20.0) if self.ortho else None)
+        for actor in self.shaded():
+            actor.set_view(eye, view, eye_space=eye_space)
+        if self.ortho is None:
+            self._plotter.reset_camera_clipping_range()
+        self.view_matrix = view
+        return view
+
+    def shaded(self) -> list[Any]:
+        """Every MirrorActor whose shader needs the eye (mirror, skybox, extras)."""
+        return [a for a in (self.sky, self.mirror) if a is not None]
+
+    # -- updating ------------------------------------------------------------------
+    def set_environment(self, name: str) -> None:
+        if name not in self._textures:
+            raise ValueError(f"environment must be one of {ENVIRONMENTS}; got {name!r}")
+        if name != self._environment:
+            self._environment = name
+            for actor in self.shaded():
+                actor.set_texture(self._textures[name])
+
+    def set_model(self, model: np.ndarray, *, as_coded: bool) -> None:
+        """Turn the mirror; "as coded" hands the shader the untransposed normal matrix."""
+        normal = np.linalg.inv(model).T
+        self.mirror.set_model(model, normal.T if as_coded else normal)
+
+    def software(self, **params: Any) -> np.ndarray:
+        """The CPU reference of the current frame (:func:`labkit.envmap.software_reflection`)."""
+        raise NotImplementedError

@@ -1,0 +1,278 @@
+"""Beyond the lecture: a skybox, refraction, sphere and lat-long maps, and the limits of
+environment mapping (a nearby room's parallax, a concave mirror's missing
+self-reflection)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import envmap
+from labkit.render.controls import Control, Dropdown, Slider, Toggle
+from labkit.render.envmap.base import (
+    ENVIRONMENTS,
+    MirrorScene,
+    environment_faces,
+    lecture_toggles,
+)
+from labkit.render.meshes import polydata
+
+__all__ = ["ConcaveMirror", "MirrorSphere", "NearbyRoom", "RefractionSphere", "SphereMapScene",
+           "corner_reflector", "view_eye"]
+
+
+def view_eye(radius: float, azimuth: float, elevation: float) -> np.ndarray:
+    """An eye at `radius` from the origin, `azimuth` degrees around +y from +z and
+    `elevation` degrees up."""
+    a, e = np.radians(azimuth), np.radians(elevation)
+    return radius * np.array([np.cos(e) * np.sin(a), np.sin(e), np.cos(e) * np.cos(a)])
+
+
+def _orbit_controls(azimuth: float = 30.0, elevation: float = 15.0) -> list[Control]:
+    return [Slider("azimuth", -180, 180, azimuth, step=1, description="azimuth (°)"),
+            Slider("elevation", -80, 80, elevation, step=1, description="elevation (°)")]
+
+
+class MirrorSphere(MirrorScene):
+    """A mirror sphere in the labelled room, seen in perspective with a skybox.
+
+    The skybox and the reflection use one cube map and one convention: the sphere's
+    centre, facing the camera, shows the wall behind the camera.
+    Parameters: ``azimuth``, ``elevation`` (the eye at radius 3.5), ``eye_space``,
+    ``as_coded`` (no effect on a sphere at rest), ``environment``.
+    """
+
+    mesh = "sphere"
+    ortho = None
+    view_angle = 40.0
+    skybox = True
+    radius = 4.5
+    orbit_params = ("azimuth", "elevation")  # a drag on the picture moves the eye
+
+    def controls(self) -> list[Control]:
+        return [*_orbit_controls(), *lecture_toggles(),
+                Dropdown("environment", ENVIRONMENTS, "room", "environment")]
+
+    def update(self, *, azimuth: float, elevation: float, eye_space: bool = False,
+               as_coded: bool = False, environment: str = "room", **_: Any) -> None:
+        self.set_environment(environment)
+        self.set_model(np.eye(3), as_coded=as_coded)
+        self.current_eye = view_eye(self.radius, azimuth, elevation)
+        self.look(self.current_eye, eye_space=eye_space)
+
+    def software(self, **changes: Any) -> np.ndarray:
+        p = {**self.params, **changes}
+        return envmap.software_reflection(
+            *self.geometry(), environment_faces(p.get("environment", "room")),
+            eye=view_eye(self.radius, p["azimuth"], p["elevation"]), ortho=None,
+            view_angle=self.view_angle, size=self.size, background="skybox",
+            space="eye" if p.get("eye_space") else "world")
+
+
+class RefractionSphere(MirrorSphere):
+    """A glass (or water) sphere: the refracted ray looks up the map, mixed with the
+    reflection by Schlick's Fresnel term; dispersion refracts red, green and blue with
+    slightly different η.
+
+    Parameters: ``eta`` (n₁/n₂: air into glass 1/1.52, into water 1/1.33), ``fresnel``,
+    ``dispersion`` (relative spread of η over the channels), ``azimuth``, ``elevation``.
+    """
+
+    mirror_mode = "refract"
+
+    def controls(self) -> list[Control]:
+        return [
+            Slider("eta", 0.5, 1.0, round(1 / 1.52, 3), step=0.001,
+                   description="η = n₁/n₂ (glass 0.658, water 0.752)"),
+            Toggle("fresnel", True, "Fresnel mix (Schlick)"),
+            Slider("dispersion", 0.0, 0.05, 0.0, step=0.001, description="dispersion"),
+            *_orbit_controls(), Dropdown("environment", ENVIRONMENTS, "room", "environment"),
+        ]
+
+    def update(self, *, eta: float, fresnel: bool, dispersion: float, **params: Any) -> None:
+        super().update(**params)
+        self.mirror.set(eta=float(eta), fresnel=bool(fresnel), dispersion=float(dispersion))
+
+    def software(self, **changes: Any) -> np.ndarray:
+        """CPU reference without the Fresnel mix and dispersion: the refracted ray."""
+        p = {**self.params, **changes}
+        eta = float(p["eta"])
+
+        def refracted(I: np.ndarray, N: np.ndarray) -> np.ndarray:
+            unit = I / np.linalg.norm(I, axis=-1, keepdims=True)
+            T = envmap.refract(unit, N, eta)
+            bad = ~np.any(T != 0, axis=-1)
+            T[bad] = envmap.reflect(unit[bad], N[bad])
+            return T
+
+        return envmap.software_reflection(
+            *self.geometry(), environment_faces(p["environment"]),
+            eye=view_eye(self.radius, p["azimuth"], p["elevation"]), ortho=None,
+            view_angle=self.view_angle, size=self.size, background="skybox",
+            reflect=refracted)
+
+
+class SphereMapScene(MirrorSphere):
+    """OpenGL's sphere map (and a Blinn–Newell lat-long map) on the mirror sphere.
+
+    ``map`` chooses "sphere map" (a fisheye picture made for the view from +z, looked
+    up with R in eye space: right only for that view) or "lat-long" (looked up with R in
+    world space; the sky is drawn from the same lat-long image). ``view_for_map`` makes
+    a new sphere map for the current eye, as the lecture says one must.
+    """
+
+    def controls(self) -> list[Control]:
+        return [*_orbit_controls(0.0, 0.0),
+                Dropdown("map", ("sphere map", "lat-long"), "sphere map", "map"),
+                Toggle("view_for_map", False, "remake the sphere map for this view")]
+
+    def build(self, plotter: Any) -> None:
+        from labkit.envmap.textures import latlong_sky
+        from labkit.render.envmap import gpu
+
+        self._plotter = plotter
+        self._room = environment_faces("room")
+        self._sphere_textures: dict[tuple, Any] = {}
+        self._latlong = gpu.image_texture(latlong_sky(256), repeat=True)
+        self._cube = gpu.cube_texture(self._room)
+        self.sky = gpu.add_skybox(plotter, self._cube)
+        self.lat_sky = gpu.add_skybox(plotter, self._latlong, radius=49.0,
+                                            fragment="envmap_map2d.frag")
+        self.lat_sky.set(map_kind=1, sky=1)
+        self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
+                                            self._sphere_texture(np.eye(4)),
+                                            fragment="envmap_map2d.frag")
+        self.look(self.eye)
+
+    def _sphere_texture(self, view: np.ndarray) -> Any:
+        from labkit.render.envmap import gpu
+
+        key = tuple(np.round(view[:3, :3], 6).ravel())
+        if key not in self._sphere_textures:
+            image = envmap.cube_to_sphere_map(self._room, 256, view=view, fill=255)
+            self._sphere_textures = {key: gpu.image_texture(
+                np.clip(np.rint(image), 0, 255).astype(np.uint8))}
+        return self._sphere_textures[key]
+
+    def shaded(self) -> list[Any]:
+        return [a for a in (self.sky, getattr(self, "lat_sky", None), self.mirror)
+                if a is not None]
+
+    def update(self, *, azimuth: float, elevation: float, map: str, view_for_map: bool,
+               **_: Any) -> None:
+        eye = view_eye(self.radius, azimuth, elevation)
+        view = self.look(eye)
+        latlong = map == "lat-long"
+        self.sky.actor.visibility = not latlong
+        self.lat_sky.actor.visibility = latlong
+        self.mirror.set(map_kind=int(latlong))
+        if latlong:
+            self.mirror.set_texture(self._latlong)
+        else:
+            self.mirror.set_texture(self._sphere_texture(view if view_for_map else np.eye(4)))
+
+    def software(self, **changes: Any) -> np.ndarray:
+        raise NotImplementedError("the sphere-map scene has no CPU reference; compare "
+                                  "envmap.cube_to_sphere_map with the render instead")
+
+
+class NearbyRoom(MirrorScene):
+    """The "environment at infinity" assumption made visible.
+
+    A mirror sphere stands off-centre in a room only 4 units wide. Looked up with R
+    alone (``at_infinity`` on) the reflection is what the room's centre would see far
+    away: the grid lines in the mirror do not meet the room's. Following R to the wall
+    it hits (``at_infinity`` off, a box-projected look-up) gives the true reflection.
+    """
+
+    mesh = "sphere"
+    ortho = None
+    view_angle = 60.0
+    orbit_params = ("azimuth", None)
+    room_half = 2.0
+    centre = (0.9, -0.9, -0.6)
+    sphere_radius = 0.6
+
+    def controls(self) -> list[Control]:
+        return [Toggle("at_infinity", True, "environment at infinity (the lecture's map)"),
+                Slider("azimuth", -40, 40, 0, step=1, description="look around (°)")]
+
+    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        v, f, n = envmap.tetrahedron_sphere(5)
+        return v * self.sphere_radius + np.array(self.centre), f, n
+
+    def build(self, plotter: Any) -> None:
+        from labkit.render.envmap import gpu
+
+        self._plotter = plotter
+        texture = gpu.cube_texture(environment_faces("room"))
+        self.sky = gpu.MirrorActor(plotter, polydata(
+            *envmap.unit_cube(self.room_half)), texture, fragment="envmap_skybox.frag",
+            room=True)
+        self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
+                                            texture, room=True)
+        self.eye = (0.0, 0.2, 1.8)
+        self.look(self.eye, target=self.centre)
+
+    def update(self, *, at_infinity: bool, azimuth: float, **_: Any) -> None:
+        self.mirror.set(room_half=0.0 if at_infinity else self.room_half)
+        a = np.radians(azimuth)
+        eye = np.array(self.eye)
+        offset = np.array(self.centre) - eye
+        turned = np.array([offset[0] * np.cos(a) + offset[2] * np.sin(a), offset[1],
+                           -offset[0] * np.sin(a) + offset[2] * np.cos(a)])
+        self.look(eye, target=eye + turned)
+        self._plotter.camera.clipping_range = (0.05, 20.0)
+
+
+def corner_reflector(size: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Three square mirrors meeting at the origin (the inside corner of a box), normals
+    into the open octant: a concave mirror. Returns (vertices, triangles, normals)."""
+    vertices, normals, triangles = [], [], []
+    for axis in range(3):
+        u, v = (axis + 1) % 3, (axis + 2) % 3
+        base = len(vertices)
+        for a, b in ((0, 0), (1, 0), (1, 1), (0, 1)):
+            point = np.zeros(3)
+            point[u], point[v] = a * size, b * size
+            normal = np.zeros(3)
+            normal[axis] = 1.0
+            vertices.append(point)
+            normals.append(normal)
+        triangles += [(base, base + 1, base + 2), (base, base + 2, base + 3)]
+    return np.array(vertices), np.array(triangles, dtype=np.int64), np.array(normals)
+
+
+class ConcaveMirror(MirrorScene):
+    """A corner of three mirrors: environment mapping shows each mirror reflecting the
+    room once, never the other two mirrors (no self-reflection). The CPU reference with
+    ``bounces=3`` shows what the corner really reflects: the wall behind the viewer.
+    """
+
+    ortho = None
+    view_angle = 40.0
+    skybox = True
+    eye = (2.2, 2.0, 2.6)
+    target = (0.3, 0.3, 0.3)
+    tint = (0.75, 0.78, 0.85)  # slightly dark, bluish silver, so the mirrors stand out
+
+    def controls(self) -> list[Control]:
+        return [Dropdown("environment", ENVIRONMENTS, "room", "environment")]
+
+    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return corner_reflector()
+
+    def extra_build(self, plotter: Any) -> None:
+        self.mirror.set(tint=self.tint)
+
+    def update(self, *, environment: str, **_: Any) -> None:
+        self.set_environment(environment)
+        self.look(self.eye, target=self.target)
+
+    def software(self, *, bounces: int = 1, **changes: Any) -> np.ndarray:
+        p = {**self.params, **changes}
+        return envmap.software_reflection(
+            *self.geometry(), environment_faces(p["environment"]), eye=self.eye,
+            target=self.target, ortho=None, view_angle=self.view_angle, size=self.size,
+            background="skybox", bounces=bounces, tint=self.tint)

@@ -1,0 +1,172 @@
+"""A dynamic cube map: six 90° cameras at the mirror's centre, every frame.
+
+A static map holds the room only; the balls circling the mirror are missing from it.
+Rendering the scene (without the mirror) six times from the mirror's centre, one camera
+per cube face, and using those pictures as the cube map puts them into the reflection,
+as three.js's ``CubeCamera`` does.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import envmap
+from labkit.render.controls import Control, Dropdown, Slider, Toggle
+from labkit.render.envmap.base import ENVIRONMENTS, MirrorScene, environment_faces
+from labkit.render.envmap.beyond import view_eye
+
+__all__ = ["DynamicCubeMap", "capture_cube", "face_cameras"]
+
+_BALLS = (((1.0, 0.45, 0.1), 0.0, 0.4), ((0.1, 0.75, 0.2), 120.0, -0.3),
+          ((0.2, 0.35, 1.0), 240.0, 0.6))  # colour, phase (°), height
+
+
+def face_cameras() -> list[tuple[np.ndarray, np.ndarray]]:
+    """For each cube face (+x … −z): the camera's forward and up vectors.
+
+    Up is minus the face's t axis, so the picture's top row is t = 0; the stored
+    faces are seen from outside the cube, so the picture is then mirrored left–right.
+    """
+    cameras = []
+    for face in range(6):
+        forward = envmap.cube_face_direction(face, 0.5, 0.5)
+        t_axis = envmap.cube_face_direction(face, 0.5, 1.0) - forward
+        cameras.append((forward, -t_axis))
+    return cameras
+
+
+def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
+                 shaded: tuple[Any, ...] = ()) -> np.ndarray:
+    """Render `plotter` six times from `centre` with 90° cameras; ``(6, n, n, 3)`` uint8.
+
+    `plotter` must be square; `shaded` are MirrorActors (e.g. a skybox) told the eye.
+    """
+    from labkit.render.envmap import gpu
+    from labkit.render.plotter import grab
+
+    width, height = plotter.window_size
+    if width != height:
+        raise ValueError(f"plotter must be square for a cube map; got {width}×{height}")
+    centre = np.asarray(centre, dtype=float)
+    faces = []
+    for forward, up in face_cameras():
+        view = gpu.set_camera(plotter, centre, centre + forward, up, view_angle=90.0,
+                                    clipping=(0.05, 200.0))
+        for actor in shaded:
+            actor.set_view(centre, view)
+        faces.append(grab(plotter)[:, ::-1])
+    return np.stack(faces)
+
+
+class DynamicCubeMap(MirrorScene):
+    """A mirror sphere with three balls circling it in the labelled room.
+
+    Parameters: ``orbit`` (degrees the balls have turned), ``dynamic`` (render the cube
+    map from the mirror's centre each frame, or use the static room map), ``map_size``
+    (pixels of each captured face), ``azimuth``, ``elevation``, ``environment``.
+    """
+
+    mesh = "sphere"
+    ortho = None
+    view_angle = 40.0
+    skybox = True
+    radius = 6.0
+    orbit_params = ("azimuth", "elevation")
+
+    def controls(self) -> list[Control]:
+        return [
+            Slider("orbit", 0, 360, 100, step=1, description="balls' orbit (°)"),
+            Toggle("dynamic", True, "dynamic cube map (six cameras each frame)"),
+            Dropdown("map_size", (64, 128, 256), 128, "captured face size"),
+            Slider("azimuth", -180, 180, 25, step=1, description="azimuth (°)"),
+            Slider("elevation", -80, 80, 15, step=1, description="elevation (°)"),
+            Dropdown("environment", ENVIRONMENTS, "room", "environment"),
+        ]
+
+    def _add_balls(self, plotter: Any) -> list[Any]:
+        import pyvista as pv
+
+        balls = []
+        for colour, _, _ in _BALLS:
+            balls.append(plotter.add_mesh(pv.Sphere(radius=0.45, theta_resolution=32,
+                                                    phi_resolution=32),
+                                          color=colour, smooth_shading=True, ambient=0.25,
+                                          diffuse=0.75, specular=0.3))
+        return balls
+
+    @staticmethod
+    def _light(plotter: Any) -> None:
+        import pyvista as pv
+
+        plotter.remove_all_lights()
+        plotter.add_light(pv.Light(position=(3.0, 8.0, 9.0), focal_point=(0.0, 0.0, 0.0),
+                                   light_type="scene light", intensity=1.0))
+        plotter.add_light(pv.Light(position=(-6.0, -2.0, -4.0), focal_point=(0.0, 0.0, 0.0),
+                                   light_type="scene light", intensity=0.5))
+
+    def extra_build(self, plotter: Any) -> None:
+        from labkit.render.plotter import make_plotter
+
+        self._light(plotter)
+        self.balls = self._add_balls(plotter)
+        self._captures: dict[int, Any] = {}
+        self._make_capture = make_plotter
+        self.faces: np.ndarray | None = None
+        self._captured_for: tuple | None = None
+
+    def _capture_plotter(self, size: int) -> tuple[Any, Any, list[Any]]:
+        from labkit.render.envmap import gpu
+
+        if size not in self._captures:
+            for old in self._captures.values():
+                old[0].close()
+            plotter = self._make_capture((size, size), background="white", lighting="light kit")
+            self._light(plotter)
+            # A vtkTexture belongs to one OpenGL context: the capture window gets its own.
+            self._capture_textures = {name: gpu.cube_texture(environment_faces(name))
+                                      for name in ENVIRONMENTS}
+            sky = gpu.add_skybox(plotter, self._capture_textures[self._environment])
+            self._captures = {size: (plotter, sky, self._add_balls(plotter))}
+        return self._captures[size]
+
+    @staticmethod
+    def ball_positions(orbit: float) -> list[np.ndarray]:
+        out = []
+        for _, phase, height in _BALLS:
+            a = np.radians(orbit + phase)
+            out.append(np.array([1.8 * np.cos(a), height, -1.8 * np.sin(a)]))
+        return out
+
+    def update(self, *, orbit: float, dynamic: bool, map_size: int, azimuth: float,
+               elevation: float, environment: str, **_: Any) -> None:
+        from labkit.render.envmap import gpu
+
+        self.set_environment(environment)
+        positions = self.ball_positions(orbit)
+        for ball, position in zip(self.balls, positions, strict=True):
+            ball.position = tuple(position)
+        key = (float(orbit), environment, int(map_size))
+        if dynamic and key != self._captured_for:
+            # Capture only when what the mirror sees changed, not when the viewer moved.
+            plotter, sky, balls = self._capture_plotter(int(map_size))
+            sky.set_texture(self._capture_textures[environment])
+            for ball, position in zip(balls, positions, strict=True):
+                ball.position = tuple(position)
+            self.faces = capture_cube(plotter, (0.0, 0.0, 0.0), shaded=(sky,))
+            self._dynamic_texture = gpu.cube_texture(self.faces, interpolate=True)
+            self._captured_for = key
+        if dynamic:
+            self.mirror.set_texture(self._dynamic_texture)
+        else:
+            self.faces = environment_faces(environment)
+            self.mirror.set_texture(self._textures[environment])
+            self._captured_for = None
+        self.look(view_eye(self.radius, azimuth, elevation))
+
+    def close(self) -> None:
+        for plotter, _, _ in getattr(self, "_captures", {}).values():
+            plotter.close()
+        self._captures = {}
+        super().close()

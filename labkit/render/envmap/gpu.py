@@ -1,0 +1,204 @@
+"""Lecture 1's rendering pieces: cube-map textures, mirror actors, a skybox, cameras.
+
+The mirror shader (``shaders/envmap_mirror.frag.glsl``) is our own GLSL ``reflect``
+plus a cube-map look-up, not VTK's image-based lighting (which costs 40–67 s a frame in
+software). The modelling matrix goes to the shader as a uniform as well as to the actor,
+so that the "as coded in the lecture" normal matrix can differ from the correct one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from labkit.envmap import cube_faces, look_at
+from labkit.render.effects import GLSLEffect, read_shader
+
+__all__ = ["MODES", "MirrorActor", "add_skybox", "cube_texture", "image_texture",
+           "set_camera"]
+
+#: Shading modes of the mirror shader.
+MODES = {"reflect": 0, "refract": 1, "phong": 2}
+
+
+def _image_data(array: np.ndarray) -> Any:
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import VTK_UNSIGNED_CHAR
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    height, width, channels = array.shape
+    image = vtkImageData()
+    image.SetDimensions(width, height, 1)
+    # vtkImageData's first row is texture row t = 0, as gl.texImage2D's first row is.
+    scalars = numpy_to_vtk(np.ascontiguousarray(array).reshape(-1, channels), deep=True,
+                           array_type=VTK_UNSIGNED_CHAR)
+    image.GetPointData().SetScalars(scalars)
+    return image
+
+
+def cube_texture(faces: Sequence[Any] | np.ndarray, *, interpolate: bool = False) -> Any:
+    """A ``vtkTexture`` cube map from six uint8 faces (+x, −x, +y, −y, +z, −z).
+
+    `interpolate` selects linear filtering; the lecture's map uses nearest. A texture
+    belongs to the one window (OpenGL context) it is first drawn in: make one per plotter.
+    """
+    from vtkmodules.vtkRenderingCore import vtkTexture
+
+    cube = cube_faces(faces)
+    if cube.dtype != np.uint8 or cube.shape[3] not in (3, 4):
+        raise ValueError(f"faces must be uint8 RGB or RGBA; got {cube.dtype} with "
+                         f"{cube.shape[3]} channels")
+    texture = vtkTexture()
+    texture.CubeMapOn()
+    texture.SetInterpolate(bool(interpolate))
+    texture.MipmapOff()
+    texture.EdgeClampOn()
+    for index in range(6):
+        texture.SetInputDataObject(index, _image_data(cube[index]))
+    return texture
+
+
+def image_texture(image: np.ndarray, *, interpolate: bool = True, repeat: bool = False) -> Any:
+    """A 2-D ``vtkTexture`` whose row 0 is t = 0 (uint8 ``(H, W, 3|4)``)."""
+    from vtkmodules.vtkRenderingCore import vtkTexture
+
+    image = np.asarray(image)
+    if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] not in (3, 4):
+        raise ValueError(f"image must be uint8 (H, W, 3|4); got {image.dtype} {image.shape}")
+    texture = vtkTexture()
+    texture.SetInputDataObject(_image_data(image))
+    texture.SetInterpolate(bool(interpolate))
+    texture.SetRepeat(bool(repeat))
+    texture.EdgeClampOn()
+    return texture
+
+
+def set_camera(plotter: Any, eye: ArrayLike, target: ArrayLike = (0, 0, 0),
+               up: ArrayLike = (0, 1, 0), *, ortho: float | None = None,
+               view_angle: float | None = None, clipping: tuple[float, float] | None = None
+               ) -> np.ndarray:
+    """Place the camera; `ortho` is the half-height of a parallel view. Returns the 4×4
+    viewing matrix (:func:`labkit.envmap.look_at`)."""
+    from labkit.render.plotter import place_camera
+
+    place_camera(plotter, eye, target, up, ortho=ortho, view_angle=view_angle,
+                 clipping=clipping)
+    return look_at(eye, target, up)
+
+
+_VERTEX = [dict(stage="vertex", tag="//VTK::Normal::Dec", code="envmap_world_dec.vert"),
+           dict(stage="vertex", tag="//VTK::Normal::Impl", code="envmap_world_impl.vert"),
+           dict(stage="fragment", tag="//VTK::Normal::Dec", code="envmap_world_dec.frag")]
+
+
+class MirrorActor:
+    """A mesh drawn with the mirror shader, reflecting (or refracting) a cube map.
+
+    Parameters
+    ----------
+    plotter : pyvista.Plotter
+        Must have lights (the shader reads ``normalMC``).
+    mesh : pyvista.PolyData
+        With point normals (see :func:`polydata`).
+    texture : vtkTexture
+        A cube map (:func:`cube_texture`).
+    fragment : str, default: "envmap_mirror.frag"
+        The ``//VTK::Light::Impl`` replacement.
+    """
+
+    def __init__(self, plotter: Any, mesh: Any, texture: Any, *,
+                 fragment: str = "envmap_mirror.frag", mode: str = "reflect",
+                 room: bool = False) -> None:
+        import pyvista as pv
+        from vtkmodules.vtkRenderingOpenGL2 import vtkOpenGLPolyDataMapper
+
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
+        mapper = vtkOpenGLPolyDataMapper()
+        mapper.SetInputData(mesh)
+        mapper.ScalarVisibilityOff()
+        # VTK shifts and scales vertexMC for precision unless told not to; the shader
+        # needs the true model coordinates (0 = VTK's DISABLE_SHIFT_SCALE).
+        mapper.SetVBOShiftScaleMethod(0)
+        self.actor = pv.Actor(mapper=mapper)
+        self.actor.prop.interpolation = "phong"  # passes normalMC to the shaders
+        plotter.add_actor(self.actor, reset_camera=False)
+        self.actor.SetTexture(texture)
+        self.mode = mode
+        # One compiled variant per mode: software rasterisers pay for untaken branches.
+        code = (f"#define ENV_MODE {MODES[mode]}\n#define ENV_ROOM {int(bool(room))}\n"
+                + read_shader(fragment))
+        self.effect = GLSLEffect(self.actor, replacements=[
+            *_VERTEX, dict(stage="fragment", tag="//VTK::Light::Impl", code=code)])
+        self.set_model(np.eye(3))
+        self.effect.set_uniforms(
+            envEye=(0.0, 0.0, 1.0), envView=np.eye(3), envViewRotation=np.eye(3), envEta=1.0,
+            envDispersion=0.0, envFresnel=0.0, envRoomHalf=0.0, envLight=(1.0, 1.0, 1.0),
+            envAmbient=(0.2, 0.0, 0.2), envDiffuse=(1.0, 0.8, 0.0), envSpecular=(1.0, 1.0, 1.0),
+            envShininess=20.0, envMapKind=0, envSky=0, envTint=(1.0, 1.0, 1.0))
+
+    def set_texture(self, texture: Any) -> None:
+        self.actor.SetTexture(texture)
+
+    def set_model(self, model: ArrayLike, normal_matrix: ArrayLike | None = None) -> None:
+        """Set the modelling matrix (3×3 or 4×4) on the actor and in the shader."""
+        matrix = np.eye(4)
+        model = np.asarray(model, dtype=float)
+        matrix[:model.shape[0], :model.shape[1]] = model
+        if normal_matrix is None:
+            normal_matrix = np.linalg.inv(matrix[:3, :3]).T
+        self.actor.user_matrix = matrix
+        # VTK hands matrices to GLSL row by row, which GLSL reads as columns: transpose.
+        self.effect.set_uniforms(stage="vertex", envModel=matrix,
+                                 envNormalMatrix=np.asarray(normal_matrix, dtype=float))
+
+    def set_view(self, eye: ArrayLike, view: np.ndarray, *, eye_space: bool = False) -> None:
+        """Tell the shader where the eye is and the viewing rotation; with `eye_space`
+        the map is looked up with R in eye coordinates, as the lecture's code does."""
+        rotation = np.asarray(view, dtype=float)[:3, :3]
+        self.effect.set_uniforms(envEye=tuple(float(v) for v in eye),
+                                 envView=rotation if eye_space else np.eye(3),
+                                 envViewRotation=rotation)
+
+    def set(self, **uniforms: Any) -> None:
+        """Set fragment uniforms by their names without the ``env`` prefix:
+        ``eta=1/1.52``, ``fresnel=True``, ``dispersion=0.02``,
+        ``room_half=0`` (environment at infinity), ``light``, ``ambient``, ...;
+        for ``envmap_map2d.frag``: ``map_kind`` (0 sphere map, 1 lat-long), ``sky``.
+        """
+        names = {"eta": "envEta", "dispersion": "envDispersion",
+                 "fresnel": "envFresnel", "room_half": "envRoomHalf", "light": "envLight",
+                 "ambient": "envAmbient", "diffuse": "envDiffuse", "specular": "envSpecular",
+                 "shininess": "envShininess", "map_kind": "envMapKind", "sky": "envSky",
+                 "tint": "envTint"}
+        values = {}
+        for key, value in uniforms.items():
+            if key not in names:
+                raise TypeError(f"unknown mirror setting {key!r}; known: {', '.join(names)}")
+            if key == "fresnel":
+                value = float(bool(value))
+            elif key in ("sky", "map_kind"):
+                value = int(value)
+            elif isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+                value = float(value)
+            values[names[key]] = value
+        self.effect.set_uniforms(**values)
+
+
+def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
+               fragment: str = "envmap_skybox.frag", room: bool = False) -> MirrorActor:
+    """A sphere of `radius` around the origin showing the cube map along each view ray.
+
+    The eye must stay inside it; call ``skybox.set_view(eye, view)`` with the camera.
+    ``fragment="envmap_map2d.frag"`` (with ``set(map_kind=1, sky=1)``) shows a lat-long
+    image instead.
+    """
+    import pyvista as pv
+
+    sphere = pv.Sphere(radius=radius, theta_resolution=24, phi_resolution=24)
+    sky = MirrorActor(plotter, sphere, texture, fragment=fragment, room=room)
+    sky.actor.pickable = False
+    return sky

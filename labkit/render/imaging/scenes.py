@@ -1,0 +1,289 @@
+"""The scenes of lecture 4: image operators as fragment passes, ping-pong iteration, and
+multirendering effects accumulated in floating point from real renders."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import imaging
+from labkit.render.controls import Control, Dropdown, Slider
+from labkit.render.gallery import figure, side_by_side
+from labkit.render.scene import Scene
+
+__all__ = ["AccumulationScene", "ImageOperatorScene", "PingPongScene"]
+
+
+class ImageOperatorScene(Scene):
+    """An image on a full-screen quad, one texel a fragment, through one GLSL operator.
+
+    Parameters: ``operator`` ("original", "enhance", "sobel", "pseudo-colour"),
+    ``gain`` (the enhancer's 10, or the Sobel output scale), ``sobel_weights``
+    ("standard" 1-2-1 or the lecture's "lecture" 1-3-1) and ``spacing`` (d, in texels).
+    The window is the image's size; construct with the image: ``ImageOperatorScene(img)``.
+    """
+
+    lighting = None
+    background = "black"
+
+    def __init__(self, image: Any = None, **params: Any) -> None:
+        self.image = imaging.as_image("image", imaging.synthetic_terrain(256)
+                                      if image is None else image)
+        self.size = (self.image.shape[1], self.image.shape[0])
+        super().__init__(**params)
+
+    def controls(self) -> list[Control]:
+        return [
+            Dropdown("operator", ("original", "enhance", "sobel", "pseudo-colour"), "enhance",
+                     description="operator"),
+            Slider("gain", 0.0, 20.0, 10.0, step=0.25, description="gain"),
+            Dropdown("sobel_weights", ("standard", "lecture"), "standard",
+                     description="Sobel weights"),
+            Slider("spacing", 1, 4, 1, step=1, description="d (texels)"),
+        ]
+
+    def open(self) -> Any:
+        # the quad, its camera and its float texture come from TexturePass's own plotter
+        from labkit.render.imaging.gpu import TexturePass
+
+        if self.plotter is None:
+            self.gpu = TexturePass(self.size[0], self.size[1], "imaging_operators.frag",
+                                   {"image": self.image})
+            self.plotter = self.gpu.plotter
+        return self.plotter
+
+    def render(self, **changes: Any) -> np.ndarray:
+        from labkit.render.imaging.gpu import OPERATORS
+
+        self.set(**changes)
+        self.open()
+        p = self.params
+        return self.gpu.run(op=OPERATORS[p["operator"]], gain=float(p["gain"]),
+                            centre=imaging.SOBEL_WEIGHTS[p["sobel_weights"]],
+                            spacing=float(p["spacing"]))
+
+    def close(self) -> None:
+        if self.plotter is not None:
+            self.gpu.close()
+            self.plotter = None
+
+
+class PingPongScene(Scene):
+    """The render-to-texture demo: each pass averages the 4 neighbours of every texel,
+    reading the float texture the previous pass wrote. ``iterations`` is the slider."""
+
+    lighting = None
+    background = "black"
+
+    def __init__(self, image: Any = None, **params: Any) -> None:
+        if image is None:
+            rng = np.random.default_rng(3)
+            image = (rng.random((192, 192)) > 0.985).astype(float)
+            image[90:102, 40:152] = 1.0
+        self.image = imaging.as_image("image", image)
+        self.size = (self.image.shape[1], self.image.shape[0])
+        super().__init__(**params)
+
+    def controls(self) -> list[Control]:
+        return [Slider("iterations", 0, 200, 10, step=1, description="iterations")]
+
+    def open(self) -> Any:
+        from labkit.render.imaging.gpu import PingPong
+
+        if self.plotter is None:
+            self.pingpong = PingPong(self.image)
+            self.plotter = self.pingpong.gpu.plotter
+        return self.plotter
+
+    def render(self, **changes: Any) -> np.ndarray:
+        self.set(**changes)
+        self.open()
+        self.pingpong.run(int(self.params["iterations"]))
+        # show the float result stretched to the window's 8 bits, so spreading stays visible
+        values = self.pingpong.result()
+        top = max(float(values.max()), 1e-6)
+        grey = np.rint(255 * np.clip(values / top, 0, 1)).astype(np.uint8)
+        return np.repeat(grey[..., None], 3, axis=2)
+
+    def result(self) -> np.ndarray:
+        """The exact float32 texture after the last render."""
+        return self.pingpong.result()
+
+    def close(self) -> None:
+        if self.plotter is not None:
+            self.pingpong.close()
+            self.plotter = None
+
+
+class AccumulationScene(Scene):
+    """Multirendering: average several real renders in floating point.
+
+    ``effect`` picks what moves between the renders:
+
+    * ``"antialias"`` — the projection by a sub-pixel jitter (``vtkCamera.SetWindowCenter``);
+    * ``"depth of field"`` — the eye over a disk of radius ``aperture``, with the window
+      shifted so the plane at ``focus`` maps to the same pixels every time;
+    * ``"motion blur"`` — the red ball along its path during the ``shutter`` time.
+
+    ``samples`` renders are averaged with :func:`labkit.imaging.accumulate`.
+    """
+
+    size = (400, 300)
+    background = (0.93, 0.95, 1.0)
+
+    def controls(self) -> list[Control]:
+        return [
+            Dropdown("effect", ("antialias", "depth of field", "motion blur"), "antialias",
+                     description="effect"),
+            Slider("samples", 1, 32, 8, step=1, description="samples"),
+            Slider("aperture", 0.0, 0.6, 0.25, step=0.01, description="aperture"),
+            Slider("focus", 3.0, 12.0, 6.0, step=0.1, description="focus distance"),
+            Slider("shutter", 0.0, 1.0, 0.5, step=0.05, description="shutter"),
+        ]
+
+    def build(self, plotter: Any) -> None:
+        import pyvista as pv
+
+        ground = pv.Plane(center=(0, -0.5, -4), direction=(0, 1, 0), i_size=16, j_size=20,
+                          i_resolution=16, j_resolution=20)
+        checker = ((np.floor(ground.cell_centers().points[:, 0])
+                    + np.floor(ground.cell_centers().points[:, 2])) % 2).astype(float)
+        ground.cell_data["checker"] = checker
+        plotter.add_mesh(ground, scalars="checker", cmap=["#3b4a6b", "#e8e2d0"],
+                         show_scalar_bar=False, ambient=0.3)
+        for i, z in enumerate((0.0, -3.0, -6.0, -9.0)):
+            plotter.add_mesh(pv.Cube(center=(-1.6 + 1.1 * i, 0.1, z), x_length=0.9,
+                                     y_length=1.2, z_length=0.9),
+                             color=("#e0a030", "#50a060", "#4070c0", "#a050a0")[i],
+                             ambient=0.2)
+        self.ball = plotter.add_mesh(pv.Sphere(radius=0.4, theta_resolution=40,
+                                               phi_resolution=40), color="#d03020",
+                                     smooth_shading=True, specular=0.5, ambient=0.2)
+        self.eye = np.array([0.0, 1.4, 6.0])
+        self.look = np.array([0.0, 0.0, 0.0])
+        camera = plotter.camera
+        camera.position, camera.focal_point, camera.up = self.eye, self.look, (0, 1, 0)
+        camera.view_angle = 40.0
+        camera.clipping_range = (0.5, 40.0)
+
+    def _ball_at(self, t: float) -> None:
+        self.ball.position = (-1.2 + 2.4 * t, 0.6, 1.0)
+
+    def _pose(self, offset: tuple[float, float] = (0.0, 0.0), eye: tuple[float, float] =
+              (0.0, 0.0), focus: float = 6.0) -> None:
+        camera = self.plotter.camera
+        forward = (self.look - self.eye) / np.linalg.norm(self.look - self.eye)
+        right = np.cross(forward, (0.0, 1.0, 0.0))
+        right /= np.linalg.norm(right)
+        up = np.cross(right, forward)
+        shift = eye[0] * right + eye[1] * up
+        camera.position = self.eye + shift
+        camera.focal_point = self.eye + shift + focus * forward
+        camera.up = up
+        # the plane at distance `focus` spans ±focus·tan(θ/2) vertically: moving the eye by
+        # `shift` moves it by −shift in view, which this window offset undoes
+        half_h = focus * np.tan(np.radians(camera.view_angle) / 2)
+        aspect = self.size[0] / self.size[1]
+        width, height = self.size
+        camera.SetWindowCenter(2.0 * offset[0] / width - eye[0] / (half_h * aspect),
+                               2.0 * offset[1] / height - eye[1] / half_h)
+        camera.clipping_range = (0.5, 40.0)
+
+    def frames(self, **changes: Any) -> list[np.ndarray]:
+        """The individual renders that :meth:`render` averages, each ``(H, W, 3)`` uint8."""
+        self.set(**changes)
+        self.open()
+        p = self.params
+        frames = self._frames(p["effect"], int(p["samples"]), float(p["aperture"]),
+                              float(p["focus"]), float(p["shutter"]))
+        self._pose()
+        self._ball_at(0.5)
+        return frames
+
+    def _frames(self, effect: str, samples: int, aperture: float, focus: float,
+                shutter: float) -> list[np.ndarray]:
+        from labkit.render.plotter import grab
+
+        frames = []
+        if effect == "antialias":
+            self._ball_at(0.5)
+            for dx, dy in imaging.jitter_offsets(samples):
+                self._pose(offset=(dx, dy))
+                frames.append(grab(self.plotter))
+        elif effect == "depth of field":
+            self._ball_at(0.5)
+            offsets = imaging.jitter_offsets(samples, seed=1)
+            # the stratified square samples, mapped onto the lens disk (concentric-ish)
+            radius = np.sqrt(np.clip(np.hypot(*offsets.T) / np.sqrt(0.5), 0, 1))
+            angle = np.arctan2(offsets[:, 1], offsets[:, 0])
+            for r, a in zip(radius, angle, strict=True):
+                lens = (aperture * r * np.cos(a), aperture * r * np.sin(a)) if samples > 1 \
+                    else (0.0, 0.0)
+                self._pose(eye=lens, focus=focus)
+                frames.append(grab(self.plotter))
+        else:
+            self._pose()
+            times = np.linspace(0.5 - shutter / 2, 0.5 + shutter / 2, samples) \
+                if samples > 1 else [0.5]
+            for t in times:
+                self._ball_at(float(t))
+                frames.append(grab(self.plotter))
+        return frames
+
+    def render(self, **changes: Any) -> np.ndarray:
+        return np.rint(255 * imaging.accumulate(self.frames(**changes))).astype(np.uint8)
+
+
+@figure("imaging_enhance.png", lecture="04",
+        description="synthetic terrain (the Honolulu stand-in) and the lecture's enhancer, GLSL")
+def _enhance_figure() -> np.ndarray:
+    with ImageOperatorScene() as scene:
+        return side_by_side([scene.render(operator="original"), scene.render(operator="enhance")],
+                            ["terrain (the Honolulu stand-in)", "the lecture's enhancer, GLSL"])
+
+
+@figure("imaging_sobel.png", lecture="04",
+        description="camera: standard and lecture-weighted Sobel as GLSL fragment passes")
+def _sobel_figure() -> np.ndarray:
+    import skimage.data
+
+    with ImageOperatorScene(skimage.data.camera()[::2, ::2]) as scene:
+        return side_by_side([scene.render(operator="original"),
+                             scene.render(operator="sobel", gain=0.5),
+                             scene.render(operator="sobel", gain=0.5, sobel_weights="lecture")],
+                            ["camera", "Sobel 1-2-1, GLSL", "the lecture's 1-3-1, GLSL"])
+
+
+@figure("imaging_pseudocolor.png", lecture="04",
+        description="the 256² sinc hat in grey and pseudo-coloured by the lecture's shader")
+def _pseudocolor_figure() -> np.ndarray:
+    with ImageOperatorScene(imaging.sinc_hat(256)) as scene:
+        return side_by_side([scene.render(operator="original"),
+                             scene.render(operator="pseudo-colour")],
+                            ["sinc hat, grey", "the lecture's pseudo-colour, GLSL"])
+
+
+@figure("imaging_ssaa.png", lecture="04",
+        description="one render vs 16 jittered renders accumulated in float")
+def _ssaa_figure() -> np.ndarray:
+    with AccumulationScene() as scene:
+        return side_by_side([scene.render(samples=1), scene.render(samples=16)],
+                            ["one render", "16 jittered renders, accumulated"])
+
+
+@figure("imaging_dof.png", lecture="04",
+        description="depth of field: 24 eye positions about a fixed plane through the green box")
+def _dof_figure() -> np.ndarray:
+    with AccumulationScene(effect="depth of field") as scene:
+        return side_by_side([scene.render(samples=1),
+                             scene.render(samples=24, aperture=0.3, focus=9.0)],
+                            ["one render", "24 eyes about the focal plane"])
+
+
+@figure("imaging_motion_blur.png", lecture="04",
+        description="motion blur: 16 renders of the moving ball over the shutter time")
+def _motion_blur_figure() -> np.ndarray:
+    with AccumulationScene(effect="motion blur") as scene:
+        return side_by_side([scene.render(samples=1), scene.render(samples=16, shutter=0.3)],
+                            ["one render", "16 renders over the shutter time"])

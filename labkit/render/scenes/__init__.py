@@ -1,1 +1,0 @@
-"""Each lecture's scenes and gallery figures, one module (or subpackage) per lecture."""
