@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -35,13 +34,15 @@ class ImageRegression:
         image = np.asarray(image)
         assert image.dtype == np.uint8 and image.ndim == 3, (image.dtype, image.shape)
         reference_path = IMAGES / f"{name}.png"
-        if self.regenerate or not reference_path.exists():
-            if not self.regenerate and os.environ.get("CI"):
-                pytest.fail(f"no reference image {reference_path}; run pytest with "
-                            "--regenerate-images and commit it")
+        if self.regenerate:
             IMAGES.mkdir(exist_ok=True)
             Image.fromarray(image).save(reference_path)
             return
+        if not reference_path.exists():
+            self._save_failure(name, image, None, None)
+            pytest.fail(f"no reference image {reference_path}; look at {FAILED / name}"
+                        ".actual.png, and if it is right run pytest with "
+                        "--regenerate-images and commit the new reference")
         reference = np.asarray(Image.open(reference_path).convert(
             "RGBA" if image.shape[2] == 4 else "RGB"))
         if reference.shape != image.shape:
@@ -55,13 +56,14 @@ class ImageRegression:
                         f"the reference, need {100 * fraction:.1f}%; see {FAILED}")
 
     @staticmethod
-    def _save_failure(name: str, image: np.ndarray, reference: np.ndarray,
+    def _save_failure(name: str, image: np.ndarray, reference: np.ndarray | None,
                       off: np.ndarray | None) -> None:
         from PIL import Image
 
         FAILED.mkdir(exist_ok=True)
         Image.fromarray(image).save(FAILED / f"{name}.actual.png")
-        Image.fromarray(reference).save(FAILED / f"{name}.expected.png")
+        if reference is not None:
+            Image.fromarray(reference).save(FAILED / f"{name}.expected.png")
         if off is not None:
             picture = np.zeros((*off.shape, 3), np.uint8)
             picture[off] = (255, 0, 0)

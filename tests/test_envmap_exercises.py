@@ -1,4 +1,4 @@
-"""The envmap exercises: the references pass, typical mistakes fail."""
+"""The envmap exercises: solutions written from the formulas pass, typical mistakes fail."""
 
 from __future__ import annotations
 
@@ -7,7 +7,6 @@ import pytest
 
 import labkit
 from labkit import envmap
-from labkit.grading._guard import reference_copy
 from labkit.grading.exercises.envmap import EXERCISES
 
 IDS = ["envmap.reflect", "envmap.cube_face_uv", "envmap.sample_cube", "envmap.normal_matrix",
@@ -18,10 +17,85 @@ def test_the_six_exercises_exist():
     assert [ex.id for ex in EXERCISES] == IDS
 
 
+# Solutions written independently of labkit.envmap, one vector at a time, from the
+# formulas: GLSL's reflect and refract, and the GL specification's cube-map table.
+def _each(function, *arrays):
+    arrays = [np.asarray(a, float) for a in arrays]
+    shape = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
+    flat = [np.broadcast_to(a, (*shape, a.shape[-1])).reshape(-1, a.shape[-1]) for a in arrays]
+    return [function(*row) for row in zip(*flat, strict=True)], shape
+
+
+def _by_hand_reflect(I, N):
+    rows, shape = _each(lambda i, n: i - 2.0 * float(i @ n) * n, I, N)
+    return np.array(rows).reshape(*shape, 3)
+
+
+# face: (sc, tc, ma) as functions of (rx, ry, rz), GL 4.6 table 8.19
+_GL_TABLE = {0: lambda x, y, z: (-z, -y, x), 1: lambda x, y, z: (z, -y, x),
+             2: lambda x, y, z: (x, z, y), 3: lambda x, y, z: (x, -z, y),
+             4: lambda x, y, z: (x, -y, z), 5: lambda x, y, z: (-x, -y, z)}
+
+
+def _face_st(r):
+    if not np.any(r):
+        raise ValueError("a zero vector has no face")
+    axis = int(np.argmax(np.abs(r)))                  # ties go to x, then y
+    face = 2 * axis + int(r[axis] < 0)
+    sc, tc, ma = _GL_TABLE[face](*r)
+    return face, (sc / abs(ma) + 1) / 2, (tc / abs(ma) + 1) / 2
+
+
+def _by_hand_face_uv(R):
+    rows, shape = _each(_face_st, R)
+    face, s, t = (np.array(column).reshape(shape) for column in zip(*rows, strict=True))
+    return face.astype(int), s, t
+
+
+def _by_hand_sample(faces, R):
+    cube = np.asarray(faces, float)
+    n = cube.shape[1]
+
+    def texel(r):
+        face, s, t = _face_st(r)
+        return cube[face, min(int(t * n), n - 1), min(int(s * n), n - 1)]
+
+    rows, shape = _each(texel, R)
+    return np.array(rows).reshape(*shape, cube.shape[-1])
+
+
+def _by_hand_refract(I, N, eta):
+    def one(i, n, e):
+        c = float(n @ i)
+        k = 1.0 - e[0] ** 2 * (1.0 - c ** 2)
+        return np.zeros(3) if k < 0 else e[0] * i - (e[0] * c + np.sqrt(k)) * n
+
+    rows, shape = _each(one, I, N, np.asarray(eta, float)[..., None])
+    return np.array(rows).reshape(*shape, 3)
+
+
+_BY_HAND = {"envmap.reflect": _by_hand_reflect, "envmap.cube_face_uv": _by_hand_face_uv,
+            "envmap.sample_cube": _by_hand_sample, "envmap.refract": _by_hand_refract}
+
+
 @pytest.mark.parametrize("exercise", EXERCISES, ids=lambda ex: ex.id)
-def test_reference_passes(exercise):
-    report = labkit.check(exercise.id, reference_copy(exercise.id))  # not refused
+def test_solutions_written_from_the_formulas_pass(exercise):
+    # The expected answers come from the reference: this fails if it is wrong.
+    report = labkit.check(exercise.id, _BY_HAND[exercise.id])
     assert report.status == "passed" and report.points == exercise.points
+
+
+def test_the_references_give_the_answers_worked_by_hand():
+    np.testing.assert_allclose(envmap.reflect([0.3, 0.2, -0.5], [0, 0, 1]), [0.3, 0.2, 0.5])
+    face, s, t = envmap.cube_face_uv([0.2, 0.5, 1.0])        # +z: s = (0.2 + 1)/2
+    assert (int(face), float(s), float(t)) == (4, 0.6, 0.25)
+    six = [[[[255, 0, 0]]], [[[0, 255, 0]]], [[[0, 0, 255]]], [[[0, 255, 255]]],
+           [[[255, 255, 0]]], [[[255, 0, 255]]]]
+    np.testing.assert_array_equal(envmap.sample_cube(six, [0.0, -1.0, 0.2]), [0, 255, 255])
+    # Snell: sin 37° = 0.6 into glass (η = 1/1.5) bends to sin θt = 0.4
+    bent = envmap.refract([0.6, 0.0, -0.8], [0.0, 0.0, 1.0], 1 / 1.5)
+    np.testing.assert_allclose(bent, [0.4, 0.0, -np.sqrt(1 - 0.16)], atol=1e-12)
+    np.testing.assert_array_equal(envmap.refract([0.8, 0.0, -0.6], [0, 0, 1], 1.5), 0.0)
 
 
 def _slide_reflect(I, N):          # R = 2(N·V)N V with the minus lost, V = I

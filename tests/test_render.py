@@ -27,8 +27,7 @@ def _run(code: str, **env: str) -> subprocess.CompletedProcess[str]:
                                     "labkit.imaging", "labkit.fractals", "labkit.render",
                                     "labkit.cli"])
 def test_importing_stays_light(module: str) -> None:
-    code = (f"import importlib.util, sys\n"
-            f"if importlib.util.find_spec({module!r}) is None: sys.exit(0)\n"
+    code = ("import sys\n"
             f"import {module}\n"
             "heavy = [m for m in ('vtk', 'vtkmodules', 'pyvista', 'ipywidgets')\n"
             "         if m in sys.modules]\n"

@@ -1,0 +1,208 @@
+"""The package's layout rules (labkit/README.md), checked on the import statements.
+
+The graph is built with ``ast`` from every ``import`` in ``labkit/``, at module level and
+inside functions alike. An edge goes to the module the statement names (``from a.b
+import c`` names ``a.b.c`` when that is a module, else ``a.b``); a module-level import
+also runs the parent packages' ``__init__``, so it adds an edge to each of them (but to
+the importer's own parents, which are being imported already).
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1] / "labkit"
+LECTURES = ("envmap", "bumpmap", "blending", "imaging", "fractals")
+RENDER_LECTURES = ("basics", *LECTURES)
+#: What the lecture packages may import besides numpy, the standard library and their own
+#: package: the shared validation and errors.
+SHARED = {"labkit", "labkit._validation", "labkit._errors"}
+GUI = ("vtk", "vtkmodules", "pyvista", "ipywidgets", "IPython")
+#: The one import from a lecture package into the render layer: the contract
+#: ``labkit.fractals.mandelbrot(method="glsl")``, inside that branch of the function.
+LECTURE_TO_RENDER = {("labkit.fractals.core", "labkit.render.fractals.gpu")}
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+MODULES = {_module_name(p): p for p in sorted(ROOT.rglob("*.py"))}
+
+
+def _is_package(name: str) -> bool:
+    return MODULES.get(name, Path()).name == "__init__.py"
+
+
+def _imports(name: str) -> list[tuple[str, bool]]:
+    """(imported module, at module level) for every import statement in `name`."""
+    tree = ast.parse(MODULES[name].read_text(encoding="utf-8"))
+    top_level = {id(node) for node in tree.body}
+    package = name if _is_package(name) else name.rpartition(".")[0]
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found += [(alias.name, id(node) in top_level) for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                anchor = package.split(".")[:len(package.split(".")) - node.level + 1]
+                base = ".".join([*anchor, base] if base else anchor)
+            for alias in node.names:
+                target = f"{base}.{alias.name}"
+                found.append((target if target in MODULES else base, id(node) in top_level))
+    return found
+
+
+def _edges() -> dict[str, set[str]]:
+    edges: dict[str, set[str]] = {name: set() for name in MODULES}
+    for name in MODULES:
+        for target, top in _imports(name):
+            if not target.startswith("labkit"):
+                continue
+            edges[name].add(target)
+            if top:  # the parents that are not already being imported as `name`'s own
+                parts = target.split(".")
+                edges[name].update(parent for parent in (".".join(parts[:i])
+                                                         for i in range(1, len(parts)))
+                                   if not name.startswith(parent + "."))
+        edges[name].discard(name)
+    return edges
+
+
+def _lecture_of(name: str) -> tuple[str, str] | None:
+    """("numpy" | "render", lecture) for a module of a lecture package, else None."""
+    parts = name.split(".")
+    if len(parts) >= 2 and parts[1] in LECTURES:
+        return "numpy", parts[1]
+    if len(parts) >= 3 and parts[1] == "render" and parts[2] in RENDER_LECTURES:
+        return "render", parts[2]
+    return None
+
+
+def test_the_graph_sees_the_tree() -> None:
+    # The rules below mean something only if the graph holds the packages they name.
+    for lecture in LECTURES:
+        assert _is_package(f"labkit.{lecture}") and _is_package(f"labkit.render.{lecture}")
+    assert ("labkit.render.fractals.gpu", False) in _imports("labkit.fractals.core")
+    assert "labkit.envmap.core" in _edges()["labkit.envmap.maps"]
+
+
+def test_no_import_cycle() -> None:
+    edges = _edges()
+    state: dict[str, int] = {}
+    path: list[str] = []
+
+    def visit(name: str) -> None:
+        state[name] = 1
+        path.append(name)
+        for target in sorted(edges.get(name, ())):
+            if state.get(target) == 1:
+                cycle = [*path[path.index(target):], target]
+                pytest.fail("import cycle: " + " → ".join(cycle))
+            if target in MODULES and target not in state:
+                visit(target)
+        path.pop()
+        state[name] = 2
+
+    for name in sorted(MODULES):
+        if name not in state:
+            visit(name)
+
+
+@pytest.mark.parametrize("lecture", LECTURES)
+def test_a_lecture_package_is_numpy_only(lecture: str) -> None:
+    bad = []
+    for name in (n for n in MODULES if _lecture_of(n) == ("numpy", lecture)):
+        for target, _ in _imports(name):
+            root = target.split(".")[0]
+            if root in GUI:
+                bad.append(f"{name} imports {target}")
+            elif root == "labkit" and target not in SHARED \
+                    and not target.startswith(f"labkit.{lecture}") \
+                    and (name, target) not in LECTURE_TO_RENDER:
+                bad.append(f"{name} imports {target}")
+    assert not bad, "\n".join(bad)
+
+
+@pytest.mark.parametrize("lecture", LECTURES)
+def test_importing_a_lecture_package_loads_no_gui(lecture: str) -> None:
+    code = (f"import sys, labkit.{lecture}; "
+            f"print([m for m in {[*GUI, 'labkit.render', 'labkit.widgets']!r} "
+            "if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=60, check=True).stdout
+    assert out.strip() == "[]"
+
+
+@pytest.mark.parametrize("lecture", RENDER_LECTURES)
+def test_a_render_package_imports_its_lecture_and_the_core(lecture: str) -> None:
+    own = (f"labkit.{lecture}", f"labkit.render.{lecture}")
+    bad = []
+    for name in (n for n in MODULES if _lecture_of(n) == ("render", lecture)):
+        for target, _ in _imports(name):
+            if not target.startswith("labkit") or target in SHARED:
+                continue
+            kind = _lecture_of(target)
+            if target.startswith(("labkit.widgets", "labkit.grading")) or (
+                    kind is not None and not target.startswith(own)):
+                bad.append(f"{name} imports {target}")
+            elif kind is None and not target.startswith("labkit.render") \
+                    and not (lecture == "basics" and target == "labkit.basics"):
+                bad.append(f"{name} imports {target}")
+    assert not bad, "\n".join(bad)
+
+
+def test_the_render_core_imports_no_lecture() -> None:
+    # The gallery finds the lectures' figures by walking labkit.render, not by name.
+    core = [n for n in MODULES if n.startswith("labkit.render") and _lecture_of(n) is None]
+    assert "labkit.render.scene" in core
+    bad = [f"{name} imports {target}" for name in core for target, _ in _imports(name)
+           if _lecture_of(target) is not None]
+    assert not bad, "\n".join(bad)
+
+
+def test_grading_reaches_render_only_through_exercise_data() -> None:
+    bad = [f"{name} imports {target}" for name in MODULES
+           if name.startswith("labkit.grading") and not name.startswith(
+               "labkit.grading.exercises.")
+           for target, _ in _imports(name)
+           if target.startswith(("labkit.render", "labkit.widgets"))]
+    assert not bad, "\n".join(bad)
+
+
+def _notebook_imports() -> list[tuple[str, str]]:
+    """(notebook, dotted name) for every labkit name the notebooks' code imports or reads."""
+    import nbformat
+    from IPython.core.inputtransformer2 import TransformerManager
+
+    to_python = TransformerManager().transform_cell  # %magics and !shell lines
+    found = []
+    for path in sorted((ROOT.parent / "notebooks").glob("*.ipynb")):
+        for cell in nbformat.read(path, as_version=4).cells:
+            if cell.cell_type != "code":
+                continue
+            for node in ast.walk(ast.parse(to_python(cell.source))):
+                if isinstance(node, ast.Import):
+                    found += [(path.name, alias.name) for alias in node.names]
+                elif isinstance(node, ast.ImportFrom) and node.module:
+                    found += [(path.name, f"{node.module}.{alias.name}") for alias in node.names]
+                elif isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) \
+                        and node.value.id == "labkit":
+                    found.append((path.name, f"labkit.{node.attr}"))
+    return found
+
+
+def test_notebooks_use_only_public_names() -> None:
+    used = [(notebook, name) for notebook, name in _notebook_imports()
+            if name.startswith("labkit")]
+    assert ("00_getting_started.ipynb", "labkit.render.basics.LitScene") in used
+    bad = [f"{notebook}: {name}" for notebook, name in used
+           if any(part.startswith("_") and part != "__version__" for part in name.split("."))]
+    assert not bad, "\n".join(bad)
