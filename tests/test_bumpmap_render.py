@@ -143,13 +143,6 @@ def test_image_bumps_strength_and_emboss() -> None:
     assert embossed[inside].std() > 5
 
 
-def test_rgb_texture_rejects_bad_arrays() -> None:
-    from labkit.render.bumpmap.gpu import rgb_texture
-
-    with pytest.raises(ValueError, match="uint8"):
-        rgb_texture(np.zeros((4, 4, 3)))
-
-
 @pytest.mark.parametrize("name", ["bump_square.png", "bump_orange.png",
                                   "bump_baked_vs_bump.png", "bump_vertex_vs_fragment.png",
                                   "bump_normal_texture.png"])

@@ -200,11 +200,12 @@ def test_capture_of_a_static_room_is_the_room_map():
     from labkit.render.envmap import gpu as envmap_gl
     from labkit.render.envmap.dynamic import capture_cube
     from labkit.render.plotter import make_plotter
+    from labkit.render.textures import cube_texture
 
     faces = room_faces(128)
     plotter = make_plotter((128, 128))
     try:
-        sky = envmap_gl.add_skybox(plotter, envmap_gl.cube_texture(faces))
+        sky = envmap_gl.add_skybox(plotter, cube_texture(faces))
         captured = capture_cube(plotter, shaded=(sky,))
     finally:
         plotter.close()

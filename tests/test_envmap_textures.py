@@ -13,6 +13,7 @@ from labkit.envmap.textures import (
     six_colour_faces,
 )
 from labkit.render.meshes import polydata
+from labkit.render.textures import cube_texture
 
 
 def test_six_colour_faces_are_the_lectures():
@@ -68,19 +69,6 @@ def test_latlong_sky():
 
 
 @pytest.mark.render
-def test_gl_helpers_reject_bad_input():
-    from labkit.render.envmap import gpu as envmap_gl
-
-    with pytest.raises(ValueError, match="faces must be uint8"):
-        envmap_gl.cube_texture(np.zeros((6, 2, 2, 3)))
-    with pytest.raises(ValueError, match="six square faces of one size"):
-        envmap_gl.cube_texture([np.zeros((2, 2, 3), np.uint8)] * 5 + [np.zeros((4, 4, 3),
-                                                                                np.uint8)])
-    with pytest.raises(ValueError, match="image must be uint8"):
-        envmap_gl.image_texture(np.zeros((4, 4)))
-
-
-@pytest.mark.render
 def test_mirror_actor_settings():
     from labkit.render.envmap import gpu as envmap_gl
     from labkit.render.plotter import make_plotter
@@ -88,7 +76,7 @@ def test_mirror_actor_settings():
     plotter = make_plotter((32, 32))
     try:
         mesh = polydata(*envmap.unit_cube())
-        texture = envmap_gl.cube_texture(six_colour_faces())
+        texture = cube_texture(six_colour_faces())
         with pytest.raises(ValueError, match="mode must be one of"):
             envmap_gl.MirrorActor(plotter, mesh, texture, mode="glass")
         mirror = envmap_gl.MirrorActor(plotter, mesh, texture)
@@ -107,7 +95,7 @@ def test_shader_error_is_reported_not_blank():
     plotter = make_plotter((32, 32))
     try:
         mirror = envmap_gl.MirrorActor(plotter, polydata(*envmap.unit_cube()),
-                                       envmap_gl.cube_texture(six_colour_faces()))
+                                       cube_texture(six_colour_faces()))
         mirror.effect.replace(stage="fragment", tag="//VTK::Light::Impl",
                               code="//labkit\n  fragOutput0 = vec4(notDeclared, 1.0);")
         with pytest.raises(labkit.ShaderError, match="notDeclared"):

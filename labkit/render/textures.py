@@ -1,9 +1,10 @@
 """Textures for VTK from numpy arrays: one 2-D factory and one cube-map factory.
 
 Every texture here clamps at its edges (unless asked to repeat) with
-``SetWrap(vtkTexture.ClampToEdge)``: ``EdgeClampOn()`` alone does not clamp, and a
-nearest or linear look-up at s = 1 then reads the opposite edge. Mipmaps are off, so a
-look-up reads the texels given and no others.
+``SetWrap(vtkTexture.ClampToEdge)``. A new ``vtkTexture`` repeats, and ``EdgeClampOn()``
+alone leaves it repeating: coordinates past an edge, and linear look-ups at it, then read
+the opposite edge (``tests/test_textures.py`` shows both by pixels). Mipmaps are off, so
+a look-up reads the texels given and no others.
 
 Rows: ``gl.texImage2D`` receives row 0 as t = 0, the *bottom* of the image, while a
 picture (and :func:`labkit.render.grab`) has row 0 on top. :func:`texture` says which
@@ -63,6 +64,14 @@ def _texels(name: str, array: ArrayLike) -> np.ndarray:
     return texels.astype(np.float32)
 
 
+def _new_texture() -> Any:
+    # pyvista's subclass of vtkTexture: a plain vtkTexture on an actor that pyvista's
+    # add_mesh made crashes the first render (VTK 9.7, PyVista 0.49).
+    import pyvista as pv
+
+    return pv.Texture()
+
+
 def _settings(texture: Any, *, interpolate: bool, repeat: bool) -> Any:
     texture.SetColorModeToDirectScalars()
     texture.SetInterpolate(bool(interpolate))
@@ -100,9 +109,7 @@ def texture(array: ArrayLike, *, origin: str, interpolate: bool = False,
     """
     check_choice("origin", origin, ORIGINS)
     texels = _texels("array", array)
-    from vtkmodules.vtkRenderingCore import vtkTexture
-
-    result = vtkTexture()
+    result = _new_texture()
     result.SetInputData(_image_data(texels if origin == "lower" else texels[::-1]))
     return _settings(result, interpolate=interpolate, repeat=repeat)
 
@@ -130,9 +137,7 @@ def cube_texture(faces: Sequence[ArrayLike] | ArrayLike, *, interpolate: bool = 
         if face.shape != cube[0].shape or face.shape[0] != face.shape[1]:
             raise ValueError(f"faces must be six square faces of one size; face {index} is "
                              f"{face.shape}, face 0 is {cube[0].shape}")
-    from vtkmodules.vtkRenderingCore import vtkTexture
-
-    result = vtkTexture()
+    result = _new_texture()
     result.CubeMapOn()
     for index, face in enumerate(cube):
         result.SetInputDataObject(index, _image_data(face))

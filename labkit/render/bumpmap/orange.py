@@ -9,11 +9,13 @@ from typing import Any
 import numpy as np
 
 from labkit import bumpmap
+from labkit.bumpmap.meshes import sphere_arrays
 from labkit.render.bumpmap.common import _TurningLight
 from labkit.render.controls import Control, Slider
 from labkit.render.effects import read_shader
 from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
+from labkit.render.textures import texture
 
 __all__ = ["OrangeScene"]
 
@@ -75,21 +77,21 @@ class OrangeScene(_TurningLight):
                 Slider("baked_at", 0.0, 360.0, 0.0, step=5.0, description="baked for θ (°)")]
 
     def build(self, plotter: Any) -> None:
-        from labkit.render.bumpmap.gpu import attach_bump_shader, rgb_texture, sphere_mesh
+        from labkit.render.bumpmap.gpu import attach_bump_shader, triangle_mesh
 
         normals, encoded = _orange_maps(_ORANGE_STRENGTH)
         self.normals = normals
         # 96×48 quads leave the outline within 0.2 px of a circle at this zoom; the
         # dimples come from the texture, not the mesh
-        sphere = sphere_mesh(1.0, 96, 48)
+        sphere = triangle_mesh(sphere_arrays(1.0, 96, 48))
         bumped = plotter.add_mesh(sphere, color="white")
         bumped.position = (-1.15, 0.0, 0.0)
         self.effect = attach_bump_shader(
             bumped, read_shader("bumpmap_sphere.frag"),
             dict(lightPositionMC=_orange_light(0.0), baseColor=_ORANGE,
                  ambientLevel=_ORANGE_AMBIENT, diffuseLevel=_ORANGE_DIFFUSE),
-            {"normalMap": rgb_texture(encoded, interpolate=True)})
-        self.baked_texture = rgb_texture(_bake_orange(normals, _orange_light(0.0)),
+            {"normalMap": texture(encoded, origin="lower", interpolate=True)})
+        self.baked_texture = texture(_bake_orange(normals, _orange_light(0.0)), origin="lower",
                                          interpolate=True)
         baked = plotter.add_mesh(sphere.copy(), color="white")
         baked.position = (1.15, 0.0, 0.0)

@@ -5,9 +5,11 @@ from __future__ import annotations
 from typing import Any
 
 from labkit import bumpmap
+from labkit.bumpmap.meshes import square_arrays
 from labkit.bumpmap.reference import light_position
 from labkit.render.bumpmap.common import _lecture_camera, _square_effect, _TurningLight
 from labkit.render.controls import Control, Dropdown, Slider
+from labkit.render.textures import texture
 
 __all__ = ["ImageBumpScene"]
 
@@ -31,24 +33,24 @@ class ImageBumpScene(_TurningLight):
     height_scale = 24.0
 
     def build(self, plotter: Any) -> None:
-        from labkit.render.bumpmap.gpu import square_mesh
+        from labkit.render.bumpmap.gpu import triangle_mesh
 
         self._textures: dict[str, tuple[Any, Any]] = {}
         normal, height = self._maps("brick")
-        actor = plotter.add_mesh(square_mesh(), color="white")
+        actor = plotter.add_mesh(triangle_mesh(square_arrays()), color="white")
         self.effect = _square_effect(actor, normal, height)
         self._image = "brick"
         _lecture_camera(plotter)
 
     def _maps(self, name: str) -> tuple[Any, Any]:
         """The normal and height textures of one image, made once per scene."""
-        from labkit.render.bumpmap.gpu import grey_texture, rgb_texture
+        from labkit.render.bumpmap.gpu import grey_texture
 
         if name not in self._textures:
             heights = bumpmap.image_heights(name, size=256)
             normals = bumpmap.height_to_normals(self.height_scale * heights, 1.0,
                                                 difference="central")
-            self._textures[name] = (rgb_texture(bumpmap.encode_normals(normals),
+            self._textures[name] = (texture(bumpmap.encode_normals(normals), origin="lower",
                                                 interpolate=True),
                                     grey_texture(heights, interpolate=True))
         return self._textures[name]

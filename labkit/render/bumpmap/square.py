@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from labkit import bumpmap
+from labkit.bumpmap.meshes import square_arrays
 from labkit.bumpmap.reference import (
     FOCAL_POINT,
     KD,
@@ -26,6 +27,7 @@ from labkit.render.bumpmap.common import (
 )
 from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.gallery import figure, side_by_side
+from labkit.render.textures import texture
 
 __all__ = ["BumpSquareScene", "NormalTextureScene", "VertexFragmentScene"]
 
@@ -50,11 +52,12 @@ class BumpSquareScene(_TurningLight):
         return coded_normal_map() if as_coded else square_normal_map(difference)
 
     def build(self, plotter: Any) -> None:
-        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+        from labkit.render.bumpmap.gpu import triangle_mesh
 
-        self.textures = {name: rgb_texture(square_normal_map(name)) for _, name in _DIFFERENCES}
-        self.textures["as coded"] = rgb_texture(coded_normal_map())
-        actor = plotter.add_mesh(square_mesh(), color="white")
+        self.textures = {name: texture(square_normal_map(name), origin="lower")
+                         for _, name in _DIFFERENCES}
+        self.textures["as coded"] = texture(coded_normal_map(), origin="lower")
+        actor = plotter.add_mesh(triangle_mesh(square_arrays()), color="white")
         self.effect = _square_effect(actor, self.textures["forward"])
         self._shown = "forward"
         _lecture_camera(plotter)
@@ -92,21 +95,21 @@ class VertexFragmentScene(_TurningLight):
                 Dropdown("cells", (1, 16, 64, 256), 64, description="cells per side")]
 
     def build(self, plotter: Any) -> None:
-        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+        from labkit.render.bumpmap.gpu import triangle_mesh
 
         encoded = square_normal_map("forward")
         self.normals = bumpmap.decode_normals(encoded)
         self.meshes: dict[int, Any] = {}
         self.actors: dict[int, Any] = {}
         for cells in (1, 16, 64, 256):
-            mesh = square_mesh(cells, offset=-_SIDE)
+            mesh = triangle_mesh(square_arrays(cells, offset=-_SIDE))
             mesh.point_data["colours"] = np.zeros((mesh.n_points, 3), np.uint8)
             actor = plotter.add_mesh(mesh, scalars="colours", rgb=True, lighting=False,
                                      interpolate_before_map=False)
             actor.visibility = False
             self.meshes[cells], self.actors[cells] = mesh, actor
-        fragment = plotter.add_mesh(square_mesh(offset=_SIDE), color="white")
-        self.effect = _square_effect(fragment, rgb_texture(encoded))
+        fragment = plotter.add_mesh(triangle_mesh(square_arrays(offset=_SIDE)), color="white")
+        self.effect = _square_effect(fragment, texture(encoded, origin="lower"))
         _lecture_camera(plotter)
 
     def update(self, *, theta: float, frame: int, cells: int, **_: Any) -> None:
@@ -143,14 +146,14 @@ class NormalTextureScene(_TurningLight):
     def build(self, plotter: Any) -> None:
         import pyvista as pv
 
-        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+        from labkit.render.bumpmap.gpu import triangle_mesh
 
-        texture = rgb_texture(square_normal_map("forward"))
-        ours = plotter.add_mesh(square_mesh(offset=-_SIDE), color="white")
-        self.effect = _square_effect(ours, texture)
-        theirs = plotter.add_mesh(square_mesh(offset=_SIDE), color="white", ambient=0.0,
-                                  diffuse=KD, specular=0.0, interpolation="phong")
-        theirs.GetProperty().SetNormalTexture(texture)
+        normal_map = texture(square_normal_map("forward"), origin="lower")
+        ours = plotter.add_mesh(triangle_mesh(square_arrays(offset=-_SIDE)), color="white")
+        self.effect = _square_effect(ours, normal_map)
+        theirs = plotter.add_mesh(triangle_mesh(square_arrays(offset=_SIDE)), color="white",
+                                  ambient=0.0, diffuse=KD, specular=0.0, interpolation="phong")
+        theirs.GetProperty().SetNormalTexture(normal_map)
         self.vtk_light = pv.Light(light_type="scene light", positional=True, cone_angle=180,
                                   intensity=1.0)
         plotter.add_light(self.vtk_light)

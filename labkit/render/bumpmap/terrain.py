@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 
 from labkit import bumpmap
+from labkit.bumpmap.meshes import square_arrays
 from labkit.bumpmap.reference import EYE, FOCAL_POINT, HALF_HEIGHT, UP, light_position
 from labkit.bumpmap.reference import shade_square as _shade_square
 from labkit.bumpmap.terrain import terrain_normal_map
@@ -14,6 +15,7 @@ from labkit.render.bumpmap.common import _square_effect, _TurningLight
 from labkit.render.controls import Button, Control, Slider
 from labkit.render.gallery import figure
 from labkit.render.plotter import place_camera
+from labkit.render.textures import texture
 
 __all__ = ["TERRAIN_AMBIENT", "TerrainBumpScene"]
 
@@ -61,10 +63,10 @@ class TerrainBumpScene(_TurningLight):
         return np.asarray(FOCAL_POINT) + _RADIUS * direction
 
     def build(self, plotter: Any) -> None:
-        from labkit.render.bumpmap.gpu import rgb_texture, square_mesh
+        from labkit.render.bumpmap.gpu import triangle_mesh
 
-        actor = plotter.add_mesh(square_mesh(), color="white")
-        self.effect = _square_effect(actor, rgb_texture(terrain_normal_map()))
+        actor = plotter.add_mesh(triangle_mesh(square_arrays()), color="white")
+        self.effect = _square_effect(actor, texture(terrain_normal_map(), origin="lower"))
         self.effect.set_uniforms(ambientProduct=TERRAIN_AMBIENT)
 
     def update(self, *, theta: float, frame: int, **_: Any) -> None:

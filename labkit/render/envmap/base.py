@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 
 from labkit import envmap
+from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.meshes import polydata
 from labkit.render.scene import Scene
@@ -77,7 +78,7 @@ class MirrorScene(Scene):
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
-        self._textures = {name: gpu.cube_texture(environment_faces(name))
+        self._textures = {name: textures.cube_texture(environment_faces(name))
                           for name in ENVIRONMENTS}
         self._environment = "six colours"
         texture = self._textures[self._environment]

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from labkit import envmap
+from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.envmap.base import (
     ENVIRONMENTS,
@@ -134,8 +135,9 @@ class SphereMapScene(MirrorSphere):
         self._plotter = plotter
         self._room = environment_faces("room")
         self._sphere_textures: dict[tuple, Any] = {}
-        self._latlong = gpu.image_texture(latlong_sky(256), repeat=True)
-        self._cube = gpu.cube_texture(self._room)
+        self._latlong = textures.texture(latlong_sky(256), origin="lower", interpolate=True,
+                                         repeat=True)
+        self._cube = textures.cube_texture(self._room)
         self.sky = gpu.add_skybox(plotter, self._cube)
         self.lat_sky = gpu.add_skybox(plotter, self._latlong, radius=49.0,
                                             fragment="envmap_map2d.frag")
@@ -146,13 +148,13 @@ class SphereMapScene(MirrorSphere):
         self.look(self.eye)
 
     def _sphere_texture(self, view: np.ndarray) -> Any:
-        from labkit.render.envmap import gpu
 
         key = tuple(np.round(view[:3, :3], 6).ravel())
         if key not in self._sphere_textures:
             image = envmap.cube_to_sphere_map(self._room, 256, view=view, fill=255)
-            self._sphere_textures = {key: gpu.image_texture(
-                np.clip(np.rint(image), 0, 255).astype(np.uint8))}
+            self._sphere_textures = {key: textures.texture(
+                np.clip(np.rint(image), 0, 255).astype(np.uint8), origin="lower",
+                interpolate=True)}
         return self._sphere_textures[key]
 
     def shaded(self) -> list[Any]:
@@ -206,7 +208,7 @@ class NearbyRoom(MirrorScene):
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
-        texture = gpu.cube_texture(environment_faces("room"))
+        texture = textures.cube_texture(environment_faces("room"))
         self.sky = gpu.MirrorActor(plotter, polydata(
             *envmap.unit_cube(self.room_half)), texture, fragment="envmap_skybox.frag",
             room=True)

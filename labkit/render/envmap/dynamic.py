@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from labkit import envmap
+from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.envmap.base import ENVIRONMENTS, MirrorScene, environment_faces
 from labkit.render.envmap.beyond import view_eye
@@ -125,7 +126,7 @@ class DynamicCubeMap(MirrorScene):
             plotter = self._make_capture((size, size), background="white", lighting="light kit")
             self._light(plotter)
             # A vtkTexture belongs to one OpenGL context: the capture window gets its own.
-            self._capture_textures = {name: gpu.cube_texture(environment_faces(name))
+            self._capture_textures = {name: textures.cube_texture(environment_faces(name))
                                       for name in ENVIRONMENTS}
             sky = gpu.add_skybox(plotter, self._capture_textures[self._environment])
             self._captures = {size: (plotter, sky, self._add_balls(plotter))}
@@ -141,7 +142,6 @@ class DynamicCubeMap(MirrorScene):
 
     def update(self, *, orbit: float, dynamic: bool, map_size: int, azimuth: float,
                elevation: float, environment: str, **_: Any) -> None:
-        from labkit.render.envmap import gpu
 
         self.set_environment(environment)
         positions = self.ball_positions(orbit)
@@ -155,7 +155,7 @@ class DynamicCubeMap(MirrorScene):
             for ball, position in zip(balls, positions, strict=True):
                 ball.position = tuple(position)
             self.faces = capture_cube(plotter, (0.0, 0.0, 0.0), shaded=(sky,))
-            self._dynamic_texture = gpu.cube_texture(self.faces, interpolate=True)
+            self._dynamic_texture = textures.cube_texture(self.faces, interpolate=True)
             self._captured_for = key
         if dynamic:
             self.mirror.set_texture(self._dynamic_texture)

@@ -8,72 +8,18 @@ so that the "as coded in the lecture" normal matrix can differ from the correct 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from labkit.envmap import cube_faces, look_at
+from labkit.envmap import look_at
 from labkit.render.effects import GLSLEffect, read_shader
 
-__all__ = ["MODES", "MirrorActor", "add_skybox", "cube_texture", "image_texture",
-           "set_camera"]
+__all__ = ["MODES", "MirrorActor", "add_skybox", "set_camera"]
 
 #: Shading modes of the mirror shader.
 MODES = {"reflect": 0, "refract": 1, "phong": 2}
-
-
-def _image_data(array: np.ndarray) -> Any:
-    from vtkmodules.util.numpy_support import numpy_to_vtk
-    from vtkmodules.vtkCommonCore import VTK_UNSIGNED_CHAR
-    from vtkmodules.vtkCommonDataModel import vtkImageData
-
-    height, width, channels = array.shape
-    image = vtkImageData()
-    image.SetDimensions(width, height, 1)
-    # vtkImageData's first row is texture row t = 0, as gl.texImage2D's first row is.
-    scalars = numpy_to_vtk(np.ascontiguousarray(array).reshape(-1, channels), deep=True,
-                           array_type=VTK_UNSIGNED_CHAR)
-    image.GetPointData().SetScalars(scalars)
-    return image
-
-
-def cube_texture(faces: Sequence[Any] | np.ndarray, *, interpolate: bool = False) -> Any:
-    """A ``vtkTexture`` cube map from six uint8 faces (+x, −x, +y, −y, +z, −z).
-
-    `interpolate` selects linear filtering; the lecture's map uses nearest. A texture
-    belongs to the one window (OpenGL context) it is first drawn in: make one per plotter.
-    """
-    from vtkmodules.vtkRenderingCore import vtkTexture
-
-    cube = cube_faces(faces)
-    if cube.dtype != np.uint8 or cube.shape[3] not in (3, 4):
-        raise ValueError(f"faces must be uint8 RGB or RGBA; got {cube.dtype} with "
-                         f"{cube.shape[3]} channels")
-    texture = vtkTexture()
-    texture.CubeMapOn()
-    texture.SetInterpolate(bool(interpolate))
-    texture.MipmapOff()
-    texture.EdgeClampOn()
-    for index in range(6):
-        texture.SetInputDataObject(index, _image_data(cube[index]))
-    return texture
-
-
-def image_texture(image: np.ndarray, *, interpolate: bool = True, repeat: bool = False) -> Any:
-    """A 2-D ``vtkTexture`` whose row 0 is t = 0 (uint8 ``(H, W, 3|4)``)."""
-    from vtkmodules.vtkRenderingCore import vtkTexture
-
-    image = np.asarray(image)
-    if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] not in (3, 4):
-        raise ValueError(f"image must be uint8 (H, W, 3|4); got {image.dtype} {image.shape}")
-    texture = vtkTexture()
-    texture.SetInputDataObject(_image_data(image))
-    texture.SetInterpolate(bool(interpolate))
-    texture.SetRepeat(bool(repeat))
-    texture.EdgeClampOn()
-    return texture
 
 
 def set_camera(plotter: Any, eye: ArrayLike, target: ArrayLike = (0, 0, 0),
@@ -104,7 +50,7 @@ class MirrorActor:
     mesh : pyvista.PolyData
         With point normals (see :func:`polydata`).
     texture : vtkTexture
-        A cube map (:func:`cube_texture`).
+        A cube map (:func:`labkit.render.textures.cube_texture`).
     fragment : str, default: "envmap_mirror.frag"
         The ``//VTK::Light::Impl`` replacement.
     """

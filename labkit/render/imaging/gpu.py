@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from labkit import imaging
+from labkit.render import textures
 from labkit.render.effects import GLSLEffect, read_shader
 from labkit.render.plotter import place_camera
 
@@ -98,20 +99,9 @@ def float_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
     interpolate : bool, default: False
         Nearest-texel look-ups by default, so one fragment reads exactly one texel.
     """
-    vtk = _vtk()
-    from vtkmodules.util.numpy_support import numpy_to_vtk
-
     rgba = _rgba(values)
     height, width = rgba.shape[:2]
-    data = vtk.vtkImageData()
-    data.SetDimensions(width, height, 1)
-    flat = np.ascontiguousarray(rgba[::-1]).reshape(-1, 4)     # VTK's row 0 is the bottom
-    data.GetPointData().SetScalars(numpy_to_vtk(flat, deep=True, array_type=vtk.VTK_FLOAT))
-    texture = vtk.vtkTexture()
-    texture.SetInputData(data)
-    texture.SetColorModeToDirectScalars()
-    texture.SetInterpolate(bool(interpolate))
-    texture.SetWrap(vtk.vtkTexture.ClampToEdge)
+    texture = textures.texture(rgba, origin="upper", interpolate=interpolate)
     texture._labkit_shape = (height, width)
     return texture
 
