@@ -84,7 +84,7 @@ def rows(quick: bool = False) -> list[Row]:
         start = time.perf_counter()
         truth_runs = 3 if quick else 5
         for _ in range(truth_runs):
-            scene.ground_truth()
+            scene.reference()
         truth = (time.perf_counter() - start) / truth_runs
     out += [
         Row("03 translucency: update, sorted back to front", sorted_, target=UPDATE_TARGET,
@@ -108,15 +108,11 @@ def rows(quick: bool = False) -> list[Row]:
 
     line_angles = itertools.cycle([10.0, 14.0, 20.0, 30.0])
     for size in (512, 160):
-        class Sized(AntialiasScene):
-            pass
-
-        Sized.size = (size, size)
         note = f"{size}²" + (" (notebook)" if size == 160 else "")
-        with Sized("none") as plain_aa:
+        with AntialiasScene("none", size=(size, size)) as plain_aa:
             plain_aa.render()
             for name in ("MSAA", "supersampling", "FXAA"):
-                with Sized(name) as scene:
+                with AntialiasScene(name, size=(size, size)) as scene:
                     scene.render()
                     value, base = paired_medians(
                         [lambda s=scene: s.render(angle=next(line_angles)),

@@ -176,7 +176,7 @@ def test_live_view_play_and_slider() -> None:
         expected = ref.shade_square(ref.square_normal_map("forward"),
                                     ref.light_position(np.radians(20.0) + 1.0))
         assert _agreement(view.frame(), expected) >= 0.99
-        assert _agreement(scene.cpu_reference(), expected, 0) == 1.0
+        assert _agreement(scene.reference(), expected, 0) == 1.0
     finally:
         view.close()
 
@@ -188,7 +188,7 @@ def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
     with BumpSquareScene() as scene:
         raised = scene.render(theta=60.0)
         coded = scene.render(as_coded=True)
-        twin = scene.cpu_reference()
+        twin = scene.reference()
         assert (np.abs(coded.astype(int) - twin).max(-1) <= 8).mean() > 0.999
         scene.set(as_coded=False)
     sunken = bumpmap.encode_normals(

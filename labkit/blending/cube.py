@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["CUBE_COLORS", "CUBE_FACES", "FLIP_Z", "NDC_DEPTH_RANGE", "cubet_rotation", "to_ndc",
-           "user_matrix"]
+__all__ = ["CUBE_COLORS", "CUBE_FACES", "FLIP_Z", "NDC_CAMERA", "NDC_DEPTH_RANGE",
+           "cubet_rotation", "to_ndc", "user_matrix"]
 
 _CORNERS = np.array([
     [-0.5, -0.5, 0.5], [-0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [0.5, -0.5, 0.5],
@@ -32,6 +32,9 @@ CUBE_FACES.flags.writeable = False
 CUBE_COLORS.flags.writeable = False
 #: From clip space (smaller z nearer) to VTK's world (larger z nearer the camera).
 FLIP_Z = np.diag([1.0, 1.0, -1.0])
+#: A parallel camera looking down −z whose window is exactly [−1, 1]², as
+#: :func:`labkit.render.plotter.place_camera` takes it.
+NDC_CAMERA = {"eye": (0.0, 0.0, 5.0), "ortho": 1.0, "clipping": (2.0, 8.0)}
 
 
 def cubet_rotation(theta: tuple[float, float, float]) -> NDArray[np.float64]:

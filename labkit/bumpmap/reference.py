@@ -24,9 +24,9 @@ from labkit.bumpmap.core import (
 )
 from labkit.bumpmap.surfaces import tangent_frame
 
-__all__ = ["EYE", "FOCAL_POINT", "HALF_HEIGHT", "KD", "RADIANS_PER_FRAME", "SQUARE_CORNERS",
-           "SQUARE_FRAME", "SQUARE_TCOORDS", "UP", "coded_normal_map", "light_position",
-           "shade_square", "square_hit", "square_normal_map"]
+__all__ = ["EYE", "FOCAL_POINT", "HALF_HEIGHT", "KD", "LECTURE_CAMERA", "RADIANS_PER_FRAME",
+           "SQUARE_CORNERS", "SQUARE_FRAME", "SQUARE_TCOORDS", "UP", "coded_normal_map",
+           "light_position", "shade_square", "square_hit", "square_normal_map"]
 
 EYE = (2.0, 2.0, 2.0)
 FOCAL_POINT = (0.5, 0.0, 0.5)
@@ -34,6 +34,11 @@ UP = (0.0, 1.0, 0.0)
 HALF_HEIGHT = 0.75  # ortho(-0.75, 0.75, -0.75, 0.75, -5.5, 5.5)
 KD = 0.7  # white light times 0.7 grey material
 RADIANS_PER_FRAME = 0.01  # bumpMap.js: light angle 0.01 t, t += 1 a frame
+#: The demo's camera as :func:`labkit.render.plotter.place_camera` takes it: lookAt(EYE,
+#: FOCAL_POINT, UP) with ortho(±HALF_HEIGHT). The square lies well inside ortho's ±5.5
+#: depth range; VTK needs a positive near plane.
+LECTURE_CAMERA = {"eye": EYE, "target": FOCAL_POINT, "up": UP, "ortho": HALF_HEIGHT,
+                  "clipping": (0.01, 5.5 + float(np.linalg.norm(np.subtract(EYE, FOCAL_POINT))))}
 
 #: The square's corners and texture coordinates (s, t) = (x, 1 − z): s runs along the
 #: tangent T = +x and t along the bitangent B = N × T = −z, as the demo's frame says.

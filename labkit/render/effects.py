@@ -68,14 +68,19 @@ class GLSLEffect:
 
     Examples
     --------
-    Replace the fragment colour with a uniform (needs a renderer):
+    Replace the fragment colour with a uniform:
 
-    >>> import pyvista as pv                                   # doctest: +SKIP
-    >>> actor = plotter.add_mesh(pv.Sphere())                  # doctest: +SKIP
-    >>> fx = GLSLEffect(actor, replacements=[dict(             # doctest: +SKIP
+    >>> import pyvista as pv
+    >>> from labkit.render import grab, make_plotter
+    >>> plotter = make_plotter((32, 32))
+    >>> actor = plotter.add_mesh(pv.Sphere(radius=2.0))
+    >>> fx = GLSLEffect(actor, replacements=[dict(
     ...     stage="fragment", tag="//VTK::Light::Impl",
     ...     code="//VTK::Light::Impl\\n fragOutput0 = vec4(tint, 1.0);")],
     ...     uniforms={"tint": (1.0, 0.5, 0.0)})
+    >>> grab(plotter)[16, 16].tolist()
+    [255, 128, 0]
+    >>> plotter.close()
     """
 
     def __init__(self, actor: Any, *, vertex: str | None = None, fragment: str | None = None,

@@ -11,7 +11,20 @@ view (:class:`labkit.widgets.LiveView`), the gallery, the tests and the benchmar
         def update(self, *, angle, **_):
             self.actor.orientation = (0, angle, 0)
 
-    image = Spinning().render(angle=30)      # (512, 512, 3) uint8
+    image = Spinning(size=(256, 256)).render(angle=30)      # (256, 256, 3) uint8
+
+The contract every scene keeps:
+
+* ``Scene(size=(width, height), **params)``: the size is per instance (the class
+  attribute is the default), the parameters are the controls' names.
+* Model state (what a played frame has turned, say) is made in ``__init__`` and changed
+  in :meth:`set` (through :meth:`advance`), never in :meth:`build` or :meth:`update`:
+  the state is the same whether or not the scene was ever drawn.
+* Where the camera moves with the parameters, one pure method computes it from them,
+  and both :meth:`update` and the CPU twin call it.
+* A scene that has a CPU twin names it ``reference(**changes)``: like :meth:`render`,
+  it applies `changes` and returns the frame for the current parameters, computed in
+  numpy (``(H, W, 3)`` uint8).
 """
 
 from __future__ import annotations
@@ -20,16 +33,34 @@ from typing import Any
 
 import numpy as np
 
+from labkit._validation import check_int
 from labkit.render.controls import Button, Control, Slider
 
 __all__ = ["Scene"]
 
 
+def _check_size(size: Any) -> tuple[int, int]:
+    try:
+        width, height = size
+    except (TypeError, ValueError):
+        raise ValueError(f"size must be a pair (width, height); got {size!r}") from None
+    return (check_int("width", width, minimum=1, maximum=8192),
+            check_int("height", height, minimum=1, maximum=8192))
+
+
 class Scene:
     """Base class of every labkit scene.
 
+    Parameters
+    ----------
+    size : (int, int), optional
+        Width and height of the frame in pixels; the class's `size` if not given.
+    **params
+        Starting values of the scene's parameters (see :meth:`controls`).
+
     Subclasses set `size`, `background`, `anti_aliasing`, `lighting` as class attributes,
-    and override :meth:`controls`, :meth:`build` and :meth:`update`.
+    and override :meth:`controls`, :meth:`build` and :meth:`update` (and :meth:`advance`
+    where played frames change the model).
     """
 
     size: tuple[int, int] = (512, 512)
@@ -41,8 +72,10 @@ class Scene:
     #: None lets a drag turn the camera itself.
     orbit_params: tuple[str | None, str | None] | None = None
 
-    def __init__(self, **params: Any) -> None:
+    def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
         self.plotter: Any = None
+        if size is not None:
+            self.size = _check_size(size)
         self.params: dict[str, Any] = {
             c.name: c.value for c in self.controls() if not isinstance(c, Button)}
         self.set(**params)
@@ -59,6 +92,11 @@ class Scene:
     def update(self, **params: Any) -> None:
         """Change actors and uniforms to match `params` (all parameters, every time)."""
 
+    def advance(self, before: dict[str, Any]) -> None:
+        """Change the model state that follows from how the parameters went from
+        `before` to :attr:`params` (a played frame turning the model); :meth:`set` calls
+        it after every change. Scenes without such state leave it alone."""
+
     # -- provided --------------------------------------------------------------------
     def set(self, **changes: Any) -> None:
         """Change parameters (unknown names are an error listing the known ones)."""
@@ -67,7 +105,9 @@ class Scene:
             known = ", ".join(sorted(self.params))
             raise TypeError(f"{type(self).__name__} has no parameter "
                             f"{', '.join(sorted(unknown))}; its parameters are {known}")
+        before = dict(self.params)
         self.params.update(changes)
+        self.advance(before)
 
     def press(self, button: Button) -> Any:
         """Apply a button press to the parameters; returns the parameter's new value."""

@@ -66,10 +66,18 @@ class LiveView:
 
     Examples
     --------
-    >>> view = LiveView(MyScene())          # doctest: +SKIP
-    >>> view                                # shows the image and its sliders  # doctest: +SKIP
-    >>> view.set(theta=30); view.frame().shape  # doctest: +SKIP
-    (512, 512, 3)
+    A notebook cell ending in ``view`` shows the image and its sliders; here the view is
+    driven as a student would drive it:
+
+    >>> from labkit.render.basics import LitScene
+    >>> view = LiveView(LitScene(size=(96, 64)), threaded=False)
+    >>> view.set(rotation=90); view.frame().shape
+    (64, 96, 3)
+    >>> view.renders                          # the first frame, then one for the change
+    2
+    >>> view.set(rotation=90); view.renders   # the value it already had: no change
+    2
+    >>> view.close()
     """
 
     def __init__(self, scene: Scene, *, threaded: bool = True, format: str = "jpeg",

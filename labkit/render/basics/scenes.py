@@ -8,6 +8,7 @@ import numpy as np
 
 from labkit.render.controls import Button, Control, Play, Slider, Toggle
 from labkit.render.gallery import figure
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["LitScene"]
@@ -20,6 +21,14 @@ class LitScene(Scene):
     (degrees of the light around the scene), ``spinning`` and ``frame`` (the play
     control turns the objects 2° a frame while spinning).
     """
+
+    def __init__(self, **params: Any) -> None:
+        self._spin = 0.0  # degrees the played frames have turned the objects
+        super().__init__(**params)
+
+    def advance(self, before: dict[str, Any]) -> None:
+        if self.params["spinning"]:
+            self._spin += 2.0 * max(0, int(self.params["frame"]) - int(before["frame"]))
 
     def controls(self) -> list[Control]:
         return [
@@ -46,18 +55,9 @@ class LitScene(Scene):
         # actors are moved into place.
         self.cube.position = (-0.85, 0.0, 0.0)
         self.sphere.position = (0.85, 0.0, 0.0)
-        plotter.camera.position = (0.0, 2.0, 5.5)
-        plotter.camera.focal_point = (0.0, 0.0, 0.0)
-        plotter.camera.up = (0.0, 1.0, 0.0)
-        plotter.camera.view_angle = 35.0
-        self._frame_seen = 0
-        self._spin = 0.0
+        place_camera(plotter, (0.0, 2.0, 5.5), view_angle=35.0)
 
-    def update(self, *, rotation: float, light_angle: float, spinning: bool, frame: int,
-               **_: Any) -> None:
-        if spinning:
-            self._spin += 2.0 * max(0, frame - self._frame_seen)
-        self._frame_seen = frame
+    def update(self, *, rotation: float, light_angle: float, **_: Any) -> None:
         angle = rotation + self._spin
         self.cube.orientation = (0.0, angle, 0.0)
         self.sphere.orientation = (0.0, angle, 0.0)

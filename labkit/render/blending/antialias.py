@@ -103,11 +103,14 @@ class AntialiasComparison(Scene):
     def __init__(self, *, zoom: int = 5, **params: Any) -> None:
         self.zoom = zoom
         self.views = {method: AntialiasScene(method) for method in AA_METHODS}
-        super().__init__(**params)
         width, height = AntialiasScene.size
         panels = len(AA_METHODS) + 1
         # two rows of captioned panels, as labelled_row lays them out
-        self.size = (panels * width + 6 * (panels - 1), 2 * (height + 24) + 6)
+        laid_out = (panels * width + 6 * (panels - 1), 2 * (height + 24) + 6)
+        size = params.pop("size", None)
+        if size is not None and tuple(size) != laid_out:
+            raise ValueError(f"size must be the panels' {laid_out}; got {size!r}")
+        super().__init__(size=laid_out, **params)
 
     def controls(self) -> list[Control]:
         return AntialiasScene().controls()
@@ -115,8 +118,9 @@ class AntialiasComparison(Scene):
     def build(self, plotter: Any) -> None:  # pragma: no cover - draws with its own scenes
         raise NotImplementedError("AntialiasComparison renders through one scene per method")
 
-    def reference(self) -> np.ndarray:
+    def reference(self, **changes: Any) -> np.ndarray:
         """The exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
+        self.set(**changes)
         first = next(iter(self.views.values()))
         first.set(**self.params)
         return first.coverage()

@@ -1,7 +1,7 @@
-"""The lecture's cube for VTK, and the camera that makes VTK draw in OpenGL's clip space.
+"""The lecture's cube for VTK: its quads as a mesh.
 
-The arrays (faces, colours, rotation) are :mod:`labkit.blending.cube`'s; see there why
-the scenes flip z and view the result with :func:`ndc_camera`.
+The arrays (faces, colours, rotation) and the camera that makes VTK draw in OpenGL's clip
+space (``NDC_CAMERA``) are :mod:`labkit.blending.cube`'s; see there why the scenes flip z.
 """
 
 from __future__ import annotations
@@ -13,9 +13,8 @@ from numpy.typing import ArrayLike
 
 from labkit.blending.cube import CUBE_COLORS, CUBE_FACES
 from labkit.render.meshes import polydata
-from labkit.render.plotter import place_camera
 
-__all__ = ["cube_mesh", "ndc_camera", "quads"]
+__all__ = ["cube_mesh", "quads"]
 
 
 def quads(faces: ArrayLike, colors: ArrayLike) -> Any:
@@ -31,8 +30,3 @@ def quads(faces: ArrayLike, colors: ArrayLike) -> Any:
 def cube_mesh() -> Any:
     """The lecture's cube as a mesh of six quads in draw order."""
     return quads(CUBE_FACES, CUBE_COLORS)
-
-
-def ndc_camera(plotter: Any) -> None:
-    """A parallel camera looking down −z whose window is exactly [−1, 1]²."""
-    place_camera(plotter, (0.0, 0.0, 5.0), ortho=1.0, clipping=(2.0, 8.0))

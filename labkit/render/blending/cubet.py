@@ -7,9 +7,17 @@ from typing import Any
 import numpy as np
 
 from labkit.blending import canvas_on_page, composite_polygons
-from labkit.blending.cube import CUBE_COLORS, CUBE_FACES, cubet_rotation, to_ndc, user_matrix
-from labkit.render.blending.cube import cube_mesh, ndc_camera
+from labkit.blending.cube import (
+    CUBE_COLORS,
+    CUBE_FACES,
+    NDC_CAMERA,
+    cubet_rotation,
+    to_ndc,
+    user_matrix,
+)
+from labkit.render.blending.cube import cube_mesh
 from labkit.render.controls import Button, Control, Dropdown, Play, Slider, Toggle
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["CUBET_VIEWS", "CubetScene"]
@@ -42,11 +50,22 @@ class CubetScene(Scene):
 
     With the depth test on, a face drawn early writes depth and hides the faces drawn
     after it that lie behind it: those are never blended, so the colours depend on the
-    draw order (compare :meth:`ground_truth`).
+    draw order; :meth:`reference` computes what it shows, and ``reference(mode="sorted")``
+    the correct picture.
     """
 
     background = (0.5, 0.5, 0.5)
     lighting = None
+
+    def __init__(self, **params: Any) -> None:
+        self._spin = np.zeros(3)  # degrees the played frames have turned each axis
+        super().__init__(**params)
+
+    def advance(self, before: dict[str, Any]) -> None:
+        p = self.params
+        played = int(p["frame"]) - int(before["frame"])
+        if p["rotating"] and played > 0:
+            self._spin[_AXES.index(p["axis"])] += 2.0 * played
 
     def controls(self) -> list[Control]:
         return [
@@ -82,21 +101,14 @@ class CubetScene(Scene):
         self.untested = plotter.add_mesh(mesh.copy(), scalars="rgb", rgb=True, opacity=0.5,
                                          show_scalar_bar=False)
         plotter.renderer.SetUseOIT(False)
-        ndc_camera(plotter)
-        self._spin = np.zeros(3)
-        self._frame_seen = 0
+        place_camera(plotter, **NDC_CAMERA)
 
     def theta(self) -> tuple[float, float, float]:
-        """The current angles: the starting ones plus what the animation added."""
-        p = self.params
-        spin = getattr(self, "_spin", np.zeros(3))
+        """The current angles: the starting ones plus what the played frames added."""
+        p, spin = self.params, self._spin
         return (p["theta_x"] + spin[0], p["theta_y"] + spin[1], p["theta_z"] + spin[2])
 
-    def update(self, *, axis: str, rotating: bool, depth_test: bool, frame: int,
-               alpha: float, **_: Any) -> None:
-        if rotating:
-            self._spin[_AXES.index(axis)] += 2.0 * max(0, frame - self._frame_seen)
-        self._frame_seen = frame
+    def update(self, *, depth_test: bool, alpha: float, **_: Any) -> None:
         matrix = user_matrix(cubet_rotation(self.theta()))
         for actor in (self.tested, self.untested):
             actor.user_matrix = matrix
@@ -132,10 +144,14 @@ class CubetScene(Scene):
         """The six faces ``(6, 4, 3)`` in clip space at the current angles."""
         return to_ndc(CUBE_FACES, cubet_rotation(self.theta()))
 
-    def ground_truth(self, mode: str = "sorted") -> np.ndarray:
-        """The numpy render ``(H, W, 3)`` uint8: the correct image, or with ``mode`` the
-        draw-order pipeline (``"depth test"``, ``"no depth test"``) for comparison; as the
-        frame buffer holds it or as the page shows it, following ``view``."""
+    def reference(self, *, mode: str | None = None, **changes: Any) -> np.ndarray:
+        """The frame computed in numpy ``(H, W, 3)`` uint8: by default what the render
+        shows (the draw-order pipeline, ``"depth test"`` or ``"no depth test"`` as
+        ``depth_test`` says); ``mode="sorted"`` gives the correct picture instead. As
+        the frame buffer holds it or as the page shows it, following ``view``."""
+        self.set(**changes)
+        if mode is None:
+            mode = "depth test" if self.params["depth_test"] else "no depth test"
         image = composite_polygons(self.faces_ndc(), self.colors(), self.size[::-1],
                                    background=(*self.background, 1.0), mode=mode)
         if self.params["view"] != CUBET_VIEWS[0]:

@@ -94,13 +94,9 @@ def translucency_comparison(geometry: str = "cube", size: int = 256, **params: o
     error in 8-bit levels."""
     from labkit.render.blending.translucency import METHODS, TranslucencyScene
 
-    class Small(TranslucencyScene):
-        pass
-
-    Small.size = (size, size)
     renders, errors, labels, mean = [], [], [], {}
-    with Small(geometry=geometry, **params) as scene:
-        truth = scene.ground_truth()
+    with TranslucencyScene(size=(size, size), geometry=geometry, **params) as scene:
+        truth = scene.reference()
         for method in METHODS:
             image = scene.render(method=method)
             diff = np.abs(image.astype(int) - truth).max(-1)
@@ -185,10 +181,7 @@ def _peeling() -> np.ndarray:
 def _fog() -> np.ndarray:
     from labkit.render.blending.fog import FogScene
 
-    class Small(FogScene):
-        size = (320, 320)
-
-    with Small() as scene:
+    with FogScene(size=(320, 320)) as scene:
         images = [scene.render(fog=False)] + [scene.render(fog=True, mode=m) for m in FOG_MODES]
     return labelled_row(images, ["no fog", *FOG_MODES])
 

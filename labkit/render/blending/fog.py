@@ -98,12 +98,11 @@ class FogScene(Scene):
         distance = 2.0 * far * near / ((far + near) - z_ndc * (far - near))
         return np.where(depth < 1.0, distance, np.nan)
 
-    def numpy_fog(self) -> tuple[np.ndarray, np.ndarray]:
-        """Render without fog, then fog it in numpy from the depth buffer.
-
-        Returns ``(fogged, distance)``: the numpy result ``(H, W, 3)`` uint8 for the
-        current parameters and the eye distances it used.
-        """
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The frame fogged in numpy ``(H, W, 3)`` uint8: rendered without fog, then
+        fogged with :func:`labkit.blending.apply_fog` from the depth buffer (whose eye
+        distances :meth:`eye_distance` gives afterwards)."""
+        self.set(**changes)
         p = dict(self.params)
         plain = self.render(fog=False).astype(float) / 255
         distance = self.eye_distance()
@@ -111,4 +110,4 @@ class FogScene(Scene):
         fogged = apply_fog(plain, np.nan_to_num(distance), FOG_COLOR, p["mode"],
                            start=p["start"], end=p["end"], density=p["density"])
         fogged = np.where(np.isnan(distance)[..., None], plain, fogged)
-        return np.round(fogged * 255).astype(np.uint8), distance
+        return np.round(fogged * 255).astype(np.uint8)

@@ -14,22 +14,25 @@ from typing import Any
 
 import numpy as np
 
+from labkit._validation import check_choice
 from labkit.blending import back_to_front, composite_polygons, weighted_blended_oit
 from labkit.blending.cube import (
     CUBE_COLORS,
     CUBE_FACES,
+    NDC_CAMERA,
     NDC_DEPTH_RANGE,
     cubet_rotation,
     to_ndc,
     user_matrix,
 )
-from labkit.render.blending.cube import ndc_camera, quads
+from labkit.render.blending.cube import quads
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["DEPTH_RANGE", "METHODS", "QUAD_COLORS", "QUAD_FACES", "TranslucencyScene"]
 
-#: The clip-space z at window depth 0 and 1 under :func:`ndc_camera` (the weights read it).
+#: The clip-space z at window depth 0 and 1 under ``NDC_CAMERA`` (the weights read it).
 DEPTH_RANGE = NDC_DEPTH_RANGE
 
 #: Method name → what it does, in the order the figures show them.
@@ -110,7 +113,7 @@ class TranslucencyScene(Scene):
         plotter.ren_win.SetAlphaBitPlanes(1)
         plotter.renderer.SetMaximumNumberOfPeels(8)
         plotter.renderer.SetOcclusionRatio(0.0)
-        ndc_camera(plotter)
+        place_camera(plotter, **NDC_CAMERA)
 
     # -- geometry in clip space -------------------------------------------------------
     def rotation(self) -> np.ndarray:
@@ -176,16 +179,19 @@ class TranslucencyScene(Scene):
         return render_weighted_blended(self.plotter, self.oit_effects, self._background(),
                                        context=type(self).__name__)
 
-    def weighted_reference(self) -> np.ndarray:
-        """What weighted blended OIT gives for this scene, computed in numpy (the same
-        arithmetic as the GPU passes), ``(H, W, 3)`` uint8: the twin of that method."""
+    def reference(self, *, mode: str = "sorted", **changes: Any) -> np.ndarray:
+        """The frame computed in numpy ``(H, W, 3)`` uint8. ``mode="sorted"``: the
+        correct image, per-pixel sorted compositing, which the "sorted" and "depth
+        peeling" methods must match; ``mode="weighted blended OIT"``: what that method
+        gives, the same arithmetic as its GPU passes."""
+        check_choice("mode", mode, ("sorted", "weighted blended OIT"))
+        self.set(**changes)
         faces, colors = self.polygons()
-        image = weighted_blended_oit(faces, colors, self.size[::-1],
-                                     background=self._background(), depth_range=DEPTH_RANGE)
-        return np.round(image * 255).astype(np.uint8)
-
-    def ground_truth(self) -> np.ndarray:
-        """The correct image ``(H, W, 3)`` uint8: per-pixel sorted compositing in numpy."""
+        if mode != "sorted":
+            image = weighted_blended_oit(faces, colors, self.size[::-1],
+                                         background=self._background(),
+                                         depth_range=DEPTH_RANGE)
+            return np.round(image * 255).astype(np.uint8)
         faces, colors = self.polygons()
         image = composite_polygons(faces, colors, self.size[::-1],
                                    background=self._background(), mode="sorted")

@@ -8,18 +8,13 @@ from typing import Any
 import numpy as np
 
 from labkit.bumpmap.reference import (
-    EYE,
-    FOCAL_POINT,
-    HALF_HEIGHT,
     KD,
     RADIANS_PER_FRAME,
     SQUARE_FRAME,
-    UP,
     light_position,
 )
 from labkit.render.controls import Control, Play, Slider
 from labkit.render.effects import read_shader
-from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__: list[str] = []
@@ -48,15 +43,6 @@ def _square_uniforms(light: np.ndarray) -> dict[str, Any]:
                 ambientProduct=0.0, normalScale=1.0, embossMode=0, texelSize=1.0 / 256)
 
 
-def _lecture_camera(plotter: Any, *, focal_point: Any = FOCAL_POINT,
-                    half_height: float = HALF_HEIGHT) -> None:
-    shift = np.asarray(focal_point) - np.asarray(FOCAL_POINT)
-    # the square lies well inside ortho's ±5.5 depth range; VTK needs a positive near
-    far = 5.5 + float(np.linalg.norm(np.subtract(EYE, FOCAL_POINT)))
-    place_camera(plotter, np.asarray(EYE) + shift, focal_point, UP, ortho=half_height,
-                 clipping=(0.01, far))
-
-
 class _TurningLight(Scene):
     """Shared controls and the light angle: ``theta`` plus 0.01 rad a played frame."""
 
@@ -66,8 +52,13 @@ class _TurningLight(Scene):
         return [Play("frame", 0, 100_000, 0, interval_ms=40, description="play"),
                 Slider("theta", 0.0, 360.0, theta, step=0.5, description="light angle θ (°)")]
 
-    def _angle(self, theta: float, frame: int) -> float:
-        seen = getattr(self, "_frame_seen", 0)
-        self._spin = getattr(self, "_spin", 0.0) + RADIANS_PER_FRAME * max(0, frame - seen)
-        self._frame_seen = frame
+    def __init__(self, **params: Any) -> None:
+        self._spin = 0.0  # radians the played frames have turned the light
+        super().__init__(**params)
+
+    def advance(self, before: dict[str, Any]) -> None:
+        self._spin += RADIANS_PER_FRAME * max(0, int(self.params["frame"]) - int(before["frame"]))
+
+    def _angle(self, theta: float, **_: Any) -> float:
+        """The light's angle in radians: the slider plus what the played frames added."""
         return float(np.radians(theta)) + self._spin

@@ -106,7 +106,7 @@ class OrangeScene(_TurningLight):
         place_camera(plotter, (0, -8, 1.6), up=(0, 0, 1), ortho=1.2, clipping=(1.0, 20.0))
 
     def update(self, *, theta: float, frame: int, baked_at: float, **_: Any) -> None:
-        light = _orange_light(self._angle(theta, frame))
+        light = _orange_light(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=light)
         self.photo_effect.set_uniforms(lightPositionMC=light)
         if baked_at != self._baked_at:

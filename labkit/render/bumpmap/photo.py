@@ -6,9 +6,10 @@ from typing import Any
 
 from labkit import bumpmap
 from labkit.bumpmap.meshes import square_arrays
-from labkit.bumpmap.reference import light_position
-from labkit.render.bumpmap.common import _lecture_camera, _square_effect, _TurningLight
+from labkit.bumpmap.reference import LECTURE_CAMERA, light_position
+from labkit.render.bumpmap.common import _square_effect, _TurningLight
 from labkit.render.controls import Control, Dropdown, Slider
+from labkit.render.plotter import place_camera
 from labkit.render.textures import texture
 
 __all__ = ["ImageBumpScene"]
@@ -40,7 +41,7 @@ class ImageBumpScene(_TurningLight):
         actor = plotter.add_mesh(triangle_mesh(square_arrays()), color="white")
         self.effect = _square_effect(actor, normal, height)
         self._image = "brick"
-        _lecture_camera(plotter)
+        place_camera(plotter, **LECTURE_CAMERA)
 
     def _maps(self, name: str) -> tuple[Any, Any]:
         """The normal and height textures of one image, made once per scene."""
@@ -62,6 +63,6 @@ class ImageBumpScene(_TurningLight):
             self.effect.set_texture("normalMap", normal).set_texture("heightMap", height)
             self._image = image
         emboss = mode == "emboss"
-        self.effect.set_uniforms(lightPositionMC=light_position(self._angle(theta, frame)),
+        self.effect.set_uniforms(lightPositionMC=light_position(self._angle(theta)),
                                  normalScale=float(strength) * (4.0 if emboss else 1.0),
                                  embossMode=int(emboss))

@@ -12,6 +12,7 @@ from labkit.bumpmap.meshes import square_arrays
 from labkit.bumpmap.reference import (
     FOCAL_POINT,
     KD,
+    LECTURE_CAMERA,
     SQUARE_FRAME,
     coded_normal_map,
     light_position,
@@ -21,12 +22,12 @@ from labkit.bumpmap.reference import (
 from labkit.render.bumpmap.common import (
     _DIFFERENCES,
     _SIDE,
-    _lecture_camera,
     _square_effect,
     _TurningLight,
 )
 from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.gallery import figure, side_by_side
+from labkit.render.plotter import place_camera
 from labkit.render.textures import texture
 
 __all__ = ["BumpSquareScene", "NormalTextureScene", "VertexFragmentScene"]
@@ -60,19 +61,18 @@ class BumpSquareScene(_TurningLight):
         actor = plotter.add_mesh(triangle_mesh(square_arrays()), color="white")
         self.effect = _square_effect(actor, self.textures["forward"])
         self._shown = "forward"
-        _lecture_camera(plotter)
+        place_camera(plotter, **LECTURE_CAMERA)
 
-    def cpu_reference(self, **changes: Any) -> np.ndarray:
-        """The frame these parameters give, computed in numpy (no GPU): what
-        :meth:`render` must match. Played frames count as in the last render."""
-        params = {**self.params, **changes}
-        angle = float(np.radians(params["theta"])) + getattr(self, "_spin", 0.0)
-        return shade_square(self.normal_map(params["difference"], params["as_coded"]),
-                            light_position(angle), size=self.size[1])
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The frame for the current parameters computed in numpy (no GPU): what
+        :meth:`render` must match."""
+        self.set(**changes)
+        p = self.params
+        return shade_square(self.normal_map(p["difference"], p["as_coded"]),
+                            light_position(self._angle(**p)), size=self.size[1])
 
-    def update(self, *, theta: float, frame: int, difference: str, as_coded: bool,
-               **_: Any) -> None:
-        self.light = light_position(self._angle(theta, frame))
+    def update(self, *, theta: float, difference: str, as_coded: bool, **_: Any) -> None:
+        self.light = light_position(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=self.light)
         shown = "as coded" if as_coded else difference
         if shown != self._shown:
@@ -110,10 +110,10 @@ class VertexFragmentScene(_TurningLight):
             self.meshes[cells], self.actors[cells] = mesh, actor
         fragment = plotter.add_mesh(triangle_mesh(square_arrays(offset=_SIDE)), color="white")
         self.effect = _square_effect(fragment, texture(encoded, origin="lower"))
-        _lecture_camera(plotter)
+        place_camera(plotter, **LECTURE_CAMERA)
 
     def update(self, *, theta: float, frame: int, cells: int, **_: Any) -> None:
-        light = light_position(self._angle(theta, frame))
+        light = light_position(self._angle(theta))
         # the fragment-lit square's model coordinates are the unit square moved by +_SIDE
         self.effect.set_uniforms(lightPositionMC=light + _SIDE)
         for count, actor in self.actors.items():
@@ -157,10 +157,10 @@ class NormalTextureScene(_TurningLight):
         self.vtk_light = pv.Light(light_type="scene light", positional=True, cone_angle=180,
                                   intensity=1.0)
         plotter.add_light(self.vtk_light)
-        _lecture_camera(plotter)
+        place_camera(plotter, **LECTURE_CAMERA)
 
     def update(self, *, theta: float, frame: int, **_: Any) -> None:
-        light = light_position(self._angle(theta, frame))
+        light = light_position(self._angle(theta))
         # the meshes are the unit square moved by ∓_SIDE: model coordinates include it
         self.effect.set_uniforms(lightPositionMC=light - _SIDE)
         self.vtk_light.position = tuple(light + _SIDE)

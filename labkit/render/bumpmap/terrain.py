@@ -69,8 +69,8 @@ class TerrainBumpScene(_TurningLight):
         self.effect = _square_effect(actor, texture(terrain_normal_map(), origin="lower"))
         self.effect.set_uniforms(ambientProduct=TERRAIN_AMBIENT)
 
-    def update(self, *, theta: float, frame: int, **_: Any) -> None:
-        self.light = light_position(self._angle(theta, frame))
+    def update(self, *, theta: float, **_: Any) -> None:
+        self.light = light_position(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=self.light)
         far = 5.5 + _RADIUS
         # looking straight down, the lecture's up (+y) is the view direction: use −z
@@ -78,17 +78,18 @@ class TerrainBumpScene(_TurningLight):
         place_camera(self.plotter, self.eye(), FOCAL_POINT, up, ortho=HALF_HEIGHT,
                      clipping=(0.01, far))
 
-    def reference(self) -> np.ndarray:
+    def reference(self, **changes: Any) -> np.ndarray:
         """The frame at the lecture's view (eye (2, 2, 2)) for the current light, in
-        numpy: ``(H, W, 3)`` uint8. Played frames count as in the last render."""
-        angle = float(np.radians(self.params["theta"])) + getattr(self, "_spin", 0.0)
+        numpy: ``(H, W, 3)`` uint8."""
+        self.set(**changes)
+        angle = self._angle(**self.params)
         return _shade_square(terrain_normal_map(), light_position(angle), size=self.size[1],
                              ambient=TERRAIN_AMBIENT)
 
     def texel_grey(self, s: float, t: float) -> int:
         """The grey (0..255) of the texel at texture coordinates (s, t) for the current
         light: what every view shows there, the eye's position notwithstanding."""
-        angle = float(np.radians(self.params["theta"])) + getattr(self, "_spin", 0.0)
+        angle = self._angle(**self.params)
         normals = bumpmap.decode_normals(terrain_normal_map())
         row, col = min(int(t * 256), 255), min(int(s * 256), 255)
         point = np.array([s, 0.0, 1.0 - t])

@@ -10,6 +10,7 @@ from labkit import envmap
 from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.meshes import polydata
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
@@ -49,14 +50,17 @@ def lecture_toggles() -> list[Control]:
 class MirrorScene(Scene):
     """A mirror mesh reflecting a cube map; subclasses choose mesh, camera and controls.
 
-    Class attributes: `mesh` ("cube" or "sphere"), `eye`, `ortho` (half-height of a
-    parallel view, or None for perspective with `view_angle`), `skybox`.
-    Parameters every subclass has: ``eye_space`` and ``as_coded`` (the lecture's two
-    ways of doing it), ``environment``.
+    Class attributes: `mesh` ("cube" or "sphere"), `eye`, `target`, `up` (the camera
+    of a scene whose camera stays put), `ortho` (half-height of a parallel view, or None
+    for perspective with `view_angle`), `skybox`. A scene whose camera moves with its
+    parameters overrides :meth:`camera`, which both the render and the CPU twin
+    (``reference()``, where there is one) read.
     """
 
     mesh = "cube"
     eye: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    target: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    up: tuple[float, float, float] = (0.0, 1.0, 0.0)
     ortho: float | None = 2.0
     view_angle = 40.0
     skybox = False
@@ -87,19 +91,24 @@ class MirrorScene(Scene):
         # The sky after the mirror, so the depth test spares the pixels the mirror covers.
         self.sky = gpu.add_skybox(plotter, texture) if self.skybox else None
         self.extra_build(plotter)
-        self.look(self.eye)
+        self.look(*self.camera(**self.params))
 
     def extra_build(self, plotter: Any) -> None:
         """More actors (subclasses)."""
 
+    def camera(self, **params: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(eye, target, up)`` for `params`: a pure function of them. This one is the
+        class's fixed camera."""
+        return (np.array(self.eye, float), np.array(self.target, float),
+                np.array(self.up, float))
+
     def look(self, eye: Any, target: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0), *,
              eye_space: bool = False) -> np.ndarray:
         """Place the camera and tell the shaders; returns the viewing matrix."""
-        from labkit.render.envmap import gpu
-
-        view = gpu.set_camera(self._plotter, eye, target, up, ortho=self.ortho,
-                                    view_angle=self.view_angle,
-                                    clipping=(0.01, 20.0) if self.ortho else None)
+        view = envmap.look_at(eye, target, up)
+        place_camera(self._plotter, eye, target, up, ortho=self.ortho,
+                     view_angle=self.view_angle,
+                     clipping=(0.01, 20.0) if self.ortho else None)
         for actor in self.shaded():
             actor.set_view(eye, view, eye_space=eye_space)
         if self.ortho is None:
@@ -125,6 +134,14 @@ class MirrorScene(Scene):
         normal = np.linalg.inv(model).T
         self.mirror.set_model(model, normal.T if as_coded else normal)
 
-    def software(self, **params: Any) -> np.ndarray:
-        """The CPU reference of the current frame (:func:`labkit.envmap.software_reflection`)."""
-        raise NotImplementedError
+    def mirror_reference(self, **options: Any) -> np.ndarray:
+        """:func:`labkit.envmap.software_reflection` of this scene's mirror, seen by
+        :meth:`camera` at the current parameters; `options` go to it."""
+        p = self.params
+        eye, target, up = self.camera(**p)
+        options.setdefault("space", "eye" if p.get("eye_space") else "world")
+        return envmap.software_reflection(
+            *self.geometry(), environment_faces(p.get("environment", "room")), eye=eye,
+            target=target, up=up, ortho=self.ortho,
+            view_angle=None if self.ortho is not None else self.view_angle, size=self.size,
+            **options)

@@ -40,7 +40,7 @@ class MirrorSphere(MirrorScene):
 
     The skybox and the reflection use one cube map and one convention: the sphere's
     centre, facing the camera, shows the wall behind the camera.
-    Parameters: ``azimuth``, ``elevation`` (the eye at radius 3.5), ``eye_space``,
+    Parameters: ``azimuth``, ``elevation`` (the eye at radius 4.5), ``eye_space``,
     ``as_coded`` (no effect on a sphere at rest), ``environment``.
     """
 
@@ -55,20 +55,20 @@ class MirrorSphere(MirrorScene):
         return [*_orbit_controls(), *lecture_toggles(),
                 Dropdown("environment", ENVIRONMENTS, "room", "environment")]
 
-    def update(self, *, azimuth: float, elevation: float, eye_space: bool = False,
-               as_coded: bool = False, environment: str = "room", **_: Any) -> None:
+    def camera(self, *, azimuth: float, elevation: float, **_: Any
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return view_eye(self.radius, azimuth, elevation), np.zeros(3), np.array(self.up)
+
+    def update(self, *, eye_space: bool = False, as_coded: bool = False,
+               environment: str = "room", **params: Any) -> None:
         self.set_environment(environment)
         self.set_model(np.eye(3), as_coded=as_coded)
-        self.current_eye = view_eye(self.radius, azimuth, elevation)
-        self.look(self.current_eye, eye_space=eye_space)
+        self.look(*self.camera(**params), eye_space=eye_space)
 
-    def software(self, **changes: Any) -> np.ndarray:
-        p = {**self.params, **changes}
-        return envmap.software_reflection(
-            *self.geometry(), environment_faces(p.get("environment", "room")),
-            eye=view_eye(self.radius, p["azimuth"], p["elevation"]), ortho=None,
-            view_angle=self.view_angle, size=self.size, background="skybox",
-            space="eye" if p.get("eye_space") else "world")
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The frame computed on the CPU with :func:`labkit.envmap.software_reflection`."""
+        self.set(**changes)
+        return self.mirror_reference(background="skybox")
 
 
 class RefractionSphere(MirrorSphere):
@@ -95,10 +95,10 @@ class RefractionSphere(MirrorSphere):
         super().update(**params)
         self.mirror.set(eta=float(eta), fresnel=bool(fresnel), dispersion=float(dispersion))
 
-    def software(self, **changes: Any) -> np.ndarray:
-        """CPU reference without the Fresnel mix and dispersion: the refracted ray."""
-        p = {**self.params, **changes}
-        eta = float(p["eta"])
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The CPU twin without the Fresnel mix and dispersion: the refracted ray."""
+        self.set(**changes)
+        eta = float(self.params["eta"])
 
         def refracted(I: np.ndarray, N: np.ndarray) -> np.ndarray:
             unit = I / np.linalg.norm(I, axis=-1, keepdims=True)
@@ -107,11 +107,7 @@ class RefractionSphere(MirrorSphere):
             T[bad] = envmap.reflect(unit[bad], N[bad])
             return T
 
-        return envmap.software_reflection(
-            *self.geometry(), environment_faces(p["environment"]),
-            eye=view_eye(self.radius, p["azimuth"], p["elevation"]), ortho=None,
-            view_angle=self.view_angle, size=self.size, background="skybox",
-            reflect=refracted)
+        return self.mirror_reference(background="skybox", space="world", reflect=refracted)
 
 
 class SphereMapScene(MirrorSphere):
@@ -145,7 +141,7 @@ class SphereMapScene(MirrorSphere):
         self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
                                             self._sphere_texture(np.eye(4)),
                                             fragment="envmap_map2d.frag")
-        self.look(self.eye)
+        self.look(*self.camera(**self.params))
 
     def _sphere_texture(self, view: np.ndarray) -> Any:
 
@@ -161,10 +157,8 @@ class SphereMapScene(MirrorSphere):
         return [a for a in (self.sky, getattr(self, "lat_sky", None), self.mirror)
                 if a is not None]
 
-    def update(self, *, azimuth: float, elevation: float, map: str, view_for_map: bool,
-               **_: Any) -> None:
-        eye = view_eye(self.radius, azimuth, elevation)
-        view = self.look(eye)
+    def update(self, *, map: str, view_for_map: bool, **params: Any) -> None:
+        view = self.look(*self.camera(**params))
         latlong = map == "lat-long"
         self.sky.actor.visibility = not latlong
         self.lat_sky.actor.visibility = latlong
@@ -174,8 +168,8 @@ class SphereMapScene(MirrorSphere):
         else:
             self.mirror.set_texture(self._sphere_texture(view if view_for_map else np.eye(4)))
 
-    def software(self, **changes: Any) -> np.ndarray:
-        raise NotImplementedError("the sphere-map scene has no CPU reference; compare "
+    def reference(self, **changes: Any) -> np.ndarray:
+        raise NotImplementedError("the sphere-map scene has no CPU twin; compare "
                                   "envmap.cube_to_sphere_map with the render instead")
 
 
@@ -195,6 +189,7 @@ class NearbyRoom(MirrorScene):
     room_half = 2.0
     centre = (0.9, -0.9, -0.6)
     sphere_radius = 0.6
+    eye = (0.0, 0.2, 1.8)
 
     def controls(self) -> list[Control]:
         return [Toggle("at_infinity", True, "environment at infinity (the lecture's map)"),
@@ -214,17 +209,21 @@ class NearbyRoom(MirrorScene):
             room=True)
         self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
                                             texture, room=True)
-        self.eye = (0.0, 0.2, 1.8)
-        self.look(self.eye, target=self.centre)
+        self.look(*self.camera(**self.params))
 
-    def update(self, *, at_infinity: bool, azimuth: float, **_: Any) -> None:
-        self.mirror.set(room_half=0.0 if at_infinity else self.room_half)
+    def camera(self, *, azimuth: float, **_: Any
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The eye stays put and turns `azimuth` degrees about +y from the sphere."""
         a = np.radians(azimuth)
         eye = np.array(self.eye)
         offset = np.array(self.centre) - eye
         turned = np.array([offset[0] * np.cos(a) + offset[2] * np.sin(a), offset[1],
                            -offset[0] * np.sin(a) + offset[2] * np.cos(a)])
-        self.look(eye, target=eye + turned)
+        return eye, eye + turned, np.array(self.up)
+
+    def update(self, *, at_infinity: bool, **params: Any) -> None:
+        self.mirror.set(room_half=0.0 if at_infinity else self.room_half)
+        self.look(*self.camera(**params))
         self._plotter.camera.clipping_range = (0.05, 20.0)
 
 
@@ -270,11 +269,10 @@ class ConcaveMirror(MirrorScene):
 
     def update(self, *, environment: str, **_: Any) -> None:
         self.set_environment(environment)
-        self.look(self.eye, target=self.target)
+        self.look(*self.camera(**self.params))
 
-    def software(self, *, bounces: int = 1, **changes: Any) -> np.ndarray:
-        p = {**self.params, **changes}
-        return envmap.software_reflection(
-            *self.geometry(), environment_faces(p["environment"]), eye=self.eye,
-            target=self.target, ortho=None, view_angle=self.view_angle, size=self.size,
-            background="skybox", bounces=bounces, tint=self.tint)
+    def reference(self, *, bounces: int = 1, **changes: Any) -> np.ndarray:
+        """The frame computed on the CPU; ``bounces=3`` follows each ray from mirror to
+        mirror, as environment mapping cannot."""
+        self.set(**changes)
+        return self.mirror_reference(background="skybox", bounces=bounces, tint=self.tint)

@@ -44,8 +44,7 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
 
     `plotter` must be square; `shaded` are MirrorActors (e.g. a skybox) told the eye.
     """
-    from labkit.render.envmap import gpu
-    from labkit.render.plotter import grab
+    from labkit.render.plotter import grab, place_camera
 
     width, height = plotter.window_size
     if width != height:
@@ -53,8 +52,9 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
     centre = np.asarray(centre, dtype=float)
     faces = []
     for forward, up in face_cameras():
-        view = gpu.set_camera(plotter, centre, centre + forward, up, view_angle=90.0,
-                                    clipping=(0.05, 200.0))
+        place_camera(plotter, centre, centre + forward, up, view_angle=90.0,
+                     clipping=(0.05, 200.0))
+        view = envmap.look_at(centre, centre + forward, up)
         for actor in shaded:
             actor.set_view(centre, view)
         faces.append(grab(plotter)[:, ::-1])
@@ -75,6 +75,10 @@ class DynamicCubeMap(MirrorScene):
     skybox = True
     radius = 6.0
     orbit_params = ("azimuth", "elevation")
+
+    def __init__(self, **params: Any) -> None:
+        self._captures: dict[int, Any] = {}  # capture windows, by face size
+        super().__init__(**params)
 
     def controls(self) -> list[Control]:
         return [
@@ -112,7 +116,6 @@ class DynamicCubeMap(MirrorScene):
 
         self._light(plotter)
         self.balls = self._add_balls(plotter)
-        self._captures: dict[int, Any] = {}
         self._make_capture = make_plotter
         self.faces: np.ndarray | None = None
         self._captured_for: tuple | None = None
@@ -140,8 +143,12 @@ class DynamicCubeMap(MirrorScene):
             out.append(np.array([1.8 * np.cos(a), height, -1.8 * np.sin(a)]))
         return out
 
-    def update(self, *, orbit: float, dynamic: bool, map_size: int, azimuth: float,
-               elevation: float, environment: str, **_: Any) -> None:
+    def camera(self, *, azimuth: float, elevation: float, **_: Any
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return view_eye(self.radius, azimuth, elevation), np.zeros(3), np.array(self.up)
+
+    def update(self, *, orbit: float, dynamic: bool, map_size: int, environment: str,
+               **params: Any) -> None:
 
         self.set_environment(environment)
         positions = self.ball_positions(orbit)
@@ -163,10 +170,10 @@ class DynamicCubeMap(MirrorScene):
             self.faces = environment_faces(environment)
             self.mirror.set_texture(self._textures[environment])
             self._captured_for = None
-        self.look(view_eye(self.radius, azimuth, elevation))
+        self.look(*self.camera(**params))
 
     def close(self) -> None:
-        for plotter, _, _ in getattr(self, "_captures", {}).values():
+        for plotter, _, _ in self._captures.values():
             plotter.close()
         self._captures = {}
         super().close()

@@ -90,7 +90,7 @@ def concave() -> np.ndarray:
     from labkit.render.envmap.beyond import ConcaveMirror
 
     with ConcaveMirror() as scene:
-        return side_by_side([scene.render(), scene.software(bounces=3)],
+        return side_by_side([scene.render(), scene.reference(bounces=3)],
                             ["environment mapped (GPU, one bounce)",
                              "ray traced (CPU, three bounces)"])
 

@@ -13,26 +13,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from labkit.envmap import look_at
 from labkit.render.effects import GLSLEffect, read_shader
 
-__all__ = ["MODES", "MirrorActor", "add_skybox", "set_camera"]
+__all__ = ["MODES", "MirrorActor", "add_skybox"]
 
 #: Shading modes of the mirror shader.
 MODES = {"reflect": 0, "refract": 1, "phong": 2}
-
-
-def set_camera(plotter: Any, eye: ArrayLike, target: ArrayLike = (0, 0, 0),
-               up: ArrayLike = (0, 1, 0), *, ortho: float | None = None,
-               view_angle: float | None = None, clipping: tuple[float, float] | None = None
-               ) -> np.ndarray:
-    """Place the camera; `ortho` is the half-height of a parallel view. Returns the 4×4
-    viewing matrix (:func:`labkit.envmap.look_at`)."""
-    from labkit.render.plotter import place_camera
-
-    place_camera(plotter, eye, target, up, ortho=ortho, view_angle=view_angle,
-                 clipping=clipping)
-    return look_at(eye, target, up)
 
 
 _VERTEX = [dict(stage="vertex", tag="//VTK::Normal::Dec", code="envmap_world_dec.vert"),

@@ -1,4 +1,5 @@
-"""The lecture's four reference demos as scenes (exact parameters from COURSE.md §1)."""
+"""The lecture's four reference demos as scenes, with the demos' own parameters (sizes,
+clear colours, projections, eyes, spin rates), each given in its class's docstring."""
 
 from __future__ import annotations
 
@@ -11,7 +12,6 @@ from labkit.render.controls import Button, Control, Dropdown, Play, Slider, Togg
 from labkit.render.envmap.base import (
     ENVIRONMENTS,
     MirrorScene,
-    environment_faces,
     lecture_toggles,
     orbit_eye,
 )
@@ -51,36 +51,33 @@ class ReflectionMap(MirrorScene):
             Button("Rotate Z", "axis", "z"), Button("Toggle Rotation", "rotating"),
         ]
 
-    def extra_build(self, plotter: Any) -> None:
-        self._spin = np.zeros(3)
-        self._frame_seen = 0
+    def __init__(self, **params: Any) -> None:
+        self._spin = np.zeros(3)  # degrees the played frames have turned each axis
+        super().__init__(**params)
 
-    def angles(self, *, theta_x: float, theta_y: float, theta_z: float, axis: str,
-               rotating: bool, frame: int, advance: bool = True, **_: Any) -> np.ndarray:
-        """θ = sliders + the accumulated spin (advanced by the frames since last time)."""
-        if advance:
-            if rotating and frame > self._frame_seen:
-                self._spin["xyz".index(axis)] += 2.0 * (frame - self._frame_seen)
-            self._frame_seen = frame
+    def advance(self, before: dict[str, Any]) -> None:
+        p = self.params
+        played = int(p["frame"]) - int(before["frame"])
+        if p["rotating"] and played > 0:
+            self._spin["xyz".index(p["axis"])] += 2.0 * played
+
+    def angles(self, *, theta_x: float, theta_y: float, theta_z: float, **_: Any
+               ) -> np.ndarray:
+        """θ = the sliders + the spin the played frames added."""
         return np.array([theta_x, theta_y, theta_z], dtype=float) + self._spin
 
     def update(self, *, eye_space: bool, as_coded: bool, environment: str,
                **params: Any) -> None:
-        self.theta = self.angles(**params)
         self.set_environment(environment)
-        self.set_model(envmap.rotation_xyz(self.theta), as_coded=as_coded)
-        self.look(self.eye, eye_space=eye_space)
+        self.set_model(envmap.rotation_xyz(self.angles(**params)), as_coded=as_coded)
+        self.look(*self.camera(**params), eye_space=eye_space)
 
-    def software(self, **changes: Any) -> np.ndarray:
+    def reference(self, **changes: Any) -> np.ndarray:
         """The frame computed on the CPU with :func:`labkit.envmap.software_reflection`."""
-        p = {**self.params, **changes}
-        theta = self.angles(**p, advance=False) if self.plotter is not None else \
-            np.array([p["theta_x"], p["theta_y"], p["theta_z"]], dtype=float)
-        model = envmap.rotation_xyz(theta)
-        return envmap.software_reflection(
-            *self.geometry(), environment_faces(p["environment"]), model=model,
-            normal_matrix=model.T if p["as_coded"] else None, eye=self.eye,
-            ortho=self.ortho, size=self.size, space="eye" if p["eye_space"] else "world")
+        self.set(**changes)
+        model = envmap.rotation_xyz(self.angles(**self.params))
+        return self.mirror_reference(model=model, normal_matrix=model.T
+                                     if self.params["as_coded"] else None)
 
 
 class ReflectionMap2(ReflectionMap):
@@ -108,6 +105,7 @@ class ReflectingCube(MirrorScene):
         return [
             Slider("theta", -180, 180, 30, step=1, description="θ (°)"),
             Slider("phi", -180, 180, 30, step=1, description="φ (°)"),
+            *self.surface_controls(),
             *lecture_toggles(),
             Dropdown("environment", ENVIRONMENTS, "six colours", "environment"),
             *(Button(f"{symbol} {sign}5°", name, _nudge(step))
@@ -115,23 +113,25 @@ class ReflectingCube(MirrorScene):
               for sign, step in (("+", 5), ("−", -5))),
         ]
 
-    def eye_up(self, theta: float, phi: float) -> tuple[np.ndarray, np.ndarray]:
-        return orbit_eye(self.radius, theta, phi)
+    def surface_controls(self) -> list[Control]:
+        """Controls of the mirror's material (none: a perfect mirror)."""
+        return []
 
-    def update(self, *, theta: float, phi: float, eye_space: bool, as_coded: bool,
-               environment: str, **_: Any) -> None:
+    def camera(self, *, theta: float, phi: float, **_: Any
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        eye, up = orbit_eye(self.radius, theta, phi)
+        return eye, np.zeros(3), up
+
+    def update(self, *, eye_space: bool, as_coded: bool, environment: str,
+               **params: Any) -> None:
         self.set_environment(environment)
         self.set_model(np.eye(3), as_coded=as_coded)
-        eye, up = self.eye_up(theta, phi)
-        self.look(eye, up=up, eye_space=eye_space)
-        self.current_eye, self.current_up = eye, up
+        self.look(*self.camera(**params), eye_space=eye_space)
 
-    def software(self, **changes: Any) -> np.ndarray:
-        p = {**self.params, **changes}
-        eye, up = orbit_eye(self.radius, p["theta"], p["phi"])
-        return envmap.software_reflection(
-            *self.geometry(), environment_faces(p["environment"]), eye=eye, up=up,
-            ortho=self.ortho, size=self.size, space="eye" if p["eye_space"] else "world")
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The frame computed on the CPU with :func:`labkit.envmap.software_reflection`."""
+        self.set(**changes)
+        return self.mirror_reference()
 
 
 class ReflectingSphere(ReflectingCube):
@@ -144,13 +144,15 @@ class ReflectingSphere(ReflectingCube):
     mesh = "sphere"
     mirror_mode = "phong"
 
-    def controls(self) -> list[Control]:
-        return [*super().controls()[:2],
-                Slider("shininess", 1, 200, 20, step=1, description="shininess"),
-                *super().controls()[2:]]
+    def surface_controls(self) -> list[Control]:
+        return [Slider("shininess", 1, 200, 20, step=1, description="shininess")]
 
     def update(self, *, shininess: float, **params: Any) -> None:
         super().update(**params)
         # The light direction is given in eye coordinates; the shader works in world ones.
         light = self.view_matrix[:3, :3].T @ np.array([1.0, 1.0, 1.0])
         self.mirror.set(light=tuple(light), shininess=float(shininess))
+
+    def reference(self, **changes: Any) -> np.ndarray:
+        raise NotImplementedError("the Blinn–Phong sphere has no CPU twin; "
+                                  "ReflectingCube's reference() is the pure mirror")

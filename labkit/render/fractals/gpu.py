@@ -114,7 +114,7 @@ def gpu_escape_counts(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0
 
     Examples
     --------
-    >>> gpu_escape_counts(5, 3, max_iter=50)                # doctest: +SKIP
+    >>> gpu_escape_counts(5, 3, max_iter=50)
     array([[ 0,  2,  3,  3,  1],
            [50, 50, 50, 50,  2],
            [ 0,  2,  3,  3,  1]])

@@ -18,8 +18,7 @@ from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
-__all__ = ["LECTURE_VIEW", "GasketScene", "JuliaScene", "MandelbrotScene", "PrecisionScene",
-           "numpy_frame"]
+__all__ = ["LECTURE_VIEW", "GasketScene", "JuliaScene", "MandelbrotScene", "PrecisionScene"]
 
 #: mandelbrot2's defaults: scale 0.125 (size 8) around (cx, cy) = (−2, −1).
 LECTURE_VIEW = {"cx": -2.0, "cy": -1.0, "size": 8.0}
@@ -27,10 +26,11 @@ LECTURE_VIEW = {"cx": -2.0, "cy": -1.0, "size": 8.0}
 DEEP_CENTER = (-0.743643887037151, 0.131825904205330)
 
 
-def numpy_frame(width: int, height: int, *, center: tuple[float, float], size: float,
-                max_iter: int, colouring: str) -> np.ndarray:
+def _cpu_frame(width: int, height: int, *, center: tuple[float, float], size: float,
+               max_iter: int, colouring: str, julia_c: Any = None) -> np.ndarray:
     """The CPU (float64) picture of a view, top row first, ``(height, width, 3)`` uint8."""
-    result = fractals.escape(width, height, center=center, size=size, max_iter=max_iter)
+    result = fractals.escape(width, height, center=center, size=size, max_iter=max_iter,
+                             julia_c=julia_c)
     return fractals.colorize(result.counts, result.magnitude2, colouring=colouring,
                              max_iter=max_iter)[::-1]
 
@@ -78,12 +78,14 @@ class MandelbrotScene(Scene):
         self.quad.actor.position = (0.5, 0.5, 0.0) if as_coded else (0.0, 0.0, 0.0)
         self.plotter.set_background("white" if as_coded else self.background)
 
-    def reference(self) -> np.ndarray:
-        """The float64 CPU picture of the current view, ``(H, W, 3)`` uint8, top row first."""
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The float64 CPU picture of the current view, ``(H, W, 3)`` uint8, top row
+        first: what ``method="numpy"`` shows."""
+        self.set(**changes)
         p = self.params
         width, height = self.size
-        frame = numpy_frame(width, height, center=(p["cx"], p["cy"]), size=p["size"],
-                            max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        frame = _cpu_frame(width, height, center=(p["cx"], p["cy"]), size=p["size"],
+                           max_iter=int(p["max_iter"]), colouring=p["colouring"])
         if p["as_coded"]:
             outside = np.ones((height, width), bool)
             outside[:height // 2, width // 2:] = False
@@ -125,6 +127,14 @@ class JuliaScene(Scene):
         self.quad.set_view(center=(0.0, 0.0), size=size, max_iter=int(max_iter),
                            mode=colouring, julia_c=(c_re, c_im))
 
+    def reference(self, **changes: Any) -> np.ndarray:
+        """The frame computed in numpy, float64."""
+        self.set(**changes)
+        p = self.params
+        return _cpu_frame(*self.size, center=(0.0, 0.0), size=p["size"],
+                          max_iter=int(p["max_iter"]), colouring=p["colouring"],
+                          julia_c=(p["c_re"], p["c_im"]))
+
 
 class PrecisionScene(Scene):
     """The same deep zoom twice: the float32 shader (left) and float64 numpy (right).
@@ -158,8 +168,8 @@ class PrecisionScene(Scene):
     def render(self, **changes: Any) -> np.ndarray:
         shader = super().render(**changes)
         p = self.params
-        cpu = numpy_frame(self.panel, self.panel, center=DEEP_CENTER, size=p["size"],
-                          max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        cpu = _cpu_frame(self.panel, self.panel, center=DEEP_CENTER, size=p["size"],
+                         max_iter=int(p["max_iter"]), colouring=p["colouring"])
         divider = np.full((self.panel, self.gap, 3), 255, dtype=np.uint8)
         return np.ascontiguousarray(np.hstack([shader, divider, cpu]))
 

@@ -15,6 +15,14 @@ from labkit.render.scene import Scene
 __all__ = ["AccumulationScene", "ImageOperatorScene", "PingPongScene"]
 
 
+def _image_size(image: np.ndarray, size: Any) -> tuple[int, int]:
+    """A scene drawn texel for texel: its size is its image's."""
+    shape = (image.shape[1], image.shape[0])
+    if size is not None and tuple(size) != shape:
+        raise ValueError(f"size must be the image's (width, height) {shape}; got {size!r}")
+    return shape
+
+
 class ImageOperatorScene(Scene):
     """An image on a full-screen quad, one texel a fragment, through one GLSL operator.
 
@@ -30,8 +38,7 @@ class ImageOperatorScene(Scene):
     def __init__(self, image: Any = None, **params: Any) -> None:
         self.image = imaging.as_image("image", imaging.synthetic_terrain(256)
                                       if image is None else image)
-        self.size = (self.image.shape[1], self.image.shape[0])
-        super().__init__(**params)
+        super().__init__(size=_image_size(self.image, params.pop("size", None)), **params)
 
     def controls(self) -> list[Control]:
         return [
@@ -82,8 +89,7 @@ class PingPongScene(Scene):
             image = (rng.random((192, 192)) > 0.985).astype(float)
             image[90:102, 40:152] = 1.0
         self.image = imaging.as_image("image", image)
-        self.size = (self.image.shape[1], self.image.shape[0])
-        super().__init__(**params)
+        super().__init__(size=_image_size(self.image, params.pop("size", None)), **params)
 
     def controls(self) -> list[Control]:
         return [Slider("iterations", 0, 200, 10, step=1, description="iterations")]
