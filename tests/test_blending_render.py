@@ -257,7 +257,7 @@ def test_cubet_buttons_in_a_live_view() -> None:
 
 
 def test_depth_peeling_with_multisampling_renders_nothing() -> None:
-    """Why the translucency scene keeps anti-aliasing off (DESIGN.md)."""
+    """Why the translucency scene keeps anti-aliasing off (labkit/render/README.md)."""
     from labkit.render.blending import TranslucencyScene
 
     with TranslucencyScene(size=(128, 128), geometry="two quads", method="depth peeling") as scene:

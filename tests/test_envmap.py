@@ -310,8 +310,8 @@ def test_software_reflection_frame0_is_a_yellow_square():
 
 
 def test_software_reflection_errata_at_30_degrees():
-    """COURSE.md: at θx = 30° the centre of the front face reflects −Y (cyan); the
-    lecture's untransposed normal matrix makes it +Z (yellow)."""
+    """The lecture's erratum: at θx = 30° the centre of the front face reflects −Y (cyan);
+    the lecture's untransposed normal matrix makes it +Z (yellow)."""
     model = E.rotation_xyz([30, 0, 0])
     centre = model @ [0, 0, 0.5]
     row = round(256 - centre[1] * 128 - 0.5)

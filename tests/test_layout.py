@@ -206,3 +206,13 @@ def test_notebooks_use_only_public_names() -> None:
     bad = [f"{notebook}: {name}" for notebook, name in used
            if any(part.startswith("_") and part != "__version__" for part in name.split("."))]
     assert not bad, "\n".join(bad)
+
+
+def test_the_code_cites_only_what_the_repository_holds() -> None:
+    # The course's design and course documents live outside the repository: whatever
+    # the code relies on from them is written here (labkit/render/README.md, docstrings).
+    bad = [f"{path.relative_to(ROOT.parent)}: cites {name}"
+           for path in sorted(ROOT.rglob("*")) if path.suffix in (".py", ".md", ".glsl")
+           for name in ("DESIGN.md", "COURSE.md")
+           if name in path.read_text(encoding="utf-8")]
+    assert not bad, "\n".join(bad)

@@ -1,7 +1,8 @@
 """GLSL effects on VTK actors: shader replacements from ``.glsl`` files, uniforms, textures.
 
 VTK builds each actor's shaders from templates with tags such as ``//VTK::Light::Impl``;
-a replacement swaps a tag for our code. The facts that bite (see DESIGN.md):
+a replacement swaps a tag for our code. The facts that bite (these and more in
+``labkit/render/README.md``):
 
 * custom uniforms are declared by VTK from the values we set; declaring them again in
   the GLSL fails to compile;

@@ -43,8 +43,9 @@ def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white
         Window width and height in pixels.
     background : color, default: "white"
     anti_aliasing : {False, "msaa", "ssaa", "fxaa"}, default: False
-        Off unless asked: multisampling breaks depth peeling (see DESIGN.md) and costs
-        three times the frame time in software. "msaa" is 4 samples a pixel.
+        Off unless asked: multisampling leaves depth peeling blank (see
+        ``labkit/render/README.md``) and costs three times the frame time in software.
+        "msaa" is 4 samples a pixel.
     lighting : {"light kit", "three lights", None}, default: "light kit"
         ``None`` leaves the scene unlit (then VTK's shaders lack ``normalMC``).
 

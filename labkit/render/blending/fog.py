@@ -8,6 +8,7 @@ import numpy as np
 
 from labkit.blending import FOG_MODES, apply_fog
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["FOG_COLOR", "FogScene"]
@@ -60,12 +61,8 @@ class FogScene(Scene):
             stage="fragment", tag="//VTK::Light::Impl", code="blending_fog.frag")],
             uniforms={"fogColor": FOG_COLOR, "fogMode": 0, "fogStart": 4.0, "fogEnd": 24.0,
                       "fogDensity": 0.08, "fogEnabled": 1})
-        camera = plotter.camera
-        camera.position = (-1.0, 2.4, 6.5)
-        camera.focal_point = (1.2, -0.6, -8.0)
-        camera.up = (0.0, 1.0, 0.0)
-        camera.view_angle = 40.0
-        camera.clipping_range = (1.0, 60.0)
+        place_camera(plotter, (-1.0, 2.4, 6.5), (1.2, -0.6, -8.0), view_angle=40.0,
+                     clipping=(1.0, 60.0))
 
     def update(self, *, fog: bool, mode: str, start: float, end: float, density: float,
                **_: Any) -> None:

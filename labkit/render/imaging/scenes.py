@@ -10,6 +10,7 @@ import numpy as np
 from labkit import imaging
 from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.gallery import figure, side_by_side
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["AccumulationScene", "ImageOperatorScene", "PingPongScene"]
@@ -136,6 +137,8 @@ class AccumulationScene(Scene):
     """
 
     size = (400, 300)
+    eye = (0.0, 1.4, 6.0)  # the camera at rest, looking at `target`
+    target = (0.0, 0.0, 0.0)
     background = (0.93, 0.95, 1.0)
 
     def controls(self) -> list[Control]:
@@ -166,12 +169,7 @@ class AccumulationScene(Scene):
         self.ball = plotter.add_mesh(pv.Sphere(radius=0.4, theta_resolution=40,
                                                phi_resolution=40), color="#d03020",
                                      smooth_shading=True, specular=0.5, ambient=0.2)
-        self.eye = np.array([0.0, 1.4, 6.0])
-        self.look = np.array([0.0, 0.0, 0.0])
-        camera = plotter.camera
-        camera.position, camera.focal_point, camera.up = self.eye, self.look, (0, 1, 0)
-        camera.view_angle = 40.0
-        camera.clipping_range = (0.5, 40.0)
+        place_camera(plotter, self.eye, self.target, view_angle=40.0, clipping=(0.5, 40.0))
 
     def _ball_at(self, t: float) -> None:
         self.ball.position = (-1.2 + 2.4 * t, 0.6, 1.0)
@@ -179,13 +177,14 @@ class AccumulationScene(Scene):
     def _pose(self, offset: tuple[float, float] = (0.0, 0.0), eye: tuple[float, float] =
               (0.0, 0.0), focus: float = 6.0) -> None:
         camera = self.plotter.camera
-        forward = (self.look - self.eye) / np.linalg.norm(self.look - self.eye)
+        rest, target = np.array(self.eye), np.array(self.target)
+        forward = (target - rest) / np.linalg.norm(target - rest)
         right = np.cross(forward, (0.0, 1.0, 0.0))
         right /= np.linalg.norm(right)
         up = np.cross(right, forward)
         shift = eye[0] * right + eye[1] * up
-        camera.position = self.eye + shift
-        camera.focal_point = self.eye + shift + focus * forward
+        camera.position = rest + shift
+        camera.focal_point = rest + shift + focus * forward
         camera.up = up
         # the plane at distance `focus` spans ±focus·tan(θ/2) vertically: moving the eye by
         # `shift` moves it by −shift in view, which this window offset undoes
