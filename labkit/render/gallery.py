@@ -19,7 +19,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Figure", "figure", "figures", "render_gallery", "side_by_side"]
+__all__ = ["Figure", "caption_font", "figure", "figures", "labelled_row", "render_gallery",
+           "side_by_side", "stack_rows"]
 
 
 @dataclass(frozen=True)
@@ -100,9 +101,9 @@ def render_gallery(outdir: str | Path, *, only: list[str] | None = None,
 
 
 @lru_cache(maxsize=4)
-def _font(size: int) -> object:
-    # Pillow's built-in bitmap font has no Greek (an α came out as a box); matplotlib,
-    # a dependency, ships DejaVu Sans, which has.
+def caption_font(size: int) -> object:
+    """DejaVu Sans at `size` pixels for captions: Pillow's built-in bitmap font has no
+    Greek (an α came out as a box); matplotlib, a dependency, ships this one."""
     from matplotlib import font_manager
     from PIL import ImageFont
 
@@ -129,7 +130,7 @@ def side_by_side(panels: Sequence[NDArray[np.uint8]], captions: Sequence[str], *
                          f"{len(captions)}")
     tallest = max(p.shape[0] for p in panels)
     top = font_size + 8 if any(captions) else 0
-    font: Any = _font(font_size) if top else None
+    font: Any = caption_font(font_size) if top else None
     widths = []
     for panel, caption in zip(panels, captions, strict=True):
         text = int(np.ceil(font.getlength(caption))) + 8 if font is not None and caption else 0
@@ -145,3 +146,30 @@ def side_by_side(panels: Sequence[NDArray[np.uint8]], captions: Sequence[str], *
             draw.text((x + 4, 3), caption, fill="black", font=font)
         x += width + gap
     return np.asarray(canvas)
+
+
+def labelled_row(images: Sequence[np.ndarray], labels: Sequence[str], *, gap: int = 6,
+                 font_size: int = 14) -> np.ndarray:
+    """Images ``(H, W, 3)`` uint8 of one height side by side, a caption above each."""
+    from PIL import Image, ImageDraw
+
+    height = max(im.shape[0] for im in images)
+    width = sum(im.shape[1] for im in images) + gap * (len(images) - 1)
+    top = font_size + 10
+    canvas = Image.new("RGB", (width, height + top), "white")
+    draw = ImageDraw.Draw(canvas)
+    x = 0
+    for image, label in zip(images, labels, strict=True):
+        canvas.paste(Image.fromarray(np.ascontiguousarray(image[..., :3])), (x, top))
+        draw.text((x + 4, 3), label, fill="black", font=caption_font(font_size))
+        x += image.shape[1] + gap
+    return np.asarray(canvas)
+
+
+def stack_rows(rows: Sequence[np.ndarray], gap: int = 6) -> np.ndarray:
+    """Rows of pictures ``(H, W, 3)`` uint8 one above the other, padded white to the
+    widest."""
+    width = max(r.shape[1] for r in rows)
+    padded = [np.pad(r, ((0, gap), (0, width - r.shape[1]), (0, 0)), constant_values=255)
+              for r in rows]
+    return np.concatenate(padded)[:-gap]

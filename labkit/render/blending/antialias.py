@@ -9,6 +9,7 @@ import numpy as np
 from labkit._validation import check_choice
 from labkit.blending import coverage_union, line_coverage, polygon_coverage
 from labkit.render.controls import Control, Slider
+from labkit.render.gallery import labelled_row, stack_rows
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
@@ -61,7 +62,7 @@ class AntialiasScene(Scene):
 
     def _world(self, xy: np.ndarray) -> np.ndarray:
         height = self.size[1]
-        return np.column_stack([xy[:, 0], height - xy[:, 1], np.zeros(len(xy))])
+        return np.columnstack_rows([xy[:, 0], height - xy[:, 1], np.zeros(len(xy))])
 
     def build(self, plotter: Any) -> None:
         import pyvista as pv
@@ -126,8 +127,6 @@ class AntialiasComparison(Scene):
         return first.coverage()
 
     def render(self, **changes: Any) -> np.ndarray:
-        from labkit.render.blending.figures import _stack, labelled_row
-
         self.set(**changes)
         frames = {m: view.render(**self.params) for m, view in self.views.items()}
         frames["exact coverage"] = self.reference()
@@ -137,7 +136,7 @@ class AntialiasComparison(Scene):
         x0, y0 = (int(np.clip(c - half, 0, limit)) for c in centre)
         crops = [np.kron(f[y0:y0 + self._CROP, x0:x0 + self._CROP],
                          np.ones((self.zoom, self.zoom, 1), np.uint8)) for f in frames.values()]
-        return _stack([labelled_row(list(frames.values()), list(frames)),
+        return stack_rows([labelled_row(list(frames.values()), list(frames)),
                        labelled_row(crops, [f"{m}, {self.zoom}×" for m in frames])])
 
     def close(self) -> None:

@@ -2,48 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 
 from labkit.blending import FACTORS, FOG_MODES, blend
-from labkit.render.gallery import figure
+from labkit.render.gallery import caption_font, figure, labelled_row, stack_rows
 
-__all__ = ["aa_comparison", "factor_grid", "labelled_row", "translucency_comparison"]
-
-
-def _font(size: int) -> object:
-    # Pillow's built-in font has no Greek (α came out as a box); matplotlib, a
-    # dependency, ships DejaVu Sans, which has.
-    from matplotlib import font_manager
-    from PIL import ImageFont
-
-    return ImageFont.truetype(font_manager.findfont("DejaVu Sans"), size=size)
-
-
-def labelled_row(images: Sequence[np.ndarray], labels: Sequence[str], *, gap: int = 6,
-                 font_size: int = 14) -> np.ndarray:
-    """Images ``(H, W, 3)`` uint8 of one height side by side, a caption above each."""
-    from PIL import Image, ImageDraw
-
-    height = max(im.shape[0] for im in images)
-    width = sum(im.shape[1] for im in images) + gap * (len(images) - 1)
-    top = font_size + 10
-    canvas = Image.new("RGB", (width, height + top), "white")
-    draw = ImageDraw.Draw(canvas)
-    x = 0
-    for image, label in zip(images, labels, strict=True):
-        canvas.paste(Image.fromarray(np.ascontiguousarray(image[..., :3])), (x, top))
-        draw.text((x + 4, 3), label, fill="black", font=_font(font_size))
-        x += image.shape[1] + gap
-    return np.asarray(canvas)
-
-
-def _stack(rows: Sequence[np.ndarray], gap: int = 6) -> np.ndarray:
-    width = max(r.shape[1] for r in rows)
-    padded = [np.pad(r, ((0, gap), (0, width - r.shape[1]), (0, 0)), constant_values=255)
-              for r in rows]
-    return np.concatenate(padded)[:-gap]
+__all__ = ["aa_comparison", "factor_grid", "translucency_comparison"]
 
 
 def _grid_swatches(cell: int) -> tuple[np.ndarray, np.ndarray]:
@@ -71,7 +35,7 @@ def factor_grid(cell: int = 40, gap: int = 4) -> np.ndarray:
     size = margin + n * (cell + gap)
     sheet = Image.new("RGB", (size, size), "white")
     draw = ImageDraw.Draw(sheet)
-    font = _font(11)
+    font = caption_font(11)
     for r, sfactor in enumerate(FACTORS):
         for c, dfactor in enumerate(FACTORS):
             rgb = np.round(blend(src, dst, sfactor, dfactor)[..., :3] * 255).astype(np.uint8)
@@ -107,7 +71,7 @@ def translucency_comparison(geometry: str = "cube", size: int = 256, **params: o
             labels.append(method)
     top = labelled_row([*renders, truth], [*labels, "numpy ground truth"])
     bottom = labelled_row(errors, [f"error: mean {mean[m]:.1f}/255" for m in labels])
-    return _stack([top, bottom]), mean
+    return stack_rows([top, bottom]), mean
 
 
 def aa_comparison(zoom: int = 6) -> np.ndarray:
@@ -126,7 +90,7 @@ def aa_comparison(zoom: int = 6) -> np.ndarray:
     for name, where in crops.items():
         tiles = [np.kron(im[where], np.ones((zoom, zoom, 1), np.uint8)) for im in images.values()]
         rows.append(labelled_row(tiles, [f"{m} ({name})" for m in images]))
-    return _stack(rows)
+    return stack_rows(rows)
 
 
 @figure("blend_factor_grid.png", lecture="03",
@@ -171,7 +135,7 @@ def _cubet_sorted() -> np.ndarray:
 def _peeling() -> np.ndarray:
     cube, _ = translucency_comparison("cube", size=200)
     quads, _ = translucency_comparison("two quads", size=200, blue_first=True)
-    return _stack([labelled_row([cube], ["cubet's cube around an opaque core"], gap=0),
+    return stack_rows([labelled_row([cube], ["cubet's cube around an opaque core"], gap=0),
                    labelled_row([quads], ["two quads, α 0.5, blue (nearer) drawn first"],
                                 gap=0)], gap=12)
 

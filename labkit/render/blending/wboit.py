@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from labkit.render.framebuffer import download, float_framebuffer_pass
+
 __all__ = ["render_weighted_blended"]
 
 _GL_ZERO, _GL_ONE, _GL_ONE_MINUS_SRC_COLOR = 0, 1, 0x0301
@@ -31,15 +33,13 @@ _GL_ZERO, _GL_ONE, _GL_ONE_MINUS_SRC_COLOR = 0, 1, 0x0301
 
 def _float_pass(plotter: Any, blend: tuple[int, int], background: tuple[float, ...]
                 ) -> np.ndarray:
-    from labkit.render.imaging.gpu import _float_framebuffer_pass, download
-
     renderer = plotter.renderer
     state = plotter.ren_win.GetState()
 
     def set_blend(*_: Any) -> None:
         state.vtkglBlendFuncSeparate(blend[0], blend[1], blend[0], blend[1])
 
-    framebuffer = _float_framebuffer_pass()
+    framebuffer = float_framebuffer_pass()
     plotter.set_background(background)
     observer = renderer.AddObserver("StartEvent", set_blend)
     renderer.SetPass(framebuffer)

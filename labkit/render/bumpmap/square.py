@@ -133,7 +133,7 @@ class VertexFragmentScene(_TurningLight):
 class NormalTextureScene(_TurningLight):
     """Our GLSL bump shader (left) and VTK's built-in normal texture (right), same map.
 
-    VTK's path needs point normals and tangents on the mesh (``square_mesh`` has both)
+    VTK's path needs point normals and tangents on the mesh (``square_arrays`` has both)
     and Phong interpolation; its light is a positional VTK light at the same place
     relative to its square.
     """

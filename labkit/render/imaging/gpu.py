@@ -15,8 +15,8 @@ Reading results back:
   with a float array only returns k/255, so the 8-bit path (:meth:`TexturePass.run`)
   is exact to 1/255 at best;
 * a ``vtkFramebufferPass`` with ``Float32`` colour renders into a float texture, and
-  ``vtkTextureObject.Download`` → ``vtkPixelBufferObject.Download2D`` copies it into a
-  numpy array *exactly* (:meth:`TexturePass.run_float`). That is how the GPGPU matrix
+  :mod:`labkit.render.framebuffer` copies it into a numpy array *exactly*
+  (:meth:`TexturePass.run_float`). That is how the GPGPU matrix
   sum comes back bit for bit.
 """
 
@@ -34,9 +34,10 @@ from numpy.typing import ArrayLike, NDArray
 from labkit import imaging
 from labkit.render import textures
 from labkit.render.effects import GLSLEffect, read_shader
+from labkit.render.framebuffer import download, float_framebuffer_pass
 from labkit.render.plotter import place_camera
 
-__all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "download", "float_texture",
+__all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "float_texture",
            "glsl_operator", "gpgpu_add", "vtk_sobel"]
 
 _GL_BLEND = 0x0BE2
@@ -45,13 +46,12 @@ _GL_BLEND = 0x0BE2
 #: The VTK classes used here, by module: ``import vtk`` would load all of VTK (half a
 #: second more than these).
 _VTK_NAMES = {
-    "vtkCommonCore": ("VTK_DOUBLE", "VTK_FLOAT", "vtkUnsignedCharArray"),
+    "vtkCommonCore": ("VTK_DOUBLE", "vtkUnsignedCharArray"),
     "vtkCommonDataModel": ("vtkImageData",),
     "vtkImagingGeneral": ("vtkImageSobel2D",),
     "vtkImagingMath": ("vtkImageMagnitude",),
     "vtkRenderingCore": ("vtkTexture",),
-    "vtkRenderingOpenGL2": ("vtkFramebufferPass", "vtkOpenGLTexture", "vtkRenderStepsPass",
-                            "vtkTextureObject"),
+    "vtkRenderingOpenGL2": ("vtkOpenGLTexture", "vtkTextureObject"),
 }
 
 
@@ -214,7 +214,7 @@ class TexturePass:
         if uniforms:
             self.set_uniforms(**uniforms)
         if self._float_pass is None:
-            self._float_pass = _float_framebuffer_pass()
+            self._float_pass = float_framebuffer_pass()
         self.plotter.renderer.SetPass(self._float_pass)
         self._render()
         return download(self._float_pass.GetColorTexture(), self.plotter)
@@ -230,33 +230,6 @@ class TexturePass:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def _float_framebuffer_pass() -> Any:
-    vtk = _vtk()
-
-    framebuffer = vtk.vtkFramebufferPass()
-    framebuffer.SetColorFormat(vtk.vtkTextureObject.Float32)
-    framebuffer.SetDelegatePass(vtk.vtkRenderStepsPass())
-    return framebuffer
-
-
-def download(texture_object: Any, plotter: Any) -> NDArray[np.float32]:
-    """Copy a float colour texture from the GPU into numpy, ``(H, W, 4)`` top row first.
-
-    ``vtkTextureObject.Download`` fills a pixel buffer object; ``Download2D`` copies it
-    into our array as 32-bit floats, unchanged.
-    """
-    vtk = _vtk()
-
-    plotter.ren_win.MakeCurrent()
-    width, height = texture_object.GetWidth(), texture_object.GetHeight()
-    buffer = np.empty((height, width, 4), np.float32)
-    pixels = texture_object.Download()
-    if pixels is None or not pixels.Download2D(vtk.VTK_FLOAT, buffer, [width, height], 4,
-                                               [0, 0]):
-        raise RuntimeError("VTK could not download the float frame buffer")
-    return buffer[::-1].copy()
 
 
 def _nearest(texture_object: Any, vtk: Any) -> Any:
@@ -293,7 +266,7 @@ class PingPong:
         self.start = float_texture(start)
         self.gpu = TexturePass(self.width, self.height, "imaging_pingpong.frag",
                                {"source": self.start})
-        self.passes = [_float_framebuffer_pass(), _float_framebuffer_pass()]
+        self.passes = [float_framebuffer_pass(), float_framebuffer_pass()]
         self._wrappers: list[Any] = [None, None]
         self._vtk = vtk
         self.iterations = 0
