@@ -87,7 +87,7 @@ class MirrorScene(Scene):
         self._environment = "six colours"
         texture = self._textures[self._environment]
         self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
-                                            texture, mode=self.mirror_mode)
+                                      texture, mode=self.mirror_mode)
         # The sky after the mirror, so the depth test spares the pixels the mirror covers.
         self.sky = gpu.add_skybox(plotter, texture) if self.skybox else None
         self.extra_build(plotter)

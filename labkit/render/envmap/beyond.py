@@ -136,11 +136,11 @@ class SphereMapScene(MirrorSphere):
         self._cube = textures.cube_texture(self._room)
         self.sky = gpu.add_skybox(plotter, self._cube)
         self.lat_sky = gpu.add_skybox(plotter, self._latlong, radius=49.0,
-                                            fragment="envmap_map2d.frag")
+                                      fragment="envmap_map2d.frag")
         self.lat_sky.set(map_kind=1, sky=1)
         self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
-                                            self._sphere_texture(np.eye(4)),
-                                            fragment="envmap_map2d.frag")
+                                      self._sphere_texture(np.eye(4)),
+                                      fragment="envmap_map2d.frag")
         self.look(*self.camera(**self.params))
 
     def _sphere_texture(self, view: np.ndarray) -> Any:
@@ -208,7 +208,7 @@ class NearbyRoom(MirrorScene):
             *envmap.unit_cube(self.room_half)), texture, fragment="envmap_skybox.frag",
             room=True)
         self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
-                                            texture, room=True)
+                                      texture, room=True)
         self.look(*self.camera(**self.params))
 
     def camera(self, *, azimuth: float, **_: Any
