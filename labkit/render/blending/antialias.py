@@ -62,7 +62,7 @@ class AntialiasScene(Scene):
 
     def _world(self, xy: np.ndarray) -> np.ndarray:
         height = self.size[1]
-        return np.columnstack_rows([xy[:, 0], height - xy[:, 1], np.zeros(len(xy))])
+        return np.column_stack([xy[:, 0], height - xy[:, 1], np.zeros(len(xy))])
 
     def build(self, plotter: Any) -> None:
         import pyvista as pv
