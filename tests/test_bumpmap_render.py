@@ -183,7 +183,8 @@ def test_live_view_play_and_slider() -> None:
 
 def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
     from labkit import bumpmap
-    from labkit.render.bumpmap import BumpSquareScene, light_position, shade_square
+    from labkit.bumpmap import light_position, shade_square
+    from labkit.render.bumpmap import BumpSquareScene
 
     with BumpSquareScene() as scene:
         raised = scene.render(theta=60.0)
