@@ -3,8 +3,9 @@
 The graph is built with ``ast`` from every ``import`` in ``labkit/``, at module level and
 inside functions alike. An edge goes to the module the statement names (``from a.b
 import c`` names ``a.b.c`` when that is a module, else ``a.b``); a module-level import
-also runs the parent packages' ``__init__``, so it adds an edge to each of them (but to
-the importer's own parents, which are being imported already).
+also runs the parent packages' ``__init__``, so it adds an edge to each of them and to
+what they import at module level (but not to the importer's own parents, which are being
+imported already).
 """
 
 from __future__ import annotations
@@ -60,6 +61,14 @@ def _imports(name: str) -> list[tuple[str, bool]]:
     return found
 
 
+def _init_time(package: str) -> set[str]:
+    """What running `package`'s ``__init__`` imports: its module-level imports (a lazy
+    ``__getattr__`` there runs only when the attribute is asked for)."""
+    if not _is_package(package):
+        return set()
+    return {target for target, top in _imports(package) if top and target.startswith("labkit")}
+
+
 def _edges() -> dict[str, set[str]]:
     edges: dict[str, set[str]] = {name: set() for name in MODULES}
     for name in MODULES:
@@ -69,9 +78,9 @@ def _edges() -> dict[str, set[str]]:
             edges[name].add(target)
             if top:  # the parents that are not already being imported as `name`'s own
                 parts = target.split(".")
-                edges[name].update(parent for parent in (".".join(parts[:i])
-                                                         for i in range(1, len(parts)))
-                                   if not name.startswith(parent + "."))
+                for parent in (".".join(parts[:i]) for i in range(1, len(parts))):
+                    if not name.startswith(parent + "."):
+                        edges[name].update(_init_time(parent))
         edges[name].discard(name)
     return edges
 
