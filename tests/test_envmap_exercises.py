@@ -74,8 +74,34 @@ def _by_hand_refract(I, N, eta):
     return np.array(rows).reshape(*shape, 3)
 
 
+def _by_hand_normal_matrix(M):
+    # n must stay perpendicular to every tangent t → Mt: nᵀ t = 0 ⇒ (A n)ᵀ (M t) = 0 for
+    # A = (M⁻¹)ᵀ; solve M₃ₓ₃ᵀ A = I column by column
+    linear = np.asarray(M, float)[:3, :3]
+    if np.linalg.matrix_rank(linear) < 3:
+        raise ValueError("a singular matrix has no normal matrix")
+    return np.linalg.solve(linear.T, np.eye(3))
+
+
+def _by_hand_sphere_map_uv(R):
+    def one(r):
+        if not np.any(r):
+            raise ValueError("a zero vector has no direction")
+        r = r / np.sqrt(r @ r)
+        m = 2.0 * np.sqrt(r[0] ** 2 + r[1] ** 2 + (r[2] + 1.0) ** 2)
+        if m == 0.0:                                  # straight away from the eye
+            return 1.0, 0.5
+        return r[0] / m + 0.5, r[1] / m + 0.5
+
+    rows, shape = _each(one, R)
+    s, t = (np.array(column).reshape(shape) for column in zip(*rows, strict=True))
+    return s, t
+
+
 _BY_HAND = {"envmap.reflect": _by_hand_reflect, "envmap.cube_face_uv": _by_hand_face_uv,
-            "envmap.sample_cube": _by_hand_sample, "envmap.refract": _by_hand_refract}
+            "envmap.sample_cube": _by_hand_sample, "envmap.refract": _by_hand_refract,
+            "envmap.normal_matrix": _by_hand_normal_matrix,
+            "envmap.sphere_map_uv": _by_hand_sphere_map_uv}
 
 
 @pytest.mark.parametrize("exercise", EXERCISES, ids=lambda ex: ex.id)
