@@ -11,9 +11,11 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
+from labkit.grading._glsl_child import RenderTimeout, shared_renderer
 from labkit.grading._guard import guarded
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
+from labkit.grading.glsl import student_function
 from labkit.grading.judge import Outcome, call_case, expected_answer
 from labkit.grading.registry import get_exercise
 from labkit.grading.scoring import (
@@ -63,7 +65,8 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
          max_points: float, timeout: float, quiet: bool) -> Report:
     """Call `func` on each case and score the answers as ``labkit grade`` does."""
     report = Report(exercise.id, max_points=max_points)
-    filename = getattr(getattr(func, "__code__", None), "co_filename", None)
+    filename = None if exercise.glsl is not None else getattr(
+        getattr(func, "__code__", None), "co_filename", None)
     expected = [expected_answer(exercise, case) for case in cases]
     started = time.monotonic()
     verdict: Score | None = None
@@ -92,7 +95,7 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
                     break
                 if time.monotonic() - started > timeout:
                     raise _OutOfTime
-    except _OutOfTime:
+    except (_OutOfTime, RenderTimeout):
         verdict = run_failed("timeout", exercise.function, f"did not finish within "
                              f"{timeout:g} s (an infinite loop?)")
     except MemoryError:
@@ -106,6 +109,22 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
     report.status, report.points, report.message = verdict.status, verdict.points, \
         verdict.message
     return report
+
+
+def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[..., Any]:
+    """The student's GLSL `source` as a function rendering in the helper process, all
+    its renders together within `timeout` s from the first."""
+    renderer = shared_renderer()
+    renderer.start()
+    started: list[float] = []
+
+    def draw(text: str, *args: Any, **params: Any) -> Any:
+        if not started:
+            started.append(time.monotonic())
+        return renderer.render(exercise.glsl.render, text, args, params,
+                               deadline=started[0] + timeout)
+
+    return student_function(exercise, source, render=draw)
 
 
 def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] | None = None,
@@ -126,8 +145,9 @@ def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] |
     ----------
     exercise_id : str
         ``"<module>.<function>"``, e.g. ``"envmap.reflect"``.
-    func : callable
-        The student's function.
+    func : callable, or str
+        The student's function; for a shader exercise, their GLSL source (rendered in a
+        helper process, so that a shader that never ends is stopped by `timeout`).
     cases : iterable of Case, optional
         Instead of the public cases; with ``hidden=True``, the hidden cases.
     hidden : bool, default: False
@@ -142,7 +162,9 @@ def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] |
     'not attempted'
     """
     exercise = get_exercise(exercise_id)
-    if not callable(func):
+    if exercise.glsl is not None:
+        func = _in_helper(exercise, func, float(timeout))
+    elif not callable(func):
         raise TypeError(f"func must be your function (e.g. {exercise.function}); got "
                         f"{func!r}")
     if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0:

@@ -77,6 +77,9 @@ class Exercise:
         For "image": the fraction of pixels that must be within `pixel_tolerance`.
     hint : str
         A general hint shown with any failure.
+    glsl : labkit.grading.glsl.GLSL, optional
+        For a shader exercise: the answer is GLSL source (a string named `function`),
+        rendered at each case's parameters; see :func:`labkit.grading.glsl.glsl_exercise`.
 
     Examples
     --------
@@ -95,6 +98,7 @@ class Exercise:
     pixel_tolerance: float = 8 / 255
     pixel_fraction: float = 0.99
     hint: str = ""
+    glsl: Any = None
 
     def __post_init__(self) -> None:
         module, dot, function = self.id.partition(".")
@@ -105,6 +109,9 @@ class Exercise:
         if not self.cases:
             raise ValueError(f"Exercise {self.id!r} must have at least one public case")
         object.__setattr__(self, "cases", tuple(self.cases))
+        if self.glsl is not None and self.compare != "image":
+            raise ValueError(f"a shader exercise compares images; {self.id!r} has "
+                             f"compare={self.compare!r}")
 
     @property
     def module(self) -> str:

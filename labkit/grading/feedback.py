@@ -27,8 +27,16 @@ def _tidy(value: object) -> object:
     return value
 
 
+def _is_frame(value: object) -> bool:
+    """A rendered frame (H, W, 3) uint8: shown as a picture, not as numbers."""
+    return isinstance(value, np.ndarray) and value.dtype == np.uint8 and value.ndim == 3 \
+        and value.shape[-1] in (3, 4)
+
+
 def _short(value: object, limit: int = 300) -> str:
     value = _tidy(value)
+    if _is_frame(value):
+        return f"a {value.shape[1]}×{value.shape[0]} frame (see the pictures)"
     if isinstance(value, np.ndarray):
         with np.printoptions(precision=4, suppress=True, threshold=24, edgeitems=3):
             text = repr(value) if value.size <= 24 else (
@@ -44,6 +52,21 @@ def _png_data_uri(image: np.ndarray) -> str:
     buffer = io.BytesIO()
     Image.fromarray(image).save(buffer, format="PNG")
     return "data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def _side_by_side(outcome: Outcome) -> str:
+    """Your frame, the reference and the difference, side by side, each captioned."""
+    panels = [("your frame", outcome.got), ("reference", outcome.expected)]
+    if outcome.diff_image is not None:
+        panels.append(("difference (red: beyond tolerance)", outcome.diff_image))
+    width = min(320, max(192, outcome.got.shape[1]))
+    cells = "".join(
+        f"<figure style='display:inline-block;margin:0 8px 0 0'>"
+        f"<img class='labkit-frame' src='{_png_data_uri(np.ascontiguousarray(image))}' "
+        f"style='image-rendering:pixelated;width:{width}px'>"
+        f"<figcaption style='text-align:center'>{html.escape(caption)}</figcaption></figure>"
+        for caption, image in panels)
+    return f"<div class='labkit-frames'>{cells}</div>"
 
 
 @dataclass
@@ -112,15 +135,18 @@ class Report:
             if outcome.status in ("failed", "error") and not outcome.case.hidden:
                 inputs = html.escape(self._inputs(outcome))
                 extra += f"<div><b>input</b> <code>{inputs}</code></div>"
-                if outcome.expected is not None:
+                frames = _is_frame(outcome.expected) and _is_frame(outcome.got)
+                if outcome.expected is not None and not frames:
                     extra += (f"<div><b>expected</b> <pre>{html.escape(_short(outcome.expected))}"
                               "</pre></div>")
-                if outcome.got is not None:
+                if outcome.got is not None and not frames:
                     extra += (f"<div><b>got</b> <pre>{html.escape(_short(outcome.got))}</pre>"
                               "</div>")
                 if outcome.case.hint:
                     extra += f"<div><b>hint</b> {html.escape(outcome.case.hint)}</div>"
-                if outcome.diff_image is not None:
+                if frames:
+                    extra += _side_by_side(outcome)
+                elif outcome.diff_image is not None:
                     # small answers are blown up (pixelated) to at least 256 px wide
                     width = min(512, max(256, outcome.diff_image.shape[1]))
                     extra += ("<div><b>difference</b> (red: beyond tolerance)<br>"

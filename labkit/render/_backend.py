@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import functools
 import os
 from dataclasses import dataclass
 
@@ -46,7 +47,10 @@ _ENV = "LABKIT_GL"
 _chosen: str | None = None
 
 
+@functools.lru_cache(maxsize=None)
 def _loadable(library: str) -> bool:
+    # Once a process: find_library runs `ldconfig -p` in a subprocess each time (four a
+    # window before), which a sandboxed grading process may not start.
     found = ctypes.util.find_library(library)
     if found is None:
         return False

@@ -193,7 +193,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
         try:
             if todo:
                 count = max(1, min(jobs, len(todo)))
-                workers = [Worker(scratch) for _ in range(count)]
+                shaders = any(g.exercise.glsl is not None for g in bundle.exercises.values())
+                workers = [Worker(scratch, shaders=shaders) for _ in range(count)]
                 failures: list[BaseException] = []
 
                 def start(worker: Worker) -> None:

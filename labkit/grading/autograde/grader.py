@@ -228,7 +228,8 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
                     memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb,
                     disk_mb=limits.disk_mb)
     run = worker.run(source, exercise.function, calls, limits, exercise=exercise.id,
-                     answer_limits=graded.answer_limits)
+                     answer_limits=graded.answer_limits,
+                     glsl=exercise.id if exercise.glsl is not None else None)
     if run.uses_reference:  # whatever else it did
         return ExerciseResult(exercise.id, 0.0, points, "failed", USES_REFERENCE + (
             f": {exercise.function}() called labkit's own {exercise.id}, which answers "

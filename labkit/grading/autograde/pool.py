@@ -71,7 +71,7 @@ class TaskResult:
     uses_reference: bool = False
 
 
-def _scrubbed_env(landlock: bool = True) -> dict[str, str]:
+def _scrubbed_env(landlock: bool = True, shaders: bool = False) -> dict[str, str]:
     import labkit
 
     source_root = str(Path(labkit.__file__).resolve().parents[1])
@@ -81,6 +81,8 @@ def _scrubbed_env(landlock: bool = True) -> dict[str, str]:
            "NUMEXPR_NUM_THREADS": "1", "VECLIB_MAXIMUM_THREADS": "1"}
     if not landlock:
         env["LABKIT_GRADE_NO_LANDLOCK"] = "1"
+    if shaders:  # the server loads VTK and readies Mesa (worker._prepare_rendering)
+        env["LABKIT_GRADE_SHADERS"] = "1"
     return env
 
 
@@ -107,11 +109,13 @@ def _describe_signal(number: int, limits: Limits) -> tuple[str, str]:
 class Worker:
     """One fork server and the code to run exercises in its sandboxed children."""
 
-    def __init__(self, scratch: str | Path | None = None, *, landlock: bool = True) -> None:
+    def __init__(self, scratch: str | Path | None = None, *, landlock: bool = True,
+                 shaders: bool = False) -> None:
         if not sys.platform.startswith("linux"):
             raise RuntimeError("labkit grade needs Linux (a fork server and a kernel "
                                f"sandbox); this is {sys.platform}")
         self._landlock = landlock
+        self._shaders = shaders
         self._scratch = Path(scratch or tempfile.mkdtemp(prefix="labkit-grade-"))
         self._process: subprocess.Popen[bytes] | None = None
         self._control: socket.socket | None = None
@@ -132,7 +136,8 @@ class Worker:
         self._process = subprocess.Popen(
             [sys.executable, "-s", "-m", "labkit.grading.autograde.worker",
              str(theirs.fileno())],
-            pass_fds=(theirs.fileno(),), cwd=workdir, env=_scrubbed_env(self._landlock),
+            pass_fds=(theirs.fileno(),), cwd=workdir,
+            env=_scrubbed_env(self._landlock, self._shaders),
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         theirs.close()
         self._control = ours
@@ -168,8 +173,8 @@ class Worker:
     # -- one exercise ----------------------------------------------------------------
     def run(self, source: str, function: str,
             calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits | None = None,
-            *, exercise: str | None = None, answer_limits: Sequence[int] | None = None
-            ) -> TaskResult:
+            *, exercise: str | None = None, answer_limits: Sequence[int] | None = None,
+            glsl: str | None = None) -> TaskResult:
         """Run a cell in a fresh sandboxed child, then call `function` on each input.
 
         Each call is ``(args, kwargs)``, or those already encoded with
@@ -178,6 +183,10 @@ class Worker:
         ``NotImplementedError`` (the untouched stub) no more calls are made. While it
         runs, the reference of `exercise` (an exercise id) answers nothing; the
         answer to call ``i`` may be at most ``answer_limits[i]`` bytes.
+
+        `glsl` names a shader exercise: `function` is then the name of the cell's GLSL
+        string, rendered by that exercise's renderer in the child (a worker made with
+        ``shaders=True`` is ready to render).
         """
         limits = Limits() if limits is None else limits
         if self._control is None:
@@ -200,7 +209,8 @@ class Worker:
             finally:
                 theirs.close()
         started = time.monotonic()  # the child exists: its clock starts (not a restart's)
-        task = {"source": source, "function": function, "exercise": exercise}
+        task = {"source": source, "function": function, "exercise": exercise,
+                "glsl": glsl}
         result = self._converse(ours, pid, task, calls, limits, started, answer_limits)
         ours.close()
         result.seconds = time.monotonic() - started

@@ -57,7 +57,7 @@ from labkit.grading.autograde._wire import (
     send_message,
 )
 
-__all__ = ["PRELOADED", "main", "serve"]
+__all__ = ["PRELOADED", "SHADERS_ENV", "main", "serve"]
 
 #: Imported once in the server so a child starts with them (students' cells may use them).
 PRELOADED = ("numpy.linalg", "numpy.random", "numpy.fft", "numpy.polynomial", "math", "cmath",
@@ -66,6 +66,9 @@ PRELOADED = ("numpy.linalg", "numpy.random", "numpy.fft", "numpy.polynomial", "m
              "operator", "copy", "warnings", "json", "labkit", "labkit._validation",
              "labkit.grading", "labkit.basics", "labkit.envmap", "labkit.bumpmap",
              "labkit.blending", "labkit.imaging", "labkit.fractals")
+
+#: Set to "1" in the server's environment when the bundle has shader exercises.
+SHADERS_ENV = "LABKIT_GRADE_SHADERS"
 
 _CELL = "<your cell>"
 _GRACE_SECONDS = 5.0  # past the exercise's limit, the server kills a child by itself
@@ -160,6 +163,8 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     except BaseException as exc:
         cell_error = _error_text(exc)
     function = namespace.get(task["function"])
+    if task.get("glsl"):  # a shader exercise: the cell defines GLSL source, not a function
+        function = _shader(task["glsl"], function)
     _send(sock, {"defined": callable(function), "cell_error": cell_error})
     while True:
         message = decode(recv_message(sock), max_values=None)
@@ -179,6 +184,29 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
             send_message(sock, _MEMORY_MESSAGE)
             return
         _send(sock, reply)
+
+
+def _shader(exercise_id: str, source: Any) -> Any:
+    """The student's GLSL bound to the exercise's renderer (None if not a string)."""
+    from labkit.grading.glsl import student_function
+    from labkit.grading.registry import get_exercise
+
+    if not isinstance(source, str):
+        return None
+    return student_function(get_exercise(exercise_id), source)
+
+
+def _prepare_rendering() -> str:
+    """With ``LABKIT_GRADE_SHADERS=1``: make this server ready to render in its children."""
+    if os.environ.get(SHADERS_ENV) != "1":
+        return ""
+    try:
+        from labkit.grading.exercises._glsl import prepare_rendering
+
+        prepare_rendering()
+    except Exception as exc:  # the shader exercises will report that they cannot render
+        return f"cannot render: {_error_text(exc)}"
+    return "ready"
 
 
 def _exit_report(status: int, usage: Any) -> dict[str, Any]:
@@ -242,6 +270,7 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
     user id (the server's process id on the machine).
     """
     loaded = _preload()
+    rendering = _prepare_rendering()
     readable = readable_roots()
     abi = landlock_abi()
     uid, uid_layer = own_uid(readable, os.getpid() if key is None else key)
@@ -257,7 +286,8 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
         rss_kb = next((int(line.split()[1]) for line in f if line.startswith("VmRSS")), 0)
     send_message(control, encode({"ready": True, "pid": os.getpid(), "landlock": abi,
                                   "rss_kb": rss_kb, "preloaded": loaded,
-                                  "vtk_loaded": "vtk" in sys.modules,
+                                  "vtk_loaded": "vtk" in sys.modules or "vtkmodules" in sys.modules,
+                                  "rendering": rendering,
                                   "pid_namespace": not namespaces.startswith("no-")}))
     base = os.getcwd()
     while True:

@@ -6,6 +6,7 @@ import numpy as np
 
 from labkit import fractals
 from labkit.grading.exercise import Case, Exercise
+from labkit.grading.glsl import GLSL, glsl_exercise
 
 EXERCISES = [
     Exercise(
@@ -70,3 +71,69 @@ EXERCISES = [
         ),
     ),
 ]
+
+
+#: The reference solution of the shader exercise: the lecture's pixel-to-c map and
+#: escape loop, grey counts. Uniforms (declared by the scene): center, size, pixels,
+#: maxIter.
+MANDELBROT_GLSL = """\
+vec4 mandelbrot(vec2 fragCoord)
+{
+  // pixel (i, j) samples the lecture's grid: x from cx - size/2 to cx + size/2
+  vec2 ij = fragCoord - vec2(0.5);
+  vec2 c = center + size * vec2(ij.x / (pixels.x - 1.0) - 0.5,
+                                (pixels.y / pixels.x) * (ij.y / (pixels.y - 1.0) - 0.5));
+  vec2 z = vec2(0.0);
+  int count = maxIter;
+  for (int k = 0; k < maxIter; ++k)
+  {
+    z = vec2(z.x * z.x - z.y * z.y, 2.0 * z.x * z.y) + c;
+    if (dot(z, z) > 4.0)
+    {
+      count = k;
+      break;
+    }
+  }
+  return vec4(vec3(float(count) / float(maxIter)), 1.0);
+}
+"""
+
+#: What replaces the solution in a student copy: it compiles and draws "not yet".
+MANDELBROT_STUB = "return vec4(labkitNotYet(fragCoord), 1.0);"
+
+
+def _mandelbrot_scene(source: str) -> object:
+    from labkit.render.fractals.exercise import MandelbrotShaderScene
+
+    return MandelbrotShaderScene(source, stub=MANDELBROT_STUB, window=(384, 288))
+
+
+def _mandelbrot_render(source: str, **params: object) -> object:
+    from labkit.render.fractals.exercise import render_mandelbrot_glsl
+
+    return render_mandelbrot_glsl(source, stub=MANDELBROT_STUB, **params)
+
+
+EXERCISES.append(glsl_exercise(
+    "fractals.mandelbrot_glsl",
+    glsl=GLSL(render=_mandelbrot_render, solution=MANDELBROT_GLSL, stub=MANDELBROT_STUB,
+              scene=_mandelbrot_scene),
+    points=3.0,
+    # Grey levels are count / max_iter: one iteration off is 1/max_iter (5/255 at 50), so
+    # 2/255 passes only exact counts; a few pixels on the set's edge may count one more
+    # or one fewer in a student's order of float32 operations.
+    pixel_tolerance=2 / 255,
+    pixel_fraction=0.98,
+    hint="Map the fragment to c as the lecture's loop does (x across the width, y up the "
+         "height scaled by height/width, fragCoord - 0.5 being the pixel index), iterate "
+         "z = z² + c from z = 0 and stop at the first k with |z|² > 4; return "
+         "vec4(vec3(float(count) / float(maxIter)), 1.0), count = maxIter if it never escapes.",
+    cases=(
+        Case(kwargs=dict(cx=-0.5, cy=0.0, size=3.0, max_iter=50), name="the default view"),
+        Case(kwargs=dict(cx=-0.75, cy=0.1, size=0.5, max_iter=60), name="a zoom near the neck",
+             hint="Rows go along +y: gl_FragCoord.y grows upwards, as the lecture's j does."),
+        Case(kwargs=dict(cx=0.0, cy=0.0, size=4.0, max_iter=20),
+             name="the whole set, 20 iterations",
+             hint="Escape means |z|² > 4 (|z| > 2), strictly greater."),
+    ),
+))

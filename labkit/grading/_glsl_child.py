@@ -1,0 +1,163 @@
+"""The notebook's render helper: a process that renders shader exercises for ``labkit.check``.
+
+A fragment shader that never ends (an unbounded ``for``) hangs inside the OpenGL driver,
+where no Python signal reaches it. So ``labkit.check`` renders students' shaders in this
+helper process, started once per kernel (``python -m labkit.grading._glsl_child``) and
+killed and replaced when a render overruns the time limit.
+
+The two talk through the helper's stdin and stdout: length-prefixed pickles of
+``("module:function", source, args, kwargs)`` one way, ``("ok", frame)`` or ``("error",
+"Name: message")`` the other. Only labkit's own process writes to the helper, which
+renders only labkit's renderers (by name, from the exercise data).
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import pickle
+import select
+import struct
+import subprocess
+import sys
+import time
+from typing import Any, BinaryIO
+
+__all__ = ["RenderTimeout", "Renderer", "shared_renderer"]
+
+_HEADER = struct.Struct("!Q")
+_START_SECONDS = 120.0  # importing VTK in a fresh process, on a loaded machine
+
+
+class RenderTimeout(BaseException):
+    """The helper did not answer within the time limit (it was killed)."""
+
+
+def _write(stream: BinaryIO, value: Any) -> None:
+    data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
+    stream.write(_HEADER.pack(len(data)) + data)
+    stream.flush()
+
+
+def _read_exactly(fd: int, count: int, deadline: float | None) -> bytes:
+    chunks, got = [], 0
+    while got < count:
+        if deadline is not None:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0 or not select.select([fd], [], [], remaining)[0]:
+                raise RenderTimeout
+        chunk = os.read(fd, count - got)
+        if not chunk:
+            raise EOFError("the render helper ended")
+        chunks.append(chunk)
+        got += len(chunk)
+    return b"".join(chunks)
+
+
+def _read(fd: int, deadline: float | None) -> Any:
+    (length,) = _HEADER.unpack(_read_exactly(fd, _HEADER.size, deadline))
+    return pickle.loads(_read_exactly(fd, length, deadline))
+
+
+class Renderer:
+    """The helper process, started on first use."""
+
+    def __init__(self) -> None:
+        self._process: subprocess.Popen | None = None
+
+    def _start(self) -> subprocess.Popen:
+        process = subprocess.Popen([sys.executable, "-m", "labkit.grading._glsl_child"],
+                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                   stderr=subprocess.DEVNULL)
+        if _read(process.stdout.fileno(), time.monotonic() + _START_SECONDS) != "ready":
+            raise RuntimeError("the render helper did not start")
+        return process
+
+    def start(self) -> None:
+        """Start the helper now, if it is not running (its start-up is no one's time)."""
+        if self._process is None or self._process.poll() is not None:
+            self._process = self._start()
+
+    def render(self, render: Any, source: str, args: tuple, kwargs: dict, *,
+               deadline: float) -> Any:
+        """``render(source, *args, **kwargs)`` in the helper, by `deadline` (monotonic).
+
+        Past the deadline (or on any interruption) the helper is killed and
+        :class:`RenderTimeout` raised; the next call starts a fresh one.
+        """
+        self.start()
+        name = f"{render.__module__}:{render.__qualname__}"
+        try:
+            _write(self._process.stdin, (name, source, tuple(args), dict(kwargs)))
+            kind, value = _read(self._process.stdout.fileno(), deadline)
+        except (EOFError, OSError):
+            self.close()
+            raise RuntimeError("the render helper crashed while drawing your shader") from None
+        except BaseException:  # out of time, or interrupted: it may be stuck in a loop
+            self.close()
+            raise
+        if kind == "error":
+            raise _raised_as(value) from None
+        return value
+
+    def close(self) -> None:
+        if self._process is not None:
+            self._process.kill()
+            self._process.wait()
+            self._process = None
+
+
+_shared: Renderer | None = None
+
+
+def shared_renderer() -> Renderer:
+    """The kernel's one helper (made on first use)."""
+    global _shared
+    if _shared is None:
+        _shared = Renderer()
+    return _shared
+
+
+def _raised_as(text: str) -> Exception:
+    """`text` ("Name: message") as an exception of that name where labkit knows it."""
+    name, _, message = text.partition(": ")
+    import labkit
+
+    cls = getattr(labkit, name, None) if name in ("ShaderError", "RenderError") else None
+    if cls is None:
+        cls = {"ValueError": ValueError, "TypeError": TypeError}.get(name, RuntimeError)
+    return cls(message)
+
+
+def _warm_up() -> None:
+    """Import VTK and draw one tiny frame: the first render's seconds are not the student's."""
+    try:
+        plotter = importlib.import_module("labkit.render.plotter")
+        window = plotter.make_plotter((8, 8), lighting=None)
+        plotter.grab(window)
+        window.close()
+    except Exception:  # the render itself will say what is wrong
+        pass
+
+
+def _serve() -> None:
+    stdin, stdout = sys.stdin.buffer, sys.stdout.buffer
+    sys.stdout = sys.stderr  # nothing printed by a renderer may corrupt the channel
+    _warm_up()
+    _write(stdout, "ready")
+    while True:
+        try:
+            name, source, args, kwargs = _read(stdin.fileno(), None)
+        except EOFError:
+            return
+        module, _, function = name.partition(":")
+        try:
+            draw = getattr(importlib.import_module(module), function)
+            reply = ("ok", draw(source, *args, **kwargs))
+        except Exception as exc:
+            reply = ("error", f"{type(exc).__name__}: {exc}")
+        _write(stdout, reply)
+
+
+if __name__ == "__main__":
+    _serve()

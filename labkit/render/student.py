@@ -1,0 +1,110 @@
+"""A student's GLSL inside a lecture's scene: where it goes, its "not yet" picture, its errors.
+
+A shader exercise's answer is GLSL source, one function the lecture's fragment shader
+calls. :func:`student_code` prepares it for VTK: the solution markers of the master
+notebook become comments, nbgrader's Python stub becomes the exercise's GLSL stub, and
+a marker line is put in front, so that :func:`in_student_lines` can say a compile error
+in the student's own line numbers instead of those of VTK's wrapped shader.
+
+Every stub calls ``labkitNotYet(gl_FragCoord.xy)``, defined here: magenta and grey
+stripes, a picture nobody mistakes for an answer.
+
+:func:`prepare_rendering` readies a process whose forked children render inside the
+grader's sandbox, which lets no process or thread start (see
+``labkit/grading/autograde/README.md``).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+
+from labkit._errors import ShaderError
+
+__all__ = ["NOT_YET", "START", "in_student_lines", "prepare_rendering", "student_code"]
+
+#: Mesa's settings for rendering on the calling thread alone: llvmpipe rasterises on
+#: the caller (no rasteriser threads), and no shader-cache thread is started.
+SINGLE_THREADED_MESA = {"LP_NUM_THREADS": "0", "MESA_SHADER_CACHE_DISABLE": "true"}
+
+#: The line put in front of the student's code; the next line is their line 1.
+START = "// ---- labkit: your code, line 1 is the next line ----"
+
+#: The "not yet written" picture every GLSL stub returns (declared before the student's code).
+NOT_YET = """\
+vec3 labkitNotYet(vec2 fragCoord)
+{
+  float band = mod(floor((fragCoord.x + fragCoord.y) / 6.0), 2.0);
+  return mix(vec3(0.55), vec3(0.9, 0.1, 0.8), band);
+}
+"""
+
+_MARKER = re.compile(r"^(\s*)###\s*(BEGIN|END) SOLUTION\s*$", re.M)
+# nbgrader's ClearSolutions writes Python into the string: "# YOUR CODE HERE" and this line
+_NBGRADER_STUB = re.compile(r"^(\s*)raise NotImplementedError\(.*\)\s*$", re.M)
+_DRIVER_LINE = re.compile(r"^\s*\d+[:(](?P<line>\d+)\)?(?:\(\d+\))?\s*:\s*(?P<text>.*)$")
+_NUMBERED = re.compile(r"^(\d+): ?(.*)$", re.M)
+
+
+def student_code(source: str, stub: str) -> str:
+    """The student's `source` ready to paste into a shader: markers commented out,
+    nbgrader's Python stub replaced by the GLSL `stub`, :data:`START` in front.
+
+    Examples
+    --------
+    >>> print(student_code("float f()\\n{\\n  ### BEGIN SOLUTION\\n  return 1.0;\\n"
+    ...                    "  ### END SOLUTION\\n}", stub="return 0.0;").splitlines()[3])
+      // BEGIN SOLUTION
+    """
+    text = source.replace("\r\n", "\n")
+    text = _MARKER.sub(lambda m: f"{m[1]}// {m[2]} SOLUTION", text)
+    text = _NBGRADER_STUB.sub(lambda m: m[1] + stub.strip().replace("\n", "\n" + m[1]), text)
+    text = re.sub(r"^(\s*)# YOUR CODE HERE\s*$", r"\1// YOUR CODE HERE", text, flags=re.M)
+    return f"{START}\n{text}\n"
+
+
+def in_student_lines(error: ShaderError, source: str, *, name: str = "your shader"
+                     ) -> ShaderError:
+    """`error` (a compile error of the whole wrapped shader) said in `source`'s lines.
+
+    Each driver message about a line of the student's code reads ``line N: message``
+    with that line quoted; messages about labkit's own lines (which a student's code can
+    break, e.g. by a missing brace) are kept and said to be beyond their code.
+    """
+    numbered = dict((int(n), code) for n, code in _NUMBERED.findall(error.source))
+    start = next((n for n, code in numbered.items() if code.strip() == START), None)
+    own = source.replace("\r\n", "\n").split("\n")
+    found = []
+    for raw in error.log.splitlines():
+        match = _DRIVER_LINE.match(re.sub(r"^vtkShaderProgram \(0x[0-9a-f]+\): ", "", raw))
+        if match is None or "error" not in match["text"].lower():
+            continue
+        line, text = int(match["line"]), match["text"].strip()
+        if start is not None and start < line <= start + len(own):
+            n = line - start
+            found.append(f"  line {n}: {text}\n    {n:4d} | {own[n - 1].rstrip()}")
+        else:
+            found.append(f"  after your code (labkit's line {line}): {text}")
+    if not found:
+        found = [f"  {line.strip()}" for line in error.log.splitlines() if line.strip()][:6]
+    message = f"{name} did not compile:\n" + "\n".join(dict.fromkeys(found))
+    return ShaderError(message, log=error.log, source=error.source)
+
+
+def prepare_rendering() -> None:
+    """Ready this process, before it forks sandboxed children that render.
+
+    Mesa is made single-threaded (:data:`SINGLE_THREADED_MESA`, read when its first
+    context is made), and one tiny frame is drawn here, so that what a first window
+    does once a process (load VTK and Mesa, probe the OpenGL libraries with
+    ``ldconfig``, PyVista's ``xset`` display check, start llvmpipe) is done before the
+    fork: a child then makes its window without starting a thread or a process.
+    """
+    from labkit.render.plotter import grab, make_plotter
+
+    os.environ.update(SINGLE_THREADED_MESA)
+    plotter = make_plotter((8, 8), lighting=None)
+    try:
+        grab(plotter, context="prepare_rendering")
+    finally:
+        plotter.close()
