@@ -36,7 +36,7 @@ __all__ = ["BenchResult", "discover", "main", "run_bench"]
 
 # The order of the table; benches not named here follow in alphabetical order.
 ORDER = ("foundation", "envmap", "bumpmap", "blending", "imaging", "fractals", "grading",
-         "report", "notebooks", "browser")
+         "report", "shaders", "notebooks", "browser")
 _MARK = "LABKIT-BENCH-ROWS "
 
 

@@ -14,11 +14,12 @@ from labkit._errors import AssignError, RenderError, ShaderError
 __version__ = "0.1.0"
 
 __all__ = ["AssignError", "Case", "RenderError", "ShaderError", "__version__", "check",
-           "solution_or_reference"]
+           "shader_scene", "solution_or_reference"]
 
 _LAZY = {
     "check": "labkit.grading",
     "solution_or_reference": "labkit.grading",
+    "shader_scene": "labkit.grading",
     "Case": "labkit.grading",
 }
 _SUBMODULES = {"basics", "envmap", "bumpmap", "blending", "imaging", "fractals", "render",

@@ -381,7 +381,7 @@ def test_image_answers_get_a_difference_picture(tmp_path: Path) -> None:
     from labkit.grading.autograde.samples import scaled_answer
     from labkit.grading.registry import all_exercises
 
-    images = {k for k, e in all_exercises().items() if e.compare == "image"}
+    images = {k for k, e in all_exercises().items() if e.compare == "image" and e.glsl is None}
     found = [(p, c) for p in NOTEBOOKS for c in json.loads(p.read_text("utf-8"))["cells"]
              if cell_role(c) == "solution"
              and split_grade_id(c["metadata"]["nbgrader"]["grade_id"])[0] in images]

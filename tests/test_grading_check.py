@@ -175,6 +175,10 @@ def test_every_registered_exercise_passes_its_own_reference() -> None:
     found = all_exercises()
     assert "basics.lambert" in found
     for exercise_id, exercise in found.items():
+        if exercise.glsl is not None:  # a shader exercise's answer is its GLSL source
+            report = labkit.check(exercise_id, exercise.glsl.solution)
+            assert report.status == "passed", str(report)
+            continue
         ref = exercise.reference  # a copy: the reference itself is refused while checked
         copy = types.FunctionType(ref.__code__, ref.__globals__, ref.__name__, ref.__defaults__)
         copy.__kwdefaults__ = ref.__kwdefaults__

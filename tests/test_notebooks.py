@@ -67,6 +67,7 @@ def test_solution_cells_name_known_exercises_and_are_checked(path: Path) -> None
         assert exercise_id in known and not part, (
             f"{path.name}: solution cell {meta['grade_id']!r} is no exercise")
         function = known[exercise_id].function
-        assert f"def {function}(" in cell.source
+        glsl = known[exercise_id].glsl is not None  # a shader exercise's cell is a string
+        assert (f'{function} = """\n' if glsl else f"def {function}(") in cell.source
         assert "### BEGIN SOLUTION" in cell.source and "### END SOLUTION" in cell.source
         assert f'labkit.check("{exercise_id}", {function})' in sources

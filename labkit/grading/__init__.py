@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from labkit.grading.check import check, solution_or_reference
+from labkit.grading.check import check, shader_scene, solution_or_reference
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
 from labkit.grading.registry import all_exercises, get_exercise
 
 __all__ = ["Case", "Exercise", "Report", "all_exercises", "check", "get_exercise",
-           "solution_or_reference"]
+           "shader_scene", "solution_or_reference"]

@@ -104,6 +104,8 @@ class Renderer:
         if self._process is not None:
             self._process.kill()
             self._process.wait()
+            for stream in (self._process.stdin, self._process.stdout):
+                stream.close()
             self._process = None
 
 

@@ -119,9 +119,11 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
         raise AssignError(f"{where}: a solution cell must mark its solution with "
                           f"{BEGIN_SOLUTION!r} ... {END_SOLUTION!r}")
     if not defines_function(source, exercise.function):
-        raise AssignError(f"{where}: the solution cell of {name!r} must define "
-                          f"'def {exercise.function}(...)'")
-    return exercise, stub_solution(source, exercise.function)
+        wanted = (f"'{exercise.function} = \"\"\"...\"\"\"' (its GLSL)" if exercise.glsl
+                  else f"'def {exercise.function}(...)'")
+        raise AssignError(f"{where}: the solution cell of {name!r} must define {wanted}")
+    glsl_stub = exercise.glsl.stub if exercise.glsl is not None else None
+    return exercise, stub_solution(source, exercise.function, glsl_stub=glsl_stub)
 
 
 def _limits(notebook: str, index: int, cell: Mapping[str, Any]) -> dict[str, float]:

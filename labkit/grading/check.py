@@ -32,7 +32,7 @@ from labkit.grading.scoring import (
 USES_REFERENCE = ("uses labkit's reference: your function called labkit's own "
                   "{id}, which answers nothing while {id} is checked or graded (0 points)")
 
-__all__ = ["check", "solution_or_reference"]
+__all__ = ["check", "shader_scene", "solution_or_reference"]
 
 
 class _OutOfTime(BaseException):
@@ -206,3 +206,27 @@ def solution_or_reference(exercise_id: str, func: Callable[..., Any]) -> Callabl
               "uses labkit's reference until it works.")
         return exercise.reference
     return func
+
+
+def shader_scene(exercise_id: str, source: str) -> Any:
+    """The lecture's live scene running the student's shader once it passes.
+
+    The public cases are checked first (in the helper process, with the time limit): a
+    shader that passes drives the scene, so the sliders run the student's own code; an
+    untouched stub draws its "not yet" stripes; a shader that does not pass yet is
+    replaced by labkit's reference, and the cell says so.
+    """
+    exercise = get_exercise(exercise_id)
+    if exercise.glsl is None:
+        raise ValueError(f"exercise_id must name a shader exercise; {exercise_id!r} is a "
+                         "Python one")
+    report = check(exercise_id, source)
+    if report.passed or report.status == "not attempted":
+        if report.passed:
+            print(f"labkit: {exercise_id} passes, so this view runs your shader.")
+        else:
+            print(f"labkit: {exercise_id} is not written yet: this view draws 'not yet'.")
+        return exercise.glsl.scene(source)
+    print(f"labkit: {exercise_id} does not pass yet ({report.status}), so this view runs "
+          "labkit's reference shader until it does.")
+    return exercise.glsl.scene(exercise.glsl.solution)

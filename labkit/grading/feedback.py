@@ -56,16 +56,17 @@ def _png_data_uri(image: np.ndarray) -> str:
 
 def _side_by_side(outcome: Outcome) -> str:
     """Your frame, the reference and the difference, side by side, each captioned."""
-    panels = [("your frame", outcome.got), ("reference", outcome.expected)]
+    panels = [("your frame", "labkit-frame", outcome.got),
+              ("reference", "labkit-frame", outcome.expected)]
     if outcome.diff_image is not None:
-        panels.append(("difference (red: beyond tolerance)", outcome.diff_image))
+        panels.append(("difference (red: beyond tolerance)", "labkit-diff", outcome.diff_image))
     width = min(320, max(192, outcome.got.shape[1]))
     cells = "".join(
         f"<figure style='display:inline-block;margin:0 8px 0 0'>"
-        f"<img class='labkit-frame' src='{_png_data_uri(np.ascontiguousarray(image))}' "
+        f"<img class='{kind}' src='{_png_data_uri(np.ascontiguousarray(image))}' "
         f"style='image-rendering:pixelated;width:{width}px'>"
         f"<figcaption style='text-align:center'>{html.escape(caption)}</figcaption></figure>"
-        for caption, image in panels)
+        for caption, kind, image in panels)
     return f"<div class='labkit-frames'>{cells}</div>"
 
 

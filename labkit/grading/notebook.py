@@ -298,10 +298,12 @@ def has_marker(source: str, *markers: str) -> str | None:
     return None
 
 
-def stub_solution(source: str, function: str) -> str:
+def stub_solution(source: str, function: str, *, glsl_stub: str | None = None) -> str:
     """Replace every solution region (markers included) with a stub that raises.
 
-    The stub is indented like the ``### BEGIN SOLUTION`` line it replaces.
+    The stub is indented like the ``### BEGIN SOLUTION`` line it replaces. For a shader
+    exercise (the region lies inside a GLSL string) `glsl_stub` is the stub instead: GLSL
+    that compiles and draws "not yet", under a ``// YOUR CODE HERE`` line.
 
     Examples
     --------
@@ -320,15 +322,20 @@ def stub_solution(source: str, function: str) -> str:
         out.extend(lines[position:start])
         marker_line = lines[start]
         indent = marker_line[: len(marker_line) - len(marker_line.lstrip())]
-        out.append(f"{indent}# YOUR CODE HERE")
-        out.append(f'{indent}raise NotImplementedError("write {function} here")')
+        if glsl_stub is not None:
+            out.append(f"{indent}// YOUR CODE HERE")
+            out.extend(f"{indent}{line}" for line in glsl_stub.strip().split("\n"))
+        else:
+            out.append(f"{indent}# YOUR CODE HERE")
+            out.append(f'{indent}raise NotImplementedError("write {function} here")')
         position = stop + 1
     out.extend(lines[position:])
     return "\n".join(out)
 
 
 def defines_function(source: str, function: str) -> bool:
-    """Whether `source` has a top-level ``def function(`` (found by text, not executed).
+    """Whether `source` has a top-level ``def function(``, or ``function = ...`` (a shader
+    exercise's GLSL string), found by text, not executed.
 
     Examples
     --------
@@ -336,8 +343,11 @@ def defines_function(source: str, function: str) -> bool:
     True
     >>> defines_function("def reflect2(I, N): pass", "reflect")
     False
+    >>> defines_function("mandelbrot_glsl = '''\\nvec4 mandelbrot(vec2 p)'''", "mandelbrot_glsl")
+    True
     """
-    pattern = rf"^(?:async\s+)?def\s+{re.escape(function)}\s*\("
+    name = re.escape(function)
+    pattern = rf"^(?:(?:async\s+)?def\s+{name}\s*\(|{name}\s*=[^=])"
     return re.search(pattern, source, flags=re.MULTILINE) is not None
 
 

@@ -47,7 +47,7 @@ _ENV = "LABKIT_GL"
 _chosen: str | None = None
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _loadable(library: str) -> bool:
     # Once a process: find_library runs `ldconfig -p` in a subprocess each time (four a
     # window before), which a sandboxed grading process may not start.

@@ -1,0 +1,206 @@
+"""Shader exercises: checked by rendering, mistakes caught, graded in the sandbox.
+
+Every render here is small (the exercises' own 96×72 frames) and every run bounded by a
+time limit; the helper process and the fork servers are closed at the end of the module.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Iterator
+
+import numpy as np
+import pytest
+
+import labkit
+from labkit.grading._glsl_child import shared_renderer
+from labkit.grading.autograde.pool import Limits, Worker
+from labkit.grading.glsl import is_stub
+from labkit.grading.notebook import stub_solution
+from labkit.grading.registry import all_exercises, get_exercise
+
+pytestmark = pytest.mark.render
+
+SHADERS = sorted(i for i, e in all_exercises().items() if e.glsl is not None)
+LECTURES = ("envmap", "bumpmap", "blending", "imaging", "fractals")
+
+
+def _swap(text: str, a: str, b: str) -> str:
+    return text.replace(a, "\0").replace(b, a).replace("\0", b)
+
+
+def _replace(old: str, new: str) -> Callable[[str], str]:
+    def change(source: str) -> str:
+        assert old in source, f"the catalogue's mistake no longer applies: {old!r}"
+        return source.replace(old, new)
+    return change
+
+
+#: Typical mistakes: (exercise, what the student got wrong, how, the case that says so).
+# llvmpipe ends any one loop after 65535 turns; two nested never end in practice (the
+# result is used, so the compiler cannot drop them).
+HANG = """\
+vec4 mandelbrot(vec2 fragCoord)
+{
+  float x = fract(fragCoord.x * 0.01);
+  float n = 0.0;
+  while (x > -1.0)
+  {
+    while (x > -1.0)
+    {
+      x = fract(x * 1.618 + 0.1);
+      n += 1.0;
+    }
+  }
+  return vec4(vec3(n), 1.0);
+}
+"""
+
+MISTAKES = [
+    ("fractals.mandelbrot_glsl", "|z| > 4 instead of |z|² > 4",
+     _replace("dot(z, z) > 4.0", "dot(z, z) > 16.0"), "the default view"),
+    ("fractals.mandelbrot_glsl", "x and y swapped",
+     lambda s: _swap(s, "ij.x", "ij.y"), "the default view"),
+    ("fractals.mandelbrot_glsl", "z² + c with the imaginary part's sign flipped",
+     _replace("2.0 * z.x * z.y", "-2.0 * z.x * z.y"), "a zoom near the neck"),
+    ("fractals.mandelbrot_glsl", "counting to k + 1",
+     _replace("count = k;", "count = k + 1;"), "the default view"),
+]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _helper() -> Iterator[None]:
+    yield
+    shared_renderer().close()
+
+
+def test_each_lecture_has_a_shader_exercise() -> None:
+    lectures = {i.partition(".")[0] for i in SHADERS}
+    assert "fractals" in lectures
+    missing = [lecture for lecture in LECTURES if lecture not in lectures]
+    if missing:
+        pytest.xfail(f"no shader exercise yet in {', '.join(missing)}")
+
+
+@pytest.mark.parametrize("exercise_id", SHADERS)
+def test_the_reference_passes_and_the_stub_is_not_attempted(exercise_id: str) -> None:
+    exercise = get_exercise(exercise_id)
+    report = labkit.check(exercise_id, exercise.glsl.solution)
+    assert report.status == "passed" and report.points == exercise.points, str(report)
+    stub = f"vec4 f()\n{{\n  {exercise.glsl.stub}\n}}"
+    assert labkit.check(exercise_id, stub).status == "not attempted"
+
+
+@pytest.mark.parametrize("exercise_id", SHADERS)
+def test_a_stub_compiles_and_draws_not_yet(exercise_id: str) -> None:
+    """Both stubs, labkit assign's and nbgrader's, render the magenta stripes."""
+    exercise = get_exercise(exercise_id)
+    master = f'{exercise.function} = """\n' + exercise.glsl.solution.replace(
+        "{\n", "{\n  ### BEGIN SOLUTION\n", 1).rstrip().removesuffix("}") + \
+        '  ### END SOLUTION\n}\n"""'
+    ours = stub_solution(master, exercise.function, glsl_stub=exercise.glsl.stub)
+    nbgrader = re.sub(r"(?s)### BEGIN SOLUTION.*### END SOLUTION",
+                      "# YOUR CODE HERE\n  raise NotImplementedError()", master)
+    for cell in (ours, nbgrader):
+        namespace: dict = {}
+        exec(cell, namespace)
+        source = namespace[exercise.function]
+        assert is_stub(source)
+        frame = exercise.glsl.render(source, **exercise.cases[0].kwargs).astype(int)
+        magenta = (frame[..., 0] > 200) & (frame[..., 1] < 60) & (frame[..., 2] > 180)
+        grey = np.all(np.abs(frame - 140) < 8, axis=-1)
+        assert 0.3 < magenta.mean() < 0.7 and 0.3 < grey.mean() < 0.7
+
+
+@pytest.mark.parametrize(("exercise_id", "mistake", "change", "case"), MISTAKES,
+                         ids=[m[1] for m in MISTAKES])
+def test_a_typical_mistake_fails_with_a_helpful_message(
+        exercise_id: str, mistake: str, change: Callable[[str], str], case: str) -> None:
+    exercise = get_exercise(exercise_id)
+    report = labkit.check(exercise_id, change(exercise.glsl.solution))
+    assert report.status in ("failed", "partial"), f"{mistake}: {report}"
+    failing = [o for o in report.outcomes if not o.passed]
+    assert case in [o.case.name for o in failing], f"{mistake}: {report}"
+    assert "% of pixels within" in report.message
+    text = str(report)
+    assert "frame (see the pictures)" in text and "hint" in text
+    html = report._repr_html_()
+    assert html.count("class='labkit-frame'") == 2 * len(failing)  # yours and the reference
+    assert html.count("class='labkit-diff'") == len(failing)
+    assert "your frame" in html and "reference" in html
+
+
+def test_a_compile_error_is_said_in_the_students_lines() -> None:
+    exercise = get_exercise("fractals.mandelbrot_glsl")
+    broken = exercise.glsl.solution.replace("int count = maxIter;", "int count = maxIter")
+    line = broken.split("\n").index("  int count = maxIter") + 1
+    report = labkit.check(exercise.id, broken)
+    assert report.status == "error"
+    message = report.outcomes[0].message
+    assert f"line {line + 1}: error" in message or f"line {line}: error" in message, message
+    assert "vtkShaderProgram" not in message and "#version" not in message
+    assert "| " in message  # the offending line quoted
+
+
+def test_a_shader_that_never_ends_is_stopped_by_the_time_limit() -> None:
+    report = labkit.check("fractals.mandelbrot_glsl", HANG, timeout=2)
+    assert report.status == "timeout", str(report)
+    # the helper was replaced: the next check works
+    good = get_exercise("fractals.mandelbrot_glsl").glsl.solution
+    assert labkit.check("fractals.mandelbrot_glsl", good).passed
+
+
+def test_a_value_that_is_not_glsl_is_a_clear_error() -> None:
+    with pytest.raises(TypeError, match="mandelbrot_glsl must be your GLSL source as a string"):
+        labkit.check("fractals.mandelbrot_glsl", 42)
+
+
+def test_the_live_view_runs_the_students_shader_once_it_passes(capsys) -> None:
+    exercise = get_exercise("fractals.mandelbrot_glsl")
+    wrong = exercise.glsl.solution.replace("> 4.0", "> 16.0")
+    scene = labkit.shader_scene(exercise.id, wrong)
+    assert scene.source == exercise.glsl.solution
+    assert "reference" in capsys.readouterr().out
+    scene = labkit.shader_scene(exercise.id, exercise.glsl.solution + "\n// mine\n")
+    assert scene.source.endswith("// mine\n")
+    assert "runs your shader" in capsys.readouterr().out
+    scene.close()
+
+
+@pytest.fixture(scope="module")
+def worker() -> Iterator[Worker]:
+    with Worker(shaders=True) as pool:
+        yield pool
+
+
+def _cell(exercise_id: str, source: str) -> str:
+    return f"{get_exercise(exercise_id).function} = '''\n{source}'''\n"
+
+
+@pytest.mark.parametrize("exercise_id", SHADERS)
+def test_grading_renders_in_the_sandbox(worker: Worker, exercise_id: str) -> None:
+    exercise = get_exercise(exercise_id)
+    calls = [((), dict(c.kwargs)) for c in exercise.cases]
+    run = worker.run(_cell(exercise_id, exercise.glsl.solution), exercise.function, calls,
+                     Limits(timeout=30), glsl=exercise_id)
+    assert run.status == "ok", run.message
+    assert "seccomp" in run.sandbox and any(s.startswith("landlock") for s in run.sandbox)
+    for (kind, frame), case in zip(run.answers, exercise.cases, strict=True):
+        assert kind == "ok"
+        assert np.array_equal(frame, exercise.reference(**case.kwargs))
+
+
+def test_a_shader_exercise_process_still_may_not_start_threads(worker: Worker) -> None:
+    exercise = get_exercise("fractals.mandelbrot_glsl")
+    cell = ("import threading\nthreading.Thread(target=print).start()\n"
+            + _cell(exercise.id, exercise.glsl.solution))
+    run = worker.run(cell, exercise.function, [((), dict(exercise.cases[0].kwargs))],
+                     Limits(timeout=30), glsl=exercise.id)
+    assert run.status == "crashed", (run.status, run.message)
+
+
+def test_grading_a_shader_that_never_ends_times_out(worker: Worker) -> None:
+    exercise = get_exercise("fractals.mandelbrot_glsl")
+    run = worker.run(_cell(exercise.id, HANG), exercise.function,
+                     [((), dict(exercise.cases[0].kwargs))], Limits(timeout=3), glsl=exercise.id)
+    assert run.status == "timeout", (run.status, run.message)
