@@ -65,6 +65,15 @@ MISTAKES = [
      _replace("2.0 * z.x * z.y", "-2.0 * z.x * z.y"), "a zoom near the neck"),
     ("fractals.mandelbrot_glsl", "counting to k + 1",
      _replace("count = k;", "count = k + 1;"), "the default view"),
+    ("imaging.sobel_glsl", "the lecture's 1-3-1 weights instead of 1-2-1",
+     lambda s: s.replace("2.0 * texture", "3.0 * texture"), "a checkerboard, gain ⅛"),
+    ("imaging.sobel_glsl", "|gx| + |gy| instead of the magnitude",
+     _replace("sqrt(gx * gx + gy * gy)", "(abs(gx) + abs(gy))"), "terrain, gain 1"),
+    ("imaging.sobel_glsl", "a neighbour read one row off",
+     _replace("texture(image, tc + vec2(d.x, -d.y)) - texture",
+              "texture(image, tc + vec2(d.x, d.y)) - texture"), "terrain, gain 1"),
+    ("imaging.sobel_glsl", "gain forgotten",
+     _replace("return gain * sqrt", "return sqrt"), "a checkerboard, gain ⅛"),
 ]
 
 

@@ -129,7 +129,9 @@ EXERCISES.append(glsl_exercise(
          "z = z² + c from z = 0 and stop at the first k with |z|² > 4; return "
          "vec4(vec3(float(count) / float(maxIter)), 1.0), count = maxIter if it never escapes.",
     cases=(
-        Case(kwargs=dict(cx=-0.5, cy=0.0, size=3.0, max_iter=50), name="the default view"),
+        Case(kwargs=dict(cx=-0.5, cy=0.0, size=3.0, max_iter=50), name="the default view",
+             hint="x runs along the window's width (fragCoord.x), y along its height; count "
+                  "k is the iteration whose new z first has |z|² > 4."),
         Case(kwargs=dict(cx=-0.75, cy=0.1, size=0.5, max_iter=60), name="a zoom near the neck",
              hint="Rows go along +y: gl_FragCoord.y grows upwards, as the lecture's j does."),
         Case(kwargs=dict(cx=0.0, cy=0.0, size=4.0, max_iter=20),

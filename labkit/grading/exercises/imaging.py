@@ -6,6 +6,7 @@ import numpy as np
 
 from labkit import imaging
 from labkit.grading.exercise import Case, Exercise
+from labkit.grading.glsl import GLSL, glsl_exercise
 
 __all__ = ["EXERCISES"]
 
@@ -102,3 +103,56 @@ EXERCISES = [
         ),
     ),
 ]
+
+#: The reference solution of the shader exercise: the standard (1-2-1) Sobel operator on
+#: the sampler `image`, gradient magnitude times the uniform `gain`. `d` is one texel.
+SOBEL_GLSL = """\
+vec4 sobel(vec2 tc, vec2 d)
+{
+  // x to the right, y up (texture coordinates); weights 1-2-1 across the edge
+  vec4 gx = texture(image, tc + vec2(d.x, d.y)) + 2.0 * texture(image, tc + vec2(d.x, 0.0))
+          + texture(image, tc + vec2(d.x, -d.y)) - texture(image, tc + vec2(-d.x, d.y))
+          - 2.0 * texture(image, tc + vec2(-d.x, 0.0)) - texture(image, tc + vec2(-d.x, -d.y));
+  vec4 gy = texture(image, tc + vec2(-d.x, d.y)) + 2.0 * texture(image, tc + vec2(0.0, d.y))
+          + texture(image, tc + vec2(d.x, d.y)) - texture(image, tc + vec2(-d.x, -d.y))
+          - 2.0 * texture(image, tc + vec2(0.0, -d.y)) - texture(image, tc + vec2(d.x, -d.y));
+  return gain * sqrt(gx * gx + gy * gy);
+}
+"""
+
+#: What replaces the solution in a student copy: it compiles and draws "not yet".
+SOBEL_STUB = "return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);"
+
+
+def _sobel_scene(source: str) -> object:
+    from labkit.render.imaging.exercise import SobelShaderScene
+
+    return SobelShaderScene(source, stub=SOBEL_STUB, n=256)
+
+
+def _sobel_render(source: str, **params: object) -> object:
+    from labkit.render.imaging.exercise import render_sobel_glsl
+
+    return render_sobel_glsl(source, stub=SOBEL_STUB, **params)
+
+
+EXERCISES.append(glsl_exercise(
+    "imaging.sobel_glsl",
+    glsl=GLSL(render=_sobel_render, solution=SOBEL_GLSL, stub=SOBEL_STUB, scene=_sobel_scene),
+    points=2.0,
+    # 8-bit frames of the same float math: rounding moves a pixel by 1/255 at most; a
+    # 1-3-1 kernel is 25% brighter on every edge, a missing neighbour far more.
+    pixel_tolerance=3 / 255,
+    pixel_fraction=0.99,
+    hint="gx = (right column − left column) with weights 1, 2, 1 (tc ± d.x), gy likewise "
+         "for the rows above and below (tc ± d.y); return gain · sqrt(gx² + gy²).",
+    cases=(
+        Case(kwargs=dict(image="squares", gain=0.125), name="a checkerboard, gain ⅛",
+             hint="Across a 0→1 edge the standard kernel gives 1 + 2 + 1 = 4: 4 · ⅛ = ½."),
+        Case(kwargs=dict(image="terrain", gain=1.0), name="terrain, gain 1",
+             hint="Edges in every direction: gx and gy each need all six neighbours, and the "
+                  "magnitude is sqrt(gx² + gy²), not |gx| + |gy|."),
+        Case(kwargs=dict(image="sinc", gain=2.0), name="the sinc hat, gain 2",
+             hint="Multiply the magnitude by gain; the frame buffer clips it to [0, 1]."),
+    ),
+))

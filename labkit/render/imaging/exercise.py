@@ -1,0 +1,103 @@
+"""Lecture 4's shader exercise: the student writes the Sobel operator as a fragment shader.
+
+The student's GLSL defines ``vec4 sobel(vec2 tc, vec2 d)``: the gradient magnitude at
+texture coordinate `tc`, `d` being one texel, read from the sampler ``image``, scaled by
+the uniform ``gain`` (all declared by VTK). One :class:`~labkit.render.imaging.gpu.TexturePass`
+on an n×m window over an n×m image makes one fragment a texel.
+:func:`render_sobel_glsl` is what the exercise's checks call; the reference shader and
+the stub are exercise data, in ``labkit/grading/exercises/imaging.py``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit import imaging
+from labkit._errors import ShaderError
+from labkit.render.controls import Control, Dropdown, Slider
+from labkit.render.imaging.gpu import TexturePass
+from labkit.render.scene import Scene
+from labkit.render.student import NOT_YET, in_student_lines, student_code
+
+__all__ = ["IMAGES", "SobelShaderScene", "render_sobel_glsl"]
+
+#: The pictures the exercise filters, by name (made at the frame's size).
+IMAGES = {"terrain": lambda n: imaging.synthetic_terrain(n, seed=7),
+          "sinc": imaging.sinc_hat,
+          "squares": lambda n: np.kron(np.indices((4, 4)).sum(axis=0) % 2,
+                                       np.ones((n // 4, n // 4))).astype(float)}
+
+_CALL = ("vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n"
+         "  fragOutput0 = vec4(sobel(tcoordVCVSOutput, labkitD).rgb, 1.0);\n")
+
+
+class SobelShaderScene(Scene):
+    """The image filtered by `source` (the student's ``sobel``), ``n``×``n`` pixels.
+
+    Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
+    """
+
+    def __init__(self, source: str, *, stub: str = "", n: int = 64, **params: Any) -> None:
+        if not isinstance(source, str):
+            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
+        self.source, self.stub = source, stub
+        self.size = (int(n), int(n))
+        self._pass: TexturePass | None = None
+        self._image: str | None = None
+        super().__init__(**params)
+
+    def controls(self) -> list[Control]:
+        return [Dropdown("image", tuple(IMAGES), "terrain", description="image"),
+                Slider("gain", 0.05, 4.0, 1.0, step=0.05, description="gain")]
+
+    def open(self) -> Any:
+        if self._pass is None:
+            n = self.size[0]
+            self._pass = TexturePass(n, n, _CALL, {"image": np.zeros((n, n))})
+            # after VTK's declaration of the sampler, which its own TCoord::Dec writes
+            self._pass.effect.replace(stage="fragment", tag="//VTK::TCoord::Dec",
+                                      code="//VTK::TCoord::Dec\n" + NOT_YET
+                                      + student_code(self.source, self.stub))
+            self.plotter = self._pass.plotter
+        return self.plotter
+
+    def render(self, **changes: Any) -> np.ndarray:
+        self.set(**changes)
+        self.open()
+        p = self.params
+        if p["image"] != self._image:
+            self._pass.set_texture("image", IMAGES[p["image"]](self.size[0]))
+            self._image = p["image"]
+        try:
+            return self._pass.run(gain=float(p["gain"]))
+        except ShaderError as exc:
+            self.close()
+            raise in_student_lines(exc, self.source, name="your sobel shader") from None
+
+    def close(self) -> None:
+        if self._pass is not None:
+            self._pass.close()
+            self._pass, self._image, self.plotter = None, None, None
+
+
+_scenes: dict[str, SobelShaderScene] = {}
+
+
+def render_sobel_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
+    """Render `source` at `params` (``image``, ``gain``): ``(64, 64, 3)`` uint8.
+
+    The scene of each source is kept (compiled once); at most four are kept.
+    """
+    scene = _scenes.get(source)
+    if scene is None:
+        scene = SobelShaderScene(source, stub=stub)
+        if len(_scenes) >= 4:
+            _scenes.pop(next(iter(_scenes))).close()
+        _scenes[source] = scene
+    try:
+        return scene.render(**params)
+    except ShaderError:
+        _scenes.pop(source, None)
+        raise
