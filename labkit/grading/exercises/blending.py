@@ -6,6 +6,7 @@ import numpy as np
 
 from labkit import blending
 from labkit.grading.exercise import Case, Exercise
+from labkit.grading.glsl import GLSL, glsl_exercise
 
 __all__ = ["EXERCISES"]
 
@@ -108,3 +109,63 @@ EXERCISES = [
         ),
     ),
 ]
+
+#: The reference solution of the shader exercise: OpenGL's fixed-function fog, the
+#: factor f from the eye-plane distance z, then C' = f C + (1 − f) C_fog.
+FOG_GLSL = """\
+vec3 applyFog(vec3 colour, float z)
+{
+  float f;
+  if (fogMode == 0)
+  {
+    f = (fogEnd - z) / (fogEnd - fogStart);
+  }
+  else if (fogMode == 1)
+  {
+    f = exp(-fogDensity * z);
+  }
+  else
+  {
+    f = exp(-(fogDensity * z) * (fogDensity * z));
+  }
+  f = clamp(f, 0.0, 1.0);
+  return f * colour + (1.0 - f) * fogColor;
+}
+"""
+
+#: What replaces the solution in a student copy: it compiles and draws "not yet".
+FOG_STUB = "return labkitNotYet(gl_FragCoord.xy);"
+
+
+def _fog_scene(source: str) -> object:
+    from labkit.render.blending.exercise import FogShaderScene
+
+    return FogShaderScene(source, stub=FOG_STUB, window=(384, 288))
+
+
+def _fog_render(source: str, **params: object) -> object:
+    from labkit.render.blending.exercise import render_fog_glsl
+
+    return render_fog_glsl(source, stub=FOG_STUB, **params)
+
+
+EXERCISES.append(glsl_exercise(
+    "blending.fog_glsl",
+    glsl=GLSL(render=_fog_render, solution=FOG_GLSL, stub=FOG_STUB, scene=_fog_scene),
+    points=2.0,
+    # The same float32 arithmetic as the reference: 1/255 of rounding at most; a formula
+    # slip changes the far cubes by tens of levels.
+    pixel_tolerance=3 / 255,
+    pixel_fraction=0.99,
+    hint="f = (end − z)/(end − start) (linear), e^(−density·z) (exp), e^(−(density·z)²) "
+         "(exp2), clamped to [0, 1]; the result is f·colour + (1 − f)·fogColor.",
+    cases=(
+        Case(kwargs=dict(mode="linear", start=4.0, end=24.0), name="linear fog, 4 to 24",
+             hint="Linear fog is 1 at z = start and 0 at z = end: (end − z)/(end − start), "
+                  "clamped to [0, 1] (the nearest cube is nearer than start)."),
+        Case(kwargs=dict(mode="exp", density=0.08), name="exp fog, density 0.08",
+             hint="exp fog is e^(−density·z): fogMode 1."),
+        Case(kwargs=dict(mode="exp2", density=0.06), name="exp2 fog, density 0.06",
+             hint="exp2 squares the product: e^(−(density·z)²), not e^(−density·z²)."),
+    ),
+))

@@ -1,0 +1,74 @@
+"""Lecture 3's shader exercise: the student writes fog in the fragment shader.
+
+The student's GLSL defines ``vec3 applyFog(vec3 colour, float z)``: the fragment's lit
+`colour` fogged at eye-plane distance `z`, with the uniforms ``fogMode`` (0 linear,
+1 exp, 2 exp2), ``fogStart``, ``fogEnd``, ``fogDensity`` and ``fogColor`` declared by
+VTK. The scene is :class:`~labkit.render.blending.FogScene`'s row of cubes.
+:func:`render_fog_glsl` is what the exercise's checks call; the reference shader and the
+stub are exercise data, in ``labkit/grading/exercises/blending.py``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit._errors import ShaderError
+from labkit.render.blending.fog import FOG_COLOR, FogScene
+from labkit.render.student import NOT_YET, in_student_lines, student_code
+
+__all__ = ["FogShaderScene", "render_fog_glsl"]
+
+_CALL = """//VTK::Light::Impl
+  fragOutput0.rgb = applyFog(fragOutput0.rgb, -vertexVC.z);
+"""
+
+
+class FogShaderScene(FogScene):
+    """:class:`~labkit.render.blending.FogScene` fogged by `source` (the student's
+    ``applyFog``); `window` is the frame's size."""
+
+    def __init__(self, source: str, *, stub: str = "", window: tuple[int, int] = (128, 96),
+                 **params: Any) -> None:
+        if not isinstance(source, str):
+            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
+        self.source, self.stub = source, stub
+        self.size = (int(window[0]), int(window[1]))
+        super().__init__(**params)
+
+    def build(self, plotter: Any) -> None:
+        super().build(plotter)
+        # the lecture's fog is replaced by the student's, the uniforms stay
+        self.effect.shader_property.ClearAllFragmentShaderReplacements()
+        self.effect.replace(stage="fragment", tag="//VTK::Light::Dec",
+                            code="//VTK::Light::Dec\n" + NOT_YET
+                            + student_code(self.source, self.stub))
+        self.effect.replace(stage="fragment", tag="//VTK::Light::Impl", code=_CALL)
+        self.effect.set_uniforms(fogColor=FOG_COLOR)
+
+    def render(self, **changes: Any) -> np.ndarray:
+        try:
+            return super().render(**changes)
+        except ShaderError as exc:
+            self.close()
+            raise in_student_lines(exc, self.source, name="your fog shader") from None
+
+
+_scenes: dict[str, FogShaderScene] = {}
+
+
+def render_fog_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
+    """Render `source` at `params` (``mode``, ``start``, ``end``, ``density``):
+    ``(96, 128, 3)`` uint8. The scene of each source is kept; at most four are kept."""
+    scene = _scenes.get(source)
+    if scene is None:
+        scene = FogShaderScene(source, stub=stub)
+        if len(_scenes) >= 4:
+            _scenes.pop(next(iter(_scenes))).close()
+        _scenes[source] = scene
+    try:
+        return scene.render(**params)
+    except ShaderError:
+        _scenes.pop(source, None)
+        raise
