@@ -57,6 +57,11 @@ vec4 mandelbrot(vec2 fragCoord)
 """
 
 MISTAKES = [
+    ("envmap.mirror_glsl", "the incident vector's sign (eye − P)",
+     _replace("vec3 I = P - eye;", "vec3 I = eye - P;"), "seen head-on"),
+    ("envmap.mirror_glsl", "R looked up in eye space",
+     _replace("texture(actortexture, R)", "texture(actortexture, envViewRotation * R)"),
+     "from the side and above"),
     ("fractals.mandelbrot_glsl", "|z| > 4 instead of |z|² > 4",
      _replace("dot(z, z) > 4.0", "dot(z, z) > 16.0"), "the default view"),
     ("fractals.mandelbrot_glsl", "x and y swapped",
@@ -129,7 +134,9 @@ def test_a_stub_compiles_and_draws_not_yet(exercise_id: str) -> None:
         frame = exercise.glsl.render(source, **exercise.cases[0].kwargs).astype(int)
         magenta = (frame[..., 0] > 200) & (frame[..., 1] < 60) & (frame[..., 2] > 180)
         grey = np.all(np.abs(frame - 140) < 8, axis=-1)
-        assert 0.3 < magenta.mean() < 0.7 and 0.3 < grey.mean() < 0.7
+        # stripes where the student's code draws (the whole frame, or the mirror)
+        assert magenta.mean() > 0.05 and grey.mean() > 0.05
+        assert 0.3 < magenta.sum() / (magenta.sum() + grey.sum()) < 0.7
 
 
 @pytest.mark.parametrize(("exercise_id", "mistake", "change", "case"), MISTAKES,

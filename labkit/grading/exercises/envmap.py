@@ -7,6 +7,7 @@ import numpy as np
 
 from labkit import envmap
 from labkit.grading.exercise import Case, Exercise
+from labkit.grading.glsl import GLSL, glsl_exercise
 
 _s = float(np.sqrt(0.5))
 _ROT_X30 = envmap.rotation_xyz([30.0, 0.0, 0.0])
@@ -133,3 +134,55 @@ EXERCISES = [
         ),
     ),
 ]
+
+#: The reference solution of the shader exercise: the lecture's reflection map in the
+#: fragment shader, in world coordinates.
+MIRROR_GLSL = """\
+vec3 mirror(vec3 P, vec3 N, vec3 eye)
+{
+  // the incident vector runs from the eye to the surface, as in the lecture
+  vec3 I = P - eye;
+  vec3 R = reflect(I, normalize(N));
+  return texture(actortexture, R).rgb;
+}
+"""
+
+#: What replaces the solution in a student copy: it compiles and draws "not yet".
+MIRROR_STUB = "return labkitNotYet(gl_FragCoord.xy);"
+
+
+def _mirror_scene(source: str) -> object:
+    from labkit.render.envmap.exercise import MirrorShaderScene
+
+    return MirrorShaderScene(source, stub=MIRROR_STUB, window=(320, 320))
+
+
+def _mirror_render(source: str, **params: object) -> object:
+    from labkit.render.envmap.exercise import render_mirror_glsl
+
+    return render_mirror_glsl(source, stub=MIRROR_STUB, **params)
+
+
+EXERCISES.append(glsl_exercise(
+    "envmap.mirror_glsl",
+    glsl=GLSL(render=_mirror_render, solution=MIRROR_GLSL, stub=MIRROR_STUB,
+              scene=_mirror_scene),
+    points=2.0,
+    # Nearest-texel look-ups of the same vector: only where two texels meet can float
+    # rounding pick the other one (a few pixels); a wrong direction moves whole walls.
+    pixel_tolerance=8 / 255,
+    pixel_fraction=0.98,
+    hint="I = P − eye (from the eye to the surface), R = reflect(I, normalize(N)), then "
+         "texture(actortexture, R).rgb, all in world coordinates.",
+    cases=(
+        Case(kwargs=dict(azimuth=0.0, elevation=0.0), name="seen head-on",
+             hint="The centre of the sphere faces the eye and shows the wall behind the "
+                  "eye: the incident vector points from the eye to the surface."),
+        Case(kwargs=dict(azimuth=30.0, elevation=15.0), name="from the side and above",
+             hint="Look the map up with the world-space R: P, N and eye are all in world "
+                  "coordinates; no view matrix."),
+        Case(kwargs=dict(azimuth=-120.0, elevation=-40.0), name="from behind and below",
+             hint="From below, the floor and the ceiling swap if R is turned by the view: "
+                  "look up the world-space R."),
+    ),
+))

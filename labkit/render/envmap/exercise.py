@@ -1,0 +1,73 @@
+"""Lecture 1's shader exercise: the student writes the mirror's fragment shader.
+
+The student's GLSL defines ``vec3 mirror(vec3 P, vec3 N, vec3 eye)``: the colour a mirror
+shows at world point `P` with (interpolated, not unit) normal `N`, seen from `eye`, by
+reflecting the incident vector and looking the reflected one up in the cube map
+``actortexture``. The scene is :class:`~labkit.render.envmap.MirrorSphere`: the mirror
+sphere in the labelled room, its eye on an orbit. :func:`render_mirror_glsl` is what the
+exercise's checks call; the reference shader and the stub are exercise data, in
+``labkit/grading/exercises/envmap.py``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit._errors import ShaderError
+from labkit.render.envmap.beyond import MirrorSphere
+from labkit.render.student import NOT_YET, in_student_lines, student_code
+
+__all__ = ["MirrorShaderScene", "render_mirror_glsl"]
+
+_CALL = "fragOutput0 = vec4(clamp(mirror(envPosition, envNormal, envEye), 0.0, 1.0), 1.0);\n"
+
+
+class MirrorShaderScene(MirrorSphere):
+    """:class:`~labkit.render.envmap.MirrorSphere` whose mirror runs `source` (the
+    student's ``mirror``); `window` is the frame's size."""
+
+    def __init__(self, source: str, *, stub: str = "", window: tuple[int, int] = (96, 96),
+                 **params: Any) -> None:
+        if not isinstance(source, str):
+            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
+        self.source, self.stub = source, stub
+        self.size = (int(window[0]), int(window[1]))
+        super().__init__(**params)
+
+    def build(self, plotter: Any) -> None:
+        super().build(plotter)
+        effect = self.mirror.effect
+        # the mirror's lighting code is the student's; the sky keeps labkit's
+        effect.shader_property.ClearFragmentShaderReplacement("//VTK::Light::Impl", True)
+        effect.replace(stage="fragment", tag="//VTK::TCoord::Dec",
+                       code="//VTK::TCoord::Dec\n" + NOT_YET
+                       + student_code(self.source, self.stub))
+        effect.replace(stage="fragment", tag="//VTK::Light::Impl", code=_CALL)
+
+    def render(self, **changes: Any) -> np.ndarray:
+        try:
+            return super().render(**changes)
+        except ShaderError as exc:
+            self.close()
+            raise in_student_lines(exc, self.source, name="your mirror shader") from None
+
+
+_scenes: dict[str, MirrorShaderScene] = {}
+
+
+def render_mirror_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
+    """Render `source` at `params` (``azimuth``, ``elevation``, ``environment``):
+    ``(96, 96, 3)`` uint8. The scene of each source is kept; at most four are kept."""
+    scene = _scenes.get(source)
+    if scene is None:
+        scene = MirrorShaderScene(source, stub=stub)
+        if len(_scenes) >= 4:
+            _scenes.pop(next(iter(_scenes))).close()
+        _scenes[source] = scene
+    try:
+        return scene.render(**params)
+    except ShaderError:
+        _scenes.pop(source, None)
+        raise
