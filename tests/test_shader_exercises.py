@@ -62,6 +62,17 @@ MISTAKES = [
     ("envmap.mirror_glsl", "R looked up in eye space",
      _replace("texture(actortexture, R)", "texture(actortexture, envViewRotation * R)"),
      "from the side and above"),
+    ("bumpmap.bump_glsl", "the light vector not normalised",
+     _replace("vec3 L = normalize(vec3(dot(frameT, toLight), dot(frameB, toLight), "
+              "dot(frameN, toLight)));", "vec3 L = vec3(dot(frameT, toLight), "
+              "dot(frameB, toLight), dot(frameN, toLight));"), "light in front"),
+    ("bumpmap.bump_glsl", "s and t swapped",
+     _replace("texture(normalMap, st)", "texture(normalMap, st.ts)"), "light to the right"),
+    ("bumpmap.bump_glsl", "the light left in model space, not tangent space",
+     _replace("vec3(dot(frameT, toLight), dot(frameB, toLight), dot(frameN, toLight))",
+              "toLight"), "light in front"),
+    ("bumpmap.bump_glsl", "the normal map not decoded (2c − 1)",
+     _replace(".rgb * 2.0 - 1.0", ".rgb"), "light in front"),
     ("fractals.mandelbrot_glsl", "|z| > 4 instead of |z|² > 4",
      _replace("dot(z, z) > 4.0", "dot(z, z) > 16.0"), "the default view"),
     ("fractals.mandelbrot_glsl", "x and y swapped",
@@ -100,11 +111,7 @@ def _helper() -> Iterator[None]:
 
 
 def test_each_lecture_has_a_shader_exercise() -> None:
-    lectures = {i.partition(".")[0] for i in SHADERS}
-    assert "fractals" in lectures
-    missing = [lecture for lecture in LECTURES if lecture not in lectures]
-    if missing:
-        pytest.xfail(f"no shader exercise yet in {', '.join(missing)}")
+    assert {i.partition(".")[0] for i in SHADERS} >= set(LECTURES)
 
 
 @pytest.mark.parametrize("exercise_id", SHADERS)

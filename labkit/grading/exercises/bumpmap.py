@@ -7,6 +7,7 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit.grading.exercise import Case, Exercise
+from labkit.grading.glsl import GLSL, glsl_exercise
 
 __all__ = ["EXERCISES"]
 
@@ -90,3 +91,55 @@ EXERCISES = [
         ),
     ),
 ]
+
+#: The reference solution of the shader exercise: the lecture's bump shader, diffuse in
+#: tangent space, the light taken into the square's frame per fragment.
+BUMP_GLSL = """\
+vec3 bumpShade(vec2 st, vec3 toLight)
+{
+  // the map holds 0.5 n + 0.5 in tangent space (x along T, y along B, z along N)
+  vec3 N = normalize(texture(normalMap, st).rgb * 2.0 - 1.0);
+  vec3 L = normalize(vec3(dot(frameT, toLight), dot(frameB, toLight), dot(frameN, toLight)));
+  float kd = max(dot(N, L), 0.0);
+  return vec3(diffuseProduct * kd);
+}
+"""
+
+#: What replaces the solution in a student copy: it compiles and draws "not yet".
+BUMP_STUB = "return labkitNotYet(gl_FragCoord.xy);"
+
+
+def _bump_scene(source: str) -> object:
+    from labkit.render.bumpmap.exercise import BumpShaderScene
+
+    return BumpShaderScene(source, stub=BUMP_STUB, window=(384, 384))
+
+
+def _bump_render(source: str, **params: object) -> object:
+    from labkit.render.bumpmap.exercise import render_bump_glsl
+
+    return render_bump_glsl(source, stub=BUMP_STUB, **params)
+
+
+EXERCISES.append(glsl_exercise(
+    "bumpmap.bump_glsl",
+    glsl=GLSL(render=_bump_render, solution=BUMP_GLSL, stub=BUMP_STUB, scene=_bump_scene),
+    points=2.0,
+    # The reference's own arithmetic in float32: a level of rounding at most. The bump is
+    # the outline of a square, 0.3% of the frame: swapped s and t change only those
+    # pixels (by ~110 levels), so at most 0.1% may be off.
+    pixel_tolerance=3 / 255,
+    pixel_fraction=0.999,
+    hint="N = normalize(2·texture(normalMap, st).rgb − 1); L = normalize(toLight in the "
+         "frame (frameT, frameB, frameN)); return diffuseProduct · max(N·L, 0).",
+    cases=(
+        Case(kwargs=dict(theta=0.0), name="light in front",
+             hint="Decode the map (2c − 1) and normalise both vectors: an unnormalised "
+                  "toLight is far longer than 1."),
+        Case(kwargs=dict(theta=90.0), name="light to the right",
+             hint="The light must be in tangent space: (T·L, B·L, N·L). st is (s, t) in "
+                  "that order."),
+        Case(kwargs=dict(theta=225.0), name="light behind and to the left",
+             hint="max(N·L, 0): a face turned away from the light is black, not negative."),
+    ),
+))

@@ -1,0 +1,77 @@
+"""Lecture 2's shader exercise: the student writes the bump-map fragment shader.
+
+The student's GLSL defines ``vec3 bumpShade(vec2 st, vec3 toLight)``: the diffuse colour
+of the lecture's square at texture coordinate `st`, `toLight` being the vector from the
+fragment to the light in model coordinates. It decodes the normal map ``normalMap``
+(0.5 n + 0.5, tangent space), takes the light into tangent space with the square's frame
+``frameT``, ``frameB``, ``frameN`` and returns ``diffuseProduct`` times the diffuse term
+(all uniforms declared by VTK). The scene is
+:class:`~labkit.render.bumpmap.BumpSquareScene` with its turning light.
+:func:`render_bump_glsl` is what the exercise's checks call; the reference shader and
+the stub are exercise data, in ``labkit/grading/exercises/bumpmap.py``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from labkit._errors import ShaderError
+from labkit.render.bumpmap.square import BumpSquareScene
+from labkit.render.student import NOT_YET, in_student_lines, student_code
+
+__all__ = ["BumpShaderScene", "render_bump_glsl"]
+
+_CALL = """//VTK::Light::Impl
+  gl_FragData[0] = vec4(clamp(bumpShade(tcoordVCVSOutput, lightPositionMC - bumpPositionMC),
+                              0.0, 1.0), 1.0);
+"""
+
+
+class BumpShaderScene(BumpSquareScene):
+    """:class:`~labkit.render.bumpmap.BumpSquareScene` shaded by `source` (the student's
+    ``bumpShade``); `window` is the frame's size."""
+
+    def __init__(self, source: str, *, stub: str = "", window: tuple[int, int] = (96, 96),
+                 **params: Any) -> None:
+        if not isinstance(source, str):
+            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
+        self.source, self.stub = source, stub
+        self.size = (int(window[0]), int(window[1]))
+        super().__init__(**params)
+
+    def build(self, plotter: Any) -> None:
+        super().build(plotter)
+        prop = self.effect.shader_property
+        prop.ClearFragmentShaderReplacement("//VTK::Light::Impl", True)
+        self.effect.replace(stage="fragment", tag="//VTK::TCoord::Dec",
+                            code="//VTK::TCoord::Dec\n" + NOT_YET
+                            + student_code(self.source, self.stub))
+        self.effect.replace(stage="fragment", tag="//VTK::Light::Impl", code=_CALL)
+
+    def render(self, **changes: Any) -> np.ndarray:
+        try:
+            return super().render(**changes)
+        except ShaderError as exc:
+            self.close()
+            raise in_student_lines(exc, self.source, name="your bump shader") from None
+
+
+_scenes: dict[str, BumpShaderScene] = {}
+
+
+def render_bump_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
+    """Render `source` at `params` (``theta``, ``difference``): ``(96, 96, 3)`` uint8.
+    The scene of each source is kept; at most four are kept."""
+    scene = _scenes.get(source)
+    if scene is None:
+        scene = BumpShaderScene(source, stub=stub)
+        if len(_scenes) >= 4:
+            _scenes.pop(next(iter(_scenes))).close()
+        _scenes[source] = scene
+    try:
+        return scene.render(**params)
+    except ShaderError:
+        _scenes.pop(source, None)
+        raise
