@@ -218,7 +218,8 @@ def test_grading_renders_in_the_sandbox(worker: Worker, exercise_id: str) -> Non
     run = worker.run(_cell(exercise_id, exercise.glsl.solution), exercise.function, calls,
                      Limits(timeout=30), glsl=exercise_id)
     assert run.status == "ok", run.message
-    assert "seccomp" in run.sandbox and any(s.startswith("landlock") for s in run.sandbox)
+    assert any(s.startswith("seccomp") for s in run.sandbox), run.sandbox
+    assert any(s.startswith("landlock") for s in run.sandbox), run.sandbox
     for (kind, frame), case in zip(run.answers, exercise.cases, strict=True):
         assert kind == "ok"
         assert np.array_equal(frame, exercise.reference(**case.kwargs))

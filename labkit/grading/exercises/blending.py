@@ -140,7 +140,7 @@ FOG_STUB = "return labkitNotYet(gl_FragCoord.xy);"
 def _fog_scene(source: str) -> object:
     from labkit.render.blending.exercise import FogShaderScene
 
-    return FogShaderScene(source, stub=FOG_STUB, window=(384, 288))
+    return FogShaderScene(source, stub=FOG_STUB, size=(384, 288))
 
 
 def _fog_render(source: str, **params: object) -> object:

@@ -112,7 +112,7 @@ BUMP_STUB = "return labkitNotYet(gl_FragCoord.xy);"
 def _bump_scene(source: str) -> object:
     from labkit.render.bumpmap.exercise import BumpShaderScene
 
-    return BumpShaderScene(source, stub=BUMP_STUB, window=(384, 384))
+    return BumpShaderScene(source, stub=BUMP_STUB, size=(384, 384))
 
 
 def _bump_render(source: str, **params: object) -> object:

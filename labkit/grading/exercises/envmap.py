@@ -154,7 +154,7 @@ MIRROR_STUB = "return labkitNotYet(gl_FragCoord.xy);"
 def _mirror_scene(source: str) -> object:
     from labkit.render.envmap.exercise import MirrorShaderScene
 
-    return MirrorShaderScene(source, stub=MIRROR_STUB, window=(320, 320))
+    return MirrorShaderScene(source, stub=MIRROR_STUB, size=(320, 320))
 
 
 def _mirror_render(source: str, **params: object) -> object:

@@ -127,7 +127,7 @@ SOBEL_STUB = "return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);"
 def _sobel_scene(source: str) -> object:
     from labkit.render.imaging.exercise import SobelShaderScene
 
-    return SobelShaderScene(source, stub=SOBEL_STUB, n=256)
+    return SobelShaderScene(source, stub=SOBEL_STUB, size=(256, 256))
 
 
 def _sobel_render(source: str, **params: object) -> object:

@@ -31,15 +31,14 @@ _CALL = """//VTK::Light::Impl
 
 class BumpShaderScene(BumpSquareScene):
     """:class:`~labkit.render.bumpmap.BumpSquareScene` shaded by `source` (the student's
-    ``bumpShade``); `window` is the frame's size."""
+    ``bumpShade``)"""
 
-    def __init__(self, source: str, *, stub: str = "", window: tuple[int, int] = (96, 96),
-                 **params: Any) -> None:
+    def __init__(self, source: str, *, stub: str = "",
+                 size: tuple[int, int] = (96, 96), **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
-        self.size = (int(window[0]), int(window[1]))
-        super().__init__(**params)
+        super().__init__(size=size, **params)
 
     def build(self, plotter: Any) -> None:
         super().build(plotter)

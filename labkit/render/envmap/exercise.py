@@ -26,15 +26,14 @@ _CALL = "fragOutput0 = vec4(clamp(mirror(envPosition, envNormal, envEye), 0.0, 1
 
 class MirrorShaderScene(MirrorSphere):
     """:class:`~labkit.render.envmap.MirrorSphere` whose mirror runs `source` (the
-    student's ``mirror``); `window` is the frame's size."""
+    student's ``mirror``)"""
 
-    def __init__(self, source: str, *, stub: str = "", window: tuple[int, int] = (96, 96),
-                 **params: Any) -> None:
+    def __init__(self, source: str, *, stub: str = "",
+                 size: tuple[int, int] = (96, 96), **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
-        self.size = (int(window[0]), int(window[1]))
-        super().__init__(**params)
+        super().__init__(size=size, **params)
 
     def build(self, plotter: Any) -> None:
         super().build(plotter)

@@ -40,8 +40,8 @@ class MandelbrotShaderScene(Scene):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source = source
         self.stub = stub
-        self.size = (int(window[0]), int(window[1]))
-        super().__init__(**params)
+        # `size` is the view's width here, as in MandelbrotScene: the frame is `window`
+        super().__init__(size=window, **params)
 
     def controls(self) -> list[Control]:
         return [

@@ -34,19 +34,21 @@ _CALL = ("vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n"
 
 
 class SobelShaderScene(Scene):
-    """The image filtered by `source` (the student's ``sobel``), ``n``×``n`` pixels.
+    """The image filtered by `source` (the student's ``sobel``), `size` n×n pixels.
 
     Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
     """
 
-    def __init__(self, source: str, *, stub: str = "", n: int = 64, **params: Any) -> None:
+    def __init__(self, source: str, *, stub: str = "", size: tuple[int, int] = (64, 64),
+                 **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
-        self.size = (int(n), int(n))
         self._pass: TexturePass | None = None
         self._image: str | None = None
-        super().__init__(**params)
+        super().__init__(size=size, **params)
+        if self.size[0] != self.size[1]:
+            raise ValueError(f"size must be square (the pictures are n×n); got {self.size}")
 
     def controls(self) -> list[Control]:
         return [Dropdown("image", tuple(IMAGES), "terrain", description="image"),
