@@ -105,7 +105,7 @@ MANDELBROT_STUB = "return vec4(labkitNotYet(fragCoord), 1.0);"
 def _mandelbrot_scene(source: str) -> object:
     from labkit.render.fractals.exercise import MandelbrotShaderScene
 
-    return MandelbrotShaderScene(source, stub=MANDELBROT_STUB, window=(384, 288))
+    return MandelbrotShaderScene(source, stub=MANDELBROT_STUB, size=(384, 288))
 
 
 def _mandelbrot_render(source: str, **params: object) -> object:

@@ -18,7 +18,14 @@ from labkit._errors import ShaderError
 from labkit.render.blending.fog import FOG_COLOR, FogScene
 from labkit.render.student import NOT_YET, in_student_lines, student_code
 
-__all__ = ["FogShaderScene", "render_fog_glsl"]
+#: The source of a scene made without the student's: the "not yet" picture.
+NOT_WRITTEN = ("vec3 applyFog(vec3 colour, float z)\n"
+               "{\n"
+               "  return labkitNotYet(gl_FragCoord.xy);\n"
+               "}\n")
+
+__all__ = ["NOT_WRITTEN", "FogShaderScene", "render_fog_glsl"]
+
 
 _CALL = """//VTK::Light::Impl
   fragOutput0.rgb = applyFog(fragOutput0.rgb, -vertexVC.z);
@@ -29,8 +36,9 @@ class FogShaderScene(FogScene):
     """:class:`~labkit.render.blending.FogScene` fogged by `source` (the student's
     ``applyFog``)"""
 
-    def __init__(self, source: str, *, stub: str = "",
-                 size: tuple[int, int] = (128, 96), **params: Any) -> None:
+    size = (128, 96)
+    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
+                 size: tuple[int, int] | None = None, **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub

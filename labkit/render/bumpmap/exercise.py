@@ -21,7 +21,14 @@ from labkit._errors import ShaderError
 from labkit.render.bumpmap.square import BumpSquareScene
 from labkit.render.student import NOT_YET, in_student_lines, student_code
 
-__all__ = ["BumpShaderScene", "render_bump_glsl"]
+#: The source of a scene made without the student's: the "not yet" picture.
+NOT_WRITTEN = ("vec3 bumpShade(vec2 st, vec3 toLight)\n"
+               "{\n"
+               "  return labkitNotYet(gl_FragCoord.xy);\n"
+               "}\n")
+
+__all__ = ["NOT_WRITTEN", "BumpShaderScene", "render_bump_glsl"]
+
 
 _CALL = """//VTK::Light::Impl
   gl_FragData[0] = vec4(clamp(bumpShade(tcoordVCVSOutput, lightPositionMC - bumpPositionMC),
@@ -33,8 +40,9 @@ class BumpShaderScene(BumpSquareScene):
     """:class:`~labkit.render.bumpmap.BumpSquareScene` shaded by `source` (the student's
     ``bumpShade``)"""
 
-    def __init__(self, source: str, *, stub: str = "",
-                 size: tuple[int, int] = (96, 96), **params: Any) -> None:
+    size = (96, 96)
+    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
+                 size: tuple[int, int] | None = None, **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub

@@ -19,7 +19,14 @@ from labkit._errors import ShaderError
 from labkit.render.envmap.beyond import MirrorSphere
 from labkit.render.student import NOT_YET, in_student_lines, student_code
 
-__all__ = ["MirrorShaderScene", "render_mirror_glsl"]
+#: The source of a scene made without the student's: the "not yet" picture.
+NOT_WRITTEN = ("vec3 mirror(vec3 P, vec3 N, vec3 eye)\n"
+               "{\n"
+               "  return labkitNotYet(gl_FragCoord.xy);\n"
+               "}\n")
+
+__all__ = ["NOT_WRITTEN", "MirrorShaderScene", "render_mirror_glsl"]
+
 
 _CALL = "fragOutput0 = vec4(clamp(mirror(envPosition, envNormal, envEye), 0.0, 1.0), 1.0);\n"
 
@@ -28,8 +35,9 @@ class MirrorShaderScene(MirrorSphere):
     """:class:`~labkit.render.envmap.MirrorSphere` whose mirror runs `source` (the
     student's ``mirror``)"""
 
-    def __init__(self, source: str, *, stub: str = "",
-                 size: tuple[int, int] = (96, 96), **params: Any) -> None:
+    size = (96, 96)
+    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
+                 size: tuple[int, int] | None = None, **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub

@@ -20,28 +20,36 @@ from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 from labkit.render.student import NOT_YET, in_student_lines, student_code
 
-__all__ = ["MandelbrotShaderScene", "render_mandelbrot_glsl"]
+#: The source of a scene made without the student's: the "not yet" picture.
+NOT_WRITTEN = ("vec4 mandelbrot(vec2 fragCoord)\n"
+               "{\n"
+               "  return vec4(labkitNotYet(fragCoord), 1.0);\n"
+               "}\n")
+
+__all__ = ["NOT_WRITTEN", "MandelbrotShaderScene", "render_mandelbrot_glsl"]
+
 
 class MandelbrotShaderScene(Scene):
     """The quad whose fragment shader calls `source` (the student's ``mandelbrot``).
 
     Parameters: ``cx``, ``cy``, ``size`` and ``max_iter``, as in
-    :class:`~labkit.render.fractals.MandelbrotScene`; `window` is the frame's size and
-    `stub` the GLSL that stands for nbgrader's Python stub (see
+    :class:`~labkit.render.fractals.MandelbrotScene` (as there, the constructor's `size`
+    is the frame's, the parameter ``size`` the view's width); `stub` is the GLSL that
+    stands for nbgrader's Python stub (see
     :func:`~labkit.render.student.student_code`).
     """
 
+    size = (96, 72)
     lighting = None
     background = "black"
 
-    def __init__(self, source: str, *, stub: str = "", window: tuple[int, int] = (96, 72),
-                 **params: Any) -> None:
+    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
+                 size: tuple[int, int] | None = None, **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source = source
         self.stub = stub
-        # `size` is the view's width here, as in MandelbrotScene: the frame is `window`
-        super().__init__(size=window, **params)
+        super().__init__(size=size, **params)
 
     def controls(self) -> list[Control]:
         return [

@@ -21,34 +21,41 @@ from labkit.render.imaging.gpu import TexturePass
 from labkit.render.scene import Scene
 from labkit.render.student import NOT_YET, in_student_lines, student_code
 
-__all__ = ["IMAGES", "SobelShaderScene", "render_sobel_glsl"]
+#: The source of a scene made without the student's: the "not yet" picture.
+NOT_WRITTEN = ("vec4 sobel(vec2 tc, vec2 d)\n"
+               "{\n"
+               "  return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);\n"
+               "}\n")
 
-#: The pictures the exercise filters, by name (made at the frame's size).
+__all__ = ["IMAGES", "NOT_WRITTEN", "SobelShaderScene", "render_sobel_glsl"]
+
+
+#: The pictures the exercise filters, by name (made n×n for an n-pixel frame).
 IMAGES = {"terrain": lambda n: imaging.synthetic_terrain(n, seed=7),
           "sinc": imaging.sinc_hat,
           "squares": lambda n: np.kron(np.indices((4, 4)).sum(axis=0) % 2,
                                        np.ones((n // 4, n // 4))).astype(float)}
+
 
 _CALL = ("vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n"
          "  fragOutput0 = vec4(sobel(tcoordVCVSOutput, labkitD).rgb, 1.0);\n")
 
 
 class SobelShaderScene(Scene):
-    """The image filtered by `source` (the student's ``sobel``), `size` n×n pixels.
+    """The image filtered by `source` (the student's ``sobel``), one texel a pixel.
 
     Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
     """
 
-    def __init__(self, source: str, *, stub: str = "", size: tuple[int, int] = (64, 64),
-                 **params: Any) -> None:
+    size = (64, 64)
+    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
+                 size: tuple[int, int] | None = None, **params: Any) -> None:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
         self._pass: TexturePass | None = None
         self._image: str | None = None
         super().__init__(size=size, **params)
-        if self.size[0] != self.size[1]:
-            raise ValueError(f"size must be square (the pictures are n×n); got {self.size}")
 
     def controls(self) -> list[Control]:
         return [Dropdown("image", tuple(IMAGES), "terrain", description="image"),
@@ -56,8 +63,8 @@ class SobelShaderScene(Scene):
 
     def open(self) -> Any:
         if self._pass is None:
-            n = self.size[0]
-            self._pass = TexturePass(n, n, _CALL, {"image": np.zeros((n, n))})
+            width, height = self.size
+            self._pass = TexturePass(width, height, _CALL, {"image": np.zeros((height, width))})
             # after VTK's declaration of the sampler, which its own TCoord::Dec writes
             self._pass.effect.replace(stage="fragment", tag="//VTK::TCoord::Dec",
                                       code="//VTK::TCoord::Dec\n" + NOT_YET
@@ -70,7 +77,9 @@ class SobelShaderScene(Scene):
         self.open()
         p = self.params
         if p["image"] != self._image:
-            self._pass.set_texture("image", IMAGES[p["image"]](self.size[0]))
+            width, height = self.size
+            picture = IMAGES[p["image"]](max(width, height))  # n×n, cut to the frame
+            self._pass.set_texture("image", picture[:height, :width])
             self._image = p["image"]
         try:
             return self._pass.run(gain=float(p["gain"]))
