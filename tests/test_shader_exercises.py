@@ -37,24 +37,26 @@ def _replace(old: str, new: str) -> Callable[[str], str]:
 
 
 #: Typical mistakes: (exercise, what the student got wrong, how, the case that says so).
-# llvmpipe ends any one loop after 65535 turns; two nested never end in practice (the
-# result is used, so the compiler cannot drop them).
+# llvmpipe stops a fragment's loops after 65535 iterations, so an endless loop with a
+# cheap body ends by itself within seconds; this one's body costs 200 sines, which makes
+# it minutes of work (the result is used, so the compiler cannot drop the loop).
 HANG = """\
 vec4 mandelbrot(vec2 fragCoord)
 {
+  #define A1 x = sin(x * 1.0001 + 0.1);
+  #define A10 A1 A1 A1 A1 A1 A1 A1 A1 A1 A1
+  #define A100 A10 A10 A10 A10 A10 A10 A10 A10 A10 A10
   float x = fract(fragCoord.x * 0.01);
   float n = 0.0;
-  while (x > -1.0)
+  while (x > -2.0)
   {
-    while (x > -1.0)
-    {
-      x = fract(x * 1.618 + 0.1);
-      n += 1.0;
-    }
+    A100 A100
+    n += 1.0;
   }
-  return vec4(vec3(n), 1.0);
+  return vec4(vec3(n + x), 1.0);
 }
 """
+
 
 MISTAKES = [
     ("envmap.mirror_glsl", "the incident vector's sign (eye − P)",
@@ -239,3 +241,12 @@ def test_grading_a_shader_that_never_ends_times_out(worker: Worker) -> None:
     run = worker.run(_cell(exercise.id, HANG), exercise.function,
                      [((), dict(exercise.cases[0].kwargs))], Limits(timeout=3), glsl=exercise.id)
     assert run.status == "timeout", (run.status, run.message)
+
+
+def test_a_frame_depends_on_its_own_parameters_alone() -> None:
+    """The grader computes the expected frames in one process and the student's in
+    another: a parameter one case sets must not leak into the next."""
+    exercise = get_exercise("envmap.mirror_glsl")
+    first = exercise.reference(**exercise.cases[0].kwargs)
+    exercise.reference(azimuth=10.0, elevation=5.0, environment="six colours")
+    assert np.array_equal(exercise.reference(**exercise.cases[0].kwargs), first)

@@ -18,10 +18,12 @@ from __future__ import annotations
 
 import os
 import re
+from typing import Any
 
 from labkit._errors import ShaderError
 
-__all__ = ["NOT_YET", "START", "in_student_lines", "prepare_rendering", "student_code"]
+__all__ = ["NOT_YET", "START", "in_student_lines", "prepare_rendering", "render_source",
+           "student_code"]
 
 #: Mesa's settings for rendering on the calling thread alone: llvmpipe rasterises on
 #: the caller (no rasteriser threads), and no shader-cache thread is started.
@@ -108,3 +110,26 @@ def prepare_rendering() -> None:
         grab(plotter, context="prepare_rendering")
     finally:
         plotter.close()
+
+
+def render_source(scenes: dict, make: Any, source: str, params: dict) -> Any:
+    """Render `source` with the scene ``make()`` built for it, at `params` over the
+    scene's defaults, so that a frame depends on its own parameters alone (not on the
+    calls before it, whichever process makes them).
+
+    `scenes` keeps the scene of each source (compiled once; four at most); a scene whose
+    shader does not compile is dropped.
+    """
+    scene = scenes.get(source)
+    if scene is None:
+        scene = make()
+        if len(scenes) >= 4:
+            scenes.pop(next(iter(scenes))).close()
+        scenes[source] = scene
+    defaults = {c.name: c.value for c in scene.controls() if hasattr(c, "value")
+                and c.name in scene.params}
+    try:
+        return scene.render(**{**defaults, **params})
+    except ShaderError:
+        scenes.pop(source, None)
+        raise

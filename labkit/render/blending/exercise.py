@@ -16,7 +16,7 @@ import numpy as np
 
 from labkit._errors import ShaderError
 from labkit.render.blending.fog import FOG_COLOR, FogScene
-from labkit.render.student import NOT_YET, in_student_lines, student_code
+from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec3 applyFog(vec3 colour, float z)\n"
@@ -68,14 +68,4 @@ _scenes: dict[str, FogShaderScene] = {}
 def render_fog_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
     """Render `source` at `params` (``mode``, ``start``, ``end``, ``density``):
     ``(96, 128, 3)`` uint8. The scene of each source is kept; at most four are kept."""
-    scene = _scenes.get(source)
-    if scene is None:
-        scene = FogShaderScene(source, stub=stub)
-        if len(_scenes) >= 4:
-            _scenes.pop(next(iter(_scenes))).close()
-        _scenes[source] = scene
-    try:
-        return scene.render(**params)
-    except ShaderError:
-        _scenes.pop(source, None)
-        raise
+    return render_source(_scenes, lambda: FogShaderScene(source, stub=stub), source, params)

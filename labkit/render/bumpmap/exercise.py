@@ -19,7 +19,7 @@ import numpy as np
 
 from labkit._errors import ShaderError
 from labkit.render.bumpmap.square import BumpSquareScene
-from labkit.render.student import NOT_YET, in_student_lines, student_code
+from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec3 bumpShade(vec2 st, vec3 toLight)\n"
@@ -71,14 +71,4 @@ _scenes: dict[str, BumpShaderScene] = {}
 def render_bump_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
     """Render `source` at `params` (``theta``, ``difference``): ``(96, 96, 3)`` uint8.
     The scene of each source is kept; at most four are kept."""
-    scene = _scenes.get(source)
-    if scene is None:
-        scene = BumpShaderScene(source, stub=stub)
-        if len(_scenes) >= 4:
-            _scenes.pop(next(iter(_scenes))).close()
-        _scenes[source] = scene
-    try:
-        return scene.render(**params)
-    except ShaderError:
-        _scenes.pop(source, None)
-        raise
+    return render_source(_scenes, lambda: BumpShaderScene(source, stub=stub), source, params)

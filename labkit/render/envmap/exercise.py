@@ -17,7 +17,7 @@ import numpy as np
 
 from labkit._errors import ShaderError
 from labkit.render.envmap.beyond import MirrorSphere
-from labkit.render.student import NOT_YET, in_student_lines, student_code
+from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec3 mirror(vec3 P, vec3 N, vec3 eye)\n"
@@ -67,14 +67,4 @@ _scenes: dict[str, MirrorShaderScene] = {}
 def render_mirror_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
     """Render `source` at `params` (``azimuth``, ``elevation``, ``environment``):
     ``(96, 96, 3)`` uint8. The scene of each source is kept; at most four are kept."""
-    scene = _scenes.get(source)
-    if scene is None:
-        scene = MirrorShaderScene(source, stub=stub)
-        if len(_scenes) >= 4:
-            _scenes.pop(next(iter(_scenes))).close()
-        _scenes[source] = scene
-    try:
-        return scene.render(**params)
-    except ShaderError:
-        _scenes.pop(source, None)
-        raise
+    return render_source(_scenes, lambda: MirrorShaderScene(source, stub=stub), source, params)

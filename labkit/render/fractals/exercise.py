@@ -18,7 +18,7 @@ from labkit._errors import ShaderError
 from labkit.render.controls import Control, Slider
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
-from labkit.render.student import NOT_YET, in_student_lines, student_code
+from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec4 mandelbrot(vec2 fragCoord)\n"
@@ -94,14 +94,4 @@ def render_mandelbrot_glsl(source: str, *, stub: str = "", **params: Any) -> np.
 
     The scene of each source is kept (compiled once); at most four are kept.
     """
-    scene = _scenes.get(source)
-    if scene is None:
-        scene = MandelbrotShaderScene(source, stub=stub)
-        if len(_scenes) >= 4:
-            _scenes.pop(next(iter(_scenes))).close()
-        _scenes[source] = scene
-    try:
-        return scene.render(**params)
-    except ShaderError:
-        _scenes.pop(source, None)
-        raise
+    return render_source(_scenes, lambda: MandelbrotShaderScene(source, stub=stub), source, params)

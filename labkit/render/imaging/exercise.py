@@ -19,7 +19,7 @@ from labkit._errors import ShaderError
 from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.imaging.gpu import TexturePass
 from labkit.render.scene import Scene
-from labkit.render.student import NOT_YET, in_student_lines, student_code
+from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec4 sobel(vec2 tc, vec2 d)\n"
@@ -101,14 +101,4 @@ def render_sobel_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarr
 
     The scene of each source is kept (compiled once); at most four are kept.
     """
-    scene = _scenes.get(source)
-    if scene is None:
-        scene = SobelShaderScene(source, stub=stub)
-        if len(_scenes) >= 4:
-            _scenes.pop(next(iter(_scenes))).close()
-        _scenes[source] = scene
-    try:
-        return scene.render(**params)
-    except ShaderError:
-        _scenes.pop(source, None)
-        raise
+    return render_source(_scenes, lambda: SobelShaderScene(source, stub=stub), source, params)
