@@ -13,8 +13,8 @@ IDS = ["envmap.reflect", "envmap.cube_face_uv", "envmap.sample_cube", "envmap.no
        "envmap.refract", "envmap.sphere_map_uv"]
 
 
-def test_the_six_exercises_exist():
-    assert [ex.id for ex in EXERCISES] == IDS
+def test_the_six_exercises_and_the_shader_exist():
+    assert [ex.id for ex in EXERCISES] == [*IDS, "envmap.mirror_glsl"]
 
 
 # Solutions written independently of labkit.envmap, one vector at a time, from the
@@ -104,7 +104,8 @@ _BY_HAND = {"envmap.reflect": _by_hand_reflect, "envmap.cube_face_uv": _by_hand_
             "envmap.sphere_map_uv": _by_hand_sphere_map_uv}
 
 
-@pytest.mark.parametrize("exercise", EXERCISES, ids=lambda ex: ex.id)
+@pytest.mark.parametrize("exercise", [ex for ex in EXERCISES if ex.id in IDS],
+                         ids=lambda ex: ex.id)
 def test_solutions_written_from_the_formulas_pass(exercise):
     # The expected answers come from the reference: this fails if it is wrong.
     report = labkit.check(exercise.id, _BY_HAND[exercise.id])

@@ -126,5 +126,6 @@ def test_points_per_lecture_stay_comparable() -> None:
     for exercise in all_exercises().values():
         totals[exercise.module] = totals.get(exercise.module, 0.0) + exercise.points
     lectures = {m: t for m, t in totals.items() if m != "basics"}
-    assert lectures == {"envmap": 11.0, "bumpmap": 8.0, "blending": 9.0, "imaging": 9.0,
-                        "fractals": 7.0}
+    # the numpy exercises (11, 8, 9, 9, 7) plus one shader exercise each (2, 2, 2, 2, 3)
+    assert lectures == {"envmap": 13.0, "bumpmap": 10.0, "blending": 11.0, "imaging": 11.0,
+                        "fractals": 10.0}
