@@ -158,13 +158,14 @@ def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
 
 @_lecture("05_fractals.ipynb")
 def test_fractals_in_jupyterlab(lab, browser, student, record_property):
-    """05: the first Mandelbrot view's Size slider re-renders; an escape loop that never
-    iterates fails."""
+    """05: the first Mandelbrot view's Size slider re-renders; an escape count that is
+    never a count (-1) fails every case (0 would be right for points that escape at once,
+    a partial answer)."""
     name = "05_fractals.ipynb"
     _need(name, student)
     timings = drive_notebook(
         lab, browser, name, slider="Size", to=0.8, exercise="fractals.escape_count",
-        wrong_body="return 0",
+        wrong_body="return -1",
         artifacts=_artifacts("05_lab"))
     timings["student_copies"] = student[1]
     record_property("timings", timings)
