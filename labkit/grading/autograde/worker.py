@@ -33,7 +33,6 @@ import socket
 import sys
 import tempfile
 import time
-import traceback
 from typing import Any
 
 import numpy as np
@@ -56,6 +55,7 @@ from labkit.grading.autograde._wire import (
     recv_message_with_fds,
     send_message,
 )
+from labkit.grading.scoring import error_text
 
 __all__ = ["PRELOADED", "SHADERS_ENV", "main", "serve"]
 
@@ -93,19 +93,8 @@ def _preload() -> list[str]:
 
 
 def _error_text(exc: BaseException) -> str:
-    try:
-        message = str(exc)
-    except Exception:
-        message = "(its message could not be shown)"
-    if len(message) > 300:
-        message = message[:297] + "..."
-    where = ""
-    # walk_tb reads no source files (extract_tb would, for every frame)
-    for frame, line in reversed(list(traceback.walk_tb(exc.__traceback__))):
-        if frame.f_code.co_filename == _CELL:
-            where = f" (line {line} of your cell, in {frame.f_code.co_name})"
-            break
-    return f"{type(exc).__name__}: {message}{where}"
+    """`exc` as scoring reports it, located in the student's cell."""
+    return error_text(exc, _CELL)
 
 
 def _short_repr(value: Any) -> str:
