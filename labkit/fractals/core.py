@@ -142,8 +142,8 @@ def _check_view(width: int, height: int, center: ArrayLike, size: float
 
 
 def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: float = 3.0,
-           max_iter: int = 100, dtype: str = "float64", julia_c: ArrayLike | None = None
-           ) -> Escape:
+           max_iter: int = 100, dtype: str = "float64", julia_c: ArrayLike | None = None,
+           rows: slice = slice(None), columns: slice = slice(None)) -> Escape:
     """Counts and final ``|z|²`` over the grid, vectorised with numpy.
 
     Points are iterated in cache-sized tiles, and a tile drops the points that have
@@ -161,6 +161,10 @@ def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: fl
         ``"float32"`` mimics the shader's precision on the CPU.
     julia_c : (re, im), optional
         Iterate the Julia set of this ``c`` instead: ``z₀`` is the pixel, ``c`` fixed.
+    rows, columns : slice, default: all
+        Only these rows and columns of the grid (a band, every 4th point, …): each
+        point's result is the one the whole grid gives it, so a picture can be computed
+        a part at a time.
 
     Returns
     -------
@@ -176,9 +180,15 @@ def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: fl
            [ 0,  1,  0]])
     >>> float(e.magnitude2[1, 2])         # c = 2: z = 2, 6, so |z|² = 36 at the stop
     36.0
+    >>> escape(3, 3, center=(0, 0), size=4, max_iter=20, rows=slice(1, 2)).counts
+    array([[20, 20,  1]])
     """
     max_iter = check_int("max_iter", max_iter, minimum=1)
     x, y = grid(width, height, center=center, size=size, dtype=dtype)
+    for name, part in (("rows", rows), ("columns", columns)):
+        if not isinstance(part, slice):
+            raise TypeError(f"{name} must be a slice; got {type(part).__name__}")
+    x, y = x[columns], y[rows]
     real = np.broadcast_to(x, (y.size, x.size)).ravel()
     imag = np.broadcast_to(y[:, None], (y.size, x.size)).ravel()
     if julia_c is None:

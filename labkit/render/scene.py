@@ -29,6 +29,7 @@ The contract every scene keeps:
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -71,6 +72,10 @@ class Scene:
     #: that place their camera from sliders (None for an axis the drag leaves alone);
     #: None lets a drag turn the camera itself.
     orbit_params: tuple[str | None, str | None] | None = None
+    #: For scenes that draw in :meth:`passes`: the work one pass may do before it
+    #: yields (seconds), and how often a refinement shows a new frame.
+    step_s: float = 0.012
+    show_every_s: float = 0.1
 
     def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
         self.plotter: Any = None
@@ -161,6 +166,18 @@ class Scene:
         plotter = self.open()
         self.update(**self.params)
         return grab(plotter, context=type(self).__name__)
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """The frame for the parameters, a little at a time, for a live view.
+
+        Yields frames of rising quality, and ``None`` after a step of work with no new
+        frame to show, so a live view can look for newer events between steps and drop
+        the rest. The last item is always the frame :meth:`render` returns, exactly.
+        A scene whose frame costs more than a live view's budget (many renders, a CPU
+        twin) overrides this so its first frame comes quickly; by default it yields
+        :meth:`render`'s frame and nothing else.
+        """
+        yield self.render(**changes)
 
     def close(self) -> None:
         """Close the plotter and free its memory (about 20 MB a window)."""

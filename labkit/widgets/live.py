@@ -4,7 +4,9 @@ One off-screen plotter per view, reused for every frame. Control events only rec
 the newest parameters, under a lock no render holds, so the kernel goes on taking events
 while a frame is drawn; a worker thread renders whenever the scene is behind, with every
 change that arrived meanwhile at once. A fast drag costs one render per frame the machine
-can make, never a queue of stale ones.
+can make, never a queue of stale ones. A scene whose frame costs more than that budget
+draws it in passes (:meth:`labkit.render.Scene.passes`): the first comes quickly, the
+next ones refine it while the controls rest, and a newer event ends the refinement.
 """
 
 from __future__ import annotations
@@ -90,8 +92,8 @@ class LiveView:
         self.format = format
         self.quality = quality
         self.threaded = threaded
-        self.renders = 0
-        self.last_render_s = 0.0
+        self.renders = 0  # frames drawn to the end of their refinement
+        self.last_render_s = 0.0  # the last frame's time, first pass to final one
         # Two locks: _state (held for microseconds) guards the pending changes and the
         # versions; _render (held while a frame is drawn) guards the scene and its plotter.
         self._state = threading.Lock()
@@ -101,6 +103,8 @@ class LiveView:
         self._wanted = 0  # version of the newest parameters
         self._shown = -1  # version of the frame on screen
         self._frame: np.ndarray | None = None
+        self._refined = False  # whether the frame on screen is the scene's final one
+        self.first_pass_s = 0.0
         self._error: BaseException | None = None
         self._closed = False
         self._worker: threading.Thread | None = None
@@ -214,31 +218,57 @@ class LiveView:
             self.scene.set(**changes)
         return version
 
-    def _render_now(self) -> None:
+    def _render_now(self, *, complete: bool = False) -> None:
+        """Draw the newest parameters through the scene's :meth:`~Scene.passes`.
+
+        Each frame a pass yields goes on screen at once. Threaded, a newer event ends the
+        refinement between two passes (the worker then draws the newer parameters);
+        unthreaded, or with `complete`, the passes run to the exact final frame.
+        """
         with self._render:
             if self._closed:
                 return
             version = self._apply_pending()
-            if self._shown >= version and self._frame is not None:
+            if self._shown >= version and self._frame is not None and self._refined:
                 return  # another thread drew this version already
             start = time.perf_counter()
+            shown = False
+            passes = self.scene.passes()
             try:
-                frame = self.scene.render()
+                for frame in passes:
+                    if frame is not None:
+                        self._show(frame, version)
+                        if not shown:
+                            self.first_pass_s = time.perf_counter() - start
+                            shown = True
+                    if self.threaded and not complete and self._superseded(version):
+                        return
             except Exception as exc:  # shown under the image; frame() re-raises it
                 self._error = exc
                 self._shown = version
+                self._refined = True
                 self.status.value = (f"<pre class='labkit-error' style='color:#b3261e'>"
                                      f"{html.escape(type(exc).__name__)}: "
                                      f"{html.escape(str(exc))}</pre>")
                 return
-            self._error = None
-            self._frame = frame
-            self.image.value = encode(frame, format=self.format, quality=self.quality)
+            finally:
+                passes.close()  # an abandoned refinement tidies up the scene now
+            self._refined = True
             self.renders += 1
-            self._shown = version
             self.last_render_s = time.perf_counter() - start
-            if self.status.value:
-                self.status.value = ""
+
+    def _superseded(self, version: int) -> bool:
+        with self._state:
+            return self._wanted > version
+
+    def _show(self, frame: np.ndarray, version: int) -> None:
+        self._error = None
+        self._frame = frame
+        self._refined = False
+        self.image.value = encode(frame, format=self.format, quality=self.quality)
+        self._shown = version
+        if self.status.value:
+            self.status.value = ""
 
     def set(self, **values: Any) -> None:
         """Move controls as a student would (names as in the scene's controls).
@@ -260,9 +290,9 @@ class LiveView:
         """
         with self._render:
             with self._state:
-                behind = self._shown < self._wanted
+                behind = self._shown < self._wanted or not self._refined
             if behind:
-                self._render_now()
+                self._render_now(complete=True)
             if self._error is not None:
                 raise self._error
             assert self._frame is not None

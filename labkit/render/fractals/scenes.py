@@ -7,6 +7,8 @@ uniforms. The "numpy" method renders the same view on the CPU in float64.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -160,6 +162,8 @@ class PrecisionScene(Scene):
     def build(self, plotter: Any) -> None:
         plotter.window_size = [self.panel, self.panel]  # the shader's half only
         self.quad = EscapeQuad(plotter)
+        # wide enough to cover a viewport of one row: passes() draws bands of rows
+        self.quad.actor.SetScale(2.0 * self.panel, 1.0, 1.0)
 
     def update(self, *, size: float, max_iter: int, colouring: str, **_: Any) -> None:
         self.quad.set_view(center=DEEP_CENTER, size=size, max_iter=int(max_iter),
@@ -170,8 +174,109 @@ class PrecisionScene(Scene):
         p = self.params
         cpu = _cpu_frame(self.panel, self.panel, center=DEEP_CENTER, size=p["size"],
                          max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        return self._join(shader, cpu)
+
+    def _join(self, shader: np.ndarray, cpu: np.ndarray) -> np.ndarray:
         divider = np.full((self.panel, self.gap, 3), 255, dtype=np.uint8)
         return np.ascontiguousarray(np.hstack([shader, divider, cpu]))
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """Both halves coarse at once (the shader on an n/8 × n/8 corner of the window,
+        numpy on every 8th point for what is left of :attr:`step_s`), then the shader's
+        half in bands of rows and the float64 half a few iterations at a time, each step
+        about :attr:`step_s` of work, shown as they come in; the last frame is
+        :meth:`render`'s exactly."""
+        from labkit.render.plotter import grab
+
+        self.set(**changes)
+        plotter = self.open()
+        p = self.params
+        n, coarse = self.panel, 8
+        small = n // coarse
+        view = dict(center=DEEP_CENTER, size=p["size"], max_iter=int(p["max_iter"]))
+        colour = dict(colouring=p["colouring"], max_iter=view["max_iter"])
+        renderer = plotter.renderer
+        begun = time.perf_counter()
+        self.update(**p)
+        try:
+            renderer.SetViewport(0.0, 0.0, small / n, small / n)
+            self.quad.effect.set_uniforms(pixels=(float(small), float(small)))
+            gpu = _blocks(grab(plotter)[n - small:, :small], coarse, n)
+        finally:
+            renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
+            self.quad.effect.set_uniforms(pixels=(float(n), float(n)))
+
+        def picture(run: fractals.EscapeRun) -> np.ndarray:
+            so_far = run.result()
+            image = fractals.colorize(so_far.counts, so_far.magnitude2, **colour)[::-1]
+            return _blocks(image, n // run.shape[0], n)
+
+        preview = fractals.EscapeRun(small, small, **view)
+        _advance_for(preview, self.step_s - (time.perf_counter() - begun))
+        cpu = picture(preview)
+        yield self._join(gpu, cpu)
+        since = time.perf_counter()
+        while not preview.done:
+            _advance_for(preview, self.step_s)
+            cpu = picture(preview)
+            yield self._join(gpu, cpu)
+        try:
+            row, band = 0, 16
+            while row < n:  # bands from the bottom row up, as the viewport counts them
+                start = time.perf_counter()
+                top = min(row + band, n)
+                renderer.SetViewport(0.0, row / n, 1.0, top / n)
+                gpu[n - top:n - row] = grab(plotter)[n - top:n - row]
+                row = top
+                band = _next_step(band, time.perf_counter() - start, self.step_s, n)
+                yield self._due(gpu, cpu, since)
+                since = self._since
+        finally:
+            renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
+        run = fractals.EscapeRun(n, n, **view)
+        coloured = time.perf_counter()
+        while not run.done:
+            _advance_for(run, self.step_s)
+            # colouring n² points costs several steps: the picture so far now and then
+            if not run.done and time.perf_counter() - coloured >= 5 * self.show_every_s:
+                cpu, coloured = picture(run), time.perf_counter()
+            yield self._due(gpu, cpu, since)
+            since = self._since
+        final = run.result()
+        yield self._join(gpu, fractals.colorize(final.counts, final.magnitude2,
+                                                **colour)[::-1])
+
+    def _due(self, gpu: np.ndarray, cpu: np.ndarray, since: float) -> np.ndarray | None:
+        """The joined frame if :attr:`show_every_s` has passed since `since`, else None."""
+        now = time.perf_counter()
+        self._since = since
+        if now - since < self.show_every_s:
+            return None
+        self._since = now
+        return self._join(gpu, cpu)
+
+
+def _blocks(image: np.ndarray, block: int, n: int) -> np.ndarray:
+    """Each pixel of `image` as a `block` × `block` square, cropped to n × n."""
+    return np.repeat(np.repeat(image, block, axis=0), block, axis=1)[:n, :n].copy()
+
+
+def _advance_for(run: fractals.EscapeRun, seconds: float) -> None:
+    """Advance `run` for about `seconds` (at least one iteration)."""
+    start, step = time.perf_counter(), 1
+    while not run.done:
+        begun = time.perf_counter()
+        run.advance(step)
+        now = time.perf_counter()
+        left = seconds - (now - start)
+        if left <= 0:
+            return
+        step = _next_step(step, now - begun, left, 1000)
+
+
+def _next_step(step: int, took: float, budget: float, most: int) -> int:
+    """The next step's size, so that it takes about `budget` seconds."""
+    return int(np.clip(step * budget / max(took, 1e-4), 1, most))
 
 
 class GasketScene(Scene):

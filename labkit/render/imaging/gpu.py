@@ -281,17 +281,33 @@ class PingPong:
         from labkit._validation import check_int
 
         iterations = check_int("iterations", iterations, minimum=0)
-        renderer = self.gpu.plotter.renderer
-        # 0 iterations still draws once, copying the start, so there is a texture to show
-        self.gpu.set_uniforms(copy_only=int(iterations == 0))
-        source = self.start
-        for k in range(max(iterations, 1)):
-            self.gpu.effect.set_texture("source", source)
-            renderer.SetPass(self.passes[k % 2])
-            self.gpu._render()
-            source = self._source_of(k % 2)
-        self.iterations = iterations
-        self._last = (max(iterations, 1) - 1) % 2
+        self.iterations = 0
+        if iterations == 0:
+            # 0 iterations still draws once, copying the start, so there is a texture
+            self.gpu.set_uniforms(copy_only=1)
+            self._pass(0, self.start)
+            self._last = 0
+            return
+        self.advance(iterations)
+
+    def advance(self, count: int) -> None:
+        """Run `count` more passes from the current texture: ``run(a)`` then
+        ``advance(b)`` leaves exactly the texture ``run(a + b)`` does."""
+        from labkit._validation import check_int
+
+        count = check_int("count", count, minimum=0)
+        if count == 0:
+            return
+        self.gpu.set_uniforms(copy_only=0)
+        for k in range(self.iterations, self.iterations + count):
+            self._pass(k % 2, self.start if k == 0 else self._source_of((k - 1) % 2))
+        self.iterations += count
+        self._last = (self.iterations - 1) % 2
+
+    def _pass(self, into: int, source: Any) -> None:
+        self.gpu.effect.set_texture("source", source)
+        self.gpu.plotter.renderer.SetPass(self.passes[into])
+        self.gpu._render()
 
     def result(self) -> NDArray[np.float32]:
         """The current texture, exactly, ``(H, W)`` float32."""

@@ -3,6 +3,8 @@ multirendering effects accumulated in floating point from real renders."""
 
 from __future__ import annotations
 
+import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -107,11 +109,37 @@ class PingPongScene(Scene):
         self.set(**changes)
         self.open()
         self.pingpong.run(int(self.params["iterations"]))
-        # show the float result stretched to the window's 8 bits, so spreading stays visible
+        return self._picture()
+
+    def _picture(self) -> np.ndarray:
+        # the float result stretched to the window's 8 bits, so spreading stays visible
         values = self.pingpong.result()
         top = max(float(values.max()), 1e-6)
         grey = np.rint(255 * np.clip(values / top, 0, 1)).astype(np.uint8)
         return np.repeat(grey[..., None], 3, axis=2)
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """Go on from the texture on screen when the slider moved up (start over when it
+        moved down), a few passes at a time, showing the texture as it spreads; the last
+        frame is :meth:`render`'s exactly."""
+        self.set(**changes)
+        self.open()
+        target = int(self.params["iterations"])
+        pingpong = self.pingpong
+        if target == 0 or pingpong.iterations > target or not hasattr(pingpong, "_last"):
+            pingpong.run(0)
+        step, since = 4, -np.inf  # the first step's texture is shown at once
+        while pingpong.iterations < target:
+            start = time.perf_counter()
+            pingpong.advance(min(step, target - pingpong.iterations))
+            took = time.perf_counter() - start
+            step = int(np.clip(step * self.step_s / max(took, 1e-4), 1, 64))
+            if pingpong.iterations < target and time.perf_counter() - since >= self.show_every_s:
+                since = time.perf_counter()
+                yield self._picture()
+            else:
+                yield None
+        yield self._picture()
 
     def result(self) -> np.ndarray:
         """The exact float32 texture after the last render."""
@@ -208,14 +236,17 @@ class AccumulationScene(Scene):
 
     def _frames(self, effect: str, samples: int, aperture: float, focus: float,
                 shutter: float) -> list[np.ndarray]:
+        return list(self._each_frame(effect, samples, aperture, focus, shutter))
+
+    def _each_frame(self, effect: str, samples: int, aperture: float, focus: float,
+                    shutter: float) -> Iterator[np.ndarray]:
         from labkit.render.plotter import grab
 
-        frames = []
         if effect == "antialias":
             self._ball_at(0.5)
             for dx, dy in imaging.jitter_offsets(samples):
                 self._pose(offset=(dx, dy))
-                frames.append(grab(self.plotter))
+                yield grab(self.plotter)
         elif effect == "depth of field":
             self._ball_at(0.5)
             offsets = imaging.jitter_offsets(samples, seed=1)
@@ -226,18 +257,43 @@ class AccumulationScene(Scene):
                 lens = (aperture * r * np.cos(a), aperture * r * np.sin(a)) if samples > 1 \
                     else (0.0, 0.0)
                 self._pose(eye=lens, focus=focus)
-                frames.append(grab(self.plotter))
+                yield grab(self.plotter)
         else:
             self._pose()
             times = np.linspace(0.5 - shutter / 2, 0.5 + shutter / 2, samples) \
                 if samples > 1 else [0.5]
             for t in times:
                 self._ball_at(float(t))
-                frames.append(grab(self.plotter))
-        return frames
+                yield grab(self.plotter)
 
     def render(self, **changes: Any) -> np.ndarray:
         return np.rint(255 * imaging.accumulate(self.frames(**changes))).astype(np.uint8)
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """One render at a time, the running mean shown as it settles; the last frame
+        is :meth:`render`'s exactly (the same renders, averaged the same way)."""
+        self.set(**changes)
+        self.open()
+        p = self.params
+        samples = int(p["samples"])
+        frames: list[np.ndarray] = []
+        total = np.zeros((self.size[1], self.size[0], 3))
+        since = time.perf_counter()
+        try:
+            for frame in self._each_frame(p["effect"], samples, float(p["aperture"]),
+                                          float(p["focus"]), float(p["shutter"])):
+                frames.append(frame)
+                total += frame
+                if len(frames) < samples and (
+                        len(frames) == 1 or time.perf_counter() - since >= self.show_every_s):
+                    since = time.perf_counter()
+                    yield np.rint(total / len(frames)).astype(np.uint8)
+                else:
+                    yield None
+        finally:
+            self._pose()
+            self._ball_at(0.5)
+        yield np.rint(255 * imaging.accumulate(frames)).astype(np.uint8)
 
 
 @figure("imaging_enhance.png", lecture="04",

@@ -1,0 +1,152 @@
+"""Frames drawn in passes: the first comes quickly, the last is the exact frame, a newer
+event ends a refinement, and the pieces that make it so (an escape run in steps, a
+ping-pong that goes on from where it stopped) give the whole computation's numbers."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from labkit import fractals
+from labkit.render.controls import Slider
+from labkit.render.fractals import PrecisionScene
+from labkit.render.fractals.scenes import DEEP_CENTER
+from labkit.render.imaging import AccumulationScene, PingPongScene
+from labkit.render.scene import Scene
+from labkit.widgets import LiveView
+
+
+@pytest.mark.parametrize("center, size, max_iter, step", [
+    ((-0.5, 0.0), 3.0, 100, 7), (DEEP_CENTER, 3e-6, 300, 19), ((-2.0, -1.0), 8.0, 50, 1),
+    ((-0.5, 0.0), 1.0, 33, 100)])
+def test_an_escape_run_in_steps_gives_escape_exactly(center, size, max_iter, step) -> None:
+    whole = fractals.escape(160, 120, center=center, size=size, max_iter=max_iter)
+    run = fractals.EscapeRun(160, 120, center=center, size=size, max_iter=max_iter)
+    while not run.done:
+        run.advance(step)
+    assert np.array_equal(run.result().counts, whole.counts)
+    assert np.array_equal(run.result().magnitude2, whole.magnitude2)
+
+
+def test_an_unfinished_escape_run_counts_live_points_as_inside() -> None:
+    run = fractals.EscapeRun(40, 30, center=(-0.5, 0.0), size=3.0, max_iter=100)
+    run.advance(5)
+    counts = run.result().counts
+    assert not run.done and run.iterations == 5
+    assert set(np.unique(counts)) <= set(range(5)) | {100}
+    assert (counts == 100).sum() > (fractals.escape(40, 30, max_iter=100).counts == 100).sum()
+
+
+def test_escape_rows_and_columns_are_the_whole_grids_points() -> None:
+    whole = fractals.escape(64, 48, center=(-0.7, 0.1), size=0.5, max_iter=80)
+    part = fractals.escape(64, 48, center=(-0.7, 0.1), size=0.5, max_iter=80,
+                           rows=slice(10, 30), columns=slice(None, None, 8))
+    assert np.array_equal(part.counts, whole.counts[10:30, ::8])
+    with pytest.raises(TypeError, match="rows must be a slice; got int"):
+        fractals.escape(8, 8, rows=3)
+
+
+def _passes(scene: Scene, **params) -> tuple[list[np.ndarray], list[float]]:
+    frames, steps = [], []
+    start = time.perf_counter()
+    for frame in scene.passes(**params):
+        steps.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        if frame is not None:
+            frames.append(frame)
+    return frames, steps
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("params", [dict(size=1e-5, max_iter=300),
+                                    dict(size=3e-6, max_iter=500, colouring="grey")])
+def test_precision_passes_end_on_the_exact_frame(params) -> None:
+    with PrecisionScene() as scene:
+        frames, _ = _passes(scene, **params)
+        exact = scene.render()
+    assert len(frames) >= 3, "a coarse frame, refinements and the final one"
+    assert frames[0].shape == exact.shape
+    assert np.array_equal(frames[-1], exact)
+    # the coarse shader half already shows the view, at an eighth of the resolution
+    coarse = frames[0][:, :256].astype(int)
+    assert coarse.std() > 20 and np.abs(coarse.mean() - exact[:, :256].mean()) < 20
+
+
+@pytest.mark.render
+def test_pingpong_goes_on_from_its_texture_and_ends_exact() -> None:
+    with PingPongScene() as scene:
+        scene.render(iterations=20)
+        _passes(scene, iterations=45)  # goes on from 20
+        on = scene.result()
+        assert scene.pingpong.iterations == 45
+        frames, _ = _passes(scene, iterations=12)  # starts over
+        down = frames[-1]
+        assert np.array_equal(scene.render(iterations=45), scene.render(iterations=45))
+        assert np.array_equal(scene.result(), on), "run(20) + 25 passes ≠ run(45)"
+        assert np.array_equal(down, scene.render(iterations=12))
+        frames, _ = _passes(scene, iterations=0)
+        assert np.array_equal(frames[-1], scene.render(iterations=0))
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("effect", ["antialias", "depth of field", "motion blur"])
+def test_accumulation_passes_end_on_the_exact_frame(effect) -> None:
+    with AccumulationScene(effect=effect, samples=6) as scene:
+        frames, steps = _passes(scene)
+        assert len(steps) == 7, "one step a render, then the mean"
+        assert np.array_equal(frames[-1], scene.render())
+        assert np.array_equal(frames[0], scene.frames()[0]), "the first pass: one render"
+
+
+class Layers(Scene):
+    """Passes of a fixed grey each (level, level+1, …, level+4), 30 ms apiece."""
+
+    size = (32, 32)
+    lighting = None
+
+    def controls(self):
+        return [Slider("level", 0, 200, 0, step=1)]
+
+    def build(self, plotter):
+        pass
+
+    def render(self, **changes):
+        self.set(**changes)
+        return np.full((32, 32, 3), self.params["level"] + 4, np.uint8)
+
+    def passes(self, **changes):
+        self.set(**changes)
+        self.started = getattr(self, "started", 0) + 1
+        for k in range(4):
+            time.sleep(0.03)
+            yield np.full((32, 32, 3), self.params["level"] + k, np.uint8)
+        yield self.render()
+
+
+def test_a_live_view_refines_while_resting_and_a_new_event_ends_the_refinement() -> None:
+    scene = Layers()
+    view = LiveView(scene, threaded=True)
+    try:
+        assert view.frame()[0, 0, 0] == 4  # frame() waits for the final pass
+        view.set(level=10)
+        deadline = time.monotonic() + 5
+        while view.image.value and view._shown < 1 and time.monotonic() < deadline:
+            time.sleep(0.005)
+        started = scene.started
+        view.set(level=20)  # arrives while level 10 refines
+        assert view.frame()[0, 0, 0] == 24
+        assert scene.started <= started + 1, "the stale refinement was not dropped"
+        assert view.first_pass_s <= view.last_render_s
+    finally:
+        view.close()
+
+
+def test_an_unthreaded_view_shows_the_final_frame_of_each_change() -> None:
+    view = LiveView(Layers(), threaded=False)
+    try:
+        view.set(level=7)
+        assert view.frame()[0, 0, 0] == 11 and view.renders == 2
+    finally:
+        view.close()
