@@ -108,6 +108,9 @@ def print_rows(rows: list[Row], *, title: str = "") -> None:
     """Print `rows` as a table; a missed target says MISSED, never hides."""
     if title:
         print(f"\n## {title}")
+    import os
+
+    print(f"load average {os.getloadavg()[0]:.1f} (1 min) on {os.cpu_count()} cores")
     header = f"{'figure':52s} {'measured':>12s} {'baseline':>22s} {'target':>12s} " \
              f"{'ratio':>7s}  verdict"
     print(header)

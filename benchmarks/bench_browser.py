@@ -1,4 +1,11 @@
-"""What a student waits for in a real browser: slider move to new pixels, per lecture view.
+"""What a student waits for in a real browser: frames during a drag, slider move to new
+pixels per lecture view.
+
+First, in JupyterLab, the two-cell app's slider is dragged continuously for 2 s at 30
+mouse moves a second (MouseEvents dispatched from the page, as a real mouse sends them):
+the row counts the distinct pictures that arrived while the mouse was down (target:
+20 a second) and the time from the release to the last picture, with the readout it
+settled on.
 
 Each master notebook is served by Voilà on 127.0.0.1 and opened in headless Chromium
 (Debian's, driven by playwright; never downloaded); the first live view's first slider
@@ -29,6 +36,7 @@ __all__ = ["rows", "slider_latencies"]
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 TARGET_S = 2.0
+DRAG_S, DRAG_RATE, DRAG_FPS_TARGET = 2.0, 30.0, 20.0
 POSITIONS = (0.2, 0.8, 0.35, 0.65, 0.5)
 
 
@@ -76,6 +84,26 @@ def _small_app(folder: Path) -> Path:
     return path
 
 
+def lab_drag(context, home: Path) -> dict:
+    """The two-cell app in JupyterLab: a continuous 2 s drag of its first slider."""
+    import e2e_servers
+    from e2e_lab import LabPage
+    from e2e_views import drag_frame_rate, live_view
+
+    app = _small_app(home)
+    with e2e_servers.jupyter_lab(home, home / "lab-home") as server:
+        page = context.new_page()
+        try:
+            notebook = LabPage(page, server, app.name)
+            notebook.open()
+            notebook.run_all()
+            view = live_view(page, None, timeout=60)
+            time.sleep(1.0)  # the first frame lands
+            return drag_frame_rate(view, None, seconds=DRAG_S, rate=DRAG_RATE)
+        finally:
+            page.close()
+
+
 def rows(quick: bool = False) -> list[Row]:
     """One row per lecture notebook's first live view, and the small-app baseline."""
     if quick:
@@ -89,6 +117,15 @@ def rows(quick: bool = False) -> list[Row]:
     with tempfile.TemporaryDirectory() as folder, \
             e2e_servers.chromium(path, Path(folder) / "artifacts") as context:
         home = Path(folder)
+        drag = lab_drag(context, home / "lab")
+        result.append(Row(f"JupyterLab: distinct frames/s during a {DRAG_S:.0f} s drag "
+                          f"({drag['moves']} moves) of the 00 scene", drag["frames_per_s"],
+                          unit="/s", target=DRAG_FPS_TARGET, at_most=False,
+                          baseline=drag["moves"] / drag["drag_s"],
+                          baseline_name="mouse moves/s"))
+        settled = drag["last_frame_after_release_s"]
+        result.append(Row(f"JupyterLab: release → last frame (readout {drag['readout']})",
+                          float("nan") if settled is None else settled))
         times, _ = slider_latencies(context, _small_app(home), home / "small")
         baseline = statistics.median(times) if times else None
         result.append(Row(f"browser: two-cell app, 00 scene, slider → new pixels, "

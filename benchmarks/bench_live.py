@@ -111,7 +111,7 @@ def rows(quick: bool = False) -> list[Row]:
     for label, cls in chosen:
         start = time.perf_counter()
         scene = cls()
-        for frame in scene.passes():
+        for _frame in scene.passes():
             pass
         first_s = time.perf_counter() - start
         out.append(Row(f"{label}: first frame (exact)", first_s, target=FIRST_TARGET_S))
@@ -141,5 +141,4 @@ def rows(quick: bool = False) -> list[Row]:
 
 
 if __name__ == "__main__":
-    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print_rows(rows(quick="--quick" in sys.argv), title="live views against an empty frame")

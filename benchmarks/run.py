@@ -3,7 +3,8 @@
 Each ``benchmarks/bench_<name>.py`` that exists is run in a fresh process of its own (so
 a first frame is really a first frame, and a bench that crashes, hangs or raises becomes
 a row saying so instead of ending the run). The table opens with the machine, the GL
-renderer and the load on the machine; each row gives the median measured, the baseline
+renderer and the load on the machine, and each bench's line gives the load average
+before and after it; each row gives the median measured, the baseline
 measured in the same run, the target, the ratio against the target (≥ 1 is good) and
 the verdict: a missed target says MISSED.
 
@@ -35,8 +36,8 @@ HERE = Path(__file__).resolve().parent
 __all__ = ["BenchResult", "discover", "main", "run_bench"]
 
 # The order of the table; benches not named here follow in alphabetical order.
-ORDER = ("foundation", "envmap", "bumpmap", "blending", "imaging", "fractals", "grading",
-         "report", "shaders", "notebooks", "browser")
+ORDER = ("foundation", "envmap", "bumpmap", "blending", "imaging", "fractals", "live",
+         "grading", "report", "shaders", "notebooks", "browser")
 _MARK = "LABKIT-BENCH-ROWS "
 
 
@@ -48,6 +49,8 @@ class BenchResult:
     rows: list[Row]
     seconds: float
     error: str = ""
+    #: 1-minute load average of the machine before and after the bench ran
+    load: tuple[float, float] = (math.nan, math.nan)
 
 
 def discover(only: Sequence[str] = ()) -> list[str]:
@@ -79,6 +82,20 @@ def run_bench(name: str, *, quick: bool, timeout: float) -> BenchResult:
     """Run ``bench_<name>.rows(quick)`` in a fresh process, within `timeout` seconds."""
     command = [sys.executable, str(Path(__file__).resolve()), "--child", name,
                *(["--quick"] if quick else [])]
+    before = _load_1min()
+    result = _run_child(name, command, timeout)
+    result.load = (before, _load_1min())
+    return result
+
+
+def _load_1min() -> float:
+    try:
+        return os.getloadavg()[0]
+    except OSError:
+        return math.nan
+
+
+def _run_child(name: str, command: list[str], timeout: float) -> BenchResult:
     start = time.perf_counter()
     try:
         done = subprocess.run(command, cwd=HERE.parent, capture_output=True, text=True,
@@ -147,7 +164,8 @@ def print_table(results: Sequence[BenchResult], header: Sequence[str], *,
     print(title)
     print("=" * len(title))
     for result in results:
-        print(f"[{result.name}]  ({result.seconds:.1f} s)")
+        print(f"[{result.name}]  ({result.seconds:.1f} s; load average "
+              f"{result.load[0]:.1f} → {result.load[1]:.1f} on {os.cpu_count()} cores)")
         if result.error:
             counts["error"] += 1
             print(_line([f"bench_{result.name}.py", "ERROR", "—", "—", "—", "—",
@@ -220,6 +238,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.json.write_text(json.dumps(
             {"header": header, "total_s": total,
              "benches": [{"name": r.name, "seconds": r.seconds, "error": r.error,
+                          "load": list(r.load),
                           "rows": [dataclasses.asdict(row) for row in r.rows]}
                          for r in results]}, indent=2))
     return 1 if counts["error"] else 0

@@ -150,3 +150,16 @@ def test_an_unthreaded_view_shows_the_final_frame_of_each_change() -> None:
         assert view.frame()[0, 0, 0] == 11 and view.renders == 2
     finally:
         view.close()
+
+
+@pytest.mark.render
+def test_dynamic_cube_map_shows_the_moved_balls_first_then_the_exact_frame() -> None:
+    from labkit.render.envmap import DynamicCubeMap
+
+    with DynamicCubeMap(map_size=64) as scene:
+        before = scene.render()
+        frames, _ = _passes(scene, orbit=160)
+        assert len(frames) == 2
+        assert np.abs(frames[0].astype(int) - before).max() > 50, "the balls moved"
+        assert np.array_equal(frames[-1], scene.render())
+        assert not np.array_equal(frames[0], frames[-1]), "the reflection caught up"

@@ -12,8 +12,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-__all__ = ["drag_slider", "keep_image", "live_view", "slider_changes_picture",
-           "wait_image_change"]
+__all__ = ["drag_frame_rate", "drag_slider", "keep_image", "live_view",
+           "slider_changes_picture", "wait_image_change"]
 
 
 def _slider_label(page: Any, slider: str | None, selector: str = ".widget-slider .widget-label"
@@ -123,3 +123,67 @@ def slider_changes_picture(view: Any, slider: str | None, to_fraction: float,
     view.screenshot(path=str(artifacts / "view_after.png"))
     return {"slider": label, "readout": readout, "drag_s": released - pressed,
             "slider_to_new_pixels_s": latency, "pixels_changed": fraction}
+
+
+# A continuous drag at a real mouse's rate, dispatched from the page (playwright's own
+# mouse.move costs ~70 ms a call): mousedown on the handle's touch area, mousemove and
+# mouseup on the document, where noUiSlider listens. A MutationObserver notes each new
+# picture (the image widget sets a new blob URL per frame).
+_DRAG_JS = """async ([box, seconds, rate, from, to]) => {
+  const img = box.closest('.labkit-live-view').querySelector('img.labkit-live-image');
+  const handle = box.querySelector('.noUi-touch-area') || box.querySelector('.noUi-handle');
+  const track = box.querySelector('.noUi-base') || box.querySelector('.noUi-target');
+  const t = track.getBoundingClientRect(), h = handle.getBoundingClientRect();
+  const y = h.top + h.height / 2;
+  const frames = [];
+  const observer = new MutationObserver(() => frames.push(performance.now()));
+  observer.observe(img, {attributes: true, attributeFilter: ['src']});
+  const at = f => t.left + f * t.width;
+  const fire = (target, type, x) => target.dispatchEvent(new MouseEvent(type,
+      {bubbles: true, cancelable: true, clientX: x, clientY: y, buttons: 1, view: window}));
+  const sleep = ms => new Promise(r => setTimeout(r, ms));
+  fire(handle, 'mousedown', h.left + h.width / 2);
+  const start = performance.now();
+  let moves = 0;
+  while (performance.now() - start < seconds * 1000) {
+    const f = (performance.now() - start) / (seconds * 1000);
+    fire(document.documentElement, 'mousemove', at(from + (to - from) * f));
+    moves++;
+    await sleep(1000 / rate);
+  }
+  fire(document.documentElement, 'mousemove', at(to));
+  fire(document.documentElement, 'mouseup', at(to));
+  const released = performance.now();
+  // wait until no new picture for 1.5 s (at most 15 s)
+  while (performance.now() - released < 15000) {
+    const last = frames.length ? frames[frames.length - 1] : released;
+    if (performance.now() - Math.max(last, released) > 1500) break;
+    await sleep(100);
+  }
+  observer.disconnect();
+  const during = frames.filter(x => x >= start && x <= released).length;
+  const after = frames.filter(x => x > released);
+  return {drag_s: (released - start) / 1000, moves, frames_during: during,
+          frames_after: after.length,
+          last_frame_after_release_s:
+            after.length ? (after[after.length - 1] - released) / 1000 : null,
+          readout: box.querySelector('.widget-readout').innerText};
+}"""
+
+
+def drag_frame_rate(view: Any, slider: str | None, *, seconds: float = 2.0,
+                    rate: float = 30.0, from_fraction: float = 0.1,
+                    to_fraction: float = 0.9) -> dict[str, Any]:
+    """Drag a slider of `view` continuously for `seconds` at `rate` moves a second.
+
+    Returns ``drag_s``, ``moves``, ``frames_during`` (new pictures while the mouse was
+    down), ``frames_per_s``, ``frames_after`` and ``last_frame_after_release_s`` (when
+    the picture settled) and the slider's ``readout``.
+    """
+    box = view.locator(".widget-slider").filter(
+        has=_slider_label(view.page, slider, ".widget-label")).first
+    box.scroll_into_view_if_needed()
+    handle = box.element_handle()
+    result = view.page.evaluate(_DRAG_JS, [handle, seconds, rate, from_fraction, to_fraction])
+    result["frames_per_s"] = result["frames_during"] / max(result["drag_s"], 1e-9)
+    return result

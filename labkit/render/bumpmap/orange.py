@@ -22,7 +22,14 @@ __all__ = ["OrangeScene"]
 
 @lru_cache(maxsize=4)
 def _orange_maps(strength: float) -> tuple[np.ndarray, np.ndarray]:
-    heights = bumpmap.orange_heights((256, 512), count=900, radius=0.055, seed=2)
+    # 900 dart-thrown dimples cost seconds: made once, then read from labkit's cache
+    from labkit.bumpmap.surfaces import orange_heights
+    from labkit.render._cache import cached_array
+
+    heights = cached_array("orange_heights((256, 512), count=900, radius=0.055, seed=2)",
+                           lambda: bumpmap.orange_heights((256, 512), count=900,
+                                                          radius=0.055, seed=2),
+                           code=(orange_heights,))
     normals = bumpmap.sphere_normal_map(heights, strength=strength)
     return normals, bumpmap.encode_normals(normals)
 
@@ -36,21 +43,18 @@ def _orange_light(angle: float) -> np.ndarray:
     return np.array([4.0 * np.sin(angle), -4.0 * np.cos(angle), 1.5])
 
 
-def _bake_orange(normals: np.ndarray, light: np.ndarray) -> np.ndarray:
+def _bake_orange(normals: np.ndarray, light: np.ndarray,
+                 surface: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """A photograph of the dimpled peel taken with the light at `light`, as RGB8 texels
     holding half its colour (see ``bumpmap_photo.frag``).
 
     The photo is the orange's colour times the dimples' shading relative to the smooth
     sphere's under that light: lit by the same light on a smooth sphere it gives exactly
     the bump-mapped picture; lit by any other, the smooth shading is right and the
-    dimples' light and shade stay where they were.
+    dimples' light and shade stay where they were. `surface` is :func:`_orange_surface`
+    of `normals`, when the caller keeps it.
     """
-    height, width = normals.shape[:2]
-    u = 2 * np.pi * (np.arange(width) + 0.5) / width
-    v = np.pi * ((np.arange(height) + 0.5) / height - 0.5)
-    p, p_u, p_v = bumpmap.sphere_patch(*np.meshgrid(u, v))
-    frame = bumpmap.tangent_frame(p_u, p_v)
-    world = np.einsum("...ji,...j->...i", frame, normals)  # tangent → world: frameᵀ n
+    p, world = _orange_surface(normals) if surface is None else surface
     to_light = light - p
     to_light /= np.linalg.norm(to_light, axis=-1, keepdims=True)
     smooth = p / np.linalg.norm(p, axis=-1, keepdims=True)
@@ -58,6 +62,16 @@ def _bake_orange(normals: np.ndarray, light: np.ndarray) -> np.ndarray:
     plain = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(smooth * to_light, -1), 0)
     photo = _ORANGE * (bumped / plain)[..., None]
     return np.round(255 * np.clip(photo / 2, 0, 1)).astype(np.uint8)
+
+
+def _orange_surface(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each texel's point on the sphere and its normal in world space (no light yet)."""
+    height, width = normals.shape[:2]
+    u = 2 * np.pi * (np.arange(width) + 0.5) / width
+    v = np.pi * ((np.arange(height) + 0.5) / height - 0.5)
+    p, p_u, p_v = bumpmap.sphere_patch(*np.meshgrid(u, v))
+    frame = bumpmap.tangent_frame(p_u, p_v)
+    return p, np.einsum("...ji,...j->...i", frame, normals)  # tangent → world: frameᵀ n
 
 
 class OrangeScene(_TurningLight):
@@ -81,6 +95,7 @@ class OrangeScene(_TurningLight):
 
         normals, encoded = _orange_maps(_ORANGE_STRENGTH)
         self.normals = normals
+        self._surface = _orange_surface(normals)
         # 96×48 quads leave the outline within 0.2 px of a circle at this zoom; the
         # dimples come from the texture, not the mesh
         sphere = triangle_mesh(sphere_arrays(1.0, 96, 48))
@@ -91,8 +106,8 @@ class OrangeScene(_TurningLight):
             dict(lightPositionMC=_orange_light(0.0), baseColor=_ORANGE,
                  ambientLevel=_ORANGE_AMBIENT, diffuseLevel=_ORANGE_DIFFUSE),
             {"normalMap": texture(encoded, origin="lower", interpolate=True)})
-        self.baked_texture = texture(_bake_orange(normals, _orange_light(0.0)), origin="lower",
-                                         interpolate=True)
+        self.baked_texture = texture(_bake_orange(normals, _orange_light(0.0), self._surface),
+                                     origin="lower", interpolate=True)
         baked = plotter.add_mesh(sphere.copy(), color="white")
         baked.position = (1.15, 0.0, 0.0)
         self.photo_effect = attach_bump_shader(
@@ -112,7 +127,8 @@ class OrangeScene(_TurningLight):
         if baked_at != self._baked_at:
             from vtkmodules.util.numpy_support import vtk_to_numpy
 
-            baked = _bake_orange(self.normals, _orange_light(np.radians(baked_at)))
+            baked = _bake_orange(self.normals, _orange_light(np.radians(baked_at)),
+                                 self._surface)
             image = self.baked_texture.GetInput()
             pixels = vtk_to_numpy(image.GetPointData().GetScalars())
             pixels[:] = baked.reshape(-1, 3)  # rows already run along +t in VTK's image

@@ -48,7 +48,7 @@ class ImageBumpScene(_TurningLight):
         from labkit.render.bumpmap.gpu import grey_texture
 
         if name not in self._textures:
-            heights = bumpmap.image_heights(name, size=256)
+            heights = _image_heights(name)
             normals = bumpmap.height_to_normals(self.height_scale * heights, 1.0,
                                                 difference="central")
             self._textures[name] = (texture(bumpmap.encode_normals(normals), origin="lower",
@@ -66,3 +66,16 @@ class ImageBumpScene(_TurningLight):
         self.effect.set_uniforms(lightPositionMC=light_position(self._angle(theta)),
                                  normalScale=float(strength) * (4.0 if emboss else 1.0),
                                  embossMode=int(emboss))
+
+
+def _image_heights(name: str) -> Any:
+    """:func:`labkit.bumpmap.image_heights` at 256², from labkit's cache after the first
+    time (importing scikit-image's filters and blurring costs seconds)."""
+    from importlib.metadata import version
+
+    from labkit.bumpmap.core import image_heights
+    from labkit.render._cache import cached_array
+
+    return cached_array(f"image_heights({name!r}, size=256) with scikit-image "
+                        f"{version('scikit-image')}",
+                        lambda: image_heights(name, size=256), code=(image_heights,))

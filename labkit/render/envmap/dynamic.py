@@ -8,6 +8,7 @@ as three.js's ``CubeCamera`` does.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -155,7 +156,8 @@ class DynamicCubeMap(MirrorScene):
         for ball, position in zip(self.balls, positions, strict=True):
             ball.position = tuple(position)
         key = (float(orbit), environment, int(map_size))
-        if dynamic and key != self._captured_for:
+        stale = self._captured_for is not None and getattr(self, "_stale_ok", False)
+        if dynamic and key != self._captured_for and not stale:
             # Capture only when what the mirror sees changed, not when the viewer moved.
             plotter, sky, balls = self._capture_plotter(int(map_size))
             sky.set_texture(self._capture_textures[environment])
@@ -171,6 +173,23 @@ class DynamicCubeMap(MirrorScene):
             self.mirror.set_texture(self._textures[environment])
             self._captured_for = None
         self.look(*self.camera(**params))
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """When the balls moved: first the frame with the mirror still showing the last
+        capture (one render), then the six captures and the exact frame."""
+        from labkit.render.plotter import grab
+
+        self.set(**changes)
+        p = self.params
+        key = (float(p["orbit"]), p["environment"], int(p["map_size"]))
+        if p["dynamic"] and self.plotter is not None and self._captured_for not in (None, key):
+            self._stale_ok = True
+            try:
+                self.update(**p)
+                yield grab(self.plotter, context=type(self).__name__)
+            finally:
+                self._stale_ok = False
+        yield self.render()
 
     def close(self) -> None:
         for plotter, _, _ in self._captures.values():
