@@ -163,3 +163,33 @@ def test_dynamic_cube_map_shows_the_moved_balls_first_then_the_exact_frame() -> 
         assert np.abs(frames[0].astype(int) - before).max() > 50, "the balls moved"
         assert np.array_equal(frames[-1], scene.render())
         assert not np.array_equal(frames[0], frames[-1]), "the reflection caught up"
+
+
+def test_the_disk_cache_gives_back_the_array_exactly(tmp_path, monkeypatch) -> None:
+    from labkit.render._cache import cached_array
+
+    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path / "cache"))
+    made = []
+
+    def make():
+        made.append(1)
+        return np.random.default_rng(4).random((5, 7))
+
+    first = cached_array("test: random 5×7", make, code=(make,))
+    again = cached_array("test: random 5×7", make, code=(make,))
+    assert np.array_equal(first, again) and again.dtype == first.dtype and len(made) == 1
+    cached_array("test: another recipe", make)
+    assert len(made) == 2 and len(list((tmp_path / "cache").glob("*.npy"))) == 2
+    assert not list((tmp_path / "cache").glob("*.tmp")), "a temporary file was left"
+    monkeypatch.setenv("LABKIT_CACHE", "off")
+    cached_array("test: random 5×7", make)
+    assert len(made) == 3
+
+
+def test_an_unwritable_cache_only_means_computing_again(tmp_path, monkeypatch) -> None:
+    from labkit.render._cache import cached_array
+
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    monkeypatch.setenv("LABKIT_CACHE", str(blocker / "cache"))
+    assert np.array_equal(cached_array("test: x", lambda: np.arange(4)), np.arange(4))
