@@ -2,7 +2,8 @@
 
 For each scene (the ones issue 17 found slow, and the getting-started scene), in one
 process: the first frame (window, shaders, textures; VTK itself started before, its
-start-up a row of its own) and, for every slider, a drag across its range in 12 steps.
+start-up a row of its own) and, for every slider, a drag across its range in 12 steps
+(``--quick``: two scenes, their first slider, 6 steps).
 A step's time is the scene's first pass (:meth:`labkit.render.Scene.passes`) plus its
 JPEG, what a student sees first; the full refinement to the exact frame and the longest
 step between two passes (how long a newer event can wait) are rows too, for scenes that
@@ -95,10 +96,10 @@ class _Drag:
         self.full.append(last - start)
 
 
-def _values(control) -> list:
-    values = np.linspace(control.min, control.max, 12)
+def _values(control, steps: int) -> list:
+    values = np.linspace(control.min, control.max, steps)
     if control.log:
-        values = np.geomspace(control.min, control.max, 12)
+        values = np.geomspace(control.min, control.max, steps)
     kind = int if control.is_int else float
     return [kind(round(v)) if kind is int else kind(v) for v in values]
 
@@ -107,7 +108,8 @@ def rows(quick: bool = False) -> list[Row]:
     from labkit.render.controls import Slider
 
     out = [Row("VTK start-up (import, first window; once per kernel)", vtk_startup())]
-    chosen = scenes()[:4] if quick else scenes()
+    chosen = scenes()[:2] if quick else scenes()
+    steps = 6 if quick else 12
     for label, cls in chosen:
         start = time.perf_counter()
         scene = cls()
@@ -119,7 +121,7 @@ def rows(quick: bool = False) -> list[Row]:
         try:
             sliders = [c for c in scene.controls() if isinstance(c, Slider)]
             for control in sliders[:1] if quick else sliders:
-                drag = _Drag(scene, control.name, _values(control))
+                drag = _Drag(scene, control.name, _values(control, steps))
                 base, _ = paired_medians([empty_frame, drag], len(drag.values), warmup=1)
                 scene.set(**{control.name: control.value})
                 update = statistics.median(drag.first)

@@ -193,3 +193,24 @@ def test_an_unwritable_cache_only_means_computing_again(tmp_path, monkeypatch) -
     blocker.write_text("not a folder")
     monkeypatch.setenv("LABKIT_CACHE", str(blocker / "cache"))
     assert np.array_equal(cached_array("test: x", lambda: np.arange(4)), np.arange(4))
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("name", ["MirrorSphere", "RefractionSphere", "SphereMapScene",
+                                  "FogScene", "OrangeScene", "DynamicCubeMap"])
+def test_a_quarter_resolution_preview_comes_first_then_the_exact_frame(name) -> None:
+    from labkit.render import blending, envmap
+    from labkit.render.bumpmap.orange import OrangeScene
+
+    cls = {"FogScene": blending.FogScene, "OrangeScene": OrangeScene}.get(name) \
+        or getattr(envmap, name)
+    slider = next(c for c in cls().controls() if isinstance(c, Slider))
+    with cls() as scene:
+        scene.render()
+        value = type(slider.value)((slider.min + slider.max) / 2)
+        frames, _ = _passes(scene, **{slider.name: value})
+        exact = scene.render()
+    assert len(frames) == 2 and np.array_equal(frames[-1], exact)
+    preview = frames[0].astype(int)
+    assert np.array_equal(preview[::2, ::2], preview[1::2, 1::2]), "2×2 squares"
+    assert np.mean(np.abs(preview - exact)) < 12, "the preview shows the same picture"

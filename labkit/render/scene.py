@@ -76,6 +76,11 @@ class Scene:
     #: yields (seconds), and how often a refinement shows a new frame.
     step_s: float = 0.012
     show_every_s: float = 0.1
+    #: Scenes whose frame is mostly fragment work set 2: :meth:`passes` first draws the
+    #: scene into the window's lower-left quarter (a quarter of the fragments) and shows
+    #: it scaled up, then the exact frame. Only for shaders that do not read
+    #: ``gl_FragCoord`` (a quarter viewport moves it).
+    preview_scale: int = 1
 
     def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
         self.plotter: Any = None
@@ -175,9 +180,33 @@ class Scene:
         the rest. The last item is always the frame :meth:`render` returns, exactly.
         A scene whose frame costs more than a live view's budget (many renders, a CPU
         twin) overrides this so its first frame comes quickly; by default it yields
-        :meth:`render`'s frame and nothing else.
+        :meth:`render`'s frame, after a coarse one if :attr:`preview_scale` asks.
         """
+        if self.preview_scale > 1 and self.plotter is not None:
+            yield self.preview(**changes)
         yield self.render(**changes)
+
+    def preview(self, **changes: Any) -> np.ndarray:
+        """The frame drawn at 1/:attr:`preview_scale` of the resolution, scaled up to
+        the window's size (each pixel a square), ``(H, W, 3)`` uint8."""
+        from labkit.render.plotter import grab
+
+        self.set(**changes)
+        plotter = self.open()
+        self.update(**self.params)
+        k = max(int(self.preview_scale), 1)
+        width, height = self.size
+        renderer = plotter.renderer
+        try:
+            renderer.SetViewport(0.0, 0.0, (width // k) / width, (height // k) / height)
+            part = grab(plotter, context=type(self).__name__)[height - height // k:,
+                                                              :width // k]
+        finally:
+            renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
+        frame = np.zeros((height, width, 3), np.uint8)
+        big = np.repeat(np.repeat(part, k, axis=0), k, axis=1)
+        frame[:big.shape[0], :big.shape[1]] = big
+        return frame
 
     def close(self) -> None:
         """Close the plotter and free its memory (about 20 MB a window)."""

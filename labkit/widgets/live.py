@@ -15,6 +15,7 @@ import base64
 import html
 import threading
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -128,7 +129,7 @@ class LiveView:
         self.widget = w.VBox([self.image, *self.controls.values(), *rows, self.status])
         self.widget.add_class("labkit-live-view")
         self._orbit = self._attach_orbit() if orbit else None
-        self._render_now()
+        self._render_now(complete=True)  # the exact frame, also the output's still
 
     # -- events -----------------------------------------------------------------------
     def _changed(self, name: str, value: Any) -> None:
@@ -221,9 +222,10 @@ class LiveView:
     def _render_now(self, *, complete: bool = False) -> None:
         """Draw the newest parameters through the scene's :meth:`~Scene.passes`.
 
-        Each frame a pass yields goes on screen at once. Threaded, a newer event ends the
-        refinement between two passes (the worker then draws the newer parameters);
-        unthreaded, or with `complete`, the passes run to the exact final frame.
+        Threaded, each frame a pass yields goes on screen at once, and a newer event ends
+        the refinement between two passes (the worker then draws the newer parameters).
+        Unthreaded, or with `complete` (the first frame, :meth:`frame`), the scene's
+        :meth:`~Scene.render` draws the exact frame at once.
         """
         with self._render:
             if self._closed:
@@ -233,7 +235,8 @@ class LiveView:
                 return  # another thread drew this version already
             start = time.perf_counter()
             shown = False
-            passes = self.scene.passes()
+            progressive = self.threaded and not complete
+            passes = self.scene.passes() if progressive else self._exact()
             try:
                 for frame in passes:
                     if frame is not None:
@@ -241,7 +244,7 @@ class LiveView:
                         if not shown:
                             self.first_pass_s = time.perf_counter() - start
                             shown = True
-                    if self.threaded and not complete and self._superseded(version):
+                    if progressive and self._superseded(version):
                         return
             except Exception as exc:  # shown under the image; frame() re-raises it
                 self._error = exc
@@ -256,6 +259,9 @@ class LiveView:
             self._refined = True
             self.renders += 1
             self.last_render_s = time.perf_counter() - start
+
+    def _exact(self) -> Iterator[np.ndarray]:
+        yield self.scene.render()
 
     def _superseded(self, version: int) -> bool:
         with self._state:

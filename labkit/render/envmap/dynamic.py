@@ -76,6 +76,7 @@ class DynamicCubeMap(MirrorScene):
     skybox = True
     radius = 6.0
     orbit_params = ("azimuth", "elevation")
+    preview_scale = 2  # its frame is mostly fragments: a quarter of them first
 
     def __init__(self, **params: Any) -> None:
         self._captures: dict[int, Any] = {}  # capture windows, by face size
@@ -176,20 +177,20 @@ class DynamicCubeMap(MirrorScene):
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
         """When the balls moved: first the frame with the mirror still showing the last
-        capture (one render), then the six captures and the exact frame."""
-        from labkit.render.plotter import grab
-
+        capture (a quarter-resolution render, :meth:`preview`), then the six captures
+        and the exact frame; otherwise the preview and the exact frame."""
         self.set(**changes)
         p = self.params
         key = (float(p["orbit"]), p["environment"], int(p["map_size"]))
         if p["dynamic"] and self.plotter is not None and self._captured_for not in (None, key):
             self._stale_ok = True
             try:
-                self.update(**p)
-                yield grab(self.plotter, context=type(self).__name__)
+                yield self.preview()
             finally:
                 self._stale_ok = False
-        yield self.render()
+            yield self.render()
+        else:
+            yield from super().passes()
 
     def close(self) -> None:
         for plotter, _, _ in self._captures.values():
