@@ -98,6 +98,10 @@ def test_accumulation_passes_end_on_the_exact_frame(effect) -> None:
         assert len(steps) == 7, "one step a render, then the mean"
         assert np.array_equal(frames[-1], scene.render())
         assert np.array_equal(frames[0], scene.frames()[0]), "the first pass: one render"
+        frames, steps = _passes(scene, samples=5)
+        assert len(steps) == 7, "the preview, one step a render, then the mean"
+        assert np.array_equal(frames[-1], scene.render())
+        assert np.array_equal(frames[1], scene.frames()[0])
 
 
 class Layers(Scene):

@@ -128,7 +128,7 @@ class PingPongScene(Scene):
         pingpong = self.pingpong
         if target == 0 or pingpong.iterations > target or not hasattr(pingpong, "_last"):
             pingpong.run(0)
-        step, since = 4, -np.inf  # the first step's texture is shown at once
+        step, since = 1, -np.inf  # the first step's texture is shown at once
         while pingpong.iterations < target:
             start = time.perf_counter()
             pingpong.advance(min(step, target - pingpong.iterations))
@@ -168,6 +168,7 @@ class AccumulationScene(Scene):
     eye = (0.0, 1.4, 6.0)  # the camera at rest, looking at `target`
     target = (0.0, 0.0, 0.0)
     background = (0.93, 0.95, 1.0)
+    preview_scale = 2  # passes() opens with the unmoved scene at a quarter of the pixels
 
     def controls(self) -> list[Control]:
         return [
@@ -270,8 +271,11 @@ class AccumulationScene(Scene):
         return np.rint(255 * imaging.accumulate(self.frames(**changes))).astype(np.uint8)
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """One render at a time, the running mean shown as it settles; the last frame
-        is :meth:`render`'s exactly (the same renders, averaged the same way)."""
+        """A quarter-resolution preview, then one render at a time, the running mean
+        shown as it settles; the last frame is :meth:`render`'s exactly (the same
+        renders, averaged the same way)."""
+        if self.plotter is not None:  # a quarter-resolution render of the scene first
+            yield self.preview(**changes)
         self.set(**changes)
         self.open()
         p = self.params
