@@ -1,9 +1,11 @@
-"""Every live view against an empty frame of its size: first frame, and each slider's update.
+"""Every live view against an empty frame of its size: first frame, and each control's update.
 
-For each scene (the ones issue 17 found slow, and the getting-started scene), in one
-process: the first frame (window, shaders, textures; VTK itself started before, its
-start-up a row of its own) and, for every slider, a drag across its range in 12 steps
-(``--quick``: two scenes, their first slider, 6 steps).
+For every lecture's scene (:func:`labkit.render.catalog.scene_classes`), in one process:
+the first frame (window, shaders, textures; VTK itself started before, its start-up a
+row of its own) and, for every control, 8 events: a slider dragged across its range, a
+play control's next frames, each option of a dropdown, a toggle flipped. The table
+shows each scene's slowest control (``--every``: every control; ``--only=TEXT``: the
+scenes whose label has TEXT; ``--quick``: two scenes, their first control, 6 events).
 A step's time is the scene's first pass (:meth:`labkit.render.Scene.passes`) plus its
 JPEG, what a student sees first; the full refinement to the exact frame and the longest
 step between two passes (how long a newer event can wait) are rows too, for scenes that
@@ -12,7 +14,7 @@ JPEG), timed turn about with the scene's own frame, so the load of the machine
 weighs on both alike. Targets (issue 17): update ≤ 2.5 × the empty frame, first frame
 ≤ 300 ms. The load average is printed with the table.
 
-Run ``python benchmarks/bench_live.py [--quick]``.
+Run ``python benchmarks/bench_live.py [--quick] [--every] [--only=TEXT]``.
 """
 
 from __future__ import annotations
@@ -35,20 +37,13 @@ FIRST_TARGET_S = 0.300
 
 
 def scenes() -> list[tuple[str, type]]:
-    """(label, class) of the scenes measured, the getting-started scene first."""
-    from labkit.render import blending, envmap, fractals, imaging
-    from labkit.render.basics import LitScene
-    from labkit.render.bumpmap.orange import OrangeScene
-    from labkit.render.bumpmap.photo import ImageBumpScene
+    """(label, class) of every lecture's scene (:func:`labkit.render.catalog.scene_classes`),
+    the getting-started scene first; ``--quick`` takes the first two."""
+    from labkit.render.catalog import scene_classes
 
-    return [("00 LitScene", LitScene), ("05 PrecisionScene", fractals.PrecisionScene),
-            ("04 PingPongScene", imaging.PingPongScene),
-            ("04 AccumulationScene", imaging.AccumulationScene),
-            ("02 OrangeScene", OrangeScene), ("01 DynamicCubeMap", envmap.DynamicCubeMap),
-            ("01 SphereMapScene", envmap.SphereMapScene),
-            ("01 RefractionSphere", envmap.RefractionSphere),
-            ("01 MirrorSphere", envmap.MirrorSphere), ("05 GasketScene", fractals.GasketScene),
-            ("03 FogScene", blending.FogScene), ("02 ImageBumpScene", ImageBumpScene)]
+    found = scene_classes()
+    found.sort(key=lambda cls: (cls.__name__ != "LitScene", cls.__module__, cls.__name__))
+    return [(f"{cls.__module__.split('.')[2]}.{cls.__name__}", cls) for cls in found]
 
 
 def _empty(size: tuple[int, int]):
@@ -97,50 +92,75 @@ class _Drag:
 
 
 def _values(control, steps: int) -> list:
-    values = np.linspace(control.min, control.max, steps)
-    if control.log:
-        values = np.geomspace(control.min, control.max, steps)
-    kind = int if control.is_int else float
-    return [kind(round(v)) if kind is int else kind(v) for v in values]
+    """The values a student would go through: a slider's range (`steps` of it), a play
+    control's next frames, every option of a dropdown and both sides of a toggle, each
+    list long enough for `steps` timed events."""
+    from labkit.render.controls import Dropdown, Play, Slider, Toggle
+
+    if isinstance(control, Slider):
+        spread = np.geomspace if control.log else np.linspace
+        values = spread(control.min, control.max, steps).tolist()
+        return [round(v) for v in values] if control.is_int else values
+    if isinstance(control, Play):
+        return list(range(control.value + 1, control.value + 1 + steps))
+    if isinstance(control, Dropdown):
+        options = [o[1] if isinstance(o, tuple) else o for o in control.options]
+        return (options * steps)[:max(steps, len(options))]
+    if isinstance(control, Toggle):
+        return [not control.value, control.value] * (steps // 2)
+    return []
 
 
-def rows(quick: bool = False) -> list[Row]:
-    from labkit.render.controls import Slider
+def _scene_rows(label: str, cls: type, steps: int, quick: bool, every: bool) -> list[Row]:
+    """One scene's rows: its first frame, and its slowest control's update (every
+    control's with `every`), with the refinement where the scene draws in passes."""
+    start = time.perf_counter()
+    scene = cls()
+    for _frame in scene.passes():
+        pass
+    out = [Row(f"{label}: first frame (exact)", time.perf_counter() - start,
+               target=FIRST_TARGET_S)]
+    empty, empty_frame = _empty(scene.size)
+    size = f"{scene.size[0]}×{scene.size[1]}"
+    measured = []
+    try:
+        controls = [c for c in scene.controls() if _values(c, 2)]
+        for control in controls[:1] if quick else controls:
+            drag = _Drag(scene, control.name, _values(control, steps))
+            base, _ = paired_medians([empty_frame, drag], len(drag.values), warmup=1)
+            scene.set(**{control.name: control.value})
+            measured.append((statistics.median(drag.first) / base, control.name, drag, base))
+    finally:
+        empty.close()
+        scene.close()
+    for _, name, drag, base in sorted(measured, reverse=True)[:None if every else 1]:
+        update = statistics.median(drag.first)
+        out.append(Row(f"{label} '{name}'{'' if every else ' (slowest)'}: update {size} "
+                       f"incl. JPEG", update, target=UPDATE_RATIO * base, baseline=base,
+                       baseline_name="empty frame"))
+        full = statistics.median(drag.full)
+        if full > 1.2 * update:  # drawn in passes: the refinement and its steps
+            out.append(Row(f"{label} '{name}': refined to the exact frame", full,
+                           baseline=base, baseline_name="empty frame"))
+            out.append(Row(f"{label} '{name}': longest step (event wait)", drag.longest,
+                           baseline=base, baseline_name="empty frame"))
+    return out
 
+
+def rows(quick: bool = False, every: bool = False, only: str = "") -> list[Row]:
+    """Every scene's rows (``only``: the scenes whose label contains it)."""
     out = [Row("VTK start-up (import, first window; once per kernel)", vtk_startup())]
-    chosen = scenes()[:2] if quick else scenes()
-    steps = 6 if quick else 12
-    for label, cls in chosen:
-        start = time.perf_counter()
-        scene = cls()
-        for _frame in scene.passes():
-            pass
-        first_s = time.perf_counter() - start
-        out.append(Row(f"{label}: first frame (exact)", first_s, target=FIRST_TARGET_S))
-        empty, empty_frame = _empty(scene.size)
-        try:
-            sliders = [c for c in scene.controls() if isinstance(c, Slider)]
-            for control in sliders[:1] if quick else sliders:
-                drag = _Drag(scene, control.name, _values(control, steps))
-                base, _ = paired_medians([empty_frame, drag], len(drag.values), warmup=1)
-                scene.set(**{control.name: control.value})
-                update = statistics.median(drag.first)
-                size = f"{scene.size[0]}×{scene.size[1]}"
-                out.append(Row(f"{label} '{control.name}': update {size} incl. JPEG",
-                               update, target=UPDATE_RATIO * base, baseline=base,
-                               baseline_name="empty frame"))
-                full = statistics.median(drag.full)
-                if full > 1.2 * update:  # drawn in passes: the refinement and its steps
-                    out.append(Row(f"{label} '{control.name}': refined to the exact frame",
-                                   full, baseline=base, baseline_name="empty frame"))
-                    out.append(Row(f"{label} '{control.name}': longest step (event wait)",
-                                   drag.longest, baseline=base, baseline_name="empty frame"))
-        finally:
-            empty.close()
-            scene.close()
+    chosen = [(label, cls) for label, cls in scenes() if only in label]
+    for label, cls in chosen[:2] if quick else chosen:
+        out += _scene_rows(label, cls, 6 if quick else 8, quick, every)
+    updates = [r for r in out if ": update" in r.figure]
+    out.append(Row("scenes' updates within 2.5 × an empty frame", sum(bool(r.met)
+                   for r in updates), unit="", target=len(updates), at_most=False))
     out.append(Row("load average (1 min) at the end", os.getloadavg()[0], unit=""))
     return out
 
 
 if __name__ == "__main__":
-    print_rows(rows(quick="--quick" in sys.argv), title="live views against an empty frame")
+    only = next((a.split("=", 1)[1] for a in sys.argv if a.startswith("--only=")), "")
+    print_rows(rows(quick="--quick" in sys.argv, every="--every" in sys.argv, only=only),
+               title="live views against an empty frame")

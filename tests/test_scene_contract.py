@@ -2,35 +2,14 @@
 
 from __future__ import annotations
 
-import importlib
-import inspect
-import pkgutil
-
 import numpy as np
 import pytest
 
-import labkit.render
+from labkit.render.catalog import scene_classes
 from labkit.render.scene import Scene
 
 OLD_TWIN_NAMES = ("software", "cpu_reference", "ground_truth", "numpy_fog", "numpy_frame")
-
-
-def _scene_classes() -> list[type[Scene]]:
-    found = {}
-    for lecture in pkgutil.iter_modules(labkit.render.__path__, "labkit.render."):
-        if not lecture.ispkg:
-            continue
-        package = importlib.import_module(lecture.name)
-        for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
-            for _, cls in inspect.getmembers(importlib.import_module(info.name),
-                                             inspect.isclass):
-                if issubclass(cls, Scene) and cls is not Scene \
-                        and not cls.__name__.startswith("_"):
-                    found[cls.__qualname__] = cls
-    return [found[name] for name in sorted(found)]
-
-
-SCENES = _scene_classes()
+SCENES = scene_classes()
 #: Scenes whose size follows from what they draw: an image texel for texel, or panels.
 FIXED_SIZE = ("ImageOperatorScene", "PingPongScene", "AntialiasComparison")
 

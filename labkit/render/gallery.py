@@ -7,8 +7,6 @@ the image as an ``(H, W, 3|4)`` uint8 array. ``labkit gallery OUTDIR`` renders t
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -53,13 +51,9 @@ def figure(filename: str, *, lecture: str, description: str = ""
 def figures() -> dict[str, Figure]:
     """All registered figures, importing every module of the lecture packages under
     ``labkit.render``."""
-    import labkit.render as package
+    from labkit.render.catalog import lecture_modules
 
-    for lecture in pkgutil.iter_modules(package.__path__, prefix=package.__name__ + "."):
-        if lecture.ispkg:
-            module = importlib.import_module(lecture.name)
-            for info in pkgutil.walk_packages(module.__path__, prefix=module.__name__ + "."):
-                importlib.import_module(info.name)
+    lecture_modules()  # importing them registers their figures
     return dict(sorted(_REGISTRY.items(), key=lambda item: (item[1].lecture, item[0])))
 
 

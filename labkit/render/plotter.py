@@ -120,14 +120,16 @@ def _check(context: str) -> None:
                               f"{body.strip()[:400]}. Run `labkit doctor` for the fix.")
 
 
-def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str = ""
-         ) -> np.ndarray:
+def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str = "",
+         region: tuple[int, int] | None = None) -> np.ndarray:
     """Render `plotter` and return its pixels, ``(H, W, 3)`` (or 4 with `alpha`) uint8,
     top row first.
 
-    With `raw`, the ``(H, W, 4)`` RGBA pixels as GL keeps them, bottom row first, without
-    a copy: a view of VTK's buffer that the next grab overwrites. For code that reads
-    numbers out of a frame at once (a shader's results) and wants rows along +y.
+    With `raw`, the ``(H, W, 4)`` RGBA pixels as GL keeps them, bottom row first: a
+    view of a buffer that the next grab overwrites. For code that reads numbers out of a
+    frame at once (a shader's results) and wants rows along +y. With `region`
+    ``(width, height)``, only the window's lower-left `width` × `height` pixels are read
+    (a frame drawn into a smaller viewport).
 
     Raises
     ------
@@ -135,8 +137,6 @@ def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str =
         When a shader of the scene failed to compile or link (the message quotes the
         offending lines), instead of returning a blank image.
     """
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-
     window = plotter.ren_win
     if window is None:
         raise RuntimeError("the plotter is closed; make a new one with make_plotter()")
@@ -153,22 +153,28 @@ def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str =
             window.SetMultiSamples(samples)
     plotter.render()
     _check(context or type(plotter).__name__)
-    reader = getattr(plotter, "_labkit_reader", None)
-    if reader is None:
-        from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
-
-        reader = vtkWindowToImageFilter()
-        reader.SetInput(window)
-        reader.SetInputBufferTypeToRGBA()
-        reader.ReadFrontBufferOff()
-        reader.ShouldRerenderOff()
-        plotter._labkit_reader = reader
-    reader.Modified()
-    reader.Update()
-    image = reader.GetOutput()
-    width, height, _ = image.GetDimensions()
-    pixels = vtk_to_numpy(image.GetPointData().GetScalars()).reshape(height, width, 4)
+    channels = 4 if alpha or raw else 3
+    pixels = _read_back(plotter, channels, region or tuple(window.GetSize()))
     if raw:
         return pixels
-    pixels = pixels[::-1]
-    return np.ascontiguousarray(pixels if alpha else pixels[..., :3])
+    return pixels[::-1].copy()  # rows are contiguous: a flip is one copy a row
+
+
+def _read_back(plotter: Any, channels: int, region: tuple[int, int]) -> np.ndarray:
+    """The back buffer's lower-left `region` as ``(height, width, channels)`` uint8, bottom
+    row first, in a buffer the plotter keeps for the next read."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+
+    buffers = plotter.__dict__.setdefault("_labkit_buffers", {})
+    buffer = buffers.get(channels)
+    if buffer is None:
+        buffer = buffers[channels] = vtkUnsignedCharArray()
+    width, height = (int(v) for v in region)
+    window = plotter.ren_win
+    # the back buffer (front=0), where the frame was drawn; MSAA is resolved by VTK
+    if channels == 4:
+        window.GetRGBACharPixelData(0, 0, width - 1, height - 1, 0, buffer)
+    else:
+        window.GetPixelData(0, 0, width - 1, height - 1, 0, buffer, 0)
+    return vtk_to_numpy(buffer).reshape(height, width, channels)

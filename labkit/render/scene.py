@@ -186,6 +186,12 @@ class Scene:
             yield self.preview(**changes)
         yield self.render(**changes)
 
+    @property
+    def refines(self) -> bool:
+        """Whether :meth:`passes` may yield more than one frame (a preview or a scene's
+        own passes): a live view then waits for the controls to rest before refining."""
+        return self.preview_scale > 1 or type(self).passes is not Scene.passes
+
     def preview(self, **changes: Any) -> np.ndarray:
         """The frame drawn at 1/:attr:`preview_scale` of the resolution, scaled up to
         the window's size (each pixel a square), ``(H, W, 3)`` uint8."""
@@ -196,17 +202,14 @@ class Scene:
         self.update(**self.params)
         k = max(int(self.preview_scale), 1)
         width, height = self.size
+        small = (max(width // k, 1), max(height // k, 1))
         renderer = plotter.renderer
         try:
-            renderer.SetViewport(0.0, 0.0, (width // k) / width, (height // k) / height)
-            part = grab(plotter, context=type(self).__name__)[height - height // k:,
-                                                              :width // k]
+            renderer.SetViewport(0.0, 0.0, small[0] / width, small[1] / height)
+            part = grab(plotter, context=type(self).__name__, region=small)
         finally:
             renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
-        frame = np.zeros((height, width, 3), np.uint8)
-        big = np.repeat(np.repeat(part, k, axis=0), k, axis=1)
-        frame[:big.shape[0], :big.shape[1]] = big
-        return frame
+        return _scaled_up(part, k, (height, width))
 
     def close(self) -> None:
         """Close the plotter and free its memory (about 20 MB a window)."""
@@ -219,3 +222,19 @@ class Scene:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _scaled_up(part: np.ndarray, k: int, shape: tuple[int, int]) -> np.ndarray:
+    """`part` with each pixel a `k` × `k` square, in a frame of `shape` (rows, columns):
+    one broadcast copy per axis; what is left at the right and top edge repeats the last
+    column and row."""
+    rows, columns = part.shape[:2]
+    wide = np.repeat(part, k, axis=1)
+    frame = np.empty((rows, k, columns * k, 3), np.uint8)
+    frame[:] = wide[:, None]
+    frame = frame.reshape(rows * k, columns * k, 3)
+    if frame.shape[:2] != tuple(shape):
+        frame = np.pad(frame, ((0, shape[0] - frame.shape[0]), (0, shape[1] - frame.shape[1]),
+                               (0, 0)), mode="edge")
+    return frame
+

@@ -105,7 +105,10 @@ class LiveView:
         self._shown = -1  # version of the frame on screen
         self._frame: np.ndarray | None = None
         self._refined = False  # whether the frame on screen is the scene's final one
-        self.first_pass_s = 0.0
+        self.first_pass_s = 0.0  # the last frame's first pass, from its event's turn
+        #: How long the controls must rest before a scene that refines draws past its
+        #: first pass (seconds).
+        self.rest_s = 0.06
         self._error: BaseException | None = None
         self._closed = False
         self._worker: threading.Thread | None = None
@@ -224,9 +227,13 @@ class LiveView:
 
         Threaded, each frame a pass yields goes on screen at once, and a newer event ends
         the refinement between two passes (the worker then draws the newer parameters).
+        A scene that :attr:`~Scene.refines` shows its first pass, then waits until the
+        controls rest for :attr:`rest_s` (without holding the scene, so events and orbit
+        drags go on) before it refines: during a drag only first passes are drawn.
         Unthreaded, or with `complete` (the first frame, :meth:`frame`), the scene's
         :meth:`~Scene.render` draws the exact frame at once.
         """
+        progressive = self.threaded and not complete
         with self._render:
             if self._closed:
                 return
@@ -234,31 +241,58 @@ class LiveView:
             if self._shown >= version and self._frame is not None and self._refined:
                 return  # another thread drew this version already
             start = time.perf_counter()
-            shown = False
-            progressive = self.threaded and not complete
             passes = self.scene.passes() if progressive else self._exact()
-            try:
-                for frame in passes:
-                    if frame is not None:
-                        self._show(frame, version)
-                        if not shown:
-                            self.first_pass_s = time.perf_counter() - start
-                            shown = True
-                    if progressive and self._superseded(version):
-                        return
-            except Exception as exc:  # shown under the image; frame() re-raises it
-                self._error = exc
-                self._shown = version
-                self._refined = True
-                self.status.value = (f"<pre class='labkit-error' style='color:#b3261e'>"
-                                     f"{html.escape(type(exc).__name__)}: "
-                                     f"{html.escape(str(exc))}</pre>")
+            if not self._draw(passes, version, start, progressive=progressive,
+                              pause=progressive and self.scene.refines):
                 return
-            finally:
+        rested = self._rested(version)
+        with self._render:
+            if not rested or self._closed:
                 passes.close()  # an abandoned refinement tidies up the scene now
+                return
+            self._draw(passes, version, start, progressive=True, pause=False)
+
+    def _draw(self, passes: Iterator[np.ndarray | None], version: int, start: float, *,
+              progressive: bool, pause: bool) -> bool:
+        """Show what `passes` yields. Returns True when it stopped, as `pause` asks, after
+        the first frame with the rest of the passes still to come; False when they ended,
+        failed (the error goes under the image) or a newer event superseded them."""
+        try:
+            for frame in passes:
+                if frame is not None:
+                    first = self._shown < version or self._refined
+                    self._show(frame, version)
+                    if first:
+                        self.first_pass_s = time.perf_counter() - start
+                        if pause:
+                            return True
+                if progressive and self._superseded(version):
+                    passes.close()
+                    return False
+        except Exception as exc:  # shown under the image; frame() re-raises it
+            passes.close()
+            self._error = exc
+            self._shown = version
             self._refined = True
-            self.renders += 1
-            self.last_render_s = time.perf_counter() - start
+            self.status.value = (f"<pre class='labkit-error' style='color:#b3261e'>"
+                                 f"{html.escape(type(exc).__name__)}: "
+                                 f"{html.escape(str(exc))}</pre>")
+            return False
+        self._refined = True
+        self.renders += 1
+        self.last_render_s = time.perf_counter() - start
+        return False
+
+    def _rested(self, version: int) -> bool:
+        """Wait until no event came for :attr:`rest_s`; False as soon as one comes."""
+        deadline = time.perf_counter() + self.rest_s
+        with self._state:
+            while self._wanted == version and not self._closed:
+                left = deadline - time.perf_counter()
+                if left <= 0:
+                    return True
+                self._wake.wait(left)
+            return False
 
     def _exact(self) -> Iterator[np.ndarray]:
         yield self.scene.render()

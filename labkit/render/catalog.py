@@ -1,0 +1,43 @@
+"""Every lecture's render modules and scenes, found by walking ``labkit.render``.
+
+The render core names no lecture: the gallery, the scene contract's tests and the live
+views' benchmark find the lectures' figures and scenes here, by importing every module
+of each lecture package under ``labkit.render``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+from types import ModuleType
+
+__all__ = ["lecture_modules", "scene_classes"]
+
+
+def lecture_modules() -> list[ModuleType]:
+    """Every module of the lecture packages under ``labkit.render``, imported, in the
+    order :func:`pkgutil.walk_packages` finds them."""
+    import labkit.render as package
+
+    found = []
+    for lecture in pkgutil.iter_modules(package.__path__, prefix=package.__name__ + "."):
+        if lecture.ispkg:
+            module = importlib.import_module(lecture.name)
+            found.append(module)
+            found += [importlib.import_module(info.name) for info in
+                      pkgutil.walk_packages(module.__path__, prefix=module.__name__ + ".")]
+    return found
+
+
+def scene_classes() -> list[type]:
+    """Every public :class:`~labkit.render.scene.Scene` subclass of the lectures, sorted
+    by class name (a class re-exported by a package counts once)."""
+    from labkit.render.scene import Scene
+
+    found = {}
+    for module in lecture_modules():
+        for _, cls in inspect.getmembers(module, inspect.isclass):
+            if issubclass(cls, Scene) and cls is not Scene and not cls.__name__.startswith("_"):
+                found[cls.__qualname__] = cls
+    return [found[name] for name in sorted(found)]
