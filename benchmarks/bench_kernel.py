@@ -1,13 +1,24 @@
 """What a fresh kernel costs: its first live view, and its memory with every view open.
 
-* First live view: a fresh Python process runs the getting-started cell (import labkit's
-  scene and ``LiveView``, make the view, encode its first JPEG) and reports the seconds
-  from the cell's first line to the JPEG, and where they went (imports, the first
-  window, the scene's first frame). The baseline is the same process's own start-up
-  (``python -c pass``), measured turn about. Target (issue 17): ≤ 2 s.
+* First live view, in a real kernel: a fresh ipykernel (jupyter_client) runs the first
+  two code cells of ``notebooks/00_getting_started.ipynb`` as they are (the imports,
+  then ``view = LiveView(LitScene())``); the figure is the wall time from sending the
+  first cell to the second's reply, the JPEG on the widget by then. Its baseline is a
+  bare ipykernel's start (launch to ready), measured in the same round. The kernel's CPU
+  seconds for the two cells are a row of their own: on a shared machine they move less
+  with the load than the wall time does. Target (issue 17): ≤ 2 s.
+* Where the time goes, in a fresh Python process (baseline ``python -c pass``): labkit's
+  imports, VTK and PyVista's plotting (imported without matplotlib's pyplot, see
+  ``labkit/render/_pyvista.py``), and the view's first frame (window, shaders, JPEG);
+  and, for comparison in the same run, the same cell in a process that imports
+  ``matplotlib.pyplot`` first, as PyVista's own import does.
 * Memory: each lecture notebook runs in a kernel of its own (nbclient), every cell,
   leaving its live views open; the kernel's resident memory after the last cell and at
   its peak. Target: under 1 GB. Skipped in ``--quick``.
+
+Each round runs everything turn about (kernel, process, the pyplot process), so that a
+busy moment weighs on each alike; the load average is printed with the table and as the
+last row.
 
 Run ``python benchmarks/bench_kernel.py [--quick]``.
 """
@@ -15,6 +26,7 @@ Run ``python benchmarks/bench_kernel.py [--quick]``.
 from __future__ import annotations
 
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -24,9 +36,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from _common import Row, print_rows
 
-__all__ = ["first_view", "notebook_memory", "rows"]
+__all__ = ["first_view", "kernel_first_view", "notebook_memory", "rows"]
 
 REPO = Path(__file__).resolve().parents[1]
+NOTEBOOK = REPO / "notebooks" / "00_getting_started.ipynb"
 FIRST_VIEW_TARGET_S = 2.0
 MEMORY_TARGET_MB = 1024.0
 
@@ -36,21 +49,24 @@ start = time.perf_counter()
 from labkit.render.basics import LitScene
 from labkit.widgets import LiveView
 imported = time.perf_counter()
-from labkit.render.plotter import grab, make_plotter
-window = make_plotter((64, 64)); grab(window); window.close()
-windowed = time.perf_counter()
+from labkit.render._backend import configure
+configure()
+vtk = time.perf_counter()
 view = LiveView(LitScene())
 assert view.still()[:2] == b"\\xff\\xd8"
 done = time.perf_counter()
 print(json.dumps({"total": done - start, "imports": imported - start,
-                  "window": windowed - imported, "scene": done - windowed}))
+                  "vtk": vtk - imported, "view": done - vtk}))
 """
 
 
-def first_view() -> dict[str, float]:
-    """One fresh process's figures for the getting-started cell (seconds)."""
-    done = subprocess.run([sys.executable, "-c", _CELL], capture_output=True, text=True,
-                          cwd=REPO, check=True, timeout=300)
+def first_view(*, pyplot: bool = False) -> dict[str, float]:
+    """One fresh process's figures for the getting-started cell (seconds); with `pyplot`,
+    the cell imports ``matplotlib.pyplot`` first (counted in its imports)."""
+    cell = _CELL.replace("start = time.perf_counter()\n",
+                         "start = time.perf_counter()\nimport matplotlib.pyplot\n")
+    done = subprocess.run([sys.executable, "-c", cell if pyplot else _CELL], capture_output=True,
+                          text=True, cwd=REPO, check=True, timeout=300)
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
@@ -58,6 +74,51 @@ def _python_start() -> float:
     start = time.perf_counter()
     subprocess.run([sys.executable, "-c", "pass"], check=True, timeout=60)
     return time.perf_counter() - start
+
+
+def _first_cells() -> list[str]:
+    """The notebook's first two code cells: the imports and the first live view."""
+    import nbformat
+
+    notebook = nbformat.read(NOTEBOOK, as_version=4)
+    cells = [c.source for c in notebook.cells if c.cell_type == "code"][:2]
+    if len(cells) < 2 or "LiveView(" not in cells[1]:
+        raise RuntimeError(f"{NOTEBOOK.name}'s second code cell no longer makes a LiveView")
+    return cells
+
+
+def _execute(client, code: str, timeout: float = 300) -> None:
+    reply = client.execute_interactive(code, timeout=timeout, output_hook=lambda _m: None)
+    if reply["content"]["status"] != "ok":
+        raise RuntimeError(f"the kernel failed: {reply['content'].get('ename')}: "
+                           f"{reply['content'].get('evalue')}")
+
+
+def kernel_first_view() -> dict[str, float]:
+    """A fresh ipykernel: its start (launch to ready), the first two cells' wall time
+    from the first's request to the second's reply, and their CPU seconds in the kernel."""
+    from jupyter_client.manager import start_new_kernel
+
+    start = time.perf_counter()
+    manager, client = start_new_kernel(kernel_name="python3", cwd=str(NOTEBOOK.parent))
+    started = time.perf_counter() - start
+    try:
+        usage = "import resource as _r; _u = _r.getrusage(_r.RUSAGE_SELF); " \
+                "_cpu = _u.ru_utime + _u.ru_stime"
+        _execute(client, usage)
+        first = time.perf_counter()
+        for cell in _first_cells():
+            _execute(client, cell)
+        cells = time.perf_counter() - first
+        _execute(client, usage.replace("_cpu =", "_cpu = -_cpu +")
+                 + "; assert view.still()[:2] == b'\\xff\\xd8'")
+        reply = client.execute_interactive("", user_expressions={"cpu": "_cpu"},
+                                           timeout=60, output_hook=lambda _m: None)
+        cpu = float(reply["content"]["user_expressions"]["cpu"]["data"]["text/plain"])
+    finally:
+        client.stop_channels()
+        manager.shutdown_kernel(now=True)
+    return {"start": started, "cells": cells, "cpu": cpu}
 
 
 def notebook_memory(path: Path) -> tuple[float, float]:
@@ -84,19 +145,31 @@ def notebook_memory(path: Path) -> tuple[float, float]:
 
 def rows(quick: bool = False) -> list[Row]:
     runs = 1 if quick else 3
-    views, starts = [], []
-    for _ in range(runs):
+    kernels, views, eager, starts = [], [], [], []
+    for _ in range(runs):  # turn about
+        kernels.append(kernel_first_view())
         starts.append(_python_start())
         views.append(first_view())
-    median = {key: statistics.median(v[key] for v in views) for key in views[0]}
+        eager.append(first_view(pyplot=True))
+
+    def median(runs: list[dict[str, float]], key: str) -> float:
+        return statistics.median(run[key] for run in runs)
+
     base = statistics.median(starts)
-    out = [Row("fresh kernel: first live view (00 scene) from the cell's start",
-               median["total"], target=FIRST_VIEW_TARGET_S, baseline=base,
-               baseline_name="python start-up"),
-           Row("  of which imports (labkit scene, LiveView, ipywidgets)", median["imports"]),
-           Row("  of which VTK's first window", median["window"]),
-           Row("  of which the view and its first JPEG", median["scene"])]
+    out = [Row("fresh kernel: 00's first live view, from its first cell", median(kernels, "cells"),
+               target=FIRST_VIEW_TARGET_S, baseline=median(kernels, "start"),
+               baseline_name="ipykernel start"),
+           Row("  the kernel's CPU time for those two cells", median(kernels, "cpu")),
+           Row("fresh process: the same cell, from its first line", median(views, "total"),
+               target=FIRST_VIEW_TARGET_S, baseline=base, baseline_name="python start-up"),
+           Row("  of which imports (labkit scene, LiveView, ipywidgets)",
+               median(views, "imports")),
+           Row("  of which VTK and PyVista's plotting (no pyplot)", median(views, "vtk")),
+           Row("  of which the view: window, shaders, first JPEG", median(views, "view")),
+           Row("  the same cell importing matplotlib.pyplot first", median(eager, "total"),
+               baseline=base, baseline_name="python start-up")]
     if quick:
+        out.append(Row("load average (1 min) at the end", os.getloadavg()[0], unit=""))
         return out
     for path in sorted((REPO / "notebooks").glob("0[0-9]_*.ipynb")):
         try:
@@ -109,6 +182,7 @@ def rows(quick: bool = False) -> list[Row]:
                        unit=" MB", target=MEMORY_TARGET_MB))
         out.append(Row(f"{path.stem}: kernel peak resident", peak, unit=" MB",
                        target=MEMORY_TARGET_MB))
+    out.append(Row("load average (1 min) at the end", os.getloadavg()[0], unit=""))
     return out
 
 

@@ -108,8 +108,10 @@ def configure() -> Backend:
     backend = choose_backend()
     os.environ["VTK_DEFAULT_OPENGL_WINDOW"] = backend.window_class
     if _chosen is None:
+        from labkit.render._pyvista import import_plotting
         from labkit.render._vtklog import install
 
+        import_plotting()  # without matplotlib's pyplot: a third of a kernel's start
         install()
     _chosen = backend.name
     return backend
