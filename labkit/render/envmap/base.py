@@ -14,21 +14,40 @@ from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
-           "orbit_eye"]
+           "orbit_eye", "sphere_geometry"]
 
 #: The cube maps a scene can reflect.
 ENVIRONMENTS = ("six colours", "room")
 
 
 def environment_faces(name: str) -> np.ndarray:
-    """``(6, n, n, 3)`` uint8 faces of a named environment."""
-    from labkit.envmap.textures import room_faces, six_colour_faces
+    """``(6, n, n, 3)`` uint8 faces of a named environment (the room's drawn once, then
+    kept on disk: :mod:`labkit.render._cache`)."""
+    from labkit.envmap import textures as made
 
     if name == "six colours":
-        return six_colour_faces()
+        return made.six_colour_faces()
     if name == "room":
-        return room_faces(128)
+        import PIL
+
+        from labkit.render._cache import kept_arrays
+
+        # Pillow draws the face names: its version is part of the recipe.
+        return kept_arrays(f"envmap.room_faces(128) with Pillow {PIL.__version__}",
+                           lambda: (made.room_faces(128),), code=(made,))[0]
     raise ValueError(f"environment must be one of {ENVIRONMENTS}; got {name!r}")
+
+
+def sphere_geometry() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``envmap.tetrahedron_sphere(5)``: the lecture's mirror sphere (vertices, triangles,
+    normals), made once and kept on disk."""
+    from labkit.envmap import software
+    from labkit.render._cache import kept_arrays
+
+    vertices, triangles, normals = kept_arrays(
+        "envmap.tetrahedron_sphere(5)", lambda: software.tetrahedron_sphere(5),
+        code=(software,))
+    return vertices, triangles, normals
 
 
 def orbit_eye(radius: float, theta: float, phi: float) -> tuple[np.ndarray, np.ndarray]:
@@ -76,7 +95,7 @@ class MirrorScene(Scene):
         """The mirror's (vertices, triangles, normals) in model coordinates."""
         if self.mesh == "cube":
             return envmap.unit_cube()
-        return envmap.tetrahedron_sphere(5)
+        return sphere_geometry()
 
     def build(self, plotter: Any) -> None:
         from labkit.render.envmap import gpu

@@ -16,6 +16,7 @@ from labkit.render.envmap.base import (
     MirrorScene,
     environment_faces,
     lecture_toggles,
+    sphere_geometry,
 )
 from labkit.render.meshes import polydata
 
@@ -111,6 +112,36 @@ class RefractionSphere(MirrorSphere):
         return self.mirror_reference(background="skybox", space="world", reflect=refracted)
 
 
+def _sphere_map(room: np.ndarray, view: np.ndarray) -> np.ndarray:
+    """The sphere map of the room's faces for `view`, ``(256, 256, 3)`` uint8."""
+    image = envmap.cube_to_sphere_map(room, 256, view=view, fill=255)
+    return np.clip(np.rint(image), 0, 255).astype(np.uint8)
+
+
+def _front_sphere_map() -> np.ndarray:
+    """:func:`_sphere_map` of the room for the view from +z, made once, kept on disk."""
+    import PIL
+
+    from labkit.envmap import core, maps
+    from labkit.envmap import textures as made
+    from labkit.render._cache import kept_arrays
+
+    return kept_arrays(
+        f"_sphere_map(room_faces(128), identity view) with Pillow {PIL.__version__}",
+        lambda: (_sphere_map(environment_faces("room"), np.eye(4)),),
+        code=(core, maps, made, _sphere_map))[0]
+
+
+def _sky() -> np.ndarray:
+    """``latlong_sky(256)``, made once and kept on disk."""
+    from labkit.envmap import maps
+    from labkit.envmap import textures as made
+    from labkit.render._cache import kept_arrays
+
+    return kept_arrays("envmap.latlong_sky(256)", lambda: (made.latlong_sky(256),),
+                       code=(maps, made))[0]
+
+
 class SphereMapScene(MirrorSphere):
     """OpenGL's sphere map (and a Blinn–Newell lat-long map) on the mirror sphere.
 
@@ -126,13 +157,12 @@ class SphereMapScene(MirrorSphere):
                 Toggle("view_for_map", False, "remake the sphere map for this view")]
 
     def build(self, plotter: Any) -> None:
-        from labkit.envmap.textures import latlong_sky
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
         self._room = environment_faces("room")
         self._sphere_textures: dict[tuple, Any] = {}
-        self._latlong = textures.texture(latlong_sky(256), origin="lower", interpolate=True,
+        self._latlong = textures.texture(_sky(), origin="lower", interpolate=True,
                                          repeat=True)
         self._cube = textures.cube_texture(self._room)
         self.sky = gpu.add_skybox(plotter, self._cube)
@@ -148,10 +178,12 @@ class SphereMapScene(MirrorSphere):
 
         key = tuple(np.round(view[:3, :3], 6).ravel())
         if key not in self._sphere_textures:
-            image = envmap.cube_to_sphere_map(self._room, 256, view=view, fill=255)
-            self._sphere_textures = {key: textures.texture(
-                np.clip(np.rint(image), 0, 255).astype(np.uint8), origin="lower",
-                interpolate=True)}
+            if np.array_equal(view[:3, :3], np.eye(3)):
+                image = _front_sphere_map()  # the map as made for the default view: kept
+            else:
+                image = _sphere_map(self._room, view)
+            self._sphere_textures = {key: textures.texture(image, origin="lower",
+                                                           interpolate=True)}
         return self._sphere_textures[key]
 
     def shaded(self) -> list[Any]:
@@ -197,7 +229,7 @@ class NearbyRoom(MirrorScene):
                 Slider("azimuth", -40, 40, 0, step=1, description="look around (°)")]
 
     def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        v, f, n = envmap.tetrahedron_sphere(5)
+        v, f, n = sphere_geometry()
         return v * self.sphere_radius + np.array(self.centre), f, n
 
     def build(self, plotter: Any) -> None:

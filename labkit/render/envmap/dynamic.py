@@ -95,13 +95,11 @@ class DynamicCubeMap(MirrorScene):
     def _add_balls(self, plotter: Any) -> list[Any]:
         import pyvista as pv
 
-        balls = []
-        for colour, _, _ in _BALLS:
-            balls.append(plotter.add_mesh(pv.Sphere(radius=0.45, theta_resolution=32,
-                                                    phi_resolution=32),
-                                          color=colour, smooth_shading=True, ambient=0.25,
-                                          diffuse=0.75, specular=0.3))
-        return balls
+        if getattr(self, "_ball", None) is None:
+            # One mesh for the three balls of both windows: each actor places its own.
+            self._ball = pv.Sphere(radius=0.45, theta_resolution=32, phi_resolution=32)
+        return [plotter.add_mesh(self._ball, color=colour, smooth_shading=True, ambient=0.25,
+                                 diffuse=0.75, specular=0.3) for colour, _, _ in _BALLS]
 
     @staticmethod
     def _light(plotter: Any) -> None:
