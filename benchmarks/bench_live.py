@@ -1,6 +1,6 @@
 """Every live view against an empty frame of its size: first frame, and each control's update.
 
-For every lecture's scene (:func:`labkit.render.catalog.scene_classes`), in one process:
+For every live view the master notebooks open, made as they make it, in one process:
 the first frame (window, shaders, textures; VTK itself started before, its start-up a
 row of its own) and, for every control, 8 events: a slider dragged across its range, a
 play control's next frames, each option of a dropdown, a toggle flipped. The table
@@ -19,10 +19,14 @@ Run ``python benchmarks/bench_live.py [--quick] [--every] [--only=TEXT]``.
 
 from __future__ import annotations
 
+import ast
+import functools
+import json
 import os
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -36,14 +40,52 @@ UPDATE_RATIO = 2.5
 FIRST_TARGET_S = 0.300
 
 
-def scenes() -> list[tuple[str, type]]:
-    """(label, class) of every lecture's scene (:func:`labkit.render.catalog.scene_classes`),
-    the getting-started scene first; ``--quick`` takes the first two."""
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+
+
+def _live_calls() -> tuple[list[tuple[str, dict]], list[str]]:
+    """What the master notebooks open live: (scene class name, its literal keyword
+    arguments) for each ``LiveView(Scene(...))``, and the exercise id of each
+    ``LiveView(labkit.shader_scene("id", ...))``."""
+    views, shaders = [], []
+    for path in sorted(NOTEBOOKS.glob("*.ipynb")):
+        for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+            if cell["cell_type"] != "code":
+                continue
+            try:
+                tree = ast.parse("".join(cell["source"]))
+            except SyntaxError:  # a cell magic
+                continue
+            for node in ast.walk(tree):
+                if not (isinstance(node, ast.Call) and getattr(node.func, "id", "") == "LiveView"
+                        and node.args and isinstance(node.args[0], ast.Call)):
+                    continue
+                inner = node.args[0]
+                name = getattr(inner.func, "id", getattr(inner.func, "attr", ""))
+                if name == "shader_scene":
+                    shaders.append(ast.literal_eval(inner.args[0]))
+                else:
+                    views.append((name, {k.arg: ast.literal_eval(k.value) for k in inner.keywords
+                                         if isinstance(k.value, ast.Constant)}))
+    return views, shaders
+
+
+def scenes() -> list[tuple[str, Callable[[], object]]]:
+    """(label, factory) of every live view the master notebooks open, each made as the
+    notebook makes it (literal arguments kept; a shader exercise's view runs labkit's
+    reference shader, as a student's passing one would), the getting-started scene first."""
+    from labkit.grading.registry import get_exercise
     from labkit.render.catalog import scene_classes
 
-    found = scene_classes()
-    found.sort(key=lambda cls: (cls.__name__ != "LitScene", cls.__module__, cls.__name__))
-    return [(f"{cls.__module__.split('.')[2]}.{cls.__name__}", cls) for cls in found]
+    classes = {cls.__name__: cls for cls in scene_classes()}
+    views, shaders = _live_calls()
+    found = [(f"{classes[name].__module__.split('.')[2]}.{name}",
+              functools.partial(classes[name], **kwargs)) for name, kwargs in views]
+    for exercise_id in shaders:
+        glsl = get_exercise(exercise_id).glsl
+        found.append((f"{exercise_id} (live)", functools.partial(glsl.scene, glsl.solution)))
+    found.sort(key=lambda item: (not item[0].startswith("basics"), item[0]))
+    return found
 
 
 def _empty(size: tuple[int, int]):
@@ -111,11 +153,12 @@ def _values(control, steps: int) -> list:
     return []
 
 
-def _scene_rows(label: str, cls: type, steps: int, quick: bool, every: bool) -> list[Row]:
+def _scene_rows(label: str, make: Callable[[], object], steps: int, quick: bool,
+                every: bool) -> list[Row]:
     """One scene's rows: its first frame, and its slowest control's update (every
     control's with `every`), with the refinement where the scene draws in passes."""
     start = time.perf_counter()
-    scene = cls()
+    scene = make()
     for _frame in scene.passes():
         pass
     out = [Row(f"{label}: first frame (exact)", time.perf_counter() - start,
@@ -150,9 +193,9 @@ def _scene_rows(label: str, cls: type, steps: int, quick: bool, every: bool) -> 
 def rows(quick: bool = False, every: bool = False, only: str = "") -> list[Row]:
     """Every scene's rows (``only``: the scenes whose label contains it)."""
     out = [Row("VTK start-up (import, first window; once per kernel)", vtk_startup())]
-    chosen = [(label, cls) for label, cls in scenes() if only in label]
-    for label, cls in chosen[:2] if quick else chosen:
-        out += _scene_rows(label, cls, 6 if quick else 8, quick, every)
+    chosen = [(label, make) for label, make in scenes() if only in label]
+    for label, make in chosen[:2] if quick else chosen:
+        out += _scene_rows(label, make, 6 if quick else 8, quick, every)
     updates = [r for r in out if ": update" in r.figure]
     out.append(Row("scenes' updates within 2.5 × an empty frame", sum(bool(r.met)
                    for r in updates), unit="", target=len(updates), at_most=False))

@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 from labkit import fractals
+from labkit.render.catalog import scene_classes
 from labkit.render.controls import Slider
+from labkit.render.envmap import DynamicCubeMap
 from labkit.render.fractals import PrecisionScene
 from labkit.render.fractals.scenes import DEEP_CENTER
 from labkit.render.imaging import AccumulationScene, PingPongScene
@@ -232,22 +234,54 @@ def test_an_unwritable_cache_only_means_computing_again(tmp_path, monkeypatch) -
     assert np.array_equal(cached_array("test: x", lambda: np.arange(4)), np.arange(4))
 
 
-@pytest.mark.render
-@pytest.mark.parametrize("name", ["MirrorSphere", "RefractionSphere", "SphereMapScene",
-                                  "FogScene", "OrangeScene", "DynamicCubeMap"])
-def test_a_quarter_resolution_preview_comes_first_then_the_exact_frame(name) -> None:
-    from labkit.render import blending, envmap
-    from labkit.render.bumpmap.orange import OrangeScene
+PREVIEWED = [cls for cls in scene_classes()
+             if cls.preview_scale > 1 and cls.passes in (Scene.passes, DynamicCubeMap.passes)]
 
-    cls = {"FogScene": blending.FogScene, "OrangeScene": OrangeScene}.get(name) \
-        or getattr(envmap, name)
-    slider = next(c for c in cls().controls() if isinstance(c, Slider))
-    with cls() as scene:
+
+def test_every_scene_that_draws_the_base_way_previews() -> None:
+    assert len(PREVIEWED) >= 25
+    assert {"LitScene", "MirrorSphere", "MandelbrotScene", "JuliaScene", "CubetScene",
+            "MandelbrotShaderScene"} <= {cls.__name__ for cls in PREVIEWED}
+
+
+def _live(cls: type[Scene]) -> Scene:
+    """`cls` as a live view makes it: a shader exercise's scene runs the reference shader
+    (made without one it draws 'not yet' stripes, which a preview draws coarser)."""
+    from labkit.grading.registry import all_exercises
+
+    for exercise in all_exercises().values():
+        if exercise.glsl is not None:
+            scene = exercise.glsl.scene(exercise.glsl.solution)
+            if type(scene) is cls:
+                return scene
+            scene.close()
+    return cls()
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("cls", PREVIEWED, ids=lambda cls: cls.__name__)
+def test_a_quarter_resolution_preview_comes_first_then_the_exact_frame(cls) -> None:
+    slider = next((c for c in cls().controls() if isinstance(c, Slider)), None)
+    with _live(cls) as scene:
         scene.render()
-        value = type(slider.value)((slider.min + slider.max) / 2)
-        frames, _ = _passes(scene, **{slider.name: value})
+        scene.preview_over_s = 0.0  # preview whatever the exact frame cost
+        change = {} if slider is None else {
+            slider.name: type(slider.value)((slider.min + slider.max) / 2)}
+        frames, _ = _passes(scene, **change)
         exact = scene.render()
     assert len(frames) == 2 and np.array_equal(frames[-1], exact)
     preview = frames[0].astype(int)
     assert np.array_equal(preview[::2, ::2], preview[1::2, 1::2]), "2×2 squares"
     assert np.mean(np.abs(preview - exact)) < 12, "the preview shows the same picture"
+
+
+@pytest.mark.render
+def test_a_cheap_exact_frame_is_shown_at_once_without_a_preview() -> None:
+    from labkit.render.basics import LitScene
+
+    with LitScene(size=(64, 48)) as scene:
+        scene.render()
+        scene.preview_over_s = 10.0
+        assert not scene.refines
+        frames, _ = _passes(scene, rotation=30)
+        assert len(frames) == 1 and np.array_equal(frames[0], scene.render())

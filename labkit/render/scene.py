@@ -29,6 +29,7 @@ The contract every scene keeps:
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from typing import Any
 
@@ -76,14 +77,20 @@ class Scene:
     #: yields (seconds), and how often a refinement shows a new frame.
     step_s: float = 0.012
     show_every_s: float = 0.1
-    #: Scenes whose frame is mostly fragment work set 2: :meth:`passes` first draws the
-    #: scene into the window's lower-left quarter (a quarter of the fragments) and shows
-    #: it scaled up, then the exact frame. Only for shaders that do not read
-    #: ``gl_FragCoord`` (a quarter viewport moves it).
-    preview_scale: int = 1
+    #: A live view's first pass during a drag draws the scene at 1/`preview_scale` of
+    #: the resolution (the window's lower-left part, a quarter of the fragments at 2)
+    #: and shows it scaled up; the exact frame follows once the controls rest. Only when
+    #: the scene's exact frame took longer than `preview_over_s` the last time (a frame
+    #: that cheap is shown exactly at once). 1: never. A shader that reads
+    #: ``gl_FragCoord`` gets the size it is drawn at through :meth:`drawn_size`.
+    preview_scale: int = 2
+    preview_over_s: float = 0.008
 
     def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
         self.plotter: Any = None
+        self._scale = 1  # > 1 while render() draws a preview
+        self._exact_s = 0.0  # how long the last exact frame took
+        self.preview_was_exact = False  # whether the last preview() drew the exact frame
         if size is not None:
             self.size = _check_size(size)
         self.params: dict[str, Any] = {
@@ -165,12 +172,40 @@ class Scene:
 
     def render(self, **changes: Any) -> np.ndarray:
         """Apply `changes`, update the scene and return the frame, ``(H, W, 3)`` uint8."""
+        start = time.perf_counter()
+        self.set(**changes)
+        self.open()
+        scale, self._scale = self._scale, 1  # a preview asked for; consumed here
+        frame = self.draw(scale=scale)
+        if scale == 1:
+            self._exact_s = time.perf_counter() - start
+        return frame
+
+    def draw(self, *, scale: int = 1) -> np.ndarray:
+        """Update the open scene from its parameters and grab the frame, drawn at
+        1/`scale` of the resolution and scaled up to :attr:`size` when `scale` > 1."""
         from labkit.render.plotter import grab
 
-        self.set(**changes)
-        plotter = self.open()
+        plotter = self.plotter
         self.update(**self.params)
-        return grab(plotter, context=type(self).__name__)
+        if scale == 1:
+            return grab(plotter, context=type(self).__name__)
+        width, height = self.size
+        small = (max(width // scale, 1), max(height // scale, 1))
+        renderer = plotter.renderer
+        try:
+            renderer.SetViewport(0.0, 0.0, small[0] / width, small[1] / height)
+            self.drawn_size(small)
+            part = grab(plotter, context=type(self).__name__, region=small)
+        finally:
+            renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
+            self.drawn_size(self.size)
+        return _scaled_up(part, scale, (height, width))
+
+    def drawn_size(self, size: tuple[int, int]) -> None:
+        """Called with the size (width, height) of the part of the window the next
+        frame is drawn into, and with :attr:`size` after it. Scenes whose shaders read
+        ``gl_FragCoord`` pass it on to them; others need nothing."""
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
         """The frame for the parameters, a little at a time, for a live view.
@@ -180,36 +215,38 @@ class Scene:
         the rest. The last item is always the frame :meth:`render` returns, exactly.
         A scene whose frame costs more than a live view's budget (many renders, a CPU
         twin) overrides this so its first frame comes quickly; by default it yields
-        :meth:`render`'s frame, after a coarse one if :attr:`preview_scale` asks.
+        :meth:`render`'s frame, after a :meth:`preview` when :attr:`refines`.
         """
-        if self.preview_scale > 1 and self.plotter is not None:
-            yield self.preview(**changes)
+        if self.refines:
+            frame = self.preview(**changes)
+            yield frame
+            if self.preview_was_exact:  # the scene's render() drew it exactly
+                return
         yield self.render(**changes)
 
     @property
     def refines(self) -> bool:
-        """Whether :meth:`passes` may yield more than one frame (a preview or a scene's
-        own passes): a live view then waits for the controls to rest before refining."""
-        return self.preview_scale > 1 or type(self).passes is not Scene.passes
+        """Whether :meth:`passes` yields more than the exact frame now (a preview, since
+        the last exact frame was slow, or a scene's own passes): a live view then waits
+        for the controls to rest before it draws past the first."""
+        if type(self).passes is not Scene.passes:
+            return True
+        return (self.preview_scale > 1 and self.plotter is not None
+                and self._exact_s > self.preview_over_s)
 
     def preview(self, **changes: Any) -> np.ndarray:
-        """The frame drawn at 1/:attr:`preview_scale` of the resolution, scaled up to
-        the window's size (each pixel a square), ``(H, W, 3)`` uint8."""
-        from labkit.render.plotter import grab
-
-        self.set(**changes)
-        plotter = self.open()
-        self.update(**self.params)
-        k = max(int(self.preview_scale), 1)
-        width, height = self.size
-        small = (max(width // k, 1), max(height // k, 1))
-        renderer = plotter.renderer
+        """:meth:`render`'s frame drawn at 1/:attr:`preview_scale` of the resolution and
+        scaled up to :attr:`size` (each pixel a square), ``(H, W, 3)`` uint8. A scene
+        whose own :meth:`render` calls the base one keeps what it does to the frame; one
+        whose :meth:`render` does not gives its exact frame."""
+        self._scale = max(int(self.preview_scale), 1)
         try:
-            renderer.SetViewport(0.0, 0.0, small[0] / width, small[1] / height)
-            part = grab(plotter, context=type(self).__name__, region=small)
+            frame = self.render(**changes)
         finally:
-            renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
-        return _scaled_up(part, k, (height, width))
+            # still set when render() never reached the base one: the frame is exact
+            self.preview_was_exact = self._scale > 1
+            self._scale = 1
+        return frame
 
     def close(self) -> None:
         """Close the plotter and free its memory (about 20 MB a window)."""

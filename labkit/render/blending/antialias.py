@@ -98,6 +98,7 @@ class AntialiasComparison(Scene):
     when a window is made); :meth:`reference` is the exact-coverage picture.
     """
 
+    preview_scale = 1  # its frame is five scenes' frames side by side
     orbit_params = ("angle", None)
     _CROP = 32
 

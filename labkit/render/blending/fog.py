@@ -30,7 +30,6 @@ class FogScene(Scene):
 
     background = FOG_COLOR
     lighting = "three lights"   # cheaper per fragment than the light kit's five lights
-    preview_scale = 2  # its frame is mostly fragments: a quarter of them first
 
     def controls(self) -> list[Control]:
         return [

@@ -85,7 +85,6 @@ class OrangeScene(_TurningLight):
     """
 
     size = (1024, 512)
-    preview_scale = 2  # its frame is mostly fragments: a quarter of them first
 
     def controls(self) -> list[Control]:
         return [*self._light_controls(theta=0.0),

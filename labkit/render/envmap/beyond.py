@@ -51,7 +51,6 @@ class MirrorSphere(MirrorScene):
     skybox = True
     radius = 4.5
     orbit_params = ("azimuth", "elevation")  # a drag on the picture moves the eye
-    preview_scale = 2  # its frame is mostly fragments: a quarter of them first
 
     def controls(self) -> list[Control]:
         return [*_orbit_controls(), *lecture_toggles(),

@@ -76,7 +76,6 @@ class DynamicCubeMap(MirrorScene):
     skybox = True
     radius = 6.0
     orbit_params = ("azimuth", "elevation")
-    preview_scale = 2  # its frame is mostly fragments: a quarter of them first
 
     def __init__(self, **params: Any) -> None:
         self._captures: dict[int, Any] = {}  # capture windows, by face size

@@ -78,6 +78,10 @@ class MandelbrotShaderScene(Scene):
         self.effect.set_uniforms(center=(float(cx), float(cy)), size=float(size),
                                  pixels=(float(width), float(height)), maxIter=int(max_iter))
 
+    def drawn_size(self, size: tuple[int, int]) -> None:
+        # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
+        self.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
+
     def render(self, **changes: Any) -> np.ndarray:
         try:
             return super().render(**changes)

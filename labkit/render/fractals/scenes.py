@@ -80,6 +80,10 @@ class MandelbrotScene(Scene):
         self.quad.actor.position = (0.5, 0.5, 0.0) if as_coded else (0.0, 0.0, 0.0)
         self.plotter.set_background("white" if as_coded else self.background)
 
+    def drawn_size(self, size: tuple[int, int]) -> None:
+        # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
+        self.quad.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
+
     def reference(self, **changes: Any) -> np.ndarray:
         """The float64 CPU picture of the current view, ``(H, W, 3)`` uint8, top row
         first: what ``method="numpy"`` shows."""
@@ -129,6 +133,10 @@ class JuliaScene(Scene):
         self.quad.set_view(center=(0.0, 0.0), size=size, max_iter=int(max_iter),
                            mode=colouring, julia_c=(c_re, c_im))
 
+    def drawn_size(self, size: tuple[int, int]) -> None:
+        # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
+        self.quad.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
+
     def reference(self, **changes: Any) -> np.ndarray:
         """The frame computed in numpy, float64."""
         self.set(**changes)
@@ -146,6 +154,7 @@ class PrecisionScene(Scene):
     about 1e-13.
     """
 
+    preview_scale = 1  # passes() draws coarse, then in bands, itself
     panel = 256
     gap = 4
     size = (2 * panel + gap, panel)  # what the live view shows: two panels side by side

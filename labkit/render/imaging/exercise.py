@@ -47,6 +47,7 @@ class SobelShaderScene(Scene):
     Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
     """
 
+    preview_scale = 1  # its render() is one texel-for-texel operator pass, not the window's
     size = (64, 64)
     def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
                  size: tuple[int, int] | None = None, **params: Any) -> None:

@@ -35,6 +35,7 @@ class ImageOperatorScene(Scene):
     The window is the image's size; construct with the image: ``ImageOperatorScene(img)``.
     """
 
+    preview_scale = 1  # its render() is one texel-for-texel operator pass, not the window's
     lighting = None
     background = "black"
 
@@ -83,6 +84,7 @@ class PingPongScene(Scene):
     """The render-to-texture demo: each pass averages the 4 neighbours of every texel,
     reading the float texture the previous pass wrote. ``iterations`` is the slider."""
 
+    preview_scale = 1  # passes() goes on from the ping-pong texture instead
     lighting = None
     background = "black"
 
@@ -168,7 +170,6 @@ class AccumulationScene(Scene):
     eye = (0.0, 1.4, 6.0)  # the camera at rest, looking at `target`
     target = (0.0, 0.0, 0.0)
     background = (0.93, 0.95, 1.0)
-    preview_scale = 2  # passes() opens with the unmoved scene at a quarter of the pixels
 
     def controls(self) -> list[Control]:
         return [
@@ -274,10 +275,11 @@ class AccumulationScene(Scene):
         """A quarter-resolution preview, then one render at a time, the running mean
         shown as it settles; the last frame is :meth:`render`'s exactly (the same
         renders, averaged the same way)."""
-        if self.plotter is not None:  # a quarter-resolution render of the scene first
-            yield self.preview(**changes)
+        first = self.plotter is not None
         self.set(**changes)
         self.open()
+        if first:  # a quarter-resolution render of the unmoved scene first
+            yield self.draw(scale=2)
         p = self.params
         samples = int(p["samples"])
         frames: list[np.ndarray] = []
