@@ -103,6 +103,7 @@ def test_accumulation_passes_end_on_the_exact_frame(effect) -> None:
         assert np.array_equal(frames[0], scene.frames()[0]), "the first pass: one render"
         frames, steps = _passes(scene, samples=5)
         assert len(steps) == 7, "the preview, one step a render, then the mean"
+        assert frames[0].shape == (150, 200, 3), "the preview: half the resolution"
         assert np.array_equal(frames[-1], scene.render())
         assert np.array_equal(frames[1], scene.frames()[0])
 
@@ -198,10 +199,10 @@ def test_dynamic_cube_map_shows_the_moved_balls_first_then_the_exact_frame() -> 
     with DynamicCubeMap(map_size=64) as scene:
         before = scene.render()
         frames, _ = _passes(scene, orbit=160)
-        assert len(frames) == 2
-        assert np.abs(frames[0].astype(int) - before).max() > 50, "the balls moved"
+        assert len(frames) == 2 and frames[0].shape == (256, 256, 3)  # a half-size preview
+        assert np.abs(frames[0].astype(int) - before[::2, ::2]).max() > 50, "the balls moved"
         assert np.array_equal(frames[-1], scene.render())
-        assert not np.array_equal(frames[0], frames[-1]), "the reflection caught up"
+        assert not np.array_equal(frames[0], frames[-1][::2, ::2]), "the reflection caught up"
 
 
 def test_the_disk_cache_gives_back_the_array_exactly(tmp_path, monkeypatch) -> None:
@@ -270,9 +271,11 @@ def test_a_quarter_resolution_preview_comes_first_then_the_exact_frame(cls) -> N
         frames, _ = _passes(scene, **change)
         exact = scene.render()
     assert len(frames) == 2 and np.array_equal(frames[-1], exact)
+    height, width = exact.shape[:2]
     preview = frames[0].astype(int)
-    assert np.array_equal(preview[::2, ::2], preview[1::2, 1::2]), "2×2 squares"
-    assert np.mean(np.abs(preview - exact)) < 12, "the preview shows the same picture"
+    assert preview.shape == (height // 2, width // 2, 3), "half the resolution"
+    coarse = exact[:height // 2 * 2:2, :width // 2 * 2:2]
+    assert np.mean(np.abs(preview - coarse)) < 12, "the preview shows the same picture"
 
 
 @pytest.mark.render

@@ -182,8 +182,8 @@ class Scene:
         return frame
 
     def draw(self, *, scale: int = 1) -> np.ndarray:
-        """Update the open scene from its parameters and grab the frame, drawn at
-        1/`scale` of the resolution and scaled up to :attr:`size` when `scale` > 1."""
+        """Update the open scene from its parameters and grab the frame; with `scale`
+        > 1 drawn at 1/`scale` of the resolution, ``(H // scale, W // scale, 3)``."""
         from labkit.render.plotter import grab
 
         plotter = self.plotter
@@ -196,11 +196,10 @@ class Scene:
         try:
             renderer.SetViewport(0.0, 0.0, small[0] / width, small[1] / height)
             self.drawn_size(small)
-            part = grab(plotter, context=type(self).__name__, region=small)
+            return grab(plotter, context=type(self).__name__, region=small)
         finally:
             renderer.SetViewport(0.0, 0.0, 1.0, 1.0)
             self.drawn_size(self.size)
-        return _scaled_up(part, scale, (height, width))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
         """Called with the size (width, height) of the part of the window the next
@@ -212,7 +211,9 @@ class Scene:
 
         Yields frames of rising quality, and ``None`` after a step of work with no new
         frame to show, so a live view can look for newer events between steps and drop
-        the rest. The last item is always the frame :meth:`render` returns, exactly.
+        the rest. A frame before the last may be smaller than :attr:`size` (a preview at
+        a fraction of the resolution; a live view shows it at its own size). The last
+        item is always the frame :meth:`render` returns, exactly.
         A scene whose frame costs more than a live view's budget (many renders, a CPU
         twin) overrides this so its first frame comes quickly; by default it yields
         :meth:`render`'s frame, after a :meth:`preview` when :attr:`refines`.
@@ -235,10 +236,11 @@ class Scene:
                 and self._exact_s > self.preview_over_s)
 
     def preview(self, **changes: Any) -> np.ndarray:
-        """:meth:`render`'s frame drawn at 1/:attr:`preview_scale` of the resolution and
-        scaled up to :attr:`size` (each pixel a square), ``(H, W, 3)`` uint8. A scene
-        whose own :meth:`render` calls the base one keeps what it does to the frame; one
-        whose :meth:`render` does not gives its exact frame."""
+        """:meth:`render`'s frame drawn at 1/:attr:`preview_scale` of the resolution,
+        ``(H // k, W // k, 3)`` uint8 (a live view shows it at its full size, and sends a
+        quarter of the bytes). A scene whose own :meth:`render` calls the base one keeps
+        what it does to the frame; one whose :meth:`render` does not gives its exact
+        frame (:attr:`preview_was_exact`)."""
         self._scale = max(int(self.preview_scale), 1)
         try:
             frame = self.render(**changes)
@@ -259,19 +261,4 @@ class Scene:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def _scaled_up(part: np.ndarray, k: int, shape: tuple[int, int]) -> np.ndarray:
-    """`part` with each pixel a `k` × `k` square, in a frame of `shape` (rows, columns):
-    one broadcast copy per axis; what is left at the right and top edge repeats the last
-    column and row."""
-    rows, columns = part.shape[:2]
-    wide = np.repeat(part, k, axis=1)
-    frame = np.empty((rows, k, columns * k, 3), np.uint8)
-    frame[:] = wide[:, None]
-    frame = frame.reshape(rows * k, columns * k, 3)
-    if frame.shape[:2] != tuple(shape):
-        frame = np.pad(frame, ((0, shape[0] - frame.shape[0]), (0, shape[1] - frame.shape[1]),
-                               (0, 0)), mode="edge")
-    return frame
 

@@ -123,7 +123,7 @@ class CubetScene(Scene):
         frame = super().render(**changes)
         if self.params["view"] == CUBET_VIEWS[0]:
             return frame
-        alpha = self.canvas_alpha()
+        alpha = self.canvas_alpha(frame.shape[:2])  # a preview's frame is smaller
         page = canvas_on_page(np.dstack([frame / 255.0, alpha]))
         return np.round(page * 255).astype(np.uint8)
 
@@ -133,10 +133,12 @@ class CubetScene(Scene):
         colors[:, 3] = self.params["alpha"]
         return colors
 
-    def canvas_alpha(self) -> np.ndarray:
-        """The canvas α ``(H, W)`` that cubet's blending leaves, from the numpy replay."""
+    def canvas_alpha(self, shape: tuple[int, int] | None = None) -> np.ndarray:
+        """The canvas α ``(H, W)`` that cubet's blending leaves, from the numpy replay
+        (`shape` (H, W): at another resolution than the scene's)."""
         mode = "depth test" if self.params["depth_test"] else "no depth test"
-        canvas = composite_polygons(self.faces_ndc(), self.colors(), self.size[::-1],
+        canvas = composite_polygons(self.faces_ndc(), self.colors(),
+                                    self.size[::-1] if shape is None else tuple(shape),
                                     background=(*self.background, 1.0), mode=mode)
         return canvas[..., 3]
 
