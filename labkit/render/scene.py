@@ -91,6 +91,9 @@ class Scene:
         self._scale = 1  # > 1 while render() draws a preview
         self._exact_s = 0.0  # how long the last exact frame took
         self.preview_was_exact = False  # whether the last preview() drew the exact frame
+        #: While :meth:`update` runs for a preview, the preview's scale (else 1): a
+        #: scene may do cheaper work for a frame drawn at a fraction of the resolution.
+        self.drawing_scale = 1
         if size is not None:
             self.size = _check_size(size)
         self.params: dict[str, Any] = {
@@ -187,7 +190,11 @@ class Scene:
         from labkit.render.plotter import grab
 
         plotter = self.plotter
-        self.update(**self.params)
+        self.drawing_scale = scale
+        try:
+            self.update(**self.params)
+        finally:
+            self.drawing_scale = 1
         if scale == 1:
             return grab(plotter, context=type(self).__name__)
         width, height = self.size

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 
 from labkit._validation import check_choice
 
-__all__ = ["ORIGINS", "cube_texture", "texture"]
+__all__ = ["ORIGINS", "cube_texture", "replace_texels", "texture"]
 
 #: Where row 0 of an array goes: "lower" at t = 0 (GL's order), "upper" at t = 1.
 ORIGINS = ("lower", "upper")
@@ -112,6 +112,22 @@ def texture(array: ArrayLike, *, origin: str, interpolate: bool = False,
     result = _new_texture()
     result.SetInputData(_image_data(texels if origin == "lower" else texels[::-1]))
     return _settings(result, interpolate=interpolate, repeat=repeat)
+
+
+def replace_texels(texture: Any, array: ArrayLike, *, origin: str) -> None:
+    """Give `texture` (made by :func:`texture`) new texels, of any size; the next render
+    uploads them.
+
+    Examples
+    --------
+    >>> t = texture(np.zeros((2, 2, 3), np.uint8), origin="lower")
+    >>> replace_texels(t, np.zeros((4, 8, 3), np.uint8), origin="lower")
+    >>> t.GetInput().GetDimensions()
+    (8, 4, 1)
+    """
+    check_choice("origin", origin, ORIGINS)
+    texels = _texels("array", array)
+    texture.SetInputData(_image_data(texels if origin == "lower" else texels[::-1]))
 
 
 def cube_texture(faces: Sequence[ArrayLike] | ArrayLike, *, interpolate: bool = False) -> Any:

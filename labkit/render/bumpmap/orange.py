@@ -15,7 +15,7 @@ from labkit.render.controls import Control, Slider
 from labkit.render.effects import read_shader
 from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
-from labkit.render.textures import texture
+from labkit.render.textures import replace_texels, texture
 
 __all__ = ["OrangeScene"]
 
@@ -44,7 +44,8 @@ def _orange_light(angle: float) -> np.ndarray:
 
 
 def _bake_orange(normals: np.ndarray, light: np.ndarray,
-                 surface: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+                 surface: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                 ) -> np.ndarray:
     """A photograph of the dimpled peel taken with the light at `light`, as RGB8 texels
     holding half its colour (see ``bumpmap_photo.frag``).
 
@@ -54,24 +55,27 @@ def _bake_orange(normals: np.ndarray, light: np.ndarray,
     dimples' light and shade stay where they were. `surface` is :func:`_orange_surface`
     of `normals`, when the caller keeps it.
     """
-    p, world = _orange_surface(normals) if surface is None else surface
+    p, world, smooth = _orange_surface(normals) if surface is None else surface
     to_light = light - p
-    to_light /= np.linalg.norm(to_light, axis=-1, keepdims=True)
-    smooth = p / np.linalg.norm(p, axis=-1, keepdims=True)
-    bumped = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(world * to_light, -1), 0)
-    plain = _ORANGE_AMBIENT + _ORANGE_DIFFUSE * np.maximum(np.sum(smooth * to_light, -1), 0)
-    photo = _ORANGE * (bumped / plain)[..., None]
-    return np.round(255 * np.clip(photo / 2, 0, 1)).astype(np.uint8)
+    to_light /= np.sqrt(np.einsum("...i,...i->...", to_light, to_light))[..., None]
+    bumped = np.maximum(np.einsum("...i,...i->...", world, to_light), 0.0)
+    plain = np.maximum(np.einsum("...i,...i->...", smooth, to_light), 0.0)
+    ratio = (_ORANGE_AMBIENT + _ORANGE_DIFFUSE * bumped) / (
+        _ORANGE_AMBIENT + _ORANGE_DIFFUSE * plain)
+    photo = np.multiply.outer(ratio, 255 * _ORANGE / 2)
+    return np.round(np.clip(photo, 0, 255)).astype(np.uint8)
 
 
-def _orange_surface(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each texel's point on the sphere and its normal in world space (no light yet)."""
+def _orange_surface(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each texel's point on the sphere, its dimpled normal in world space and the
+    smooth sphere's unit normal (no light yet)."""
     height, width = normals.shape[:2]
     u = 2 * np.pi * (np.arange(width) + 0.5) / width
     v = np.pi * ((np.arange(height) + 0.5) / height - 0.5)
     p, p_u, p_v = bumpmap.sphere_patch(*np.meshgrid(u, v))
     frame = bumpmap.tangent_frame(p_u, p_v)
-    return p, np.einsum("...ji,...j->...i", frame, normals)  # tangent → world: frameᵀ n
+    world = np.einsum("...ji,...j->...i", frame, normals)  # tangent → world: frameᵀ n
+    return p, world, p / np.linalg.norm(p, axis=-1, keepdims=True)
 
 
 class OrangeScene(_TurningLight):
@@ -117,23 +121,23 @@ class OrangeScene(_TurningLight):
             {"photoMap": self.baked_texture})
         for actor in (bumped, baked):  # closed surfaces: skip the back half (2× faster)
             actor.GetProperty().BackfaceCullingOn()
-        self._baked_at = 0.0
+        self._baked_at = (0.0, 1)  # (baked_at, texel step) of the photo in the texture
         place_camera(plotter, (0, -8, 1.6), up=(0, 0, 1), ortho=1.2, clipping=(1.0, 20.0))
 
     def update(self, *, theta: float, frame: int, baked_at: float, **_: Any) -> None:
         light = _orange_light(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=light)
         self.photo_effect.set_uniforms(lightPositionMC=light)
-        if baked_at != self._baked_at:
-            from vtkmodules.util.numpy_support import vtk_to_numpy
-
-            baked = _bake_orange(self.normals, _orange_light(np.radians(baked_at)),
-                                 self._surface)
-            image = self.baked_texture.GetInput()
-            pixels = vtk_to_numpy(image.GetPointData().GetScalars())
-            pixels[:] = baked.reshape(-1, 3)  # rows already run along +t in VTK's image
-            image.Modified()
-            self._baked_at = baked_at
+        # a preview's photo is baked from every other texel (a quarter of the work)
+        step = 2 if self.drawing_scale > 1 else 1
+        if (baked_at, step) != self._baked_at:
+            normals, surface = self.normals, self._surface
+            if step > 1:
+                normals, surface = normals[::step, ::step], tuple(
+                    a[::step, ::step] for a in surface)
+            baked = _bake_orange(normals, _orange_light(np.radians(baked_at)), surface)
+            replace_texels(self.baked_texture, baked, origin="lower")
+            self._baked_at = (baked_at, step)
 
 
 @figure("bump_orange.png", lecture="02",
