@@ -288,3 +288,27 @@ def test_a_cheap_exact_frame_is_shown_at_once_without_a_preview() -> None:
         assert not scene.refines
         frames, _ = _passes(scene, rotation=30)
         assert len(frames) == 1 and np.array_equal(frames[0], scene.render())
+
+
+def test_sampled_line_coverage_is_within_a_quarter_of_the_exact_one() -> None:
+    from labkit.blending import line_coverage
+    from labkit.render.blending.antialias import AntialiasScene, _sampled_coverage
+
+    scene = AntialiasScene()
+    for angle, width in ((14.0, 1.0), (37.5, 0.25), (60.0, 4.0)):
+        scene.set(angle=angle, width=width)
+        exact = line_coverage(*scene.line_ends(), (160, 160), width=width)
+        sampled = _sampled_coverage(scene._line_polygon(), (160, 160), 4)
+        assert np.abs(sampled - exact).max() <= 1 / 4 + 1e-9
+        assert np.abs(sampled.sum() - exact.sum()) < 0.02 * exact.sum()
+
+
+@pytest.mark.render
+def test_the_antialias_comparison_estimates_first_then_shows_the_exact_coverage() -> None:
+    from labkit.render.blending import AntialiasComparison
+
+    with AntialiasComparison() as scene:
+        frames, _ = _passes(scene, angle=33.0, width=2.0)
+        assert len(frames) == 2 and np.array_equal(frames[-1], scene.render())
+        assert np.abs(frames[0].astype(int) - frames[1]).max() <= 64  # 255 / 4
+        assert np.abs(frames[0].astype(int) - frames[1]).mean() < 0.5

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -20,6 +22,9 @@ AA_METHODS = {"none": "one sample per pixel",
               "supersampling": "render at 3× size, average down (vtkSSAAPass)",
               "MSAA": "8 coverage samples per pixel (llvmpipe caps at 4)",
               "FXAA": "fast approximate antialiasing, a post-process on edges"}
+
+#: The triangle's corners in pixel coordinates (x right, y down).
+_TRIANGLE = np.array([[14.0, 150.0], [150.0, 96.5], [150.0, 150.0]])
 
 
 class AntialiasScene(Scene):
@@ -52,7 +57,7 @@ class AntialiasScene(Scene):
         return start, start + 136.0 * np.array([np.cos(t), np.sin(t)])
 
     def triangle(self) -> np.ndarray:
-        return np.array([[14.0, 150.0], [150.0, 96.5], [150.0, 150.0]])
+        return _TRIANGLE.copy()
 
     def _line_polygon(self) -> np.ndarray:
         a, b = self.line_ends()
@@ -79,14 +84,45 @@ class AntialiasScene(Scene):
         self.line.points[:] = self._world(self._line_polygon())
         self.line.Modified()
 
-    def coverage(self) -> np.ndarray:
-        """The ideal antialiased picture ``(H, W, 3)`` uint8 from exact pixel coverage."""
+    def coverage(self, *, samples: int | None = None) -> np.ndarray:
+        """The ideal antialiased picture ``(H, W, 3)`` uint8 from exact pixel coverage
+        (with `samples`: the line's coverage estimated from `samples` × `samples`
+        points a pixel instead, for a live view's first pass)."""
         shape = self.size[::-1]
         a, b = self.line_ends()
-        covered = coverage_union(line_coverage(a, b, shape, width=self.params["width"]),
-                                 polygon_coverage(self.triangle(), shape))
+        line = line_coverage(a, b, shape, width=self.params["width"]) if samples is None \
+            else _sampled_coverage(self._line_polygon(), shape, samples)
+        covered = coverage_union(line, _triangle_coverage(tuple(shape)))
         grey = np.round((1.0 - covered) * 255).astype(np.uint8)
         return np.repeat(grey[..., None], 3, axis=-1)
+
+
+@lru_cache(maxsize=4)
+def _triangle_coverage(shape: tuple[int, int]) -> np.ndarray:
+    """The triangle's exact coverage: it never moves, so it is computed once a size."""
+    return polygon_coverage(_TRIANGLE, shape)
+
+
+def _sampled_coverage(corners: np.ndarray, shape: tuple[int, int], n: int) -> np.ndarray:
+    """The fraction of `n` × `n` points a pixel inside the convex polygon `corners`
+    (pixel coordinates, either winding), ``(H, W)``: within 1/n of the exact coverage
+    where an edge crosses a pixel (a row of n points falls one side or the other),
+    exact elsewhere."""
+    height, width = shape
+    x0, y0 = np.floor(np.clip(corners.min(axis=0), 0, [width, height])).astype(int)
+    x1, y1 = np.ceil(np.clip(corners.max(axis=0), 0, [width, height])).astype(int)
+    offsets = (np.arange(n) + 0.5) / n
+    xs = (np.arange(x0, x1)[:, None] + offsets).ravel()
+    ys = (np.arange(y0, y1)[:, None] + offsets).ravel()
+    inside = np.ones((len(ys), len(xs)), bool)
+    edges = np.roll(corners, -1, axis=0) - corners
+    sign = np.sign(edges[0, 0] * edges[1, 1] - edges[0, 1] * edges[1, 0])
+    for corner, edge in zip(corners, edges, strict=True):  # left of every edge
+        side = edge[0] * (ys[:, None] - corner[1]) - edge[1] * (xs[None, :] - corner[0])
+        inside &= sign * side >= 0
+    covered = np.zeros(shape)
+    covered[y0:y1, x0:x1] = inside.reshape(y1 - y0, n, x1 - x0, n).mean(axis=(1, 3))
+    return covered
 
 
 class AntialiasComparison(Scene):
@@ -130,7 +166,21 @@ class AntialiasComparison(Scene):
     def render(self, **changes: Any) -> np.ndarray:
         self.set(**changes)
         frames = {m: view.render(**self.params) for m, view in self.views.items()}
-        frames["exact coverage"] = self.reference()
+        return self._laid_out(frames, self.reference())
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """Every method's frame with the line's coverage estimated from 4 × 4 points a
+        pixel first (the exact coverage is most of the frame's cost), then the frame
+        :meth:`render` returns, with the exact coverage."""
+        self.set(**changes)
+        frames = {m: view.render(**self.params) for m, view in self.views.items()}
+        first = next(iter(self.views.values()))
+        first.set(**self.params)
+        yield self._laid_out(frames, first.coverage(samples=4))
+        yield self._laid_out(frames, self.reference())
+
+    def _laid_out(self, frames: dict[str, np.ndarray], exact: np.ndarray) -> np.ndarray:
+        frames = {**frames, "exact coverage": exact}
         a, b = next(iter(self.views.values())).line_ends()
         centre = np.round((a + b) / 2).astype(int)
         half, limit = self._CROP // 2, AntialiasScene.size[0] - self._CROP
