@@ -6,8 +6,10 @@ sqlite gradebook, no network: every master in ``notebooks/`` plus the fixture ma
 is one assignment, the lectures split over two courses that run side by side. ``nbgrader
 generate_assignment`` makes the student copies. The submissions: the masters, the
 untouched copies, partly solved copies (every other exercise solved) and the table's
-fixture notebooks; the masters and the partly solved copies hold only their nbgrader
-cells (grading runs no demo; the untouched copies show that whole notebooks run).
+fixture notebooks; the masters, the partly solved copies and the table's notebooks hold
+only their nbgrader cells (grading runs no demo, and the table's infinite loop would hang
+its demo cell until nbgrader's 300 s cell timeout; the untouched copies show that whole
+notebooks run).
 ``nbgrader autograde`` grades them, and ``labkit grade`` grades the very same files.
 Then, exercise by exercise, the points must agree.
 """
@@ -142,9 +144,9 @@ def course(tmp_path_factory: pytest.TempPathFactory) -> dict:
     fixture = json.loads((courses[0] / "release" / ASSIGNMENT / "fixture.ipynb")
                          .read_text("utf-8"))
     for name, (cell, _, _) in SCORING_TABLE.items():
-        if cell is not None:
+        if cell is not None:  # graded cells only: the timeout row's demo would hang 300 s
             hand_in(courses[0], f"table-{name}", "fixture.ipynb",
-                    submission(fixture, {"basics.lambert": cell}))
+                    _graded_cells(submission(fixture, {"basics.lambert": cell})))
 
     _finish(*(_start(c, "autograde", ASSIGNMENT, "--force") for c in courses))
     masters = [*NOTEBOOKS, courses[0] / "source" / ASSIGNMENT / "fixture.ipynb"]
