@@ -1,6 +1,9 @@
 """Executed notebooks read as a book: every live view and every picture carries a still.
 
-A live view's saved output is a widget; on GitHub, nbviewer, an exported HTML page or a
+Each master runs here top to bottom once, by nbmake's rule (nbclient, 300 s a cell, an
+error fails the run unless its cell is tagged ``raises-exception``); this is the masters'
+run in CI (``.ci/test`` gives nbmake only the student copies). A live view's saved
+output is a widget; on GitHub, nbviewer, an exported HTML page or a
 JupyterLab without widget state there is no kernel to draw it. Each notebook is executed
 here with nbclient, as a student's Run All would, and every widget output must carry an
 image beside the widget view; one executed notebook is rendered to HTML by nbconvert and
@@ -50,6 +53,14 @@ def _outputs(nb: nbformat.NotebookNode):
 def _image(data: dict) -> np.ndarray:
     mime = next(m for m in STILLS if m in data)
     return np.asarray(Image.open(io.BytesIO(base64.b64decode(data[mime]))).convert("RGB"))
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_master_runs_top_to_bottom(path: Path) -> None:
+    nb = _execute(path)  # raises CellExecutionError at an error outside raises-exception
+    unrun = [i for i, c in enumerate(nb.cells)
+             if c.cell_type == "code" and c.source.strip() and c.execution_count is None]
+    assert not unrun, f"{path.name}: cells {unrun} did not run"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
