@@ -312,3 +312,15 @@ def test_the_antialias_comparison_estimates_first_then_shows_the_exact_coverage(
         assert len(frames) == 2 and np.array_equal(frames[-1], scene.render())
         assert np.abs(frames[0].astype(int) - frames[1]).max() <= 64  # 255 / 4
         assert np.abs(frames[0].astype(int) - frames[1]).mean() < 0.5
+
+
+@pytest.mark.render
+@pytest.mark.parametrize("as_coded", [False, True])
+def test_the_numpy_mandelbrot_comes_coarse_first_and_ends_exact(as_coded) -> None:
+    from labkit.render.fractals import MandelbrotScene
+
+    with MandelbrotScene(size=(96, 64), method="numpy", as_coded=as_coded) as scene:
+        frames, steps = _passes(scene, cx=-0.6, size=2.5, max_iter=300)
+        assert frames[0].shape == (8, 12, 3), "every 8th point first"
+        assert np.array_equal(frames[-1], scene.render())
+        assert len(steps) > 2

@@ -92,7 +92,12 @@ class MandelbrotScene(Scene):
         width, height = self.size
         frame = _cpu_frame(width, height, center=(p["cx"], p["cy"]), size=p["size"],
                            max_iter=int(p["max_iter"]), colouring=p["colouring"])
-        if p["as_coded"]:
+        return self._as_coded(frame)
+
+    def _as_coded(self, frame: np.ndarray) -> np.ndarray:
+        """`frame` (of any resolution) with what the lecture's quad leaves white."""
+        if self.params["as_coded"]:
+            height, width = frame.shape[:2]
             outside = np.ones((height, width), bool)
             outside[:height // 2, width // 2:] = False
             frame[outside] = 255
@@ -103,6 +108,40 @@ class MandelbrotScene(Scene):
         if self.params["method"] == "numpy":
             return self.reference()
         return super().render()
+
+    def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
+        """With ``method="numpy"`` (float64 on the CPU, far over a live view's budget):
+        the view from every 8th point first, then the whole grid a few iterations at a
+        time, the picture so far now and then; the last frame is :meth:`render`'s
+        exactly. The shader draws the base way (a preview, then the exact frame)."""
+        self.set(**changes)
+        if self.params["method"] != "numpy":
+            yield from super().passes()
+            return
+        p = self.params
+        width, height = self.size
+        view = dict(center=(p["cx"], p["cy"]), size=p["size"], max_iter=int(p["max_iter"]))
+        colour = dict(colouring=p["colouring"], max_iter=view["max_iter"])
+
+        def picture(run: fractals.EscapeRun) -> np.ndarray:
+            so_far = run.result()
+            return self._as_coded(fractals.colorize(so_far.counts, so_far.magnitude2,
+                                                    **colour)[::-1])
+
+        coarse = fractals.EscapeRun(max(width // 8, 1), max(height // 8, 1), **view)
+        while not coarse.done:
+            _advance_for(coarse, self.step_s / 2)
+            yield picture(coarse)
+        run, shown = fractals.EscapeRun(width, height, **view), time.perf_counter()
+        while not run.done:
+            _advance_for(run, self.step_s)
+            # colouring the whole grid costs several steps: the picture so far now and then
+            if not run.done and time.perf_counter() - shown >= 5 * self.show_every_s:
+                yield picture(run)
+                shown = time.perf_counter()
+            else:
+                yield None
+        yield picture(run)
 
 
 class JuliaScene(Scene):
@@ -221,7 +260,8 @@ class PrecisionScene(Scene):
             return _blocks(image, n // run.shape[0], n)
 
         preview = fractals.EscapeRun(small, small, **view)
-        _advance_for(preview, self.step_s - (time.perf_counter() - begun))
+        # the first frame within a quarter step: what the drag shows
+        _advance_for(preview, self.step_s / 4 - (time.perf_counter() - begun))
         cpu = picture(preview)
         yield self._join(gpu, cpu)
         since = time.perf_counter()
