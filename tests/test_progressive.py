@@ -14,7 +14,7 @@ from labkit import fractals
 from labkit.render.catalog import scene_classes
 from labkit.render.controls import Slider
 from labkit.render.envmap import DynamicCubeMap
-from labkit.render.fractals import PrecisionScene
+from labkit.render.fractals import MandelbrotScene, PrecisionScene
 from labkit.render.fractals.scenes import DEEP_CENTER
 from labkit.render.imaging import AccumulationScene, PingPongScene
 from labkit.render.scene import Scene
@@ -235,8 +235,9 @@ def test_an_unwritable_cache_only_means_computing_again(tmp_path, monkeypatch) -
     assert np.array_equal(cached_array("test: x", lambda: np.arange(4)), np.arange(4))
 
 
-PREVIEWED = [cls for cls in scene_classes()
-             if cls.preview_scale > 1 and cls.passes in (Scene.passes, DynamicCubeMap.passes)]
+# the base passes, or their own that fall back on them (MandelbrotScene's shader method)
+PREVIEWED = [cls for cls in scene_classes() if cls.preview_scale > 1 and cls.passes in (
+    Scene.passes, DynamicCubeMap.passes, MandelbrotScene.passes)]
 
 
 def test_every_scene_that_draws_the_base_way_previews() -> None:
@@ -324,3 +325,18 @@ def test_the_numpy_mandelbrot_comes_coarse_first_and_ends_exact(as_coded) -> Non
         assert frames[0].shape == (8, 12, 3), "every 8th point first"
         assert np.array_equal(frames[-1], scene.render())
         assert len(steps) > 2
+
+
+@pytest.mark.render
+def test_turning_the_dynamic_map_on_shows_the_static_map_first_then_the_capture() -> None:
+    with DynamicCubeMap(map_size=64, dynamic=False) as scene:
+        scene.render()
+        static_preview = scene.preview()
+        steps = scene.passes(dynamic=True)
+        first = next(steps)
+        assert scene._captured_for is None, "no capture before the first frame"
+        assert np.array_equal(first, static_preview)
+        last = list(steps)[-1]
+        assert scene._captured_for is not None
+        assert np.array_equal(last, scene.render())
+        assert not np.array_equal(last[::2, ::2], first)

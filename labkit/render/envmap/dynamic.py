@@ -117,6 +117,8 @@ class DynamicCubeMap(MirrorScene):
         self.balls = self._add_balls(plotter)
         self._make_capture = make_plotter
         self.faces: np.ndarray | None = None
+        # the six faces last captured, and for which (orbit, environment, map_size)
+        self._captured_faces: np.ndarray | None = None
         self._captured_for: tuple | None = None
 
     def _capture_plotter(self, size: int) -> tuple[Any, Any, list[Any]]:
@@ -154,32 +156,35 @@ class DynamicCubeMap(MirrorScene):
         for ball, position in zip(self.balls, positions, strict=True):
             ball.position = tuple(position)
         key = (float(orbit), environment, int(map_size))
-        stale = self._captured_for is not None and getattr(self, "_stale_ok", False)
+        stale = getattr(self, "_stale_ok", False)  # a first pass: the last capture will do
         if dynamic and key != self._captured_for and not stale:
             # Capture only when what the mirror sees changed, not when the viewer moved.
             plotter, sky, balls = self._capture_plotter(int(map_size))
             sky.set_texture(self._capture_textures[environment])
             for ball, position in zip(balls, positions, strict=True):
                 ball.position = tuple(position)
-            self.faces = capture_cube(plotter, (0.0, 0.0, 0.0), shaded=(sky,))
-            self._dynamic_texture = textures.cube_texture(self.faces, interpolate=True)
+            self._captured_faces = capture_cube(plotter, (0.0, 0.0, 0.0), shaded=(sky,))
+            self._dynamic_texture = textures.cube_texture(self._captured_faces,
+                                                          interpolate=True)
             self._captured_for = key
-        if dynamic:
+        if dynamic and self._captured_for is not None:
+            self.faces = self._captured_faces
             self.mirror.set_texture(self._dynamic_texture)
-        else:
+        else:  # the static map (also a first pass's, before the first capture)
             self.faces = environment_faces(environment)
             self.mirror.set_texture(self._textures[environment])
-            self._captured_for = None
         self.look(*self.camera(**params))
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """When the balls moved: first the frame with the mirror still showing the last
-        capture (a quarter-resolution render, :meth:`preview`), then the six captures
-        and the exact frame; otherwise the preview and the exact frame."""
+        """When what the mirror sees changed (the balls moved, another room or map size,
+        the dynamic map turned on): first the frame with the mirror still showing the
+        last capture (the static map before the first), at half resolution
+        (:meth:`preview`), then the six captures and the exact frame; otherwise the
+        preview and the exact frame."""
         self.set(**changes)
         p = self.params
         key = (float(p["orbit"]), p["environment"], int(p["map_size"]))
-        if p["dynamic"] and self.plotter is not None and self._captured_for not in (None, key):
+        if p["dynamic"] and self.plotter is not None and self._captured_for != key:
             self._stale_ok = True
             try:
                 yield self.preview()
