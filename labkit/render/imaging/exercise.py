@@ -10,6 +10,7 @@ the stub are exercise data, in ``labkit/grading/exercises/imaging.py``.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -17,7 +18,7 @@ import numpy as np
 from labkit import imaging
 from labkit._errors import ShaderError
 from labkit.render.controls import Control, Dropdown, Slider
-from labkit.render.imaging.gpu import TexturePass
+from labkit.render.imaging.gpu import TexturePass, float_texture
 from labkit.render.scene import Scene
 from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
 
@@ -35,6 +36,15 @@ IMAGES = {"terrain": lambda n: imaging.synthetic_terrain(n, seed=7),
           "sinc": imaging.sinc_hat,
           "squares": lambda n: np.kron(np.indices((4, 4)).sum(axis=0) % 2,
                                        np.ones((n // 4, n // 4))).astype(float)}
+
+
+@lru_cache(maxsize=8)
+def _picture(name: str, width: int, height: int) -> np.ndarray:
+    """The image `name` cut to the frame (made n × n): made once a process, since the
+    terrain's noise costs more than a frame."""
+    picture = IMAGES[name](max(width, height))[:height, :width]
+    picture.flags.writeable = False
+    return picture
 
 
 _CALL = ("vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n"
@@ -56,6 +66,7 @@ class SobelShaderScene(Scene):
         self.source, self.stub = source, stub
         self._pass: TexturePass | None = None
         self._image: str | None = None
+        self._textures: dict[str, Any] = {}
         super().__init__(size=size, **params)
 
     def controls(self) -> list[Control]:
@@ -79,8 +90,9 @@ class SobelShaderScene(Scene):
         p = self.params
         if p["image"] != self._image:
             width, height = self.size
-            picture = IMAGES[p["image"]](max(width, height))  # n×n, cut to the frame
-            self._pass.set_texture("image", picture[:height, :width])
+            if p["image"] not in self._textures:  # one texture an image, in this window
+                self._textures[p["image"]] = float_texture(_picture(p["image"], width, height))
+            self._pass.set_texture("image", self._textures[p["image"]])
             self._image = p["image"]
         try:
             return self._pass.run(gain=float(p["gain"]))
@@ -92,6 +104,7 @@ class SobelShaderScene(Scene):
         if self._pass is not None:
             self._pass.close()
             self._pass, self._image, self.plotter = None, None, None
+            self._textures = {}
 
 
 _scenes: dict[str, SobelShaderScene] = {}
