@@ -160,3 +160,23 @@ def test_lecture_1s_kept_data_equal_what_the_lecture_makes(tmp_path, monkeypatch
              *zip(base.sphere_geometry(), envmap.tetrahedron_sphere(5), strict=True)]
     for kept, made in pairs:
         assert kept.dtype == made.dtype and np.array_equal(kept, made)
+
+
+@pytest.mark.parametrize("warm", [False, True], ids=["made", "read back"])
+def test_the_kept_orange_maps_equal_what_the_lecture_makes(tmp_path, monkeypatch, warm) -> None:
+    from labkit import bumpmap
+    from labkit.render import _cache
+    from labkit.render.bumpmap import orange
+
+    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path))
+    monkeypatch.setattr(_cache, "_KEPT", {})
+    strength = orange._ORANGE_STRENGTH
+    if warm:
+        orange._orange_maps.__wrapped__(strength)
+        assert len(list(tmp_path.glob("*.npz"))) == 1
+        monkeypatch.setattr(_cache, "_KEPT", {})
+    normals, encoded = orange._orange_maps.__wrapped__(strength)
+    heights = bumpmap.orange_heights((256, 512), count=900, radius=0.055, seed=2)
+    made = bumpmap.sphere_normal_map(heights, strength=strength)
+    assert normals.dtype == made.dtype and np.array_equal(normals, made)
+    assert np.array_equal(encoded, bumpmap.encode_normals(made))

@@ -22,16 +22,22 @@ __all__ = ["OrangeScene"]
 
 @lru_cache(maxsize=4)
 def _orange_maps(strength: float) -> tuple[np.ndarray, np.ndarray]:
-    # 900 dart-thrown dimples cost seconds: made once, then read from labkit's cache
-    from labkit.bumpmap.surfaces import orange_heights
-    from labkit.render._cache import cached_array
+    # 900 dart-thrown dimples cost seconds, their normals a third of a second more: made
+    # once, then read from labkit's cache
+    from labkit.bumpmap import core, surfaces
+    from labkit.render._cache import cached_array, kept_arrays
 
-    heights = cached_array("orange_heights((256, 512), count=900, radius=0.055, seed=2)",
-                           lambda: bumpmap.orange_heights((256, 512), count=900,
-                                                          radius=0.055, seed=2),
-                           code=(orange_heights,))
-    normals = bumpmap.sphere_normal_map(heights, strength=strength)
-    return normals, bumpmap.encode_normals(normals)
+    def make() -> tuple[np.ndarray, np.ndarray]:
+        heights = cached_array("orange_heights((256, 512), count=900, radius=0.055, seed=2)",
+                               lambda: bumpmap.orange_heights((256, 512), count=900,
+                                                              radius=0.055, seed=2),
+                               code=(surfaces.orange_heights,))
+        normals = bumpmap.sphere_normal_map(heights, strength=strength)
+        return normals, bumpmap.encode_normals(normals)
+
+    normals, encoded = kept_arrays(f"orange normals, strength={float(strength)!r}", make,
+                                   code=(core, surfaces))
+    return normals, encoded
 
 
 _ORANGE = np.array([1.0, 0.55, 0.1])
