@@ -197,6 +197,7 @@ def test_dynamic_cube_map_shows_the_moved_balls_first_then_the_exact_frame() -> 
     from labkit.render.envmap import DynamicCubeMap
 
     with DynamicCubeMap(map_size=64) as scene:
+        scene.preview_scale = 2  # a half-size preview, however long the frame took
         before = scene.render()
         frames, _ = _passes(scene, orbit=160)
         assert len(frames) == 2 and frames[0].shape == (256, 256, 3)  # a half-size preview
@@ -266,7 +267,7 @@ def test_a_quarter_resolution_preview_comes_first_then_the_exact_frame(cls) -> N
     slider = next((c for c in cls().controls() if isinstance(c, Slider)), None)
     with _live(cls) as scene:
         scene.render()
-        scene.preview_over_s = 0.0  # preview whatever the exact frame cost
+        scene.preview_over_s, scene.preview_scale = 0.0, 2  # always, at half size
         change = {} if slider is None else {
             slider.name: type(slider.value)((slider.min + slider.max) / 2)}
         frames, _ = _passes(scene, **change)
@@ -331,6 +332,7 @@ def test_the_numpy_mandelbrot_comes_coarse_first_and_ends_exact(as_coded) -> Non
 def test_turning_the_dynamic_map_on_shows_the_static_map_first_then_the_capture() -> None:
     with DynamicCubeMap(map_size=64, dynamic=False) as scene:
         scene.render()
+        scene.preview_scale = 2
         static_preview = scene.preview()
         steps = scene.passes(dynamic=True)
         first = next(steps)
@@ -340,3 +342,15 @@ def test_turning_the_dynamic_map_on_shows_the_static_map_first_then_the_capture(
         assert scene._captured_for is not None
         assert np.array_equal(last, scene.render())
         assert not np.array_equal(last[::2, ::2], first)
+
+
+def test_a_slower_frame_gets_a_coarser_preview_up_to_the_scenes_limit() -> None:
+    scene = Layers()
+    scene.preview_scale, scene.preview_over_s = 4, 0.010
+    factors = []
+    for exact_s in (0.005, 0.030, 0.080, 0.150, 5.0):
+        scene._exact_s = exact_s
+        factors.append(scene.preview_factor())
+    assert factors == [2, 2, 3, 4, 4]
+    scene.preview_scale = 1
+    assert scene.preview_factor() == 1

@@ -29,6 +29,7 @@ The contract every scene keeps:
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Iterator
 from typing import Any
@@ -77,13 +78,15 @@ class Scene:
     #: yields (seconds), and how often a refinement shows a new frame.
     step_s: float = 0.012
     show_every_s: float = 0.1
-    #: A live view's first pass during a drag draws the scene at 1/`preview_scale` of
-    #: the resolution (the window's lower-left part, a quarter of the fragments at 2)
-    #: and shows it scaled up; the exact frame follows once the controls rest. Only when
-    #: the scene's exact frame took longer than `preview_over_s` the last time (a frame
-    #: that cheap is shown exactly at once). 1: never. A shader that reads
-    #: ``gl_FragCoord`` gets the size it is drawn at through :meth:`drawn_size`.
-    preview_scale: int = 2
+    #: A live view's first pass during a drag draws the scene at a fraction of the
+    #: resolution (the window's lower-left part: at 1/2, a quarter of the fragments) and
+    #: shows that smaller frame; the exact frame follows once the controls rest. Only
+    #: when the scene's exact frame took longer than `preview_over_s` the last time (a
+    #: frame that cheap is shown exactly at once), and at the least fraction 1/k,
+    #: 2 ≤ k ≤ `preview_scale`, that brings that time under `preview_over_s` (see
+    #: :meth:`preview_factor`). 1: never. A shader that reads ``gl_FragCoord`` gets the
+    #: size it is drawn at through :meth:`drawn_size`.
+    preview_scale: int = 3
     preview_over_s: float = 0.008
 
     def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
@@ -248,7 +251,7 @@ class Scene:
         quarter of the bytes). A scene whose own :meth:`render` calls the base one keeps
         what it does to the frame; one whose :meth:`render` does not gives its exact
         frame (:attr:`preview_was_exact`)."""
-        self._scale = max(int(self.preview_scale), 1)
+        self._scale = self.preview_factor()
         try:
             frame = self.render(**changes)
         finally:
@@ -256,6 +259,25 @@ class Scene:
             self.preview_was_exact = self._scale > 1
             self._scale = 1
         return frame
+
+    def preview_factor(self) -> int:
+        """The k of the next :meth:`preview` (drawn at 1/k of the resolution): the
+        fragments' work falls as k², so the least k ≥ 2 with the last exact frame's time
+        / k² under :attr:`preview_over_s`, at most :attr:`preview_scale`.
+
+        Examples
+        --------
+        >>> scene = Scene()
+        >>> scene._exact_s = 0.020; scene.preview_factor()  # 20 ms / 4 = 5 ms
+        2
+        >>> scene._exact_s = 0.050; scene.preview_factor()  # 50 ms / 9 = 5.6 ms
+        3
+        """
+        if self.preview_scale <= 1:
+            return 1
+        need = math.inf if self.preview_over_s <= 0 else math.ceil(
+            math.sqrt(self._exact_s / self.preview_over_s))
+        return int(min(self.preview_scale, max(2, need)))
 
     def close(self) -> None:
         """Close the plotter and free its memory (about 20 MB a window)."""
