@@ -14,6 +14,13 @@ JPEG), timed turn about with the scene's own frame, so the load of the machine
 weighs on both alike. Targets (issue 17): update ≤ 2.5 × the empty frame, first frame
 ≤ 300 ms. The load average is printed with the table.
 
+A previewed scene's first pass is a frame at 1/2 or 1/3 of the resolution (see
+:meth:`labkit.render.Scene.preview_factor`), encoded at that size: what a live view sends
+during a drag; the exact frame follows when the controls rest. First frames are measured
+as a kernel that ran before finds labkit's disk cache (``~/.cache/labkit``: dimples,
+heights, the lecture's rooms, the precision zoom's float64 half); ``LABKIT_CACHE=off``
+measures a first kernel.
+
 Run ``python benchmarks/bench_live.py [--quick] [--every] [--only=TEXT]``.
 """
 

@@ -354,3 +354,21 @@ def test_a_slower_frame_gets_a_coarser_preview_up_to_the_scenes_limit() -> None:
     assert factors == [2, 2, 3, 4, 4]
     scene.preview_scale = 1
     assert scene.preview_factor() == 1
+
+
+@pytest.mark.render
+def test_the_precision_zooms_first_view_kept_on_disk_is_the_computed_one(tmp_path,
+                                                                         monkeypatch) -> None:
+    from labkit.render.fractals.scenes import _cpu_frame
+
+    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path))
+    with PrecisionScene() as scene:
+        made = scene.render()
+        assert len(list(tmp_path.glob("*.npy"))) == 1
+        kept = scene.render()
+        p = scene.params
+        computed = _cpu_frame(256, 256, center=DEEP_CENTER, size=p["size"],
+                              max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        assert np.array_equal(made, kept) and np.array_equal(kept[:, -256:], computed)
+        scene.render(max_iter=850)  # another view: computed, not kept
+        assert len(list(tmp_path.glob("*.npy"))) == 1

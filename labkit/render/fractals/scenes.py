@@ -220,9 +220,27 @@ class PrecisionScene(Scene):
     def render(self, **changes: Any) -> np.ndarray:
         shader = super().render(**changes)
         p = self.params
-        cpu = _cpu_frame(self.panel, self.panel, center=DEEP_CENTER, size=p["size"],
-                         max_iter=int(p["max_iter"]), colouring=p["colouring"])
+        view = dict(center=DEEP_CENTER, size=p["size"], max_iter=int(p["max_iter"]),
+                    colouring=p["colouring"])
+        if view == self._first_view:
+            # every view opens here, and its float64 half costs most of a second: kept
+            # on disk (labkit's cache) for the next kernel
+            import labkit.fractals.colour
+            import labkit.fractals.core
+            from labkit.render._cache import cached_array
+
+            cpu = cached_array(f"PrecisionScene float64 half {self.panel}² {view}",
+                               lambda: _cpu_frame(self.panel, self.panel, **view),
+                               code=(labkit.fractals.core, labkit.fractals.colour, _cpu_frame))
+        else:
+            cpu = _cpu_frame(self.panel, self.panel, **view)
         return self._join(shader, cpu)
+
+    @property
+    def _first_view(self) -> dict[str, Any]:
+        defaults = {c.name: c.value for c in self.controls()}
+        return dict(center=DEEP_CENTER, size=defaults["size"],
+                    max_iter=int(defaults["max_iter"]), colouring=defaults["colouring"])
 
     def _join(self, shader: np.ndarray, cpu: np.ndarray) -> np.ndarray:
         divider = np.full((self.panel, self.gap, 3), 255, dtype=np.uint8)
