@@ -212,6 +212,23 @@ def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: fl
     return Escape(counts.reshape(shape), magnitude2.reshape(shape))
 
 
+def _step(zr: NDArray, zi: NDArray, cr: NDArray, ci: NDArray, zr2: NDArray, zi2: NDArray,
+          m: NDArray) -> NDArray[np.bool_]:
+    """One iteration z ← z² + c in place (`zr2`, `zi2` scratch space), `m` ← |z|²;
+    returns where |z|² > 4."""
+    np.multiply(zr, zr, out=zr2)
+    np.multiply(zi, zi, out=zi2)
+    zi *= zr
+    zi *= 2.0
+    zi += ci
+    np.subtract(zr2, zi2, out=zr)
+    zr += cr
+    np.multiply(zr, zr, out=zr2)
+    np.multiply(zi, zi, out=zi2)
+    np.add(zr2, zi2, out=m)
+    return m > 4.0
+
+
 def _escape_tile(cr: NDArray, ci: NDArray, max_iter: int, zr0: NDArray | None,
                  zi0: NDArray | None) -> tuple[NDArray, NDArray]:
     n = cr.size
@@ -226,17 +243,7 @@ def _escape_tile(cr: NDArray, ci: NDArray, max_iter: int, zr0: NDArray | None,
     m[:] = zr * zr + zi * zi
     dead = 0
     for k in range(max_iter):
-        np.multiply(zr, zr, out=zr2)
-        np.multiply(zi, zi, out=zi2)
-        zi *= zr
-        zi *= 2.0
-        zi += ci
-        np.subtract(zr2, zi2, out=zr)
-        zr += cr
-        np.multiply(zr, zr, out=zr2)
-        np.multiply(zi, zi, out=zi2)
-        np.add(zr2, zi2, out=m)
-        out = m > 4.0
+        out = _step(zr, zi, cr, ci, zr2, zi2, m)
         if out.any():
             counts[index[out]] = k
             magnitude2[index[out]] = m[out]

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from labkit._validation import check_int
-from labkit.fractals.core import _TILE, Escape, grid
+from labkit.fractals.core import _TILE, Escape, _step, grid
 
 __all__ = ["EscapeRun"]
 
@@ -93,17 +93,7 @@ class _Tile:
         zr, zi, cr, ci = self.zr, self.zi, self.cr, self.ci
         zr2, zi2, m = np.empty_like(zr), np.empty_like(zr), np.empty_like(zr)
         for k in range(first, stop):
-            np.multiply(zr, zr, out=zr2)
-            np.multiply(zi, zi, out=zi2)
-            zi *= zr
-            zi *= 2.0
-            zi += ci
-            np.subtract(zr2, zi2, out=zr)
-            zr += cr
-            np.multiply(zr, zr, out=zr2)
-            np.multiply(zi, zi, out=zi2)
-            np.add(zr2, zi2, out=m)
-            out = m > 4.0
+            out = _step(zr, zi, cr, ci, zr2, zi2, m)
             if out.any():
                 counts[self.index[out]] = k
                 magnitude2[self.index[out]] = m[out]
