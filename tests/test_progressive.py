@@ -97,6 +97,7 @@ def test_pingpong_goes_on_from_its_texture_and_ends_exact() -> None:
 @pytest.mark.parametrize("effect", ["antialias", "depth of field", "motion blur"])
 def test_accumulation_passes_end_on_the_exact_frame(effect) -> None:
     with AccumulationScene(effect=effect, samples=6) as scene:
+        scene.preview_scale = 2  # a half-size preview, however long a render took
         frames, steps = _passes(scene)
         assert len(steps) == 7, "one step a render, then the mean"
         assert np.array_equal(frames[-1], scene.render())

@@ -272,22 +272,25 @@ class AccumulationScene(Scene):
         return np.rint(255 * imaging.accumulate(self.frames(**changes))).astype(np.uint8)
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """A quarter-resolution preview, then one render at a time, the running mean
+        """A preview (:meth:`preview_factor`), then one render at a time, the running mean
         shown as it settles; the last frame is :meth:`render`'s exactly (the same
         renders, averaged the same way)."""
         first = self.plotter is not None
         self.set(**changes)
         self.open()
-        if first:  # a quarter-resolution render of the unmoved scene first
-            yield self.draw(scale=2)
+        if first:  # the unmoved scene at a fraction of the resolution first
+            yield self.draw(scale=self.preview_factor())
         p = self.params
         samples = int(p["samples"])
         frames: list[np.ndarray] = []
         total = np.zeros((self.size[1], self.size[0], 3))
         since = time.perf_counter()
         try:
+            begun = time.perf_counter()
             for frame in self._each_frame(p["effect"], samples, float(p["aperture"]),
                                           float(p["focus"]), float(p["shutter"])):
+                # one render's time: what the next preview's fraction follows
+                self._exact_s, begun = time.perf_counter() - begun, time.perf_counter()
                 frames.append(frame)
                 total += frame
                 if len(frames) < samples and (
