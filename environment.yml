@@ -11,6 +11,7 @@ dependencies:
   - vtk-base >=9.4 *osmesa*
   - pyvista >=0.44
   - ipywidgets >=8,<9
+  - anywidget >=0.11
   - scikit-image >=0.22
   - pillow >=10
   - nbformat >=5.9

@@ -4,8 +4,13 @@ pixels per lecture view.
 First, in JupyterLab, the two-cell app's slider is dragged continuously for 2 s at 30
 mouse moves a second (MouseEvents dispatched from the page, as a real mouse sends them):
 the row counts the distinct pictures that arrived while the mouse was down (target:
-20 a second) and the time from the release to the last picture, with the readout it
-settled on.
+20 a second; the median of three drags) and the time from the release to the last
+picture, with the readout it settled on. The view's own transport (slider moves
+forwarded as they happen, paced by the frames that come back) is measured turn about
+with ``transport="ipywidgets"`` (ipywidgets' own slider messages, one in flight at a
+time: the transport before issue 17) in the same server, and the row gives the load
+average over the drags: on this shared 2-core machine the frame rate follows the CPU
+left to the kernel and the browser, so judge the ratio to the baseline.
 
 Each master notebook is served by Voilà on 127.0.0.1 and opened in headless Chromium
 (Debian's, driven by playwright; never downloaded); the first live view's first slider
@@ -16,7 +21,7 @@ image decode. The baseline is the same measurement on a two-cell notebook holdin
 labkit's 00 scene. The target is issue 9's: within 2 s. Skipped in ``--quick`` (a
 browser session costs tens of seconds a notebook).
 
-Run ``python benchmarks/bench_browser.py``.
+Run ``python benchmarks/bench_browser.py`` (``--drag``: the JupyterLab drags only, ~1 min).
 """
 
 from __future__ import annotations
@@ -36,7 +41,8 @@ __all__ = ["rows", "slider_latencies"]
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 TARGET_S = 2.0
-DRAG_S, DRAG_RATE, DRAG_FPS_TARGET = 2.0, 30.0, 20.0
+DRAG_S, DRAG_RATE, DRAG_FPS_TARGET, DRAG_REPEAT = 2.0, 30.0, 20.0, 3
+TRANSPORTS = ("fast", "ipywidgets")
 POSITIONS = (0.2, 0.8, 0.35, 0.65, 0.5)
 
 
@@ -69,43 +75,82 @@ def slider_latencies(context, notebook: Path, home: Path) -> tuple[list[float], 
             page.close()
 
 
-def _small_app(folder: Path) -> Path:
+def _small_app(folder: Path, transport: str = "fast") -> Path:
     cells = ["from labkit.render.basics import LitScene\n"
              "from labkit.widgets import LiveView",
-             "view = LiveView(LitScene())\nview"]
+             f"view = LiveView(LitScene(), transport={transport!r})\nview"]
     nb = {"nbformat": 4, "nbformat_minor": 5,
           "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3",
                                       "language": "python"}},
           "cells": [{"cell_type": "code", "id": f"c{i}", "metadata": {}, "source": source,
                      "execution_count": None, "outputs": []}
                     for i, source in enumerate(cells)]}
-    path = folder / "small_app.ipynb"
+    path = folder / ("small_app.ipynb" if transport == "fast" else f"small_app_{transport}.ipynb")
     path.write_text(json.dumps(nb))
     return path
 
 
-def lab_drag(context, home: Path) -> dict:
-    """The two-cell app in JupyterLab: a continuous 2 s drag of its first slider."""
+def lab_drags(context, home: Path) -> dict[str, list[dict]]:
+    """The two-cell app in JupyterLab, once per transport: continuous 2 s drags of its
+    first slider, the transports turn about; each drag's figures and the 1-minute
+    load average just after it (``load``), by transport."""
+    import os
+
     import e2e_servers
     from e2e_lab import LabPage
     from e2e_views import drag_frame_rate, live_view
 
-    app = _small_app(home)
+    home.mkdir(parents=True, exist_ok=True)
+    apps = {transport: _small_app(home, transport) for transport in TRANSPORTS}
+    drags: dict[str, list[dict]] = {transport: [] for transport in TRANSPORTS}
     with e2e_servers.jupyter_lab(home, home / "lab-home") as server:
-        page = context.new_page()
+        pages, views = [], {}
         try:
-            notebook = LabPage(page, server, app.name)
-            notebook.open()
-            notebook.run_all()
-            view = live_view(page, None, timeout=60)
-            time.sleep(1.0)  # the first frame lands
-            return drag_frame_rate(view, None, seconds=DRAG_S, rate=DRAG_RATE)
+            for transport, app in apps.items():
+                page = context.new_page()
+                pages.append(page)
+                notebook = LabPage(page, server, app.name)
+                notebook.open()
+                notebook.run_all()
+                views[transport] = live_view(page, None, timeout=60)
+            time.sleep(1.0)  # the first frames land
+            for _ in range(DRAG_REPEAT):
+                for transport, view in views.items():
+                    view.page.bring_to_front()
+                    drag = drag_frame_rate(view, None, seconds=DRAG_S, rate=DRAG_RATE)
+                    drag["load"] = os.getloadavg()[0]
+                    drags[transport].append(drag)
         finally:
-            page.close()
+            for page in pages:
+                page.close()
+    return drags
 
 
-def rows(quick: bool = False) -> list[Row]:
-    """One row per lecture notebook's first live view, and the small-app baseline."""
+def _drag_rows(drags: dict[str, list[dict]]) -> list[Row]:
+    def median(transport: str, key: str) -> float:
+        values = [d[key] for d in drags[transport] if d[key] is not None]
+        return statistics.median(values) if values else float("nan")
+
+    loads = [d["load"] for runs in drags.values() for d in runs]
+    moves = median("fast", "moves") / median("fast", "drag_s")
+    ipywidgets = median("ipywidgets", "frames_per_s")
+    result = [
+        Row(f"JupyterLab: distinct frames/s during a {DRAG_S:.0f} s drag of the 00 scene "
+            f"(load {min(loads):.1f}–{max(loads):.1f}, {moves:.0f} moves/s)",
+            median("fast", "frames_per_s"), unit="/s", target=DRAG_FPS_TARGET,
+            at_most=False, baseline=ipywidgets, baseline_name="ipywidgets' own"),
+    ]
+    for transport in TRANSPORTS:
+        readouts = sorted({d["readout"] for d in drags[transport]})
+        result.append(Row(f"JupyterLab, {transport}: release → last frame (readout "
+                          f"{', '.join(readouts)})",
+                          median(transport, "last_frame_after_release_s")))
+    return result
+
+
+def rows(quick: bool = False, drag_only: bool = False) -> list[Row]:
+    """The drag rows, then one row per lecture notebook's first live view and the
+    small-app baseline (not with `drag_only`)."""
     if quick:
         return []
     import e2e_servers
@@ -117,15 +162,9 @@ def rows(quick: bool = False) -> list[Row]:
     with tempfile.TemporaryDirectory() as folder, \
             e2e_servers.chromium(path, Path(folder) / "artifacts") as context:
         home = Path(folder)
-        drag = lab_drag(context, home / "lab")
-        result.append(Row(f"JupyterLab: distinct frames/s during a {DRAG_S:.0f} s drag "
-                          f"({drag['moves']} moves) of the 00 scene", drag["frames_per_s"],
-                          unit="/s", target=DRAG_FPS_TARGET, at_most=False,
-                          baseline=drag["moves"] / drag["drag_s"],
-                          baseline_name="mouse moves/s"))
-        settled = drag["last_frame_after_release_s"]
-        result.append(Row(f"JupyterLab: release → last frame (readout {drag['readout']})",
-                          float("nan") if settled is None else settled))
+        result.extend(_drag_rows(lab_drags(context, home / "lab")))
+        if drag_only:
+            return result
         times, _ = slider_latencies(context, _small_app(home), home / "small")
         baseline = statistics.median(times) if times else None
         result.append(Row(f"browser: two-cell app, 00 scene, slider → new pixels, "
@@ -147,4 +186,5 @@ def rows(quick: bool = False) -> list[Row]:
 
 
 if __name__ == "__main__":
-    print_rows(rows(quick="--quick" in sys.argv), title="the lecture views in a browser")
+    print_rows(rows(quick="--quick" in sys.argv, drag_only="--drag" in sys.argv),
+               title="the lecture views in a browser")

@@ -7,6 +7,10 @@ change that arrived meanwhile at once. A fast drag costs one render per frame th
 can make, never a queue of stale ones. A scene whose frame costs more than that budget
 draws it in passes (:meth:`labkit.render.Scene.passes`): the first comes quickly, the
 next ones refine it while the controls rest, and a newer event ends the refinement.
+
+In the browser (see :mod:`labkit.widgets._transport`) slider moves reach the kernel as
+they happen, paced by the frames that come back, so a drag shows as many frames as
+the kernel can draw, each of the newest parameters.
 """
 
 from __future__ import annotations
@@ -20,9 +24,11 @@ from typing import Any
 
 import numpy as np
 
+from labkit._validation import check_choice
 from labkit.render.controls import Button, Dropdown, Play, Slider, Toggle
 from labkit.render.scene import Scene
 from labkit.widgets._encode import encode
+from labkit.widgets._transport import make_image, same_value, slider_value
 
 __all__ = ["LiveView"]
 
@@ -66,6 +72,11 @@ class LiveView:
     format : {"jpeg", "png"}, default: "jpeg"
     orbit : bool, default: True
         Drag on the image to orbit the camera (needs the optional ``ipyevents``).
+    transport : {"fast", "ipywidgets"}, default: "fast"
+        ``"fast"``: slider moves forwarded as they happen, paced by the frames that
+        come back (needs ``anywidget``; without it, as ``"ipywidgets"``).
+        ``"ipywidgets"``: an ``ipywidgets.Image`` and the sliders' own messages, which
+        ipywidgets sends one at a time, each after the kernel answered the last.
 
     Examples
     --------
@@ -84,11 +95,12 @@ class LiveView:
     """
 
     def __init__(self, scene: Scene, *, threaded: bool = True, format: str = "jpeg",
-                 quality: int = 85, orbit: bool = True) -> None:
+                 quality: int = 85, orbit: bool = True, transport: str = "fast") -> None:
         import ipywidgets as w
 
         if not isinstance(scene, Scene):
             raise TypeError(f"scene must be a labkit.render.Scene; got {type(scene).__name__}")
+        check_choice("transport", transport, ("fast", "ipywidgets"))
         self.scene = scene
         self.format = format
         self.quality = quality
@@ -112,10 +124,12 @@ class LiveView:
         self._error: BaseException | None = None
         self._closed = False
         self._worker: threading.Thread | None = None
+        self.frames_sent = 0  # frames encoded for the browser, passes included
+        self.moves_forwarded = 0  # slider moves that came by the fast transport
 
         width, height = scene.size
-        self.image = w.Image(format=format, width=width, height=height)
-        self.image.add_class("labkit-live-image")
+        self.image = make_image(format, width, height, fast=transport == "fast")
+        self.fast = hasattr(self.image, "controls")
         self.status = w.HTML()
         self.controls: dict[str, Any] = {}
         buttons = []
@@ -129,6 +143,13 @@ class LiveView:
                                names="value")
                 self.controls[control.name] = widget
         rows = [w.HBox(buttons)] if buttons else []
+        if self.fast:
+            self.image.add_class("labkit-live-picture")
+            self.image.controls = {name: widget.model_id
+                                   for name, widget in self.controls.items()
+                                   if isinstance(widget, (w.IntSlider, w.FloatSlider,
+                                                          w.FloatLogSlider, w.Play))}
+            self.image.on_msg(self._message)
         self.widget = w.VBox([self.image, *self.controls.values(), *rows, self.status])
         self.widget.add_class("labkit-live-view")
         self._orbit = self._attach_orbit() if orbit else None
@@ -139,8 +160,18 @@ class LiveView:
         if name not in self.scene.params:
             self.scene.set(**{name: value})  # the scene's error, naming its parameters
         with self._state:
+            if same_value(value, self._pending.get(name, self.scene.params.get(name))):
+                return  # e.g. the slider's own message, after its forwarded move
             self._pending[name] = value
         self._request()
+
+    def _message(self, _widget: Any, content: Any, _buffers: Any) -> None:
+        """A slider move forwarded by the picture's front end."""
+        if isinstance(content, dict) and content.get("control") in self.controls:
+            value = slider_value(self.controls[content["control"]], content.get("value"))
+            if value is not None:
+                self.moves_forwarded += 1
+                self._changed(content["control"], value)
 
     def _current(self, name: str) -> Any:
         with self._state:
@@ -306,6 +337,7 @@ class LiveView:
         self._frame = frame
         self._refined = False
         self.image.value = encode(frame, format=self.format, quality=self.quality)
+        self.frames_sent += 1
         self._shown = version
         if self.status.value:
             self.status.value = ""
