@@ -180,3 +180,22 @@ def test_the_kept_orange_maps_equal_what_the_lecture_makes(tmp_path, monkeypatch
     made = bumpmap.sphere_normal_map(heights, strength=strength)
     assert normals.dtype == made.dtype and np.array_equal(normals, made)
     assert np.array_equal(encoded, bumpmap.encode_normals(made))
+
+
+def test_the_quick_vtk_lookup_finds_the_libraries_vtk_would() -> None:
+    # Compared with VTK's own lookup (the folder listed) for every VTK module a frame
+    # loads, and for a name that has no library.
+    out = _run("""
+        import sys
+        import vtkmodules
+        from labkit.render.plotter import grab, make_plotter
+        grab(make_plotter((16, 16)))
+        quick = vtkmodules.find_lib_path
+        original = quick.original
+        names = [m.split('.')[1] for m in sys.modules if m.startswith('vtkmodules.vtk')]
+        paths = vtkmodules.__path__
+        same = all(quick(paths, n) == original(paths, n) is not None for n in names)
+        print(quick.labkit_quick, len(names) > 20, same,
+              quick(paths, 'vtkNoSuchModule') is None)
+        """)
+    assert out == "True True True True"

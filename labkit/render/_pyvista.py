@@ -12,16 +12,22 @@ student code included, imports the real matplotlib as usual, before or after.
 
 A kernel that imported pyplot before (a notebook that plotted first) imports PyVista as
 usual.
+
+VTK's import hook finds each of its modules' libraries by listing ``vtkmodules/`` twice
+(543 files in VTK 9.7), 0.1–0.2 s for the 36 modules of a first frame;
+:func:`quick_vtk_lookup` looks first for the file Python itself would load.
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.machinery
+import os
 import sys
 import types
 from typing import Any
 
-__all__ = ["DeferredModule", "import_plotting"]
+__all__ = ["DeferredModule", "import_plotting", "quick_vtk_lookup"]
 
 _PYPLOT = "matplotlib.pyplot"
 _AGG = "matplotlib.backends.backend_agg"
@@ -48,6 +54,29 @@ def _figure_canvas_agg(*args: Any, **kwargs: Any) -> Any:
     return FigureCanvasAgg(*args, **kwargs)
 
 
+def quick_vtk_lookup() -> None:
+    """Make VTK's import hook look for ``<module><extension suffix>`` in its package
+    before it lists the package's folder (it still does, when that file is not there)."""
+    import vtkmodules
+
+    original = getattr(vtkmodules, "find_lib_path", None)
+    if original is None or getattr(original, "labkit_quick", False):
+        return
+    suffixes = tuple(importlib.machinery.EXTENSION_SUFFIXES)
+
+    def find_lib_path(paths: Any, vtk_module_name: str) -> str | None:
+        for base in paths or ():
+            for suffix in suffixes:
+                candidate = os.path.join(base, vtk_module_name + suffix)
+                if os.path.isfile(candidate):
+                    return os.path.realpath(candidate)
+        return original(paths, vtk_module_name)
+
+    find_lib_path.labkit_quick = True  # type: ignore[attr-defined]
+    find_lib_path.original = original  # type: ignore[attr-defined]
+    vtkmodules.find_lib_path = find_lib_path
+
+
 def import_plotting() -> types.ModuleType:
     """``pyvista.plotting``, imported (once a process) with matplotlib's pyplot and Agg
     canvas deferred to their first use.
@@ -57,6 +86,7 @@ def import_plotting() -> types.ModuleType:
     >>> import_plotting().Plotter.__name__
     'Plotter'
     """
+    quick_vtk_lookup()
     if "pyvista.plotting" in sys.modules or _PYPLOT in sys.modules or _AGG in sys.modules:
         import pyvista.plotting
 
