@@ -373,3 +373,26 @@ def test_the_precision_zooms_first_view_kept_on_disk_is_the_computed_one(tmp_pat
         assert np.array_equal(made, kept) and np.array_equal(kept[:, -256:], computed)
         scene.render(max_iter=850)  # another view: computed, not kept
         assert len(list(tmp_path.glob("*.npy"))) == 1
+
+
+@pytest.mark.render
+def test_a_gasket_preview_lights_the_texels_of_the_chosen_points_only() -> None:
+    from labkit.render.fractals import GasketScene
+
+    with GasketScene(size=(128, 96)) as scene:
+        scene.render()
+        scene.preview_over_s, scene.preview_scale = 0.0, 2
+        for points in (500, 4000):
+            frame = scene.preview(points=points)
+            first = scene._first_points((48, 64))
+            xy = scene.all_points[:points, :2]
+            column = np.floor((xy[:, 0] / scene._half[0] + 1) / 2 * 64).astype(int)
+            row = np.floor((xy[:, 1] / scene._half[1] + 1) / 2 * 48).astype(int)
+            lit = np.zeros((48, 64), bool)
+            lit[row, column] = True
+            assert np.array_equal(first < points, lit)
+            blue = (frame[..., 2] > 100) & (frame[..., 0] < 80)
+            assert np.array_equal(blue, lit[::-1]), "the picture shows exactly those texels"
+        exact = scene.render(points=4000)
+        assert not scene.texels.GetVisibility() and scene.dots.GetVisibility()
+        assert np.array_equal(exact, GasketScene(size=(128, 96), points=4000).render())

@@ -19,6 +19,7 @@ from labkit.render.fractals.gpu import EscapeQuad
 from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
+from labkit.render.textures import replace_texels, texture
 
 __all__ = ["LECTURE_VIEW", "GasketScene", "JuliaScene", "MandelbrotScene", "PrecisionScene"]
 
@@ -346,6 +347,10 @@ def _next_step(step: int, took: float, budget: float, most: int) -> int:
     return int(np.clip(step * budget / max(took, 1e-4), 1, most))
 
 
+_DOTS = (0.1, 0.2, 0.6)  # the chaos game's points
+_GASKET_VIEW = 1.1  # the view's half height in world units (the gasket spans [-1, 1]²)
+
+
 class GasketScene(Scene):
     """The Sierpinski gasket: the chaos game's points and the subdivided triangles.
 
@@ -384,18 +389,53 @@ class GasketScene(Scene):
                                           lighting=False, show_edges=True,
                                           edge_color=(0.55, 0.3, 0.05), line_width=1)
         self.cloud = pv.PolyData(self.all_points[:1].copy())
-        self.dots = plotter.add_mesh(self.cloud, color=(0.1, 0.2, 0.6), point_size=2.0,
+        self.dots = plotter.add_mesh(self.cloud, color=_DOTS, point_size=2.0,
                                      lighting=False, render_points_as_spheres=False)
-        place_camera(plotter, (0.0, 0.0, 5.0), ortho=1.1, clipping=(1.0, 10.0))
+        # A preview's points: llvmpipe spends about a microsecond a point primitive, so
+        # a drawn-small frame shows them as texels of a quad that fills the view instead
+        # (each texel one of the preview's pixels, lit where a chosen point falls).
+        width, height = self.size
+        self._half = (_GASKET_VIEW * width / height, _GASKET_VIEW)
+        quad = pv.Plane(center=(0.0, 0.0, 0.02), i_size=2 * self._half[0],
+                        j_size=2 * self._half[1], i_resolution=1, j_resolution=1)
+        self._texels_texture = texture(np.zeros((1, 1, 4), np.uint8), origin="lower")
+        self.texels = plotter.add_mesh(quad, texture=self._texels_texture, lighting=False)
+        self.texels.SetVisibility(False)
+        self._first_point: dict[tuple[int, int], np.ndarray] = {}
+        place_camera(plotter, (0.0, 0.0, 5.0), ortho=_GASKET_VIEW, clipping=(1.0, 10.0))
 
     def update(self, *, mode: str, points: int, depth: int, **_: Any) -> None:
         show_points = mode in ("chaos game", "both") and int(points) > 0
-        self.dots.SetVisibility(show_points)
-        if show_points:
+        as_texels = show_points and self.drawing_scale > 1
+        self.dots.SetVisibility(show_points and not as_texels)
+        self.texels.SetVisibility(as_texels)
+        if as_texels:
+            width, height = self.size
+            shape = (max(height // self.drawing_scale, 1), max(width // self.drawing_scale, 1))
+            lit = self._first_points(shape) < int(points)
+            rgba = np.zeros((*shape, 4), np.uint8)
+            rgba[lit] = (*np.round(255 * np.array(_DOTS)).astype(int), 255)
+            replace_texels(self._texels_texture, rgba, origin="lower")
+        elif show_points:
             chosen = self._pv.PolyData(self.all_points[: int(points)].copy())
             self.cloud.copy_from(chosen)
         self.triangles.SetVisibility(mode in ("subdivision", "both"))
         self.triangles.mapper.SetInputData(self.meshes[int(depth)])
+
+    def _first_points(self, shape: tuple[int, int]) -> np.ndarray:
+        """For each texel of a `shape` (rows, columns) grid over the view, bottom row
+        first, the index of the first chaos-game point in it (max_points where none)."""
+        if shape not in self._first_point:
+            rows, columns = shape
+            xy = self.all_points[:, :2]
+            column = np.floor((xy[:, 0] / self._half[0] + 1) / 2 * columns).astype(int)
+            row = np.floor((xy[:, 1] / self._half[1] + 1) / 2 * rows).astype(int)
+            first = np.full(rows * columns, self.max_points)
+            # later points first, so that the earliest point of a texel is written last
+            index = np.clip(row, 0, rows - 1) * columns + np.clip(column, 0, columns - 1)
+            first[index[::-1]] = np.arange(self.max_points)[::-1]
+            self._first_point[shape] = first.reshape(rows, columns)
+        return self._first_point[shape]
 
 
 @figure("fractal_mandelbrot_lecture.png", lecture="05",
