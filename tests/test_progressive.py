@@ -311,10 +311,14 @@ def test_the_antialias_comparison_estimates_first_then_shows_the_exact_coverage(
     from labkit.render.blending import AntialiasComparison
 
     with AntialiasComparison() as scene:
-        frames, _ = _passes(scene, angle=33.0, width=2.0)
+        frames, _ = _passes(scene, angle=33.0, width=2.0)  # nothing drawn before
         assert len(frames) == 2 and np.array_equal(frames[-1], scene.render())
         assert np.abs(frames[0].astype(int) - frames[1]).max() <= 64  # 255 / 4
         assert np.abs(frames[0].astype(int) - frames[1]).mean() < 0.5
+        frames, _ = _passes(scene, angle=20.0)  # one method's new frame at a time
+        assert len(frames) == 5 and np.array_equal(frames[-1], scene.render())
+        changed = [np.abs(a.astype(int) - frames[-1]).sum() for a in frames]
+        assert changed[0] > changed[1] > changed[2] > changed[3] > changed[4] == 0
 
 
 @pytest.mark.render

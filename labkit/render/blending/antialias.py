@@ -141,6 +141,7 @@ class AntialiasComparison(Scene):
     def __init__(self, *, zoom: int = 5, **params: Any) -> None:
         self.zoom = zoom
         self.views = {method: AntialiasScene(method) for method in AA_METHODS}
+        self._last: dict[str, np.ndarray] = {}  # each method's last frame
         width, height = AntialiasScene.size
         panels = len(AA_METHODS) + 1
         # two rows of captioned panels, as labelled_row lays them out
@@ -165,18 +166,25 @@ class AntialiasComparison(Scene):
 
     def render(self, **changes: Any) -> np.ndarray:
         self.set(**changes)
-        frames = {m: view.render(**self.params) for m, view in self.views.items()}
-        return self._laid_out(frames, self.reference())
+        self._last = {m: view.render(**self.params) for m, view in self.views.items()}
+        return self._laid_out(self._last, self.reference())
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """Every method's frame with the line's coverage estimated from 4 × 4 points a
-        pixel first (the exact coverage is most of the frame's cost), then the frame
-        :meth:`render` returns, with the exact coverage."""
+        """A frame a render: first the first method's new frame beside the others' last
+        ones and the line's coverage estimated from 4 × 4 points a pixel, then each other
+        method's new frame in turn, then the exact coverage (most of the work): the last
+        frame is :meth:`render`'s exactly."""
         self.set(**changes)
-        frames = {m: view.render(**self.params) for m, view in self.views.items()}
         first = next(iter(self.views.values()))
         first.set(**self.params)
-        yield self._laid_out(frames, first.coverage(samples=4))
+        frames = dict(self._last) if self._last else {}
+        for k, (method, view) in enumerate(self.views.items()):
+            frames[method] = view.render(**self.params)
+            if k == 0:
+                estimate = first.coverage(samples=4)
+            if len(frames) == len(self.views):
+                yield self._laid_out(frames, estimate)
+        self._last = frames
         yield self._laid_out(frames, self.reference())
 
     def _laid_out(self, frames: dict[str, np.ndarray], exact: np.ndarray) -> np.ndarray:
