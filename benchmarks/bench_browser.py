@@ -140,6 +140,15 @@ def _drag_rows(drags: dict[str, list[dict]]) -> list[Row]:
             median("fast", "frames_per_s"), unit="/s", target=DRAG_FPS_TARGET,
             at_most=False, baseline=ipywidgets, baseline_name="ipywidgets' own"),
     ]
+    def per_move(transport: str) -> float:
+        return statistics.median(d["frames_during"] / max(d["moves"], 1)
+                                 for d in drags[transport])
+
+    # Under load the page itself dispatches fewer than 30 moves a second, and no drag
+    # can show more frames than moves: this row takes the page's pace out.
+    result.append(Row("JupyterLab: frames shown per mouse move during the drag",
+                      per_move("fast"), unit="", baseline=per_move("ipywidgets"),
+                      baseline_name="ipywidgets' own"))
     for transport in TRANSPORTS:
         readouts = sorted({d["readout"] for d in drags[transport]})
         result.append(Row(f"JupyterLab, {transport}: release → last frame (readout "

@@ -30,7 +30,7 @@ from e2e_views import drag_frame_rate, live_view
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 MIN_FRAMES_DURING = 3  # in 2 s: far below the 20/s target, above "nothing moved"
-JPEG_MEAN_ERROR = 3.0  # mean |browser - kernel| per channel, 0-255, for quality 85
+JPEG_MEAN_ERROR = 1.5  # mean |browser - kernel| per channel, 0-255 (0.35 measured, q85)
 
 _PICTURE_JS = """img => {
   const canvas = document.createElement('canvas');

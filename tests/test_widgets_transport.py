@@ -81,6 +81,24 @@ def test_a_forwarded_move_renders_and_the_sliders_own_message_does_not_again() -
 
 
 @needs_anywidget
+def test_every_move_is_answered_by_a_frame_or_a_message() -> None:
+    view = LiveView(Grey(), threaded=False)
+    answers = []
+    view.image.send = lambda content, buffers=None: answers.append(content)
+    try:
+        _move(view, "level", 10)
+        assert view.image.moves == 1 and answers == []  # the frame answers it
+        _move(view, "level", 10)  # no change, no frame: a message answers it
+        _move(view, "level", "x")  # nor a move the kernel cannot read
+        _move(view, "nope", 3)
+        assert answers == [{"moves": 2}, {"moves": 3}, {"moves": 4}]
+        _move(view, "level", 11)
+        assert view.image.moves == 5 and view.renders == 3
+    finally:
+        view.close()
+
+
+@needs_anywidget
 @pytest.mark.parametrize(("name", "sent", "held"), [
     ("level", 300, 255), ("level", -4.6, 0), ("level", 17.6, 18), ("gain", 1, 1.0),
     ("gain", 9.0, 2.0), ("scale", 50.0, 10.0), ("frame", 3.0, 3),
@@ -103,6 +121,7 @@ def test_a_forwarded_move_is_held_as_its_widget_would(name, sent, held) -> None:
 ])
 def test_other_messages_change_nothing(content) -> None:
     view = LiveView(Grey(), threaded=False)
+    view.image.send = lambda content, buffers=None: None
     try:
         view._message(view.image, content, [])
         assert view.renders == 1 and view.moves_forwarded == 0

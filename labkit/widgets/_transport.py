@@ -1,30 +1,33 @@
 """How a live view's frames and slider moves travel between the kernel and the browser.
 
-Measured in JupyterLab on this machine, a 2 s drag at 30 mouse moves a second: the
-kernel renders and encodes the 00 scene in 15–40 ms, a 512² JPEG is 12 kB, yet only
-~10 new values a second reach it, and ~15 with no rendering at all. ipywidgets lets a
-widget have one state message in flight: a slider's next value waits until the kernel
-has answered the last one and its "idle" has come back (a 60–100 ms round trip on a
-busy machine). The picture can only change as often as the kernel hears of a move.
+Where the frames went, measured in JupyterLab on this 2-core machine during a 2 s drag
+of the 00 scene at 30 mouse moves a second (the load average 5–9): every value that
+reached the kernel was drawn and shown, but only ~10 values a second reached it, ~15
+with no rendering at all. ipywidgets lets a widget have one state message in flight:
+a slider's next value waits until the kernel has answered the last one and its
+"idle" has come back, a 60–100 ms round trip here. A 512² frame is 12 kB of JPEG at
+quality 85 (8.5 kB at 50, 2–3 ms to encode either way), and Chromium's own CPU for a
+drag is much the same with no frames at all, so neither the frame's size nor the
+image's decode is what limits it: quality stays 85.
 
 So where `anywidget <https://anywidget.dev>`_ is installed (its front end ships in its
 wheel: JupyterLab, Notebook 7 and Voilà load it offline), the picture is a small widget
-of labkit's own, :class:`LiveImage`, whose front end
+of labkit's own, ``LiveImage`` (:func:`live_image_class`). Its front end forwards the
+moves of the view's sliders (and its Play) as custom messages, which ipywidgets does
+not throttle, paced by the frames that come back: each frame carries the number of
+moves the kernel had received (a move that changed nothing is answered by a message of
+its own), at most two moves are on their way unanswered, and meanwhile only the newest
+value of each slider is kept, to go when the next answer comes (or after 500 ms of
+silence). The kernel renders the newest values it has (see
+:class:`~labkit.widgets.LiveView`), so a drag shows as many frames as the kernel can
+draw, each of a value just moved to, and nothing queues up on either side. The
+slider's own state message still follows, so the kernel's widget ends on the final
+value either way; the view ignores a value it already has.
 
-* forwards the moves of the view's sliders as custom messages (which ipywidgets does
-  not throttle), paced by the frames that come back: at most two moves are on their
-  way that no frame has answered yet; meanwhile only the newest value of each slider
-  is kept, to go with the next frame (or after 300 ms of silence: a move that changed
-  nothing brings no frame). The kernel renders the newest values it has (see
-  :class:`~labkit.widgets.LiveView`), so a drag shows as many frames as the kernel
-  can draw, each of a value just moved to, and nothing queues up on either side.
-* The slider's own state message still follows, so the kernel's widget ends on the
-  final value either way; the view ignores a value it already has.
-
-Without anywidget the view falls back on ``ipywidgets.Image`` and ipywidgets' own slider
-messages. Either way the frame is an ``<img class="labkit-live-image">`` holding the
-JPEG or PNG bytes, and the view's output carries the still frame for pages with no
-kernel.
+Without anywidget (or with ``transport="ipywidgets"``) the view falls back on an
+``ipywidgets.Image`` and ipywidgets' own slider messages. Either way the frame is an
+``<img class="labkit-live-image">`` holding the JPEG or PNG bytes, and the view's
+output carries the still frame for pages with no kernel.
 """
 
 from __future__ import annotations
@@ -37,26 +40,30 @@ __all__ = ["live_image_class", "make_image", "same_value", "slider_value"]
 # The front end. `initialize` runs once per widget model (forwarding slider moves must
 # not be repeated by every view of it); `render` once per displayed view.
 _ESM = r"""
-const AHEAD = 2;          // moves sent that no frame has answered yet, at most
-const SILENCE_MS = 300;   // a move the kernel did not answer (no change): go on after
+const AHEAD = 2;          // moves sent that the kernel has not answered yet, at most
+const SILENCE_MS = 500;   // no answer for this long (a busy or restarted kernel): go on
 
 function initialize({ model }) {
   let stops = [];
   let generation = 0;
   const waiting = new Map();  // control name -> its newest value not yet sent
-  let ahead = 0;
+  let sent = 0;      // moves this page sent
+  let answered = 0;  // moves the kernel had when it sent its last frame or answer
   let watchdog = null;
   const flush = () => {
-    if (!waiting.size || ahead >= AHEAD) return;
-    for (const [name, value] of waiting) model.send({ control: name, value });
+    if (!waiting.size || sent - answered >= AHEAD) return;
+    for (const [name, value] of waiting) {
+      model.send({ control: name, value });
+      sent += 1;
+    }
     waiting.clear();
-    ahead += 1;
     clearTimeout(watchdog);
-    watchdog = setTimeout(() => { ahead = 0; flush(); }, SILENCE_MS);
+    watchdog = setTimeout(() => { answered = sent; flush(); }, SILENCE_MS);
   };
-  const answered = () => {  // a frame arrived: the kernel has taken a move
-    ahead = Math.max(0, ahead - 1);
-    if (!ahead) clearTimeout(watchdog);
+  const answer = (moves) => {
+    if (typeof moves !== "number") return;
+    answered = Math.max(answered, moves);
+    if (sent - answered <= 0) clearTimeout(watchdog);
     flush();
   };
   const listen = () => {
@@ -74,7 +81,10 @@ function initialize({ model }) {
   };
   listen();
   model.on("change:controls", listen);
-  model.on("change:value", answered);
+  // A frame says how many moves the kernel had; a move that changed nothing is
+  // answered by a message of its own.
+  model.on("change:moves", () => answer(model.get("moves")));
+  model.on("msg:custom", (message) => answer(message && message.moves));
   return () => { generation++; clearTimeout(watchdog); stops.forEach((stop) => stop()); };
 }
 
@@ -132,6 +142,7 @@ def live_image_class() -> type | None:
         width = traitlets.Int(0).tag(sync=True)
         height = traitlets.Int(0).tag(sync=True)
         controls = traitlets.Dict().tag(sync=True)
+        moves = traitlets.Int(0).tag(sync=True)  # slider moves received, as of this frame
 
     return LiveImage
 

@@ -126,6 +126,7 @@ class LiveView:
         self._worker: threading.Thread | None = None
         self.frames_sent = 0  # frames encoded for the browser, passes included
         self.moves_forwarded = 0  # slider moves that came by the fast transport
+        self._moves_received = 0  # messages of moves, understood or not
 
         width, height = scene.size
         self.image = make_image(format, width, height, fast=transport == "fast")
@@ -156,22 +157,31 @@ class LiveView:
         self._render_now(complete=True)  # the exact frame, also the output's still
 
     # -- events -----------------------------------------------------------------------
-    def _changed(self, name: str, value: Any) -> None:
+    def _changed(self, name: str, value: Any) -> bool:
         if name not in self.scene.params:
             self.scene.set(**{name: value})  # the scene's error, naming its parameters
         with self._state:
             if same_value(value, self._pending.get(name, self.scene.params.get(name))):
-                return  # e.g. the slider's own message, after its forwarded move
+                return False  # e.g. the slider's own message, after its forwarded move
             self._pending[name] = value
         self._request()
+        return True
 
     def _message(self, _widget: Any, content: Any, _buffers: Any) -> None:
-        """A slider move forwarded by the picture's front end."""
-        if isinstance(content, dict) and content.get("control") in self.controls:
-            value = slider_value(self.controls[content["control"]], content.get("value"))
-            if value is not None:
-                self.moves_forwarded += 1
-                self._changed(content["control"], value)
+        """A slider move forwarded by the picture's front end. The next frame answers
+        it (it carries the count of moves received); a move that changes nothing is
+        answered at once."""
+        if not isinstance(content, dict) or "control" not in content:
+            return
+        with self._state:
+            self._moves_received += 1
+        name = content["control"]
+        value = slider_value(self.controls[name], content.get("value")) \
+            if name in self.controls else None
+        if value is not None:
+            self.moves_forwarded += 1
+        if value is None or not self._changed(name, value):
+            self.image.send({"moves": self._moves_received})
 
     def _current(self, name: str) -> Any:
         with self._state:
@@ -336,7 +346,13 @@ class LiveView:
         self._error = None
         self._frame = frame
         self._refined = False
-        self.image.value = encode(frame, format=self.format, quality=self.quality)
+        data = encode(frame, format=self.format, quality=self.quality)
+        if self.fast:
+            with self.image.hold_sync():  # one message: the frame and the moves it answers
+                self.image.moves = self._moves_received
+                self.image.value = data
+        else:
+            self.image.value = data
         self.frames_sent += 1
         self._shown = version
         if self.status.value:
