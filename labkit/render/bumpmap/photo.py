@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from labkit import bumpmap
 from labkit.bumpmap.meshes import square_arrays
 from labkit.bumpmap.reference import LECTURE_CAMERA, light_position
@@ -48,11 +50,8 @@ class ImageBumpScene(_TurningLight):
         from labkit.render.bumpmap.gpu import grey_texture
 
         if name not in self._textures:
-            heights = _image_heights(name)
-            normals = bumpmap.height_to_normals(self.height_scale * heights, 1.0,
-                                                difference="central")
-            self._textures[name] = (texture(bumpmap.encode_normals(normals), origin="lower",
-                                                interpolate=True),
+            encoded, heights = _image_maps(name, self.height_scale)
+            self._textures[name] = (texture(encoded, origin="lower", interpolate=True),
                                     grey_texture(heights, interpolate=True))
         return self._textures[name]
 
@@ -66,6 +65,22 @@ class ImageBumpScene(_TurningLight):
         self.effect.set_uniforms(lightPositionMC=light_position(self._angle(theta)),
                                  normalScale=float(strength) * (4.0 if emboss else 1.0),
                                  embossMode=int(emboss))
+
+
+def _image_maps(name: str, height_scale: float) -> tuple[np.ndarray, np.ndarray]:
+    """The encoded normal map and the heights of image `name`, kept in the process and
+    on disk after the first time (a switch of image then costs its textures only)."""
+    import labkit.bumpmap.core
+    from labkit.render._cache import kept_arrays
+
+    def make() -> tuple[np.ndarray, np.ndarray]:
+        heights = _image_heights(name)
+        normals = bumpmap.height_to_normals(height_scale * heights, 1.0, difference="central")
+        return bumpmap.encode_normals(normals), heights
+
+    recipe = f"photo bump maps {name!r} at height scale {height_scale!r}, 256²"
+    encoded, heights = kept_arrays(recipe, make, code=(labkit.bumpmap.core, _image_heights))
+    return encoded, heights
 
 
 def _image_heights(name: str) -> Any:
