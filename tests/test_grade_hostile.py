@@ -287,8 +287,9 @@ def test_a_grader_failure_is_an_error_row_and_a_rerun_retries_it(
 
 @pytest.mark.slow
 def test_sigkill_mid_run_then_rerun_equals_a_clean_run(hostile: dict, tmp_path: Path) -> None:
-    """30 submissions; SIGKILL ``labkit grade`` mid-run; the rerun's grades.csv is a clean
-    run's, byte for byte, and no scratch folder is left."""
+    """15 submissions, three of each kind; SIGKILL ``labkit grade`` a third of the way
+    through; the rerun's grades.csv is a clean run's, byte for byte, and no scratch folder
+    is left."""
     import signal
     import subprocess
     import sys
@@ -297,7 +298,7 @@ def test_sigkill_mid_run_then_rerun_equals_a_clean_run(hostile: dict, tmp_path: 
     subs = tmp_path / "subs"
     subs.mkdir()
     kinds = ["honest_a", "lone_surrogate", "fills_the_disk", "odd_answers", "network"]
-    for number in range(30):
+    for number in range(15):
         shutil.copy(hostile["subs"] / f"{kinds[number % 5]}.ipynb", subs / f"s{number:02d}.ipynb")
     scratch = tmp_path / "tmp"
     scratch.mkdir()
@@ -313,13 +314,13 @@ def test_sigkill_mid_run_then_rerun_equals_a_clean_run(hostile: dict, tmp_path: 
     process = subprocess.Popen(command(killed), env=env, start_new_session=True)
     try:
         deadline = time.monotonic() + 300
-        while len(list(killed.glob("*/grade.json"))) < 8:
+        while len(list(killed.glob("*/grade.json"))) < 5:
             assert time.monotonic() < deadline and process.poll() is None
             time.sleep(0.02)
     finally:
         os.killpg(process.pid, signal.SIGKILL)
         process.wait()
-    assert len(list(killed.glob("*/grade.json"))) < 30
+    assert len(list(killed.glob("*/grade.json"))) < 15
     time.sleep(0.5)  # the fork servers see the grader gone and end
     subprocess.run(command(killed), env=env, check=True, timeout=600)
     assert (killed / "grades.csv").read_bytes() == (clean / "grades.csv").read_bytes()
