@@ -149,7 +149,9 @@ _DRAG_JS = """async ([box, seconds, rate, from, to]) => {
     const f = (performance.now() - start) / (seconds * 1000);
     fire(document.documentElement, 'mousemove', at(from + (to - from) * f));
     moves++;
-    await sleep(1000 / rate);
+    // the next move on the clock, not a period after this one: a busy page that runs
+    // late catches up instead of dispatching fewer moves than a mouse would
+    await sleep(Math.max(0, start + moves * 1000 / rate - performance.now()));
   }
   fire(document.documentElement, 'mousemove', at(to));
   fire(document.documentElement, 'mouseup', at(to));
