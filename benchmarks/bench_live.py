@@ -166,8 +166,7 @@ def _scene_rows(label: str, make: Callable[[], object], steps: int, quick: bool,
     control's with `every`), with the refinement where the scene draws in passes."""
     start = time.perf_counter()
     scene = make()
-    for _frame in scene.passes():
-        pass
+    scene.render()  # a live view's first frame: the exact one, also its output's still
     out = [Row(f"{label}: first frame (exact)", time.perf_counter() - start,
                target=FIRST_TARGET_S)]
     empty, empty_frame = _empty(scene.size)

@@ -87,7 +87,7 @@ class Scene:
     #: :meth:`preview_factor`). 1: never. A shader that reads ``gl_FragCoord`` gets the
     #: size it is drawn at through :meth:`drawn_size`.
     preview_scale: int = 3
-    preview_over_s: float = 0.008
+    preview_over_s: float = 0.006
 
     def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
         self.plotter: Any = None
