@@ -414,3 +414,16 @@ def test_a_photos_kept_maps_are_the_ones_the_lecture_makes(tmp_path, monkeypatch
                                                             1.0, difference="central"))
     assert np.array_equal(encoded, made) and np.array_equal(again[0], made)
     assert np.array_equal(heights, _image_heights("coins"))
+
+
+def test_a_preview_that_stays_slow_gets_coarser_and_one_well_within_finer() -> None:
+    scene = Layers()
+    scene.preview_scale, scene.preview_over_s, scene._exact_s = 4, 0.010, 0.020  # k = 2
+    scene._last_preview = (2, 0.015)
+    assert scene.preview_factor() == 3, "the last one at 2 took 15 ms: coarser"
+    scene._last_preview = (3, 0.007)
+    assert scene.preview_factor() == 3, "7 ms at 3: within, kept"
+    scene._last_preview = (3, 0.004)
+    assert scene.preview_factor() == 2, "4 ms at 3: well within, back to the model's 2"
+    scene._last_preview = (4, 0.030)
+    assert scene.preview_factor() == 4, "never past preview_scale"

@@ -93,6 +93,7 @@ class Scene:
         self.plotter: Any = None
         self._scale = 1  # > 1 while render() draws a preview
         self._exact_s = 0.0  # how long the last exact frame took
+        self._last_preview = (0, 0.0)  # the last preview's k and time
         self.preview_was_exact = False  # whether the last preview() drew the exact frame
         #: While :meth:`update` runs for a preview, the preview's scale (else 1): a
         #: scene may do cheaper work for a frame drawn at a fraction of the resolution.
@@ -251,9 +252,11 @@ class Scene:
         quarter of the bytes). A scene whose own :meth:`render` calls the base one keeps
         what it does to the frame; one whose :meth:`render` does not gives its exact
         frame (:attr:`preview_was_exact`)."""
-        self._scale = self.preview_factor()
+        self._scale = k = self.preview_factor()
+        start = time.perf_counter()
         try:
             frame = self.render(**changes)
+            self._last_preview = (k, time.perf_counter() - start)
         finally:
             # still set when render() never reached the base one: the frame is exact
             self.preview_was_exact = self._scale > 1
@@ -263,7 +266,9 @@ class Scene:
     def preview_factor(self) -> int:
         """The k of the next :meth:`preview` (drawn at 1/k of the resolution): the
         fragments' work falls as k², so the least k ≥ 2 with the last exact frame's time
-        / k² under :attr:`preview_over_s`, at most :attr:`preview_scale`.
+        / k² under :attr:`preview_over_s`, at most :attr:`preview_scale`; one coarser
+        when the last preview, at that k or coarser, still took longer than that, and
+        the last one's k while it took more than half of it.
 
         Examples
         --------
@@ -277,6 +282,12 @@ class Scene:
             return 1
         need = math.inf if self.preview_over_s <= 0 else math.ceil(
             math.sqrt(self._exact_s / self.preview_over_s))
+        last_k, last_s = self._last_preview
+        if last_k >= need:  # a frame's fixed costs do not shrink with k: mind the last
+            if last_s > self.preview_over_s:
+                need = last_k + 1  # still too slow: one step coarser
+            elif last_s > self.preview_over_s / 2:
+                need = last_k  # within, but not by enough to go finer (no flicker)
         return int(min(self.preview_scale, max(2, need)))
 
     def close(self) -> None:

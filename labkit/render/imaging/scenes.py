@@ -279,7 +279,10 @@ class AccumulationScene(Scene):
         self.set(**changes)
         self.open()
         if first:  # the unmoved scene at a fraction of the resolution first
-            yield self.draw(scale=self.preview_factor())
+            k, start = self.preview_factor(), time.perf_counter()
+            preview = self.draw(scale=k)
+            self._last_preview = (k, time.perf_counter() - start)
+            yield preview
         p = self.params
         samples = int(p["samples"])
         frames: list[np.ndarray] = []
