@@ -250,3 +250,17 @@ def test_a_frame_depends_on_its_own_parameters_alone() -> None:
     first = exercise.reference(**exercise.cases[0].kwargs)
     exercise.reference(azimuth=10.0, elevation=5.0, environment="six colours")
     assert np.array_equal(exercise.reference(**exercise.cases[0].kwargs), first)
+
+
+@pytest.mark.parametrize("exercise_id", SHADERS)
+def test_each_exercise_scene_takes_a_str_draws_not_yet_without_one_and_names_its_errors(
+        exercise_id: str) -> None:
+    from labkit._errors import ShaderError
+
+    scene_class = type(get_exercise(exercise_id).glsl.scene(""))
+    with pytest.raises(TypeError, match="source must be your GLSL as a str; got int"):
+        scene_class(42)
+    assert scene_class().source == scene_class.not_written != ""
+    with scene_class("this is not glsl") as scene, pytest.raises(ShaderError) as caught:
+        scene.render()
+    assert scene_class.shader_name in str(caught.value) and scene.plotter is None

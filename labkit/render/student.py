@@ -22,8 +22,8 @@ from typing import Any
 
 from labkit._errors import ShaderError
 
-__all__ = ["NOT_YET", "START", "in_student_lines", "prepare_rendering", "render_source",
-           "student_code"]
+__all__ = ["NOT_YET", "START", "StudentShader", "in_student_lines", "prepare_rendering",
+           "render_source", "student_code"]
 
 #: Mesa's settings for rendering on the calling thread alone: llvmpipe rasterises on
 #: the caller (no rasteriser threads), and no shader-cache thread is started.
@@ -63,6 +63,41 @@ def student_code(source: str, stub: str) -> str:
     text = _NBGRADER_STUB.sub(lambda m: m[1] + stub.strip().replace("\n", "\n" + m[1]), text)
     text = re.sub(r"^(\s*)# YOUR CODE HERE\s*$", r"\1// YOUR CODE HERE", text, flags=re.M)
     return f"{START}\n{text}\n"
+
+
+_UNWRITTEN: Any = object()  # a scene made without the student's source
+
+
+class StudentShader:
+    """What every shader exercise's scene adds to its lecture's scene (mixed in first):
+    the student's GLSL `source` (the class's :attr:`not_written` "not yet" source when
+    none is given) with nbgrader's `stub`, and a compile error said in the student's own
+    lines (:meth:`student_error`), the scene closed."""
+
+    #: The source of a scene made without the student's; how its errors name it.
+    not_written: str = ""
+    shader_name: str = "your shader"
+
+    def __init__(self, source: str = _UNWRITTEN, *, stub: str = "",
+                 size: tuple[int, int] | None = None, **params: Any) -> None:
+        if source is _UNWRITTEN:
+            source = self.not_written
+        if not isinstance(source, str):
+            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
+        self.source, self.stub = source, stub
+        super().__init__(size=size, **params)  # type: ignore[call-arg]
+
+    def render(self, **changes: Any) -> Any:
+        try:
+            return super().render(**changes)  # type: ignore[misc]
+        except ShaderError as exc:
+            raise self.student_error(exc) from None
+
+    def student_error(self, error: ShaderError) -> ShaderError:
+        """Close the scene (its program did not build) and return `error` in the
+        student's lines."""
+        self.close()  # type: ignore[attr-defined]
+        return in_student_lines(error, self.source, name=self.shader_name)
 
 
 def in_student_lines(error: ShaderError, source: str, *, name: str = "your shader"

@@ -14,9 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from labkit._errors import ShaderError
 from labkit.render.blending.fog import FOG_COLOR, FogScene
-from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
+from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec3 applyFog(vec3 colour, float z)\n"
@@ -32,17 +31,13 @@ _CALL = """//VTK::Light::Impl
 """
 
 
-class FogShaderScene(FogScene):
+class FogShaderScene(StudentShader, FogScene):
     """:class:`~labkit.render.blending.FogScene` fogged by `source` (the student's
     ``applyFog``)"""
 
     size = (128, 96)
-    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
-                 size: tuple[int, int] | None = None, **params: Any) -> None:
-        if not isinstance(source, str):
-            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
-        self.source, self.stub = source, stub
-        super().__init__(size=size, **params)
+    not_written = NOT_WRITTEN
+    shader_name = "your fog shader"
 
     def build(self, plotter: Any) -> None:
         super().build(plotter)
@@ -53,13 +48,6 @@ class FogShaderScene(FogScene):
                             + student_code(self.source, self.stub))
         self.effect.replace(stage="fragment", tag="//VTK::Light::Impl", code=_CALL)
         self.effect.set_uniforms(fogColor=FOG_COLOR)
-
-    def render(self, **changes: Any) -> np.ndarray:
-        try:
-            return super().render(**changes)
-        except ShaderError as exc:
-            self.close()
-            raise in_student_lines(exc, self.source, name="your fog shader") from None
 
 
 _scenes: dict[str, FogShaderScene] = {}

@@ -17,9 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from labkit._errors import ShaderError
 from labkit.render.bumpmap.square import BumpSquareScene
-from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
+from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec3 bumpShade(vec2 st, vec3 toLight)\n"
@@ -36,17 +35,13 @@ _CALL = """//VTK::Light::Impl
 """
 
 
-class BumpShaderScene(BumpSquareScene):
+class BumpShaderScene(StudentShader, BumpSquareScene):
     """:class:`~labkit.render.bumpmap.BumpSquareScene` shaded by `source` (the student's
     ``bumpShade``)"""
 
     size = (96, 96)
-    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
-                 size: tuple[int, int] | None = None, **params: Any) -> None:
-        if not isinstance(source, str):
-            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
-        self.source, self.stub = source, stub
-        super().__init__(size=size, **params)
+    not_written = NOT_WRITTEN
+    shader_name = "your bump shader"
 
     def build(self, plotter: Any) -> None:
         super().build(plotter)
@@ -56,13 +51,6 @@ class BumpShaderScene(BumpSquareScene):
                             code="//VTK::TCoord::Dec\n" + NOT_YET
                             + student_code(self.source, self.stub))
         self.effect.replace(stage="fragment", tag="//VTK::Light::Impl", code=_CALL)
-
-    def render(self, **changes: Any) -> np.ndarray:
-        try:
-            return super().render(**changes)
-        except ShaderError as exc:
-            self.close()
-            raise in_student_lines(exc, self.source, name="your bump shader") from None
 
 
 _scenes: dict[str, BumpShaderScene] = {}

@@ -15,9 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from labkit._errors import ShaderError
 from labkit.render.envmap.beyond import MirrorSphere
-from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
+from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec3 mirror(vec3 P, vec3 N, vec3 eye)\n"
@@ -31,17 +30,13 @@ __all__ = ["NOT_WRITTEN", "MirrorShaderScene", "render_mirror_glsl"]
 _CALL = "fragOutput0 = vec4(clamp(mirror(envPosition, envNormal, envEye), 0.0, 1.0), 1.0);\n"
 
 
-class MirrorShaderScene(MirrorSphere):
+class MirrorShaderScene(StudentShader, MirrorSphere):
     """:class:`~labkit.render.envmap.MirrorSphere` whose mirror runs `source` (the
     student's ``mirror``)"""
 
     size = (96, 96)
-    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
-                 size: tuple[int, int] | None = None, **params: Any) -> None:
-        if not isinstance(source, str):
-            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
-        self.source, self.stub = source, stub
-        super().__init__(size=size, **params)
+    not_written = NOT_WRITTEN
+    shader_name = "your mirror shader"
 
     def build(self, plotter: Any) -> None:
         super().build(plotter)
@@ -52,13 +47,6 @@ class MirrorShaderScene(MirrorSphere):
                        code="//VTK::TCoord::Dec\n" + NOT_YET
                        + student_code(self.source, self.stub))
         effect.replace(stage="fragment", tag="//VTK::Light::Impl", code=_CALL)
-
-    def render(self, **changes: Any) -> np.ndarray:
-        try:
-            return super().render(**changes)
-        except ShaderError as exc:
-            self.close()
-            raise in_student_lines(exc, self.source, name="your mirror shader") from None
 
 
 _scenes: dict[str, MirrorShaderScene] = {}

@@ -14,11 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from labkit._errors import ShaderError
 from labkit.render.controls import Control, Slider
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
-from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
+from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec4 mandelbrot(vec2 fragCoord)\n"
@@ -29,7 +28,7 @@ NOT_WRITTEN = ("vec4 mandelbrot(vec2 fragCoord)\n"
 __all__ = ["NOT_WRITTEN", "MandelbrotShaderScene", "render_mandelbrot_glsl"]
 
 
-class MandelbrotShaderScene(Scene):
+class MandelbrotShaderScene(StudentShader, Scene):
     """The quad whose fragment shader calls `source` (the student's ``mandelbrot``).
 
     Parameters: ``cx``, ``cy``, ``size`` and ``max_iter``, as in
@@ -40,16 +39,10 @@ class MandelbrotShaderScene(Scene):
     """
 
     size = (96, 72)
+    not_written = NOT_WRITTEN
+    shader_name = "your mandelbrot shader"
     lighting = None
     background = "black"
-
-    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
-                 size: tuple[int, int] | None = None, **params: Any) -> None:
-        if not isinstance(source, str):
-            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
-        self.source = source
-        self.stub = stub
-        super().__init__(size=size, **params)
 
     def controls(self) -> list[Control]:
         return [
@@ -81,13 +74,6 @@ class MandelbrotShaderScene(Scene):
     def drawn_size(self, size: tuple[int, int]) -> None:
         # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
         self.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
-
-    def render(self, **changes: Any) -> np.ndarray:
-        try:
-            return super().render(**changes)
-        except ShaderError as exc:
-            self.close()
-            raise in_student_lines(exc, self.source, name="your mandelbrot shader") from None
 
 
 _scenes: dict[str, MandelbrotShaderScene] = {}

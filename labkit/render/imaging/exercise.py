@@ -20,7 +20,7 @@ from labkit._errors import ShaderError
 from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.imaging.gpu import TexturePass, float_texture
 from labkit.render.scene import Scene
-from labkit.render.student import NOT_YET, in_student_lines, render_source, student_code
+from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
 #: The source of a scene made without the student's: the "not yet" picture.
 NOT_WRITTEN = ("vec4 sobel(vec2 tc, vec2 d)\n"
@@ -51,7 +51,7 @@ _CALL = ("vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n"
          "  fragOutput0 = vec4(sobel(tcoordVCVSOutput, labkitD).rgb, 1.0);\n")
 
 
-class SobelShaderScene(Scene):
+class SobelShaderScene(StudentShader, Scene):
     """The image filtered by `source` (the student's ``sobel``), one texel a pixel.
 
     Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
@@ -59,15 +59,14 @@ class SobelShaderScene(Scene):
 
     preview_scale = 1  # its render() is one texel-for-texel operator pass, not the window's
     size = (64, 64)
-    def __init__(self, source: str = NOT_WRITTEN, *, stub: str = "",
-                 size: tuple[int, int] | None = None, **params: Any) -> None:
-        if not isinstance(source, str):
-            raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
-        self.source, self.stub = source, stub
+    not_written = NOT_WRITTEN
+    shader_name = "your sobel shader"
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
         self._pass: TexturePass | None = None
         self._image: str | None = None
         self._textures: dict[str, Any] = {}
-        super().__init__(size=size, **params)
+        super().__init__(*args, **kwargs)
 
     def controls(self) -> list[Control]:
         return [Dropdown("image", tuple(IMAGES), "terrain", description="image"),
@@ -97,8 +96,7 @@ class SobelShaderScene(Scene):
         try:
             return self._pass.run(gain=float(p["gain"]))
         except ShaderError as exc:
-            self.close()
-            raise in_student_lines(exc, self.source, name="your sobel shader") from None
+            raise self.student_error(exc) from None
 
     def close(self) -> None:
         if self._pass is not None:
