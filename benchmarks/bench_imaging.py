@@ -43,8 +43,8 @@ def rows(quick: bool = False) -> list[Row]:
 
     big = skimage.transform.resize(skimage.data.camera() / 255.0, (1024, 1024), order=1)
     with TexturePass(1024, 1024, "imaging_operators.frag", {"image": big},
-                     uniforms=dict(op=OPERATORS["sobel"], gain=0.25, centre=2.0,
-                                   spacing=1.0)) as gpu:
+                     constants={"op": OPERATORS["sobel"]},
+                     uniforms=dict(gain=0.25, centre=2.0, spacing=1.0)) as gpu:
         def upload_and_run() -> None:
             gpu.set_texture("image", big)
             gpu.run()

@@ -112,6 +112,35 @@ def test_operator_scene_switches_operators_without_rebuilding(camera):
     assert np.abs(_grey(enhanced) - imaging.enhance(camera, gain=5.0)).max() <= 2 / 255
 
 
+@pytest.mark.parametrize("every", [2, 3])
+def test_operator_previews_are_the_exact_frames_texels(camera, every):
+    """A preview at 1/k draws every k-th texel of the exact frame, each computed as the
+    exact frame computes it: a sub-grid of it, bit for bit, for every operator."""
+    from labkit.render.imaging import ImageOperatorScene
+
+    image = camera[:126, :120]  # 126 × 120: a multiple of 2 and of 3
+    with ImageOperatorScene(image) as scene:
+        scene.preview_scale, scene.preview_over_s, scene._exact_s = every, 0.0, 1.0
+        for operator in ("original", "enhance", "sobel", "pseudo-colour"):
+            exact = scene.render(operator=operator, gain=3.0, spacing=2)
+            preview = scene.preview()
+            assert preview.shape == (126 // every, 120 // every, 3)
+            sub = exact[::-1][every // 2::every, every // 2::every][::-1]
+            assert np.array_equal(preview, sub), operator
+            assert np.array_equal(scene.render(), exact), "the camera is back after it"
+
+
+def test_the_sobel_exercises_preview_is_the_exact_frames_texels():
+    from labkit.grading.exercises.imaging import SOBEL_GLSL
+    from labkit.render.imaging.exercise import SobelShaderScene
+
+    with SobelShaderScene(SOBEL_GLSL, size=(96, 96)) as scene:
+        scene.preview_scale, scene.preview_over_s, scene._exact_s = 2, 0.0, 1.0
+        for image in ("terrain", "squares"):
+            exact = scene.render(image=image, gain=2.0)
+            assert np.array_equal(scene.preview(), exact[::-1][1::2, 1::2][::-1]), image
+
+
 @pytest.mark.slow
 def test_accumulation_effects(image_regression):
     from labkit.render.imaging import AccumulationScene

@@ -277,8 +277,11 @@ def test_a_quarter_resolution_preview_comes_first_then_the_exact_frame(cls) -> N
     height, width = exact.shape[:2]
     preview = frames[0].astype(int)
     assert preview.shape == (height // 2, width // 2, 3), "half the resolution"
-    coarse = exact[:height // 2 * 2:2, :width // 2 * 2:2]
-    assert np.mean(np.abs(preview - coarse)) < 12, "the preview shows the same picture"
+    # a sub-grid of the exact frame, whichever of the four (a texel-for-texel pass
+    # samples texel centres: odd columns, rows odd from the bottom)
+    differences = [np.mean(np.abs(preview - exact[dy:height // 2 * 2:2, dx:width // 2 * 2:2]))
+                   for dy in (0, 1) for dx in (0, 1)]
+    assert min(differences) < 12, "the preview shows the same picture"
 
 
 @pytest.mark.render
@@ -287,7 +290,7 @@ def test_a_cheap_exact_frame_is_shown_at_once_without_a_preview() -> None:
 
     with LitScene(size=(64, 48)) as scene:
         scene.render()
-        scene.preview_over_s = 10.0
+        scene.preview_over_s = 10.0  # 2.5 s at this size
         assert not scene.refines
         frames, _ = _passes(scene, rotation=30)
         assert len(frames) == 1 and np.array_equal(frames[0], scene.render())
@@ -350,7 +353,7 @@ def test_turning_the_dynamic_map_on_shows_the_static_map_first_then_the_capture(
 
 
 def test_a_slower_frame_gets_a_coarser_preview_up_to_the_scenes_limit() -> None:
-    scene = Layers()
+    scene = Layers(size=(512, 512))  # preview_over_s unscaled
     scene.preview_scale, scene.preview_over_s = 4, 0.010
     factors = []
     for exact_s in (0.005, 0.030, 0.080, 0.150, 5.0):
@@ -417,7 +420,7 @@ def test_a_photos_kept_maps_are_the_ones_the_lecture_makes(tmp_path, monkeypatch
 
 
 def test_a_preview_that_stays_slow_gets_coarser_and_one_well_within_finer() -> None:
-    scene = Layers()
+    scene = Layers(size=(512, 512))  # preview_over_s unscaled
     scene.preview_scale, scene.preview_over_s, scene._exact_s = 4, 0.010, 0.020  # k = 2
     scene._last_preview = (2, 0.015)
     assert scene.preview_factor() == 3, "the last one at 2 took 15 ms: coarser"

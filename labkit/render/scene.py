@@ -81,11 +81,14 @@ class Scene:
     #: A live view's first pass during a drag draws the scene at a fraction of the
     #: resolution (the window's lower-left part: at 1/2, a quarter of the fragments) and
     #: shows that smaller frame; the exact frame follows once the controls rest. Only
-    #: when the scene's exact frame took longer than `preview_over_s` the last time (a
-    #: frame that cheap is shown exactly at once), and at the least fraction 1/k,
-    #: 2 ≤ k ≤ `preview_scale`, that brings that time under `preview_over_s` (see
-    #: :meth:`preview_factor`). 1: never. A shader that reads ``gl_FragCoord`` gets the
-    #: size it is drawn at through :meth:`drawn_size`.
+    #: when the scene's exact frame took longer than :meth:`preview_over` the last time
+    #: (a frame that cheap is shown exactly at once), and at the least fraction 1/k,
+    #: 2 ≤ k ≤ `preview_scale`, that brings that time under it (see
+    #: :meth:`preview_factor`). 1: never. `preview_over_s` is the limit of a frame of
+    #: 512² pixels or more; a smaller frame's is in proportion to its pixels, down to a
+    #: quarter, since what a live view can afford shrinks with the frame too (an empty
+    #: 256² frame costs less than half of a 512² one). A shader that reads
+    #: ``gl_FragCoord`` gets the size it is drawn at through :meth:`drawn_size`.
     preview_scale: int = 3
     preview_over_s: float = 0.006
 
@@ -244,7 +247,20 @@ class Scene:
         if type(self).passes is not Scene.passes:
             return True
         return (self.preview_scale > 1 and self.plotter is not None
-                and self._exact_s > self.preview_over_s)
+                and self._exact_s > self.preview_over())
+
+    def preview_over(self) -> float:
+        """The time (seconds) over which an exact frame of this scene's size is slow
+        enough for a preview: `preview_over_s` at 512² pixels or more, in proportion
+        to the pixels below, at least a quarter of it.
+
+        Examples
+        --------
+        >>> Scene(size=(512, 512)).preview_over(), Scene(size=(256, 256)).preview_over()
+        (0.006, 0.0015)
+        """
+        width, height = self.size
+        return self.preview_over_s * min(1.0, max(0.25, width * height / 512 ** 2))
 
     def preview(self, **changes: Any) -> np.ndarray:
         """:meth:`render`'s frame drawn at 1/:attr:`preview_scale` of the resolution,
@@ -266,7 +282,7 @@ class Scene:
     def preview_factor(self) -> int:
         """The k of the next :meth:`preview` (drawn at 1/k of the resolution): the
         fragments' work falls as k², so the least k ≥ 2 with the last exact frame's time
-        / k² under :attr:`preview_over_s`, at most :attr:`preview_scale`; one coarser
+        / k² under :meth:`preview_over`, at most :attr:`preview_scale`; one coarser
         when the last preview, at that k or coarser, still took longer than that, and
         the last one's k while it took more than half of it.
 
@@ -280,13 +296,13 @@ class Scene:
         """
         if self.preview_scale <= 1:
             return 1
-        need = math.inf if self.preview_over_s <= 0 else math.ceil(
-            math.sqrt(self._exact_s / self.preview_over_s))
+        over = self.preview_over()
+        need = math.inf if over <= 0 else math.ceil(math.sqrt(self._exact_s / over))
         last_k, last_s = self._last_preview
         if last_k >= need:  # a frame's fixed costs do not shrink with k: mind the last
-            if last_s > self.preview_over_s:
+            if last_s > over:
                 need = last_k + 1  # still too slow: one step coarser
-            elif last_s > self.preview_over_s / 2:
+            elif last_s > over / 2:
                 need = last_k  # within, but not by enough to go finer (no flicker)
         return int(min(self.preview_scale, max(2, need)))
 

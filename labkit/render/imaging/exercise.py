@@ -16,9 +16,8 @@ from typing import Any
 import numpy as np
 
 from labkit import imaging
-from labkit._errors import ShaderError
 from labkit.render.controls import Control, Dropdown, Slider
-from labkit.render.imaging.gpu import TexturePass, float_texture
+from labkit.render.imaging.gpu import TexturePass, float_texture, frame_texels
 from labkit.render.scene import Scene
 from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
@@ -57,7 +56,7 @@ class SobelShaderScene(StudentShader, Scene):
     Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
     """
 
-    preview_scale = 1  # its render() is one texel-for-texel operator pass, not the window's
+    preview_scale = 2  # a preview of every other texel, each exact (frame_texels)
     size = (64, 64)
     not_written = NOT_WRITTEN
     shader_name = "your sobel shader"
@@ -83,20 +82,17 @@ class SobelShaderScene(StudentShader, Scene):
             self.plotter = self._pass.plotter
         return self.plotter
 
-    def render(self, **changes: Any) -> np.ndarray:
-        self.set(**changes)
-        self.open()
-        p = self.params
-        if p["image"] != self._image:
+    def update(self, *, image: str, gain: float, **_: Any) -> None:
+        if image != self._image:
             width, height = self.size
-            if p["image"] not in self._textures:  # one texture an image, in this window
-                self._textures[p["image"]] = float_texture(_picture(p["image"], width, height))
-            self._pass.set_texture("image", self._textures[p["image"]])
-            self._image = p["image"]
-        try:
-            return self._pass.run(gain=float(p["gain"]))
-        except ShaderError as exc:
-            raise self.student_error(exc) from None
+            if image not in self._textures:  # one texture an image, in this window
+                self._textures[image] = float_texture(_picture(image, width, height))
+            self._pass.set_texture("image", self._textures[image])
+            self._image = image
+        self._pass.set_uniforms(gain=float(gain))
+
+    def drawn_size(self, size: tuple[int, int]) -> None:
+        frame_texels(self.plotter, self.size[1], every=round(self.size[1] / size[1]))
 
     def close(self) -> None:
         if self._pass is not None:

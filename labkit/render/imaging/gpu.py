@@ -35,12 +35,12 @@ from labkit import imaging
 from labkit.render import textures
 from labkit.render.effects import GLSLEffect, read_shader
 from labkit.render.framebuffer import download, float_framebuffer_pass
-from labkit.render.plotter import place_camera
 
 __all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "float_texture",
-           "glsl_operator", "gpgpu_add", "vtk_sobel"]
+           "frame_texels", "glsl_operator", "gpgpu_add", "vtk_sobel"]
 
 _GL_BLEND = 0x0BE2
+_SNIPPET_TAG = "//VTK::TCoord::Impl"
 
 
 #: The VTK classes used here, by module: ``import vtk`` would load all of VTK (half a
@@ -63,7 +63,7 @@ def _vtk() -> SimpleNamespace:
         found.update({name: getattr(loaded, name) for name in names})
     return SimpleNamespace(**found)
 
-#: The operators of ``imaging_operators.frag``, by the value of its ``op`` uniform.
+#: The operators of ``imaging_operators.frag``, by the value of its ``op`` constant.
 OPERATORS = {"original": 0, "enhance": 1, "sobel": 2, "pseudo-colour": 3}
 
 
@@ -116,9 +116,33 @@ def _frame_quad(plotter: Any, width: int, height: int) -> Any:
     # textures carrying data in alpha (packed values, or 0) must not make VTK treat the
     # quad as translucent: that moves it to the order-independent transparency pass
     actor.SetForceOpaque(True)
-    place_camera(plotter, (width / 2, height / 2, 10.0), (width / 2, height / 2, 0.0),
-                 ortho=height / 2)
+    frame_texels(plotter, height)
     return actor
+
+
+def frame_texels(plotter: Any, height: int, every: int = 1) -> None:
+    """Place the camera of a :class:`TexturePass`-like quad (one world unit a texel, the
+    window `height` texels high) so that each pixel of the viewport shows one texel,
+    or, with `every` = k > 1, so that a viewport of 1/k of the window's height shows
+    every k-th texel exactly: its pixels' centres on the centres of texels k·i + k // 2
+    (counted from the lower left), so one fragment reads one texel and its neighbours
+    as the full frame's does at those texels. That is a preview's frame
+    (:meth:`labkit.render.Scene.draw`): of a frame ``exact`` (top row first) whose size
+    is a multiple of k, ``exact[::-1][k // 2::k, k // 2::k][::-1]``.
+    """
+    shift = 0.5 if every % 2 == 0 else 0.0  # pixel centres on texel centres
+    rows = height // every * every
+    across = plotter.ren_win.GetSize()[0] // every * every / 2 + shift
+    up = rows / 2 + shift
+    # VTK's own calls: PyVista's camera properties cost half a millisecond a frame here
+    camera = plotter.renderer.GetActiveCamera()
+    camera.SetParallelProjection(True)
+    camera.SetParallelScale(rows / 2)
+    camera.SetPosition(across, up, 10.0)
+    camera.SetFocalPoint(across, up, 0.0)
+    camera.SetViewUp(0.0, 1.0, 0.0)
+    plotter.renderer.ResetCameraClippingRange()
+    plotter.camera_set = True  # PyVista's first render must not move it
 
 
 class TexturePass:
@@ -135,6 +159,13 @@ class TexturePass:
         Sampler name → image, uploaded with :func:`float_texture`.
     uniforms : mapping, optional
         Initial uniforms (declared by VTK: do not declare them in the snippet).
+    constants : mapping of str to int, optional
+        Integers the snippet reads as ``const int`` (declared before it: do not declare
+        them in the snippet either). Where a uniform would pick a branch, a constant
+        lets the compiler drop the branches not taken: llvmpipe runs every side of an
+        ``if`` on a uniform for every fragment, so a four-way choice costs all four.
+        Each set of values is its own program, compiled the first time it is drawn
+        and kept by VTK's shader cache; change them with :meth:`set_constants`.
 
     Examples
     --------
@@ -146,8 +177,8 @@ class TexturePass:
     """
 
     def __init__(self, width: int, height: int, fragment: str,
-                 textures: Mapping[str, ArrayLike], uniforms: Mapping[str, Any] | None = None
-                 ) -> None:
+                 textures: Mapping[str, ArrayLike], uniforms: Mapping[str, Any] | None = None,
+                 constants: Mapping[str, int] | None = None) -> None:
         from labkit.render.plotter import make_plotter
 
         self.width, self.height = int(width), int(height)
@@ -158,20 +189,39 @@ class TexturePass:
         # and in a float frame buffer an alpha above 1 (a packed fourth value) would scale
         # the colour. Turning blending off as each render starts keeps every channel as is.
         self.plotter.renderer.AddObserver("StartEvent", self._blending_off)
-        code = fragment if "\n" in fragment else read_shader(fragment)
-        # VTK discards fragments whose alpha is <= 0 right after the texture tag; a packed
-        # fourth value may be 0 or negative, so the result waits in labkit_result and is
-        # written after that test.
+        self._code = fragment if "\n" in fragment else read_shader(fragment)
+        self._constants = {name: int(value) for name, value in (constants or {}).items()}
         self.effect = GLSLEffect(self.actor, replacements=[
-            dict(stage="fragment", tag="//VTK::TCoord::Impl",
-                 code=code + "\n  vec4 labkit_result = fragOutput0;\n  fragOutput0.a = 1.0;\n"),
             dict(stage="fragment", tag="//VTK::Picking::Impl",
                  code="fragOutput0 = labkit_result;\n  //VTK::Picking::Impl\n")],
             uniforms=dict(uniforms or {}))
+        self._replace_snippet()
         self._float_pass: Any = None
         self._shown = False
         for name, values in textures.items():
             self.set_texture(name, values)
+
+    def _replace_snippet(self) -> None:
+        # VTK discards fragments whose alpha is <= 0 right after the texture tag; a packed
+        # fourth value may be 0 or negative, so the result waits in labkit_result and is
+        # written after that test.
+        declared = "".join(f"  const int {name} = {value};\n"
+                           for name, value in self._constants.items())
+        self.effect.shader_property.ClearFragmentShaderReplacement(_SNIPPET_TAG, True)
+        self.effect.replace(stage="fragment", tag=_SNIPPET_TAG, code=(
+            declared + self._code
+            + "\n  vec4 labkit_result = fragOutput0;\n  fragOutput0.a = 1.0;\n"))
+
+    def set_constants(self, **values: int) -> None:
+        """Change the snippet's constants (see `constants`); unknown names are an error."""
+        unknown = sorted(set(values) - set(self._constants))
+        if unknown:
+            raise TypeError(f"constants must be among {sorted(self._constants)}; "
+                            f"got {', '.join(unknown)}")
+        values = {name: int(value) for name, value in values.items()}
+        if any(self._constants[name] != value for name, value in values.items()):
+            self._constants.update(values)
+            self._replace_snippet()
 
     def _blending_off(self, *_: Any) -> None:
         self.plotter.ren_win.GetState().vtkglDisable(_GL_BLEND)
@@ -344,9 +394,9 @@ def glsl_operator(img: ArrayLike, operator: str = "sobel", *, gain: float = 1.0,
     check_choice("operator", operator, OPERATORS)
     rgba = _rgba(img)
     with TexturePass(rgba.shape[1], rgba.shape[0], "imaging_operators.frag",
-                     {"image": rgba}, uniforms=dict(op=OPERATORS[operator], gain=float(gain),
-                                                    centre=float(centre),
-                                                    spacing=float(spacing))) as gpu:
+                     {"image": rgba}, constants={"op": OPERATORS[operator]},
+                     uniforms=dict(gain=float(gain), centre=float(centre),
+                                   spacing=float(spacing))) as gpu:
         return gpu.run()
 
 

@@ -35,7 +35,7 @@ class ImageOperatorScene(Scene):
     The window is the image's size; construct with the image: ``ImageOperatorScene(img)``.
     """
 
-    preview_scale = 1  # its render() is one texel-for-texel operator pass, not the window's
+    preview_scale = 2  # a preview of every other texel, each exact (frame_texels)
     lighting = None
     background = "black"
 
@@ -60,19 +60,22 @@ class ImageOperatorScene(Scene):
 
         if self.plotter is None:
             self.gpu = TexturePass(self.size[0], self.size[1], "imaging_operators.frag",
-                                   {"image": self.image})
+                                   {"image": self.image}, constants={"op": 0})
             self.plotter = self.gpu.plotter
         return self.plotter
 
-    def render(self, **changes: Any) -> np.ndarray:
+    def update(self, *, operator: str, gain: float, sobel_weights: str, spacing: float,
+               **_: Any) -> None:
         from labkit.render.imaging.gpu import OPERATORS
 
-        self.set(**changes)
-        self.open()
-        p = self.params
-        return self.gpu.run(op=OPERATORS[p["operator"]], gain=float(p["gain"]),
-                            centre=imaging.SOBEL_WEIGHTS[p["sobel_weights"]],
-                            spacing=float(p["spacing"]))
+        self.gpu.set_constants(op=OPERATORS[operator])
+        self.gpu.set_uniforms(gain=float(gain), centre=imaging.SOBEL_WEIGHTS[sobel_weights],
+                              spacing=float(spacing))
+
+    def drawn_size(self, size: tuple[int, int]) -> None:
+        from labkit.render.imaging.gpu import frame_texels
+
+        frame_texels(self.plotter, self.size[1], every=round(self.size[1] / size[1]))
 
     def close(self) -> None:
         if self.plotter is not None:
