@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from labkit._validation import check_choice
+from labkit._validation import check_choice, check_int
 from labkit.blending import coverage_union, line_coverage, polygon_coverage
 from labkit.render.controls import Control, Slider
 from labkit.render.gallery import labelled_row, stack_rows
@@ -22,6 +22,11 @@ AA_METHODS = {"none": "one sample per pixel",
               "supersampling": "render at 3× size, average down (vtkSSAAPass)",
               "MSAA": "8 coverage samples per pixel (llvmpipe caps at 4)",
               "FXAA": "fast approximate antialiasing, a post-process on edges"}
+
+#: The multisampling of make_plotter's "msaa" window (llvmpipe's most).
+_MSAA_SAMPLES = 4
+#: The gap between panels and the height of a caption, as labelled_row lays them out.
+_GAP, _CAPTION = 6, 24
 
 #: The triangle's corners in pixel coordinates (x right, y down).
 _TRIANGLE = np.array([[14.0, 150.0], [150.0, 96.5], [150.0, 150.0]])
@@ -99,8 +104,15 @@ class AntialiasScene(Scene):
 
 @lru_cache(maxsize=4)
 def _triangle_coverage(shape: tuple[int, int]) -> np.ndarray:
-    """The triangle's exact coverage: it never moves, so it is computed once a size."""
-    return polygon_coverage(_TRIANGLE, shape)
+    """The triangle's exact coverage: it never moves, so it is computed once a size and
+    kept on disk (50 ms a first frame)."""
+    from labkit.blending import raster
+    from labkit.render._cache import cached_array
+
+    covered = cached_array(f"antialias triangle {_TRIANGLE.tolist()} in {shape}",
+                           lambda: polygon_coverage(_TRIANGLE, shape), code=(raster,))
+    covered.flags.writeable = False
+    return covered
 
 
 def _sampled_coverage(corners: np.ndarray, shape: tuple[int, int], n: int) -> np.ndarray:
@@ -130,8 +142,10 @@ class AntialiasComparison(Scene):
     and ``width`` sliders move all five pictures at once.
 
     The top row shows each whole frame; the bottom row zooms `zoom`× into the middle of
-    the line, where the methods differ. One plotter per method (the setting is fixed
-    when a window is made); :meth:`reference` is the exact-coverage picture.
+    the line, where the methods differ. One window draws every method in turn (its
+    antialiasing switched between frames, which gives each method's own window's picture
+    exactly): every window compiles its shaders anew, tens of milliseconds each in
+    software. :meth:`reference` is the exact-coverage picture.
     """
 
     preview_scale = 1  # its frame is five scenes' frames side by side
@@ -139,13 +153,14 @@ class AntialiasComparison(Scene):
     _CROP = 32
 
     def __init__(self, *, zoom: int = 5, **params: Any) -> None:
-        self.zoom = zoom
-        self.views = {method: AntialiasScene(method) for method in AA_METHODS}
+        self.zoom = check_int("zoom", zoom, minimum=1, maximum=5)
+        self._window = AntialiasScene()  # draws every method, switched in _draw
+        self._ssaa: Any = None  # the supersampling pass, made with the window
         self._last: dict[str, np.ndarray] = {}  # each method's last frame
         width, height = AntialiasScene.size
         panels = len(AA_METHODS) + 1
         # two rows of captioned panels, as labelled_row lays them out
-        laid_out = (panels * width + 6 * (panels - 1), 2 * (height + 24) + 6)
+        laid_out = (panels * (width + _GAP) - _GAP, 2 * (height + _CAPTION) + _GAP)
         size = params.pop("size", None)
         if size is not None and tuple(size) != laid_out:
             raise ValueError(f"size must be the panels' {laid_out}; got {size!r}")
@@ -154,19 +169,18 @@ class AntialiasComparison(Scene):
     def controls(self) -> list[Control]:
         return AntialiasScene().controls()
 
-    def build(self, plotter: Any) -> None:  # pragma: no cover - draws with its own scenes
-        raise NotImplementedError("AntialiasComparison renders through one scene per method")
+    def build(self, plotter: Any) -> None:  # pragma: no cover - draws in its own window
+        raise NotImplementedError("AntialiasComparison renders through an AntialiasScene")
 
     def reference(self, **changes: Any) -> np.ndarray:
         """The exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
         self.set(**changes)
-        first = next(iter(self.views.values()))
-        first.set(**self.params)
-        return first.coverage()
+        self._window.set(**self.params)
+        return self._window.coverage()
 
     def render(self, **changes: Any) -> np.ndarray:
         self.set(**changes)
-        self._last = {m: view.render(**self.params) for m, view in self.views.items()}
+        self._last = {method: self._draw(method) for method in AA_METHODS}
         return self._laid_out(self._last, self.reference())
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
@@ -175,29 +189,81 @@ class AntialiasComparison(Scene):
         method's new frame in turn, then the exact coverage (most of the work): the last
         frame is :meth:`render`'s exactly."""
         self.set(**changes)
-        first = next(iter(self.views.values()))
-        first.set(**self.params)
-        frames = dict(self._last) if self._last else {}
-        for k, (method, view) in enumerate(self.views.items()):
-            frames[method] = view.render(**self.params)
-            if k == 0:
-                estimate = first.coverage(samples=4)
-            if len(frames) == len(self.views):
+        frames = dict(self._last)
+        estimate = None
+        for method in AA_METHODS:
+            frames[method] = self._draw(method)
+            if estimate is None:
+                estimate = self._window.coverage(samples=4)
+            if len(frames) == len(AA_METHODS):
                 yield self._laid_out(frames, estimate)
         self._last = frames
         yield self._laid_out(frames, self.reference())
 
+    def _draw(self, method: str) -> np.ndarray:
+        """`method`'s frame for the current parameters, in the one window."""
+        window = self._window
+        if window.plotter is None:
+            plotter = window.open()
+            plotter.enable_anti_aliasing("ssaa")  # the pass make_plotter's "ssaa" sets
+            self._ssaa = plotter.renderer.GetPass()
+            plotter.renderer.SetPass(None)
+            if method != "none":  # multisampling works once the window has drawn
+                window.render(**self.params)
+        renderer = window.plotter.renderer
+        renderer.SetPass(self._ssaa if method == "supersampling" else None)
+        renderer.SetUseFXAA(method == "FXAA")
+        window.plotter.ren_win.SetMultiSamples(_MSAA_SAMPLES if method == "MSAA" else 0)
+        return window.render(**self.params)
+
     def _laid_out(self, frames: dict[str, np.ndarray], exact: np.ndarray) -> np.ndarray:
+        """The methods' frames and `exact` in their captioned panels, each one's crop
+        around the line's middle below it."""
         frames = {**frames, "exact coverage": exact}
-        a, b = next(iter(self.views.values())).line_ends()
+        a, b = self._window.line_ends()
         centre = np.round((a + b) / 2).astype(int)
-        half, limit = self._CROP // 2, AntialiasScene.size[0] - self._CROP
-        x0, y0 = (int(np.clip(c - half, 0, limit)) for c in centre)
-        crops = [np.kron(f[y0:y0 + self._CROP, x0:x0 + self._CROP],
-                         np.ones((self.zoom, self.zoom, 1), np.uint8)) for f in frames.values()]
-        return stack_rows([labelled_row(list(frames.values()), list(frames)),
-                       labelled_row(crops, [f"{m}, {self.zoom}×" for m in frames])])
+        width, height = AntialiasScene.size
+        half, crop, zoom = self._CROP // 2, self._CROP, self.zoom
+        x0, y0 = (int(np.clip(c - half, 0, width - crop)) for c in centre)
+        canvas = _canvas(tuple(frames), zoom).copy()
+        below = height + 2 * _CAPTION + _GAP
+        for k, frame in enumerate(frames.values()):
+            x = k * (width + _GAP)
+            canvas[_CAPTION:_CAPTION + height, x:x + width] = frame
+            x = k * (crop * zoom + _GAP)
+            canvas[below:below + crop * zoom, x:x + crop * zoom] = np.repeat(np.repeat(
+                frame[y0:y0 + crop, x0:x0 + crop], zoom, axis=0), zoom, axis=1)
+        return canvas
 
     def close(self) -> None:
-        for view in self.views.values():
-            view.close()
+        self._window.close()
+        self._ssaa = None
+
+
+@lru_cache(maxsize=2)
+def _canvas(labels: tuple[str, ...], zoom: int) -> np.ndarray:
+    """The comparison's frame with its captions and its panels white, as
+    :func:`~labkit.render.gallery.labelled_row` and ``stack_rows`` lay them out: made
+    once a process and kept on disk (drawing a caption loads matplotlib's font, 30 ms
+    and more of a first frame)."""
+    import PIL
+
+    from labkit.render import gallery
+    from labkit.render._cache import cached_array
+
+    width, height = AntialiasScene.size
+    crop = AntialiasComparison._CROP * zoom
+
+    def make() -> np.ndarray:
+        panel = np.full((height, width, 3), 255, np.uint8)
+        tile = np.full((crop, crop, 3), 255, np.uint8)
+        return stack_rows([labelled_row([panel] * len(labels), list(labels)),
+                           labelled_row([tile] * len(labels),
+                                        [f"{label}, {zoom}×" for label in labels])])
+
+    canvas = cached_array(f"AntialiasComparison canvas {labels} {zoom}× Pillow "
+                          f"{PIL.__version__}", make,
+                          code=(gallery.labelled_row, gallery.stack_rows,
+                                gallery.caption_font, _canvas))
+    canvas.flags.writeable = False
+    return canvas
