@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterator
 from functools import lru_cache
 from typing import Any
@@ -263,7 +264,6 @@ def _canvas(labels: tuple[str, ...], zoom: int) -> np.ndarray:
 
     canvas = cached_array(f"AntialiasComparison canvas {labels} {zoom}× Pillow "
                           f"{PIL.__version__}", make,
-                          code=(gallery.labelled_row, gallery.stack_rows,
-                                gallery.caption_font, _canvas))
+                          code=(gallery, sys.modules[__name__]))  # whole modules: no parsing
     canvas.flags.writeable = False
     return canvas
