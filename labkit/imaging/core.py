@@ -77,10 +77,7 @@ def as_image(name: str, img: ArrayLike) -> NDArray[np.float64]:
     if raw.dtype == object or raw.dtype.kind not in "biuf":
         raise TypeError(f"{name} must be a numeric image array; got dtype {raw.dtype}")
     image = as_finite_array(name, raw, ndim=(2, 3))
-    if image.ndim == 3 and not 1 <= image.shape[2] <= 4:
-        raise ValueError(f"{name} must have 1 to 4 channels (H, W, C); got shape {image.shape}")
-    if min(image.shape[:2]) < 1:
-        raise ValueError(f"{name} must have at least one pixel; got shape {image.shape}")
+    _check_image_shape(name, image.shape)
     if raw.dtype.kind in "iu":
         top = 65535 if raw.dtype == np.uint16 else 255
         low, high = int(raw.min()), int(raw.max())
@@ -89,6 +86,14 @@ def as_image(name: str, img: ArrayLike) -> NDArray[np.float64]:
                              f"got values from {low} to {high}")
         image = image / top
     return image
+
+
+def _check_image_shape(name: str, shape: tuple[int, ...]) -> None:
+    """A 2-D or 3-D image's shape: 1 to 4 channels, at least one pixel."""
+    if len(shape) == 3 and not 1 <= shape[2] <= 4:
+        raise ValueError(f"{name} must have 1 to 4 channels (H, W, C); got shape {shape}")
+    if min(shape[:2]) < 1:
+        raise ValueError(f"{name} must have at least one pixel; got shape {shape}")
 
 
 def shift(img: ArrayLike, dx: int, dy: int) -> NDArray[np.float64]:
@@ -408,11 +413,21 @@ def accumulate(frames: Sequence[ArrayLike] | ArrayLike,
     if not isinstance(frames, (list, tuple)) or not frames:
         raise ValueError("frames must be a non-empty sequence of images; got "
                          f"{type(frames).__name__}")
-    images = [as_image(f"frames[{i}]", f) for i, f in enumerate(frames)]
+    # The equal mean of 8-bit renders (what a scene accumulates) adds them as integers:
+    # converting each to float first cost more than the renders' read-back.
+    rendered = weights is None and all(
+        isinstance(f, np.ndarray) and f.dtype == np.uint8 and f.ndim in (2, 3) for f in frames)
+    if rendered:
+        _check_image_shape("frames[0]", frames[0].shape)  # any uint8 value is in range
+        images = list(frames)
+    else:
+        images = [as_image(f"frames[{i}]", f) for i, f in enumerate(frames)]
     for i, image in enumerate(images[1:], start=1):
         if image.shape != images[0].shape:
             raise ValueError(f"frames must all have one shape; frames[0] is {images[0].shape}"
                              f" but frames[{i}] is {image.shape}")
+    if rendered:
+        return np.sum(images, axis=0, dtype=np.uint32) / (255.0 * len(images))
     if weights is None:
         w = np.full(len(images), 1.0 / len(images))
     else:

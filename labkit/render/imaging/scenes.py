@@ -14,6 +14,7 @@ from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
+from labkit.render.textures import texture
 
 __all__ = ["AccumulationScene", "ImageOperatorScene", "PingPongScene"]
 
@@ -187,13 +188,17 @@ class AccumulationScene(Scene):
     def build(self, plotter: Any) -> None:
         import pyvista as pv
 
-        ground = pv.Plane(center=(0, -0.5, -4), direction=(0, 1, 0), i_size=16, j_size=20,
-                          i_resolution=16, j_resolution=20)
-        checker = ((np.floor(ground.cell_centers().points[:, 0])
-                    + np.floor(ground.cell_centers().points[:, 2])) % 2).astype(float)
-        ground.cell_data["checker"] = checker
-        plotter.add_mesh(ground, scalars="checker", cmap=["#3b4a6b", "#e8e2d0"],
-                         show_scalar_bar=False, ambient=0.3)
+        # The ground: one quad, x in [-10, 10], z in [-12, 4], with a checker of unit
+        # squares as a 20 × 16 texture read texel by texel. Its pixels are those of a
+        # 20 × 16 grid of cells coloured by scalars, which cost llvmpipe two more
+        # milliseconds a frame (640 triangles, most of them far off screen).
+        ground = pv.Plane(center=(0, -0.5, -4), direction=(0, 1, 0), i_size=16, j_size=20)
+        # the plane's texture coordinates: s = (4 − z) / 16, t = (10 − x) / 20
+        rows, cols = np.mgrid[0:20, 0:16]
+        checker = (np.floor(10 - rows - 0.5) + np.floor(4 - cols - 0.5)) % 2
+        squares = np.array([[0x3b, 0x4a, 0x6b], [0xe8, 0xe2, 0xd0]], np.uint8)
+        plotter.add_mesh(ground, texture=texture(squares[checker.astype(int)], origin="lower"),
+                         ambient=0.3)
         for i, z in enumerate((0.0, -3.0, -6.0, -9.0)):
             plotter.add_mesh(pv.Cube(center=(-1.6 + 1.1 * i, 0.1, z), x_length=0.9,
                                      y_length=1.2, z_length=0.9),
@@ -209,24 +214,25 @@ class AccumulationScene(Scene):
 
     def _pose(self, offset: tuple[float, float] = (0.0, 0.0), eye: tuple[float, float] =
               (0.0, 0.0), focus: float = 6.0) -> None:
-        camera = self.plotter.camera
+        # VTK's own calls: PyVista's camera properties cost a millisecond a render here
+        camera = self.plotter.renderer.GetActiveCamera()
         rest, target = np.array(self.eye), np.array(self.target)
         forward = (target - rest) / np.linalg.norm(target - rest)
         right = np.cross(forward, (0.0, 1.0, 0.0))
         right /= np.linalg.norm(right)
         up = np.cross(right, forward)
         shift = eye[0] * right + eye[1] * up
-        camera.position = rest + shift
-        camera.focal_point = rest + shift + focus * forward
-        camera.up = up
+        camera.SetPosition(*(rest + shift))
+        camera.SetFocalPoint(*(rest + shift + focus * forward))
+        camera.SetViewUp(*up)
         # the plane at distance `focus` spans ±focus·tan(θ/2) vertically: moving the eye by
         # `shift` moves it by −shift in view, which this window offset undoes
-        half_h = focus * np.tan(np.radians(camera.view_angle) / 2)
+        half_h = focus * np.tan(np.radians(camera.GetViewAngle()) / 2)
         aspect = self.size[0] / self.size[1]
         width, height = self.size
         camera.SetWindowCenter(2.0 * offset[0] / width - eye[0] / (half_h * aspect),
                                2.0 * offset[1] / height - eye[1] / half_h)
-        camera.clipping_range = (0.5, 40.0)
+        camera.SetClippingRange(0.5, 40.0)
 
     def frames(self, **changes: Any) -> list[np.ndarray]:
         """The individual renders that :meth:`render` averages, each ``(H, W, 3)`` uint8."""
