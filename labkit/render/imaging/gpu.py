@@ -1,5 +1,6 @@
 """Lecture 4 on the GPU: a full-screen quad whose fragments are texels, float textures,
-float frame buffers, ping-pong render-to-texture, and VTK's own image filters.
+float frame buffers, and VTK's own image filters; ping-pong render-to-texture is in
+:mod:`~labkit.render.imaging.pingpong` (re-exported here).
 
 The lecture's trick: draw a rectangle covering an n×m window with an n×m texture, so
 each fragment is exactly one texel and the fragment shader becomes an image operator.
@@ -35,6 +36,7 @@ from labkit import imaging
 from labkit.render import textures
 from labkit.render.effects import GLSLEffect, read_shader
 from labkit.render.framebuffer import download, float_framebuffer_pass
+from labkit.render.imaging.pingpong import PingPong
 
 __all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "float_texture",
            "frame_texels", "glsl_operator", "gpgpu_add", "vtk_sobel"]
@@ -46,12 +48,11 @@ _SNIPPET_TAG = "//VTK::TCoord::Impl"
 #: The VTK classes used here, by module: ``import vtk`` would load all of VTK (half a
 #: second more than these).
 _VTK_NAMES = {
-    "vtkCommonCore": ("VTK_DOUBLE", "vtkUnsignedCharArray"),
+    "vtkCommonCore": ("VTK_DOUBLE",),
     "vtkCommonDataModel": ("vtkImageData",),
     "vtkImagingGeneral": ("vtkImageSobel2D",),
     "vtkImagingMath": ("vtkImageMagnitude",),
     "vtkRenderingCore": ("vtkTexture",),
-    "vtkRenderingOpenGL2": ("vtkOpenGLTexture", "vtkTextureObject"),
 }
 
 
@@ -276,107 +277,6 @@ class TexturePass:
             self.plotter = None
 
     def __enter__(self) -> TexturePass:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
-def _nearest(texture_object: Any, vtk: Any) -> Any:
-    to = texture_object
-    to.SetWrapS(vtk.vtkTextureObject.ClampToEdge)
-    to.SetWrapT(vtk.vtkTextureObject.ClampToEdge)
-    to.SetMinificationFilter(vtk.vtkTextureObject.Nearest)
-    to.SetMagnificationFilter(vtk.vtkTextureObject.Nearest)
-    wrapper = vtk.vtkOpenGLTexture()
-    wrapper.SetTextureObject(to)
-    return wrapper
-
-
-class PingPong:
-    """Render-to-texture iteration: two float frame buffers, each pass reads the other.
-
-    Each iteration draws the quad with ``imaging_pingpong.frag`` (the 4-neighbour
-    average) into frame buffer A while sampling frame buffer B's colour texture, then
-    the roles swap. Nothing returns to the CPU between iterations.
-
-    Parameters
-    ----------
-    image : (H, W) array_like
-        The starting texture.
-    """
-
-    def __init__(self, image: ArrayLike) -> None:
-        vtk = _vtk()
-
-        start = imaging.as_image("image", image)
-        if start.ndim != 2:
-            raise ValueError(f"image must be a 2-D luminance image; got shape {start.shape}")
-        self.height, self.width = start.shape
-        self.start = float_texture(start)
-        self.gpu = TexturePass(self.width, self.height, "imaging_pingpong.frag",
-                               {"source": self.start})
-        self.passes = [float_framebuffer_pass(), float_framebuffer_pass()]
-        self._wrappers: list[Any] = [None, None]
-        self._vtk = vtk
-        self.iterations = 0
-
-    def _source_of(self, index: int) -> Any:
-        if self._wrappers[index] is None:
-            self._wrappers[index] = _nearest(self.passes[index].GetColorTexture(), self._vtk)
-        return self._wrappers[index]
-
-    def run(self, iterations: int) -> None:
-        """Run `iterations` passes from the starting image (0 shows the start)."""
-        from labkit._validation import check_int
-
-        iterations = check_int("iterations", iterations, minimum=0)
-        self.iterations = 0
-        if iterations == 0:
-            # 0 iterations still draws once, copying the start, so there is a texture
-            self.gpu.set_uniforms(copy_only=1)
-            self._pass(0, self.start)
-            self._last = 0
-            return
-        self.advance(iterations)
-
-    def advance(self, count: int) -> None:
-        """Run `count` more passes from the current texture: ``run(a)`` then
-        ``advance(b)`` leaves exactly the texture ``run(a + b)`` does."""
-        from labkit._validation import check_int
-
-        count = check_int("count", count, minimum=0)
-        if count == 0:
-            return
-        self.gpu.set_uniforms(copy_only=0)
-        for k in range(self.iterations, self.iterations + count):
-            self._pass(k % 2, self.start if k == 0 else self._source_of((k - 1) % 2))
-        self.iterations += count
-        self._last = (self.iterations - 1) % 2
-
-    def _pass(self, into: int, source: Any) -> None:
-        self.gpu.effect.set_texture("source", source)
-        self.gpu.plotter.renderer.SetPass(self.passes[into])
-        self.gpu._render()
-
-    def result(self) -> NDArray[np.float32]:
-        """The current texture, exactly, ``(H, W)`` float32."""
-        return download(self.passes[self._last].GetColorTexture(), self.gpu.plotter)[..., 0]
-
-    def frame(self) -> NDArray[np.uint8]:
-        """The current texture as the window shows it, ``(H, W, 3)`` uint8."""
-        from vtkmodules.util.numpy_support import vtk_to_numpy
-
-        window = self.gpu.plotter.ren_win
-        array = self._vtk.vtkUnsignedCharArray()
-        window.GetRGBACharPixelData(0, 0, self.width - 1, self.height - 1, 0, array)
-        pixels = vtk_to_numpy(array).reshape(self.height, self.width, 4)
-        return np.ascontiguousarray(pixels[::-1, :, :3])
-
-    def close(self) -> None:
-        self.gpu.close()
-
-    def __enter__(self) -> PingPong:
         return self
 
     def __exit__(self, *exc: object) -> None:

@@ -104,11 +104,11 @@ class PingPongScene(Scene):
         return [Slider("iterations", 0, 200, 10, step=1, description="iterations")]
 
     def open(self) -> Any:
-        from labkit.render.imaging.gpu import PingPong
+        from labkit.render.imaging.pingpong import PingPong
 
         if self.plotter is None:
             self.pingpong = PingPong(self.image)
-            self.plotter = self.pingpong.gpu.plotter
+            self.plotter = self.pingpong.plotter
         return self.plotter
 
     def render(self, **changes: Any) -> np.ndarray:
@@ -121,8 +121,13 @@ class PingPongScene(Scene):
         # the float result stretched to the window's 8 bits, so spreading stays visible
         values = self.pingpong.result()
         top = max(float(values.max()), 1e-6)
-        grey = np.rint(255 * np.clip(values / top, 0, 1)).astype(np.uint8)
-        return np.repeat(grey[..., None], 3, axis=2)
+        # 255 · clip(values / top, 0, 1), rounded, in place (a first pass's budget is 4 ms)
+        np.divide(values, top, out=values)
+        np.clip(values, 0, 1, out=values)
+        np.rint(np.multiply(values, 255, out=values), out=values)
+        frame = np.empty((*values.shape, 3), np.uint8)
+        frame[...] = values[..., None]
+        return frame
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
         """Go on from the texture on screen when the slider moved up (start over when it
@@ -132,12 +137,13 @@ class PingPongScene(Scene):
         self.open()
         target = int(self.params["iterations"])
         pingpong = self.pingpong
-        if target == 0 or pingpong.iterations > target or not hasattr(pingpong, "_last"):
+        if target == 0 or pingpong.iterations > target or pingpong._last < 0:
             pingpong.run(0)
         step, since = 1, -np.inf  # the first step's texture is shown at once
         while pingpong.iterations < target:
             start = time.perf_counter()
             pingpong.advance(min(step, target - pingpong.iterations))
+            pingpong.finish()  # OpenGL draws when asked to finish: time the passes themselves
             took = time.perf_counter() - start
             step = int(np.clip(step * self.step_s / max(took, 1e-4), 1, 64))
             if pingpong.iterations < target and time.perf_counter() - since >= self.show_every_s:
