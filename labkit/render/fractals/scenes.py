@@ -155,6 +155,9 @@ class JuliaScene(Scene):
     size = (384, 384)
     lighting = None
     background = "black"
+    #: a view zoomed into the set runs every pixel to max_iter: a quarter of the
+    #: resolution keeps its first pass within a live view's budget
+    preview_scale = 4
 
     def controls(self) -> list[Control]:
         return [

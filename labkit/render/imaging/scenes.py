@@ -210,13 +210,28 @@ class AccumulationScene(Scene):
                                      y_length=1.2, z_length=0.9),
                              color=("#e0a030", "#50a060", "#4070c0", "#a050a0")[i],
                              ambient=0.2)
-        self.ball = plotter.add_mesh(pv.Sphere(radius=0.4, theta_resolution=40,
-                                               phi_resolution=40), color="#d03020",
-                                     smooth_shading=True, specular=0.5, ambient=0.2)
+        # the ball, and a coarser one for previews (at 1/3 of the resolution it is 13
+        # pixels across; llvmpipe sets up each of the fine one's 3040 triangles)
+        self.ball, self._preview_ball = (
+            plotter.add_mesh(pv.Sphere(radius=0.4, theta_resolution=n, phi_resolution=n),
+                             color="#d03020", smooth_shading=True, specular=0.5, ambient=0.2)
+            for n in (40, 16))
+        self._preview_ball.VisibilityOff()
         place_camera(plotter, self.eye, self.target, view_angle=40.0, clipping=(0.5, 40.0))
 
     def _ball_at(self, t: float) -> None:
         self.ball.position = (-1.2 + 2.4 * t, 0.6, 1.0)
+
+    def _preview(self, k: int) -> np.ndarray:
+        """The unmoved scene at 1/k of the resolution, the coarser ball in place."""
+        self._preview_ball.position = self.ball.position
+        self.ball.VisibilityOff()
+        self._preview_ball.VisibilityOn()
+        try:
+            return self.draw(scale=k)
+        finally:
+            self._preview_ball.VisibilityOff()
+            self.ball.VisibilityOn()
 
     def _pose(self, offset: tuple[float, float] = (0.0, 0.0), eye: tuple[float, float] =
               (0.0, 0.0), focus: float = 6.0) -> None:
@@ -295,7 +310,7 @@ class AccumulationScene(Scene):
         self.open()
         if first:  # the unmoved scene at a fraction of the resolution first
             k, start = self.preview_factor(), time.perf_counter()
-            preview = self.draw(scale=k)
+            preview = self._preview(k)
             self._last_preview = (k, time.perf_counter() - start)
             yield preview
         p = self.params
