@@ -23,6 +23,9 @@ pytestmark = pytest.mark.render
 
 SHADERS = sorted(i for i, e in all_exercises().items() if e.glsl is not None)
 LECTURES = ("envmap", "bumpmap", "blending", "imaging", "fractals")
+#: The time limit of the checks below, which test outcomes, not speed: a student's 10 s
+#: default was reached by the fog exercise's reference at a load of 7-9 on 2 cores.
+TIMEOUT = 60
 
 
 def _swap(text: str, a: str, b: str) -> str:
@@ -119,10 +122,10 @@ def test_each_lecture_has_a_shader_exercise() -> None:
 @pytest.mark.parametrize("exercise_id", SHADERS)
 def test_the_reference_passes_and_the_stub_is_not_attempted(exercise_id: str) -> None:
     exercise = get_exercise(exercise_id)
-    report = labkit.check(exercise_id, exercise.glsl.solution)
+    report = labkit.check(exercise_id, exercise.glsl.solution, timeout=TIMEOUT)
     assert report.status == "passed" and report.points == exercise.points, str(report)
     stub = f"vec4 f()\n{{\n  {exercise.glsl.stub}\n}}"
-    assert labkit.check(exercise_id, stub).status == "not attempted"
+    assert labkit.check(exercise_id, stub, timeout=TIMEOUT).status == "not attempted"
 
 
 @pytest.mark.parametrize("exercise_id", SHADERS)
@@ -153,7 +156,7 @@ def test_a_stub_compiles_and_draws_not_yet(exercise_id: str) -> None:
 def test_a_typical_mistake_fails_with_a_helpful_message(
         exercise_id: str, mistake: str, change: Callable[[str], str], case: str) -> None:
     exercise = get_exercise(exercise_id)
-    report = labkit.check(exercise_id, change(exercise.glsl.solution))
+    report = labkit.check(exercise_id, change(exercise.glsl.solution), timeout=TIMEOUT)
     assert report.status in ("failed", "partial"), f"{mistake}: {report}"
     failing = [o for o in report.outcomes if not o.passed]
     assert case in [o.case.name for o in failing], f"{mistake}: {report}"
@@ -170,7 +173,7 @@ def test_a_compile_error_is_said_in_the_students_lines() -> None:
     exercise = get_exercise("fractals.mandelbrot_glsl")
     broken = exercise.glsl.solution.replace("int count = maxIter;", "int count = maxIter")
     line = broken.split("\n").index("  int count = maxIter") + 1
-    report = labkit.check(exercise.id, broken)
+    report = labkit.check(exercise.id, broken, timeout=TIMEOUT)
     assert report.status == "error"
     message = report.outcomes[0].message
     assert f"line {line + 1}: error" in message or f"line {line}: error" in message, message
@@ -183,7 +186,7 @@ def test_a_shader_that_never_ends_is_stopped_by_the_time_limit() -> None:
     assert report.status == "timeout", str(report)
     # the helper was replaced: the next check works
     good = get_exercise("fractals.mandelbrot_glsl").glsl.solution
-    assert labkit.check("fractals.mandelbrot_glsl", good).passed
+    assert labkit.check("fractals.mandelbrot_glsl", good, timeout=TIMEOUT).passed
 
 
 def test_a_value_that_is_not_glsl_is_a_clear_error() -> None:
