@@ -38,15 +38,15 @@ def environment_faces(name: str) -> np.ndarray:
     raise ValueError(f"environment must be one of {ENVIRONMENTS}; got {name!r}")
 
 
-def sphere_geometry() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def sphere_geometry(subdivisions: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``envmap.tetrahedron_sphere(5)``: the lecture's mirror sphere (vertices, triangles,
-    normals), made once and kept on disk."""
+    normals), made once and kept on disk; a preview's sphere has fewer `subdivisions`."""
     from labkit.envmap import software
     from labkit.render._cache import kept_arrays
 
     vertices, triangles, normals = kept_arrays(
-        "envmap.tetrahedron_sphere(5)", lambda: software.tetrahedron_sphere(5),
-        code=(software,))
+        f"envmap.tetrahedron_sphere({subdivisions})",
+        lambda: software.tetrahedron_sphere(subdivisions), code=(software,))
     return vertices, triangles, normals
 
 
@@ -85,28 +85,45 @@ class MirrorScene(Scene):
     skybox = False
     mirror_mode = "reflect"  # or "refract", "phong": compiled into the mirror's shader
     lighting = "light kit"  # the shaders read normalMC, which exists only with lights
+    #: The subdivisions of the sphere a preview draws (the exact frame's has 5: 4096
+    #: triangles, which cost llvmpipe as much as a 1/3-size frame's pixels; 1024 still
+    #: look round at that size).
+    preview_subdivisions = 4
+    #: The mirror is a closed surface seen from outside: its far side is culled.
+    closed = True
 
     def controls(self) -> list[Control]:
         return [*lecture_toggles(),
                 Dropdown("environment", ENVIRONMENTS, "six colours", "environment")]
 
     # -- building ------------------------------------------------------------------
-    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The mirror's (vertices, triangles, normals) in model coordinates."""
+    def geometry(self, *, coarse: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The mirror's (vertices, triangles, normals) in model coordinates; with
+        `coarse`, the surface a preview draws (the sphere with fewer triangles)."""
         if self.mesh == "cube":
             return envmap.unit_cube()
-        return sphere_geometry()
+        return sphere_geometry(self.preview_subdivisions if coarse else 5)
+
+    def mirror_meshes(self) -> dict[str, Any]:
+        """The mirror's mesh, and as `coarse` a preview's where it has fewer triangles."""
+        fine, coarse = self.geometry(), self.geometry(coarse=True)
+        meshes = {"mesh": polydata(*fine)}
+        if len(coarse[1]) < len(fine[1]):
+            meshes["coarse"] = polydata(*coarse)
+        return meshes
 
     def build(self, plotter: Any) -> None:
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
+        self._looked = self._modelled = None  # look()'s and set_model()'s last (a new plotter)
         self._textures = {name: textures.cube_texture(environment_faces(name))
                           for name in ENVIRONMENTS}
         self._environment = "six colours"
         texture = self._textures[self._environment]
-        self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
-                                      texture, mode=self.mirror_mode)
+        self.mirror = gpu.MirrorActor(plotter, texture=texture, mode=self.mirror_mode,
+                                      closed=self.closed,
+                                      **self.mirror_meshes())
         # The sky after the mirror, so the depth test spares the pixels the mirror covers.
         self.sky = gpu.add_skybox(plotter, texture) if self.skybox else None
         self.extra_build(plotter)
@@ -123,21 +140,37 @@ class MirrorScene(Scene):
 
     def look(self, eye: Any, target: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0), *,
              eye_space: bool = False) -> np.ndarray:
-        """Place the camera and tell the shaders; returns the viewing matrix."""
-        view = envmap.look_at(eye, target, up)
-        place_camera(self._plotter, eye, target, up, ortho=self.ortho,
-                     view_angle=self.view_angle,
-                     clipping=(0.01, 20.0) if self.ortho else None)
-        for actor in self.shaded():
-            actor.set_view(eye, view, eye_space=eye_space)
+        """Place the camera and tell the shaders; returns the viewing matrix. (Nothing
+        to do when the camera is where the last call put it: a control that leaves the
+        camera alone costs no camera work.)"""
+        camera = self._plotter.camera
+        key = tuple(tuple(float(v) for v in np.ravel(a)) for a in (eye, target, up)), eye_space
+        if getattr(self, "_looked", None) != (key, camera.GetMTime()):
+            view = envmap.look_at(eye, target, up)
+            place_camera(self._plotter, eye, target, up, ortho=self.ortho,
+                         view_angle=self.view_angle,
+                         clipping=(0.01, 20.0) if self.ortho else None)
+            for actor in self.shaded():
+                actor.set_view(eye, view, eye_space=eye_space)
+            self.view_matrix = view
         if self.ortho is None:
             self._plotter.reset_camera_clipping_range()
-        self.view_matrix = view
-        return view
+        self._looked = (key, camera.GetMTime())
+        return self.view_matrix
 
     def shaded(self) -> list[Any]:
         """Every MirrorActor whose shader needs the eye (mirror, skybox, extras)."""
         return [a for a in (self.sky, self.mirror) if a is not None]
+
+    def draw(self, *, scale: int = 1) -> np.ndarray:
+        """:meth:`Scene.draw`, a preview (`scale` > 1) with the coarse meshes
+        (:meth:`use_coarse`)."""
+        self.use_coarse(scale > 1)
+        return super().draw(scale=scale)
+
+    def use_coarse(self, coarse: bool) -> None:
+        """Draw the meshes with fewer triangles (a preview's) or the exact frame's."""
+        self.mirror.use_coarse(coarse)
 
     # -- updating ------------------------------------------------------------------
     def set_environment(self, name: str) -> None:
@@ -150,8 +183,12 @@ class MirrorScene(Scene):
 
     def set_model(self, model: np.ndarray, *, as_coded: bool) -> None:
         """Turn the mirror; "as coded" hands the shader the untransposed normal matrix."""
+        key = (np.asarray(model, dtype=float).tobytes(), as_coded)
+        if key == getattr(self, "_modelled", None):
+            return
         normal = np.linalg.inv(model).T
         self.mirror.set_model(model, normal.T if as_coded else normal)
+        self._modelled = key
 
     def mirror_reference(self, **options: Any) -> np.ndarray:
         """:func:`labkit.envmap.software_reflection` of this scene's mirror, seen by

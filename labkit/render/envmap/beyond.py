@@ -16,7 +16,6 @@ from labkit.render.envmap.base import (
     MirrorScene,
     environment_faces,
     lecture_toggles,
-    sphere_geometry,
 )
 from labkit.render.meshes import polydata
 
@@ -168,9 +167,9 @@ class SphereMapScene(MirrorSphere):
         self.lat_sky = gpu.add_skybox(plotter, self._latlong, radius=49.0,
                                       fragment="envmap_map2d.frag")
         self.lat_sky.set(map_kind=1, sky=1)
-        self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
-                                      self._sphere_texture(np.eye(4)),
-                                      fragment="envmap_map2d.frag")
+        self.mirror = gpu.MirrorActor(plotter, texture=self._sphere_texture(np.eye(4)),
+                                      fragment="envmap_map2d.frag", closed=self.closed,
+                                      **self.mirror_meshes())
         self.look(*self.camera(**self.params))
 
     def _sphere_texture(self, view: np.ndarray) -> Any:
@@ -227,8 +226,8 @@ class NearbyRoom(MirrorScene):
         return [Toggle("at_infinity", True, "environment at infinity (the lecture's map)"),
                 Slider("azimuth", -40, 40, 0, step=1, description="look around (°)")]
 
-    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        v, f, n = sphere_geometry()
+    def geometry(self, *, coarse: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        v, f, n = super().geometry(coarse=coarse)
         return v * self.sphere_radius + np.array(self.centre), f, n
 
     def build(self, plotter: Any) -> None:
@@ -239,8 +238,8 @@ class NearbyRoom(MirrorScene):
         self.sky = gpu.MirrorActor(plotter, polydata(
             *envmap.unit_cube(self.room_half)), texture, fragment="envmap_skybox.frag",
             room=True)
-        self.mirror = gpu.MirrorActor(plotter, polydata(*self.geometry()),
-                                      texture, room=True)
+        self.mirror = gpu.MirrorActor(plotter, texture=texture, room=True, closed=self.closed,
+                                      **self.mirror_meshes())
         self.look(*self.camera(**self.params))
 
     def camera(self, *, azimuth: float, **_: Any
@@ -289,11 +288,12 @@ class ConcaveMirror(MirrorScene):
     eye = (2.2, 2.0, 2.6)
     target = (0.3, 0.3, 0.3)
     tint = (0.75, 0.78, 0.85)  # slightly dark, bluish silver, so the mirrors stand out
+    closed = False  # seen from inside the corner
 
     def controls(self) -> list[Control]:
         return [Dropdown("environment", ENVIRONMENTS, "room", "environment")]
 
-    def geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def geometry(self, *, coarse: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return corner_reflector()
 
     def extra_build(self, plotter: Any) -> None:

@@ -40,25 +40,39 @@ def face_cameras() -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
-                 shaded: tuple[Any, ...] = ()) -> np.ndarray:
+                 shaded: tuple[Any, ...] = (), size: int | None = None) -> np.ndarray:
     """Render `plotter` six times from `centre` with 90° cameras; ``(6, n, n, 3)`` uint8.
 
-    `plotter` must be square; `shaded` are MirrorActors (e.g. a skybox) told the eye.
+    `shaded` are MirrorActors (e.g. a skybox) told the eye. Without `size` the window
+    must be square and each face is all of it; with `size` the faces are drawn into
+    the window's lower-left `size` × `size` pixels (a window at least that big: a
+    scene's own, between two of its frames), its renderer's viewport then restored.
     """
     from labkit.render.plotter import grab, place_camera
 
     width, height = plotter.window_size
-    if width != height:
+    if size is None and width != height:
         raise ValueError(f"plotter must be square for a cube map; got {width}×{height}")
+    if size is not None and not 1 <= size <= min(width, height):
+        raise ValueError(f"size must be 1 to the window's least side {min(width, height)}; "
+                         f"got {size!r}")
+    renderer = plotter.renderer
+    viewport = renderer.GetViewport()
+    if size is not None:
+        renderer.SetViewport(0.0, 0.0, size / width, size / height)
     centre = np.asarray(centre, dtype=float)
     faces = []
-    for forward, up in face_cameras():
-        place_camera(plotter, centre, centre + forward, up, view_angle=90.0,
-                     clipping=(0.05, 200.0))
-        view = envmap.look_at(centre, centre + forward, up)
-        for actor in shaded:
-            actor.set_view(centre, view)
-        faces.append(grab(plotter)[:, ::-1])
+    try:
+        for forward, up in face_cameras():
+            place_camera(plotter, centre, centre + forward, up, view_angle=90.0,
+                         clipping=(0.05, 200.0))
+            view = envmap.look_at(centre, centre + forward, up)
+            for actor in shaded:
+                actor.set_view(centre, view)
+            region = None if size is None else (size, size)
+            faces.append(grab(plotter, region=region)[:, ::-1])
+    finally:
+        renderer.SetViewport(*viewport)
     return np.stack(faces)
 
 
@@ -92,13 +106,41 @@ class DynamicCubeMap(MirrorScene):
         ]
 
     def _add_balls(self, plotter: Any) -> list[Any]:
+        """The three balls, their far sides culled (in software a ball's triangles cost
+        as much as its pixels)."""
         import pyvista as pv
 
         if getattr(self, "_ball", None) is None:
             # One mesh for the three balls of both windows: each actor places its own.
             self._ball = pv.Sphere(radius=0.45, theta_resolution=32, phi_resolution=32)
         return [plotter.add_mesh(self._ball, color=colour, smooth_shading=True, ambient=0.25,
-                                 diffuse=0.75, specular=0.3) for colour, _, _ in _BALLS]
+                                 diffuse=0.75, specular=0.3, culling="back")
+                for colour, _, _ in _BALLS]
+
+    @staticmethod
+    def _coarse_balls(plotter: Any, balls: list[Any]) -> list[Any]:
+        """A preview's balls: a quarter of the triangles, each sharing its ball's look
+        (its vtkProperty), hidden until :meth:`use_coarse`."""
+        from vtkmodules.vtkFiltersSources import vtkSphereSource
+        from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+
+        source = vtkSphereSource()
+        source.SetRadius(0.45)
+        source.SetThetaResolution(16)
+        source.SetPhiResolution(16)
+        source.Update()
+        coarse = []
+        for ball in balls:
+            mapper = vtkPolyDataMapper()
+            mapper.SetInputData(source.GetOutput())
+            mapper.ScalarVisibilityOff()
+            actor = vtkActor()
+            actor.SetMapper(mapper)
+            actor.SetProperty(ball.GetProperty())
+            actor.VisibilityOff()
+            plotter.renderer.AddActor(actor)
+            coarse.append(actor)
+        return coarse
 
     @staticmethod
     def _light(plotter: Any) -> None:
@@ -115,11 +157,32 @@ class DynamicCubeMap(MirrorScene):
 
         self._light(plotter)
         self.balls = self._add_balls(plotter)
+        self.coarse_balls = self._coarse_balls(plotter, self.balls)
+        self._coarse = False
         self._make_capture = make_plotter
         self.faces: np.ndarray | None = None
         # the six faces last captured, and for which (orbit, environment, map_size)
         self._captured_faces: np.ndarray | None = None
         self._captured_for: tuple | None = None
+
+    def _capture(self, size: int, environment: str, positions: list[np.ndarray]
+                 ) -> np.ndarray:
+        """The six faces seen from the mirror's centre, ``(6, size, size, 3)``: drawn
+        in this window's lower-left corner with the mirror hidden (the same pixels as a
+        window of their own, without its start-up), or in a window of their own where
+        this one is smaller than `size`."""
+        width, height = self.size
+        if size <= min(width, height):
+            self.mirror.actor.SetVisibility(False)
+            try:
+                return capture_cube(self._plotter, shaded=(self.sky,), size=size)
+            finally:
+                self.mirror.actor.SetVisibility(True)
+        plotter, sky, balls = self._capture_plotter(size)
+        sky.set_texture(self._capture_textures[environment])
+        for ball, position in zip(balls, positions, strict=True):
+            ball.position = tuple(position)
+        return capture_cube(plotter, shaded=(sky,))
 
     def _capture_plotter(self, size: int) -> tuple[Any, Any, list[Any]]:
         from labkit.render.envmap import gpu
@@ -153,17 +216,13 @@ class DynamicCubeMap(MirrorScene):
 
         self.set_environment(environment)
         positions = self.ball_positions(orbit)
-        for ball, position in zip(self.balls, positions, strict=True):
-            ball.position = tuple(position)
+        for ball, position in zip(self.balls + self.coarse_balls, positions * 2, strict=True):
+            ball.SetPosition(*position)
         key = (float(orbit), environment, int(map_size))
         stale = getattr(self, "_stale_ok", False)  # a first pass: the last capture will do
         if dynamic and key != self._captured_for and not stale:
             # Capture only when what the mirror sees changed, not when the viewer moved.
-            plotter, sky, balls = self._capture_plotter(int(map_size))
-            sky.set_texture(self._capture_textures[environment])
-            for ball, position in zip(balls, positions, strict=True):
-                ball.position = tuple(position)
-            self._captured_faces = capture_cube(plotter, (0.0, 0.0, 0.0), shaded=(sky,))
+            self._captured_faces = self._capture(int(map_size), environment, positions)
             self._dynamic_texture = textures.cube_texture(self._captured_faces,
                                                           interpolate=True)
             self._captured_for = key
@@ -174,6 +233,14 @@ class DynamicCubeMap(MirrorScene):
             self.faces = environment_faces(environment)
             self.mirror.set_texture(self._textures[environment])
         self.look(*self.camera(**params))
+
+    def use_coarse(self, coarse: bool) -> None:
+        super().use_coarse(coarse)
+        if coarse != self._coarse:
+            self._coarse = coarse
+            for fine, rough in zip(self.balls, self.coarse_balls, strict=True):
+                fine.SetVisibility(not coarse)
+                rough.SetVisibility(coarse)
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
         """When what the mirror sees changed (the balls moved, another room or map size,

@@ -8,6 +8,7 @@ so that the "as coded in the lecture" normal matrix can differ from the correct 
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -15,7 +16,7 @@ from numpy.typing import ArrayLike
 
 from labkit.render.effects import GLSLEffect, read_shader
 
-__all__ = ["MODES", "MirrorActor", "add_skybox"]
+__all__ = ["MODES", "MirrorActor", "add_skybox", "winding"]
 
 #: Shading modes of the mirror shader.
 MODES = {"reflect": 0, "refract": 1, "phong": 2}
@@ -24,6 +25,43 @@ MODES = {"reflect": 0, "refract": 1, "phong": 2}
 _VERTEX = [dict(stage="vertex", tag="//VTK::Normal::Dec", code="envmap_world_dec.vert"),
            dict(stage="vertex", tag="//VTK::Normal::Impl", code="envmap_world_impl.vert"),
            dict(stage="fragment", tag="//VTK::Normal::Dec", code="envmap_world_dec.frag")]
+
+
+def winding(mesh: Any) -> int:
+    """How `mesh`'s triangles are wound seen from the side their point normals face:
+    1 counter-clockwise (OpenGL's front faces), -1 clockwise (``tetrahedron_sphere``'s),
+    0 mixed or not triangles.
+
+    Examples
+    --------
+    >>> from labkit import envmap
+    >>> from labkit.render.meshes import polydata
+    >>> winding(polydata(*envmap.unit_cube())), winding(polydata(*envmap.tetrahedron_sphere(1)))
+    (1, -1)
+    """
+    faces = np.asarray(mesh.faces)
+    if faces.size == 0 or faces.size % 4 or np.any(faces[::4] != 3) or mesh.point_normals is None:
+        return 0
+    triangles = faces.reshape(-1, 4)[:, 1:]
+    points = np.asarray(mesh.points, dtype=float)[triangles]
+    normals = np.asarray(mesh.point_normals, dtype=float)[triangles].sum(axis=1)
+    facing = np.einsum("ij,ij->i", np.cross(points[:, 1] - points[:, 0],
+                                            points[:, 2] - points[:, 0]), normals)
+    if np.all(facing > 0):
+        return 1
+    return -1 if np.all(facing < 0) else 0
+
+
+def _mapper(mesh: Any) -> Any:
+    from vtkmodules.vtkRenderingOpenGL2 import vtkOpenGLPolyDataMapper
+
+    mapper = vtkOpenGLPolyDataMapper()
+    mapper.SetInputData(mesh)
+    mapper.ScalarVisibilityOff()
+    # VTK shifts and scales vertexMC for precision unless told not to; the shader
+    # needs the true model coordinates (0 = VTK's DISABLE_SHIFT_SCALE).
+    mapper.SetVBOShiftScaleMethod(0)
+    return mapper
 
 
 class MirrorActor:
@@ -39,23 +77,30 @@ class MirrorActor:
         A cube map (:func:`labkit.render.textures.cube_texture`).
     fragment : str, default: "envmap_mirror.frag"
         The ``//VTK::Light::Impl`` replacement.
+    closed : bool, default: False
+        `mesh` is closed and seen from outside only: its far side is culled (the same
+        picture; in software the sphere's triangles cost as much as its pixels).
+    coarse : pyvista.PolyData, optional
+        The same surface with fewer triangles, drawn instead while :meth:`use_coarse`
+        says so (a preview at a fraction of the resolution).
     """
 
     def __init__(self, plotter: Any, mesh: Any, texture: Any, *,
                  fragment: str = "envmap_mirror.frag", mode: str = "reflect",
-                 room: bool = False) -> None:
+                 room: bool = False, closed: bool = False, coarse: Any = None) -> None:
         import pyvista as pv
-        from vtkmodules.vtkRenderingOpenGL2 import vtkOpenGLPolyDataMapper
 
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}; got {mode!r}")
-        mapper = vtkOpenGLPolyDataMapper()
-        mapper.SetInputData(mesh)
-        mapper.ScalarVisibilityOff()
-        # VTK shifts and scales vertexMC for precision unless told not to; the shader
-        # needs the true model coordinates (0 = VTK's DISABLE_SHIFT_SCALE).
-        mapper.SetVBOShiftScaleMethod(0)
+        self._winding = winding(mesh) if closed else 0
+        if closed and not self._winding:
+            raise ValueError("closed=True needs a mesh of triangles wound one way around "
+                             "their normals")
+        mapper = _mapper(mesh)
+        # one mapper a mesh: each keeps its buffers, and both use the actor's shaders
+        self._mappers = (mapper, _mapper(coarse) if coarse is not None else mapper)
         self.actor = pv.Actor(mapper=mapper)
+        self._sent: dict[str, Any] = {}  # the uniforms last set, by name
         self.actor.prop.interpolation = "phong"  # passes normalMC to the shaders
         plotter.add_actor(self.actor, reset_camera=False)
         self.actor.SetTexture(texture)
@@ -83,6 +128,9 @@ class MirrorActor:
         if normal_matrix is None:
             normal_matrix = np.linalg.inv(matrix[:3, :3]).T
         self.actor.user_matrix = matrix
+        if self._winding:  # the far side: back faces, unless a mirroring turns them
+            away = self._winding * np.sign(np.linalg.det(matrix[:3, :3])) > 0
+            self.actor.prop.culling = "back" if away else "front"
         # VTK hands matrices to GLSL row by row, which GLSL reads as columns: transpose.
         self.effect.set_uniforms(stage="vertex", envModel=matrix,
                                  envNormalMatrix=np.asarray(normal_matrix, dtype=float))
@@ -91,9 +139,28 @@ class MirrorActor:
         """Tell the shader where the eye is and the viewing rotation; with `eye_space`
         the map is looked up with R in eye coordinates, as the lecture's code does."""
         rotation = np.asarray(view, dtype=float)[:3, :3]
-        self.effect.set_uniforms(envEye=tuple(float(v) for v in eye),
-                                 envView=rotation if eye_space else np.eye(3),
-                                 envViewRotation=rotation)
+        self._set_changed(envEye=tuple(float(v) for v in eye),
+                          envView=rotation if eye_space else np.eye(3),
+                          envViewRotation=rotation)
+
+    def use_coarse(self, coarse: bool) -> None:
+        """Draw the `coarse` mesh (if the actor has one) until told otherwise."""
+        mapper = self._mappers[bool(coarse)]
+        if self.actor.GetMapper() is not mapper:
+            self.actor.SetMapper(mapper)
+
+    def _set_changed(self, **uniforms: Any) -> None:
+        """Set the fragment uniforms whose values differ from those last set."""
+        changed = {}
+        for name, value in uniforms.items():
+            held = np.array(value)
+            last = self._sent.get(name)
+            if (last is None or last.dtype != held.dtype or last.shape != held.shape
+                    or not np.array_equal(last, held)):
+                self._sent[name] = held
+                changed[name] = value
+        if changed:
+            self.effect.set_uniforms(**changed)
 
     def set(self, **uniforms: Any) -> None:
         """Set fragment uniforms by their names without the ``env`` prefix:
@@ -117,7 +184,15 @@ class MirrorActor:
             elif isinstance(value, (int, np.integer)) and not isinstance(value, bool):
                 value = float(value)
             values[names[key]] = value
-        self.effect.set_uniforms(**values)
+        self._set_changed(**values)
+
+
+@functools.lru_cache(maxsize=4)
+def _sky_sphere(radius: float) -> Any:
+    """The skybox's sphere, made once a radius (its actors only read it)."""
+    import pyvista as pv
+
+    return pv.Sphere(radius=radius, theta_resolution=24, phi_resolution=24)
 
 
 def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
@@ -128,9 +203,7 @@ def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
     ``fragment="envmap_map2d.frag"`` (with ``set(map_kind=1, sky=1)``) shows a lat-long
     image instead.
     """
-    import pyvista as pv
-
-    sphere = pv.Sphere(radius=radius, theta_resolution=24, phi_resolution=24)
-    sky = MirrorActor(plotter, sphere, texture, fragment=fragment, room=room)
+    sky = MirrorActor(plotter, _sky_sphere(float(radius)), texture, fragment=fragment,
+                      room=room)
     sky.actor.pickable = False
     return sky
