@@ -231,6 +231,56 @@ def test_polygon_coverage_sums_to_area(angle: float) -> None:
     np.testing.assert_allclose(cover, blending.polygon_coverage(square[::-1], (20, 20)))
 
 
+def _pixel_area(poly: np.ndarray, x0: int, y0: int) -> float:
+    """The area of convex `poly` inside the pixel [x0, x0 + 1] × [y0, y0 + 1], found
+    another way than polygon_coverage's clipping: the convex hull of the polygon's
+    corners in the pixel, the pixel's corners in the polygon and where edges cross."""
+    pixel = np.array([[x0, y0], [x0 + 1, y0], [x0 + 1, y0 + 1], [x0, y0 + 1]], float)
+
+    def inside(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+        edges = np.roll(polygon, -1, axis=0) - polygon
+        cross = (edges[:, 0] * (points[:, None, 1] - polygon[:, 1])
+                 - edges[:, 1] * (points[:, None, 0] - polygon[:, 0]))
+        return np.all(cross >= -1e-9, axis=1) | np.all(cross <= 1e-9, axis=1)
+
+    found = [poly[inside(poly, pixel)], pixel[inside(pixel, poly)]]
+    for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True):
+        for c, d in zip(pixel, np.roll(pixel, -1, axis=0), strict=True):
+            denominator = (b[0] - a[0]) * (d[1] - c[1]) - (b[1] - a[1]) * (d[0] - c[0])
+            if abs(denominator) < 1e-12:
+                continue
+            s = ((c[0] - a[0]) * (d[1] - c[1]) - (c[1] - a[1]) * (d[0] - c[0])) / denominator
+            t = ((c[0] - a[0]) * (b[1] - a[1]) - (c[1] - a[1]) * (b[0] - a[0])) / denominator
+            if 0 <= s <= 1 and 0 <= t <= 1:
+                found.append((a + s * (b - a))[None])
+    points = np.concatenate(found)
+    if len(points) < 3:
+        return 0.0
+    centre = points.mean(axis=0)
+    points = points[np.argsort(np.arctan2(*(points - centre).T[::-1]))]
+    x, y = points.T
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+ON_THE_GRID = [  # corners on pixel corners and edges, where the sides' tests are equalities
+    [[2.0, 1.5], [9.0, 4.0], [3.0, 8.5]], [[2, 2], [7, 2], [7, 6], [2, 6]],
+    [[5, 1], [9, 5], [5, 9], [1, 5]], [[1, 10], [11, 6.5], [11, 10]]]
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_polygon_coverage_is_each_pixels_clipped_area(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    turns = np.sort(rng.uniform(0, 2 * np.pi, rng.integers(3, 8)))
+    poly = rng.uniform(3, 9, 2) + rng.uniform(0.4, 6) * np.c_[np.cos(turns), np.sin(turns)]
+    if seed % 3 == 0:
+        poly = np.array(ON_THE_GRID[seed // 3], float)
+    if seed % 2:
+        poly = poly[::-1]
+    cover = blending.polygon_coverage(poly, (12, 13))
+    expected = [[_pixel_area(poly, j, i) for j in range(13)] for i in range(12)]
+    np.testing.assert_allclose(cover, expected, atol=1e-9)
+
+
 def test_polygon_coverage_clips_at_the_image_border_and_rejects_concave() -> None:
     cover = blending.polygon_coverage([[-5, -5], [2.5, -5], [2.5, 2.5], [-5, 2.5]], (4, 4))
     assert cover.sum() == pytest.approx(6.25)

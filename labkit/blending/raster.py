@@ -42,26 +42,47 @@ def _convex_ccw(name: str, vertices: ArrayLike) -> NDArray[np.float64]:
     return v[::-1].copy() if cross.sum() < 0 else v
 
 
-def _clip_area(poly: NDArray, x0: float, y0: float) -> float:
-    """Area of convex `poly` (counter-clockwise) inside the unit square at (x0, y0)."""
-    points = [tuple(p) for p in poly]
+def _next_vertices(points: NDArray, count: NDArray) -> tuple[NDArray, NDArray]:
+    """Which rows of each ``points[n]`` are its polygon's (the first ``count[n]``), and
+    each row's next vertex along the polygon."""
+    slots = np.arange(points.shape[1])
+    after = np.where(slots + 1 < count[:, None], slots + 1, 0)
+    return slots < count[:, None], np.take_along_axis(points, after[..., None], axis=1)
+
+
+def _clip_areas(poly: NDArray, x0: NDArray, y0: NDArray) -> NDArray[np.float64]:
+    """Area of convex `poly` (counter-clockwise) inside each unit square at
+    ``(x0[n], y0[n])``: Sutherland–Hodgman against the squares' four sides, every square
+    at once (square n's clipped polygon is the first ``count[n]`` rows of ``points[n]``).
+    """
+    if len(x0) == 0:
+        return np.zeros(0)
+    n = len(x0)
+    points = np.repeat(poly[None], n, axis=0)
+    count = np.full(n, len(poly))
+    empty = np.zeros(n, bool)  # fewer than three corners left after a side
     for axis, bound, keep_less in ((0, x0, False), (0, x0 + 1, True),
                                    (1, y0, False), (1, y0 + 1, True)):
-        out = []
-        for k, p in enumerate(points):
-            q = points[(k + 1) % len(points)]
-            p_in = p[axis] <= bound if keep_less else p[axis] >= bound
-            q_in = q[axis] <= bound if keep_less else q[axis] >= bound
-            if p_in:
-                out.append(p)
-            if p_in != q_in:
-                t = (bound - p[axis]) / (q[axis] - p[axis])
-                out.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
-        points = out
-        if len(points) < 3:
-            return 0.0
-    xs, ys = np.array(points).T
-    return float(0.5 * abs(np.dot(xs, np.roll(ys, -1)) - np.dot(ys, np.roll(xs, -1))))
+        valid, after = _next_vertices(points, count)
+        side = bound[:, None]
+        p, q = points[..., axis], after[..., axis]
+        p_in, q_in = (p <= side, q <= side) if keep_less else (p >= side, q >= side)
+        crosses = valid & (p_in != q_in)
+        with np.errstate(divide="ignore", invalid="ignore"):  # used where it crosses only
+            t = np.where(crosses, (side - p) / (q - p), 0.0)[..., None]
+        crossing = points + t * (after - points)
+        # each edge gives its start if inside, then where it crosses the side
+        out = np.stack([points, crossing], axis=2).reshape(n, -1, 2)
+        kept = np.stack([valid & p_in, crosses], axis=2).reshape(n, -1)
+        order = np.argsort(~kept, axis=1, kind="stable")
+        count = kept.sum(axis=1)
+        points = np.take_along_axis(out, order[..., None], axis=1)[:, :max(count.max(), 1)]
+        empty |= count < 3
+    valid, after = _next_vertices(points, count)
+    x, y, x_next, y_next = (np.where(valid, v, 0.0) for v in (
+        points[..., 0], points[..., 1], after[..., 0], after[..., 1]))
+    area = 0.5 * np.abs((x * y_next).sum(axis=1) - (y * x_next).sum(axis=1))
+    return np.where(empty, 0.0, area)
 
 
 def polygon_coverage(vertices: ArrayLike, shape: Sequence[int]) -> NDArray[np.float64]:
@@ -98,18 +119,20 @@ def polygon_coverage(vertices: ArrayLike, shape: Sequence[int]) -> NDArray[np.fl
     j0, i0, j1, i1 = max(j0, 0), max(i0, 0), min(j1, width), min(i1, height)
     if j0 >= j1 or i0 >= i1:
         return cover
-    jj, ii = np.meshgrid(np.arange(j0, j1), np.arange(i0, i1))
-    corners = np.stack([np.stack([jj + dx, ii + dy], -1) for dx in (0, 1) for dy in (0, 1)])
-    # Signed distance of each pixel corner to each edge's line (> 0: inside).
+    # Signed distance of each pixel corner to each edge's line (> 0: inside), on the grid
+    # of corners; a pixel's four corners are four shifted views of it.
     a, b = poly, np.roll(poly, -1, axis=0)
     normal = np.stack([-(b - a)[:, 1], (b - a)[:, 0]], -1)
-    side = np.einsum("cijd,ed->ceij", corners, normal) - np.einsum("ed,ed->e", a, normal)[
-        None, :, None, None]
+    x = np.arange(j0, j1 + 1.0)[None, None, :]
+    y = np.arange(i0, i1 + 1.0)[None, :, None]
+    grid = (x * normal[:, 0, None, None] + y * normal[:, 1, None, None]
+            - np.einsum("ed,ed->e", a, normal)[:, None, None])
+    side = np.stack([grid[:, :-1, :-1], grid[:, 1:, :-1], grid[:, :-1, 1:], grid[:, 1:, 1:]])
     inside = np.all(side >= 0, axis=(0, 1))
     outside = np.any(np.all(side <= 0, axis=0), axis=0)
     block = np.where(inside, 1.0, 0.0)
-    for i, j in zip(*np.nonzero(~inside & ~outside), strict=True):
-        block[i, j] = _clip_area(poly, float(j + j0), float(i + i0))
+    i, j = np.nonzero(~inside & ~outside)
+    block[i, j] = _clip_areas(poly, (j + j0).astype(float), (i + i0).astype(float))
     cover[i0:i1, j0:j1] = block
     return cover
 
