@@ -204,13 +204,14 @@ class AntialiasComparison(Scene):
     def _draw(self, method: str) -> np.ndarray:
         """`method`'s frame for the current parameters, in the one window."""
         window = self._window
-        if window.plotter is None:
+        if self._ssaa is None:  # a new window: its first frame with one sample
             plotter = window.open()
             plotter.enable_anti_aliasing("ssaa")  # the pass make_plotter's "ssaa" sets
             self._ssaa = plotter.renderer.GetPass()
             plotter.renderer.SetPass(None)
-            if method != "none":  # multisampling works once the window has drawn
-                window.render(**self.params)
+            plain = window.render(**self.params)  # multisampling works after it
+            if method == "none":
+                return plain
         renderer = window.plotter.renderer
         renderer.SetPass(self._ssaa if method == "supersampling" else None)
         renderer.SetUseFXAA(method == "FXAA")
