@@ -153,10 +153,9 @@ class MirrorActor:
         """Set the fragment uniforms whose values differ from those last set."""
         changed = {}
         for name, value in uniforms.items():
-            held = np.array(value)
-            last = self._sent.get(name)
-            if (last is None or last.dtype != held.dtype or last.shape != held.shape
-                    or not np.array_equal(last, held)):
+            held = ((value.dtype.str, value.shape, value.tobytes())
+                    if isinstance(value, np.ndarray) else (type(value), value))
+            if self._sent.get(name) != held:
                 self._sent[name] = held
                 changed[name] = value
         if changed:
