@@ -13,7 +13,7 @@ from labkit.render.meshes import polydata
 from labkit.render.scene import Scene
 
 __all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
-           "orbit_eye", "sphere_geometry"]
+           "orbit_eye", "place", "sphere_geometry", "view_matrix"]
 
 #: The cube maps a scene can reflect.
 ENVIRONMENTS = ("six colours", "room")
@@ -66,7 +66,7 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      a[0] * b[1] - a[1] * b[0]])
 
 
-def _view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
+def view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
     """:func:`labkit.envmap.look_at` of three float64 3-vectors, the same numbers in a
     tenth of the time (no checks of its arguments, numpy's general cross product not
     called): a live view's camera moves every frame of a drag. A camera look_at
@@ -75,7 +75,7 @@ def _view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndar
     Examples
     --------
     >>> eye, target, up = np.array([1.0, 2, 3]), np.zeros(3), np.array([0.0, 1, 0])
-    >>> np.array_equal(_view_matrix(eye, target, up), envmap.look_at(eye, target, up))
+    >>> np.array_equal(view_matrix(eye, target, up), envmap.look_at(eye, target, up))
     True
     """
     forward = target - eye
@@ -91,20 +91,22 @@ def _view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndar
     return view
 
 
-def _place(plotter: Any, camera: Any, eye: np.ndarray, target: np.ndarray, up: np.ndarray,
-           *, ortho: float | None, view_angle: float) -> None:
+def place(plotter: Any, eye: np.ndarray, target: np.ndarray, up: np.ndarray, *,
+          ortho: float | None = None, view_angle: float = 30.0,
+          clipping: tuple[float, float] | None = None) -> None:
     """:func:`labkit.render.place_camera`'s camera, with VTK's own calls (a quarter of
-    the time of PyVista's properties); near and far are `ortho`'s (0.01, 20) or left
-    to the caller."""
+    the time of PyVista's properties: a live view moves its camera every frame)."""
+    camera = plotter.renderer.GetActiveCamera()
     camera.SetPosition(*eye)
     camera.SetFocalPoint(*target)
     camera.SetViewUp(*up)
     camera.SetParallelProjection(ortho is not None)
     if ortho is not None:
         camera.SetParallelScale(float(ortho))
-        camera.SetClippingRange(0.01, 20.0)
     else:
         camera.SetViewAngle(float(view_angle))
+    if clipping is not None:
+        camera.SetClippingRange(*clipping)
     plotter.camera_set = True  # PyVista's first render must not move it
 
 
@@ -194,9 +196,9 @@ class MirrorScene(Scene):
         eye, target, up = (np.asarray(a, dtype=float).reshape(3) for a in (eye, target, up))
         key = (eye.tobytes(), target.tobytes(), up.tobytes(), eye_space)
         if getattr(self, "_looked", None) != (key, camera.GetMTime()):
-            view = _view_matrix(eye, target, up)
-            _place(self._plotter, camera, eye, target, up, ortho=self.ortho,
-                   view_angle=self.view_angle)
+            view = view_matrix(eye, target, up)
+            place(self._plotter, eye, target, up, ortho=self.ortho,
+                  view_angle=self.view_angle, clipping=(0.01, 20.0) if self.ortho else None)
             for actor in self.shaded():
                 actor.set_view(eye, view, eye_space=eye_space)
             self.view_matrix = view
@@ -217,7 +219,8 @@ class MirrorScene(Scene):
 
     def use_coarse(self, coarse: bool) -> None:
         """Draw the meshes with fewer triangles (a preview's) or the exact frame's."""
-        self.mirror.use_coarse(coarse)
+        for actor in self.shaded():
+            actor.use_coarse(coarse)
 
     # -- updating ------------------------------------------------------------------
     def set_environment(self, name: str) -> None:

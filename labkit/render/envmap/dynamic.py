@@ -8,6 +8,7 @@ as three.js's ``CubeCamera`` does.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterator
 from typing import Any
 
@@ -16,7 +17,13 @@ import numpy as np
 from labkit import envmap
 from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
-from labkit.render.envmap.base import ENVIRONMENTS, MirrorScene, environment_faces
+from labkit.render.envmap.base import (
+    ENVIRONMENTS,
+    MirrorScene,
+    environment_faces,
+    place,
+    view_matrix,
+)
 from labkit.render.envmap.beyond import view_eye
 
 __all__ = ["DynamicCubeMap", "capture_cube", "face_cameras"]
@@ -31,12 +38,17 @@ def face_cameras() -> list[tuple[np.ndarray, np.ndarray]]:
     Up is minus the face's t axis, so the picture's top row is t = 0; the stored
     faces are seen from outside the cube, so the picture is then mirrored left–right.
     """
+    return [(forward.copy(), up.copy()) for forward, up in _face_cameras()]
+
+
+@functools.lru_cache(maxsize=1)
+def _face_cameras() -> tuple[tuple[np.ndarray, np.ndarray], ...]:
     cameras = []
     for face in range(6):
         forward = envmap.cube_face_direction(face, 0.5, 0.5)
         t_axis = envmap.cube_face_direction(face, 0.5, 1.0) - forward
         cameras.append((forward, -t_axis))
-    return cameras
+    return tuple(cameras)
 
 
 def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
@@ -48,7 +60,7 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
     the window's lower-left `size` × `size` pixels (a window at least that big: a
     scene's own, between two of its frames), its renderer's viewport then restored.
     """
-    from labkit.render.plotter import grab, place_camera
+    from labkit.render.plotter import grab
 
     width, height = plotter.window_size
     if size is None and width != height:
@@ -63,10 +75,10 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
     centre = np.asarray(centre, dtype=float)
     faces = []
     try:
-        for forward, up in face_cameras():
-            place_camera(plotter, centre, centre + forward, up, view_angle=90.0,
-                         clipping=(0.05, 200.0))
-            view = envmap.look_at(centre, centre + forward, up)
+        for forward, up in _face_cameras():
+            place(plotter, centre, centre + forward, up, view_angle=90.0,
+                  clipping=(0.05, 200.0))
+            view = view_matrix(centre, centre + forward, up)
             for actor in shaded:
                 actor.set_view(centre, view)
             region = None if size is None else (size, size)
@@ -74,6 +86,14 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
     finally:
         renderer.SetViewport(*viewport)
     return np.stack(faces)
+
+
+@functools.lru_cache(maxsize=1)
+def _ball() -> Any:
+    """One mesh for every ball (each actor places its own), made once."""
+    import pyvista as pv
+
+    return pv.Sphere(radius=0.45, theta_resolution=32, phi_resolution=32)
 
 
 class DynamicCubeMap(MirrorScene):
@@ -107,15 +127,22 @@ class DynamicCubeMap(MirrorScene):
 
     def _add_balls(self, plotter: Any) -> list[Any]:
         """The three balls, their far sides culled (in software a ball's triangles cost
-        as much as its pixels)."""
+        as much as its pixels): one made by PyVista, the others sharing its mapper with
+        a copy of its look in their colours (each ``add_mesh`` costs 5-15 ms)."""
         import pyvista as pv
 
-        if getattr(self, "_ball", None) is None:
-            # One mesh for the three balls of both windows: each actor places its own.
-            self._ball = pv.Sphere(radius=0.45, theta_resolution=32, phi_resolution=32)
-        return [plotter.add_mesh(self._ball, color=colour, smooth_shading=True, ambient=0.25,
-                                 diffuse=0.75, specular=0.3, culling="back")
-                for colour, _, _ in _BALLS]
+        first = plotter.add_mesh(_ball(), color=_BALLS[0][0], smooth_shading=True,
+                                 ambient=0.25, diffuse=0.75, specular=0.3, culling="back")
+        balls = [first]
+        for colour, _, _ in _BALLS[1:]:
+            ball = pv.Actor(mapper=first.mapper)
+            look = pv.Property()
+            look.DeepCopy(first.prop)
+            look.color = colour
+            ball.prop = look
+            plotter.add_actor(ball, reset_camera=False)
+            balls.append(ball)
+        return balls
 
     @staticmethod
     def _coarse_balls(plotter: Any, balls: list[Any]) -> list[Any]:

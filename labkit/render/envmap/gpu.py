@@ -186,12 +186,12 @@ class MirrorActor:
         self._set_changed(**values)
 
 
-@functools.lru_cache(maxsize=4)
-def _sky_sphere(radius: float) -> Any:
-    """The skybox's sphere, made once a radius (its actors only read it)."""
+@functools.lru_cache(maxsize=8)
+def _sky_sphere(radius: float, resolution: int) -> Any:
+    """A skybox's sphere, made once (its actors only read it)."""
     import pyvista as pv
 
-    return pv.Sphere(radius=radius, theta_resolution=24, phi_resolution=24)
+    return pv.Sphere(radius=radius, theta_resolution=resolution, phi_resolution=resolution)
 
 
 def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
@@ -202,7 +202,9 @@ def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
     ``fragment="envmap_map2d.frag"`` (with ``set(map_kind=1, sky=1)``) shows a lat-long
     image instead.
     """
-    sky = MirrorActor(plotter, _sky_sphere(float(radius)), texture, fragment=fragment,
-                      room=room)
+    # the sky's colour is the map along the ray from the eye to a point of it, whatever
+    # the sphere's triangles: a preview's has a quarter of them
+    sky = MirrorActor(plotter, _sky_sphere(float(radius), 24), texture, fragment=fragment,
+                      room=room, coarse=_sky_sphere(float(radius), 12))
     sky.actor.pickable = False
     return sky
