@@ -130,17 +130,19 @@ class DynamicCubeMap(MirrorScene):
         as much as its pixels): one made by PyVista, the others sharing its mapper with
         a copy of its look in their colours (each ``add_mesh`` costs 5-15 ms)."""
         import pyvista as pv
+        from vtkmodules.vtkRenderingCore import vtkActor, vtkProperty
 
         first = plotter.add_mesh(_ball(), color=_BALLS[0][0], smooth_shading=True,
                                  ambient=0.25, diffuse=0.75, specular=0.3, culling="back")
         balls = [first]
         for colour, _, _ in _BALLS[1:]:
-            ball = pv.Actor(mapper=first.mapper)
-            look = pv.Property()
-            look.DeepCopy(first.prop)
-            look.color = colour
-            ball.prop = look
-            plotter.add_actor(ball, reset_camera=False)
+            ball = vtkActor()
+            ball.SetMapper(first.GetMapper())
+            look = vtkProperty()
+            look.DeepCopy(first.GetProperty())
+            look.SetColor(pv.Color(colour).float_rgb)
+            ball.SetProperty(look)
+            plotter.renderer.AddActor(ball)
             balls.append(ball)
         return balls
 
@@ -208,7 +210,7 @@ class DynamicCubeMap(MirrorScene):
         plotter, sky, balls = self._capture_plotter(size)
         sky.set_texture(self._capture_textures[environment])
         for ball, position in zip(balls, positions, strict=True):
-            ball.position = tuple(position)
+            ball.SetPosition(*position)
         return capture_cube(plotter, shaded=(sky,))
 
     def _capture_plotter(self, size: int) -> tuple[Any, Any, list[Any]]:
