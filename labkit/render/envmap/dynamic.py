@@ -26,7 +26,7 @@ from labkit.render.envmap.base import (
 )
 from labkit.render.envmap.beyond import view_eye
 
-__all__ = ["DynamicCubeMap", "capture_cube", "face_cameras"]
+__all__ = ["DynamicCubeMap", "capture_cube", "capture_faces", "face_cameras"]
 
 _BALLS = (((1.0, 0.45, 0.1), 0.0, 0.4), ((0.1, 0.75, 0.2), 120.0, -0.3),
           ((0.2, 0.35, 1.0), 240.0, 0.6))  # colour, phase (°), height
@@ -60,6 +60,15 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
     the window's lower-left `size` × `size` pixels (a window at least that big: a
     scene's own, between two of its frames), its renderer's viewport then restored.
     """
+    return np.stack(list(capture_faces(plotter, centre, shaded=shaded, size=size)))
+
+
+def capture_faces(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
+                  shaded: tuple[Any, ...] = (), size: int | None = None
+                  ) -> Iterator[np.ndarray]:
+    """:func:`capture_cube`'s faces one at a time (+x … −z), each ``(n, n, 3)`` uint8,
+    for a live view that looks for newer events between them. The renderer's viewport
+    is restored when the last is drawn or the iterator is closed."""
     from labkit.render.plotter import grab
 
     width, height = plotter.window_size
@@ -70,22 +79,20 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
                          f"got {size!r}")
     renderer = plotter.renderer
     viewport = renderer.GetViewport()
-    if size is not None:
-        renderer.SetViewport(0.0, 0.0, size / width, size / height)
     centre = np.asarray(centre, dtype=float)
-    faces = []
+    region = None if size is None else (size, size)
     try:
         for forward, up in _face_cameras():
+            if size is not None:  # again after each yield: the caller may have drawn
+                renderer.SetViewport(0.0, 0.0, size / width, size / height)
             place(plotter, centre, centre + forward, up, view_angle=90.0,
                   clipping=(0.05, 200.0))
             view = view_matrix(centre, centre + forward, up)
             for actor in shaded:
                 actor.set_view(centre, view)
-            region = None if size is None else (size, size)
-            faces.append(grab(plotter, region=region)[:, ::-1])
+            yield grab(plotter, region=region)[:, ::-1]
     finally:
         renderer.SetViewport(*viewport)
-    return np.stack(faces)
 
 
 @functools.lru_cache(maxsize=1)
@@ -194,24 +201,32 @@ class DynamicCubeMap(MirrorScene):
         self._captured_faces: np.ndarray | None = None
         self._captured_for: tuple | None = None
 
-    def _capture(self, size: int, environment: str, positions: list[np.ndarray]
-                 ) -> np.ndarray:
-        """The six faces seen from the mirror's centre, ``(6, size, size, 3)``: drawn
+    def _capture_faces(self, size: int, environment: str, positions: list[np.ndarray]
+                       ) -> Iterator[np.ndarray]:
+        """The six faces seen from the mirror's centre, ``(size, size, 3)`` each: drawn
         in this window's lower-left corner with the mirror hidden (the same pixels as a
         window of their own, without its start-up), or in a window of their own where
-        this one is smaller than `size`."""
+        this one is smaller than `size`. The mirror is shown again when the last is
+        drawn or the iterator is closed."""
         width, height = self.size
         if size <= min(width, height):
+            self.use_coarse(False)
             self.mirror.actor.SetVisibility(False)
             try:
-                return capture_cube(self._plotter, shaded=(self.sky,), size=size)
+                yield from capture_faces(self._plotter, shaded=(self.sky,), size=size)
             finally:
                 self.mirror.actor.SetVisibility(True)
+            return
         plotter, sky, balls = self._capture_plotter(size)
         sky.set_texture(self._capture_textures[environment])
         for ball, position in zip(balls, positions, strict=True):
             ball.SetPosition(*position)
-        return capture_cube(plotter, shaded=(sky,))
+        yield from capture_faces(plotter, shaded=(sky,))
+
+    def _keep_capture(self, faces: list[np.ndarray], key: tuple) -> None:
+        self._captured_faces = np.stack(faces)
+        self._dynamic_texture = textures.cube_texture(self._captured_faces, interpolate=True)
+        self._captured_for = key
 
     def _capture_plotter(self, size: int) -> tuple[Any, Any, list[Any]]:
         from labkit.render.envmap import gpu
@@ -251,10 +266,8 @@ class DynamicCubeMap(MirrorScene):
         stale = getattr(self, "_stale_ok", False)  # a first pass: the last capture will do
         if dynamic and key != self._captured_for and not stale:
             # Capture only when what the mirror sees changed, not when the viewer moved.
-            self._captured_faces = self._capture(int(map_size), environment, positions)
-            self._dynamic_texture = textures.cube_texture(self._captured_faces,
-                                                          interpolate=True)
-            self._captured_for = key
+            self._keep_capture(list(self._capture_faces(int(map_size), environment,
+                                                        positions)), key)
         if dynamic and self._captured_for is not None:
             self.faces = self._captured_faces
             self.mirror.set_texture(self._dynamic_texture)
@@ -275,17 +288,22 @@ class DynamicCubeMap(MirrorScene):
         """When what the mirror sees changed (the balls moved, another room or map size,
         the dynamic map turned on): first the frame with the mirror still showing the
         last capture (the static map before the first), at half resolution
-        (:meth:`preview`), then the six captures and the exact frame; otherwise the
-        preview and the exact frame."""
+        (:meth:`preview`), then the six captures, a step each (``None``), and the exact
+        frame; otherwise the preview and the exact frame."""
         self.set(**changes)
         p = self.params
         key = (float(p["orbit"]), p["environment"], int(p["map_size"]))
         if p["dynamic"] and self.plotter is not None and self._captured_for != key:
             self._stale_ok = True
             try:
-                yield self.preview()
+                yield self.preview()  # its update placed the balls, chose the room
             finally:
                 self._stale_ok = False
+            faces = []
+            for face in self._capture_faces(key[2], key[1], self.ball_positions(key[0])):
+                faces.append(face)
+                yield None
+            self._keep_capture(faces, key)
             yield self.render()
         else:
             yield from super().passes()
