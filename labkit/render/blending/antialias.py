@@ -196,8 +196,8 @@ class AntialiasComparison(Scene):
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
         """A frame a render: first the first method's new frame beside the others' last
         ones and the line's coverage estimated from 4 × 4 points a pixel, then each other
-        method's new frame in turn, then the exact coverage (most of the work): the last
-        frame is :meth:`render`'s exactly."""
+        method's new frame in turn, then the exact coverage: the last frame is
+        :meth:`render`'s exactly."""
         self.set(**changes)
         frames = dict(self._last)
         estimate = None
