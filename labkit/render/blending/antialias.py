@@ -77,11 +77,17 @@ class AntialiasScene(Scene):
 
     def build(self, plotter: Any) -> None:
         import pyvista as pv
+        from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
         self.line = pv.PolyData(self._world(self._line_polygon()), [4, 0, 1, 2, 3])
         triangle = pv.PolyData(self._world(self.triangle()), [3, 0, 1, 2])
-        for mesh in (self.line, triangle):
-            plotter.add_mesh(mesh, color="black", show_scalar_bar=False)
+        for mesh in (self.line, triangle):  # black, unlit: VTK's own actors (add_mesh: ms)
+            mapper = vtkPolyDataMapper()
+            mapper.SetInputData(mesh)
+            actor = vtkActor()
+            actor.SetMapper(mapper)
+            actor.GetProperty().SetColor(0.0, 0.0, 0.0)
+            plotter.add_actor(actor, reset_camera=False)
         width, height = self.size
         place_camera(plotter, (width / 2, height / 2, 10.0), (width / 2, height / 2, 0.0),
                      ortho=height / 2, clipping=(1.0, 20.0))
