@@ -298,13 +298,14 @@ def test_a_cheap_exact_frame_is_shown_at_once_without_a_preview() -> None:
 
 def test_sampled_line_coverage_is_within_a_quarter_of_the_exact_one() -> None:
     from labkit.blending import line_coverage
-    from labkit.render.blending.antialias import AntialiasScene, _sampled_coverage
+    from labkit.render.blending._sampling import sampled_coverage
+    from labkit.render.blending.antialias import AntialiasScene
 
     scene = AntialiasScene()
     for angle, width in ((14.0, 1.0), (37.5, 0.25), (60.0, 4.0)):
         scene.set(angle=angle, width=width)
         exact = line_coverage(*scene.line_ends(), (160, 160), width=width)
-        sampled = _sampled_coverage(scene._line_polygon(), (160, 160), 4)
+        sampled = sampled_coverage(scene._line_polygon(), (160, 160), 4)
         assert np.abs(sampled - exact).max() <= 1 / 4 + 1e-9
         assert np.abs(sampled.sum() - exact.sum()) < 0.02 * exact.sum()
 
