@@ -14,7 +14,9 @@ from labkit.render._vtklog import drain, errors
 __all__ = ["course_theme", "grab", "make_plotter", "place_camera"]
 
 _ANTI_ALIASING = (False, "msaa", "ssaa", "fxaa")
-_MSAA_SAMPLES = 4
+#: The multisampling of an ``anti_aliasing="msaa"`` window (llvmpipe's most); a scene
+#: that switches a window's antialiasing itself sets the same.
+MSAA_SAMPLES = 4
 
 
 def course_theme() -> Any:
@@ -70,7 +72,7 @@ def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white
     # Multisampling asked for when the window is made leaves OSMesa's window blank, and
     # the window silently keeps 0 samples; set after its first frame it works (Mesa caps
     # it at 4), so grab() sets it then.
-    plotter._labkit_multi_samples = _MSAA_SAMPLES if anti_aliasing == "msaa" else 0
+    plotter._labkit_multi_samples = MSAA_SAMPLES if anti_aliasing == "msaa" else 0
     if anti_aliasing == "ssaa":
         plotter.enable_anti_aliasing("ssaa")
     elif anti_aliasing == "fxaa":

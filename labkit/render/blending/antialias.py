@@ -14,7 +14,7 @@ from labkit.blending import coverage_union, line_coverage, polygon_coverage
 from labkit.render.blending._sampling import sampled_coverage
 from labkit.render.controls import Control, Slider
 from labkit.render.gallery import labelled_row, stack_rows
-from labkit.render.plotter import place_camera
+from labkit.render.plotter import MSAA_SAMPLES, place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["AA_METHODS", "AntialiasComparison", "AntialiasScene"]
@@ -25,8 +25,6 @@ AA_METHODS = {"none": "one sample per pixel",
               "MSAA": "8 coverage samples per pixel (llvmpipe caps at 4)",
               "FXAA": "fast approximate antialiasing, a post-process on edges"}
 
-#: The multisampling of make_plotter's "msaa" window (llvmpipe's most).
-_MSAA_SAMPLES = 4
 #: The gap between panels and the height of a caption, as labelled_row lays them out.
 _GAP, _CAPTION = 6, 24
 
@@ -200,7 +198,7 @@ class AntialiasComparison(Scene):
         renderer = window.plotter.renderer
         renderer.SetPass(self._ssaa if method == "supersampling" else None)
         renderer.SetUseFXAA(method == "FXAA")
-        window.plotter.ren_win.SetMultiSamples(_MSAA_SAMPLES if method == "MSAA" else 0)
+        window.plotter.ren_win.SetMultiSamples(MSAA_SAMPLES if method == "MSAA" else 0)
         return window.render(**self.params)
 
     def _laid_out(self, frames: dict[str, np.ndarray], exact: np.ndarray) -> np.ndarray:
