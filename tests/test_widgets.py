@@ -201,6 +201,23 @@ def test_a_drag_moves_the_sliders_of_a_scene_that_aims_its_camera_by_them() -> N
         view.close()
 
 
+def test_a_drag_in_small_moves_turns_integer_sliders_as_far_as_at_once() -> None:
+    # A browser sends a drag as many moves of a few pixels; each half-degree left over
+    # is kept for the next move rather than dropped (7 px moves once turned 3°, not 3.5°,
+    # and 1 px moves to the left not at all).
+    view = LiveView(Aimed(level=100), threaded=False)
+    try:
+        for _ in range(16):
+            view.orbit(-7, 3)
+        assert view.controls["level"].value == 156 and view.controls["tilt"].value == 24
+        for _ in range(40):
+            view.orbit(1, -1)
+        assert view.controls["level"].value == 136 and view.controls["tilt"].value == 4
+        assert view.scene.params["level"] == 136 and view.scene.params["tilt"] == 4
+    finally:
+        view.close()
+
+
 class Slow(Counting):
     """Every frame takes 60 ms, as a heavy scene on a slow machine would."""
 

@@ -94,6 +94,7 @@ class Scene:
 
     def __init__(self, *, size: tuple[int, int] | None = None, **params: Any) -> None:
         self.plotter: Any = None
+        self._orbit_rest: dict[str, float] = {}  # what a drag's integer sliders still owe
         self._scale = 1  # > 1 while render() draws a preview
         self._exact_s = 0.0  # how long the last exact frame took
         self._last_preview = (0, 0.0)  # the last preview's k and time
@@ -147,7 +148,9 @@ class Scene:
 
         With `orbit_params` it returns the changed parameters (clipped to their
         sliders' ranges) for the view to set, so the sliders follow the drag;
-        otherwise it turns the plotter's camera and returns None.
+        otherwise it turns the plotter's camera and returns None. An integer slider
+        moves to the nearest whole value and keeps the rest for the next move, so a
+        drag made of many small moves turns it as far as the same drag at once.
         """
         if self.orbit_params is not None:
             ranges = {c.name: (c.min, c.max) for c in self.controls() if isinstance(c, Slider)}
@@ -156,8 +159,11 @@ class Scene:
                 if name is None:
                     continue
                 low, high = ranges.get(name, (-np.inf, np.inf))
-                changes[name] = type(self.params[name])(
-                    min(max(self.params[name] + delta, low), high))
+                kind = type(self.params[name])
+                wanted = min(max(self.params[name] + self._orbit_rest.get(name, 0.0) + delta,
+                                 low), high)
+                changes[name] = kind(round(wanted)) if kind is int else kind(wanted)
+                self._orbit_rest[name] = wanted - changes[name]
             return changes
         camera = self.open().camera
         camera.Azimuth(-0.5 * dx)
