@@ -22,7 +22,10 @@ silence). The kernel renders the newest values it has (see
 :class:`~labkit.widgets.LiveView`), so a drag shows as many frames as the kernel can
 draw, each of a value just moved to, and nothing queues up on either side. The
 slider's own state message still follows, so the kernel's widget ends on the final
-value either way; the view ignores a value it already has.
+value either way; the view ignores a value it already has. Only the page's own moves
+are forwarded: a value that came from the kernel (a drag on the picture turning a
+slider, a move made in another tab showing the view) is not sent back, where it
+would arrive after newer ones and turn the view back.
 
 Without anywidget (or with ``transport="ipywidgets"``) the view falls back on an
 ``ipywidgets.Image`` and ipywidgets' own slider messages. Either way the frame is an
@@ -73,7 +76,16 @@ function initialize({ model }) {
     for (const [name, id] of Object.entries(model.get("controls") || {})) {
       model.widget_manager.get_model(id).then((control) => {
         if (mine !== generation) return;  // the controls changed meanwhile, or closed
-        const moved = () => { waiting.set(name, control.get("value")); flush(); };
+        const moved = () => {
+          // A value the kernel set (an orbit drag turning the slider, a move made in
+          // another tab) is the kernel's already; sent back late, it would undo the
+          // moves made since. ipywidgets holds the kernel's state in _state_lock while
+          // it applies it.
+          const lock = control._state_lock;
+          if (lock && Object.prototype.hasOwnProperty.call(lock, "value")) return;
+          waiting.set(name, control.get("value"));
+          flush();
+        };
         control.on("change:value", moved);
         stops.push(() => control.off("change:value", moved));
       }, () => {});
