@@ -12,8 +12,6 @@ comparison can fail). Screenshots go to ``tests/_artifacts/drag/``.
 
 from __future__ import annotations
 
-import base64
-import io
 import json
 import sys
 import time
@@ -25,19 +23,11 @@ import pytest
 sys.path.insert(0, str(Path(__file__).with_name("browser")))
 import e2e_servers as servers
 from e2e_lab import LabPage
-from e2e_views import drag_frame_rate, live_view
+from e2e_views import JPEG_MEAN_ERROR, browser_picture, drag_frame_rate, live_view
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 MIN_FRAMES_DURING = 3  # in 2 s: far below the 20/s target, above "nothing moved"
-JPEG_MEAN_ERROR = 1.5  # mean |browser - kernel| per channel, 0-255 (0.35 measured, q85)
-
-_PICTURE_JS = """img => {
-  const canvas = document.createElement('canvas');
-  canvas.width = img.naturalWidth; canvas.height = img.naturalHeight;
-  canvas.getContext('2d').drawImage(img, 0, 0);
-  return canvas.toDataURL('image/png');
-}"""
 
 
 def _notebook(folder: Path, transport: str) -> Path:
@@ -56,14 +46,6 @@ def _notebook(folder: Path, transport: str) -> Path:
     path = folder / f"drag_{transport}.ipynb"
     nbformat.write(nb, path)
     return path
-
-
-def _browser_picture(image) -> np.ndarray:
-    from PIL import Image
-
-    url = image.evaluate(_PICTURE_JS)
-    data = base64.b64decode(url.split(",", 1)[1])
-    return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
 
 
 def _kernel_frames(notebook: LabPage, folder: Path, values: list[int]) -> list[np.ndarray]:
@@ -108,7 +90,7 @@ def test_drag_shows_frames_and_settles_on_the_final_value(transport, tmp_path):
                 f"{drag['drag_s']:.1f} s drag of {drag['moves']} moves")
 
             final = int(drag["readout"])
-            shown = _browser_picture(image)
+            shown = browser_picture(image)
             first, last = _kernel_frames(notebook, tmp_path, [start, final])
         except Exception:
             page.screenshot(path=str(artifacts / "failure.png"))

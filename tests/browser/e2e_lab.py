@@ -1,4 +1,5 @@
-"""One notebook open in JupyterLab, driven through the page and JupyterLab's own commands.
+"""One notebook open in JupyterLab (or Notebook 7), driven through the page and its own
+commands.
 
 The server runs with ``expose_app_in_browser``, so the page's ``window.jupyterapp`` runs
 commands (``notebook:run-all-below``) and reads the notebook model (sources, execution
@@ -47,8 +48,11 @@ class LabPage:
     def open(self, timeout: float = 120.0) -> float:
         """Open the notebook and wait until its kernel is idle; returns the seconds taken."""
         start = time.perf_counter()
-        self.page.goto(self.server.url(f"/lab/tree/{self.path}") + "&reset",
-                       timeout=timeout * 1000)
+        # JupyterLab, or Notebook 7 (a server from e2e_servers.jupyter_notebook)
+        url = (self.server.url(f"/notebooks/{self.path}")
+               if self.server.extra.get("app") == "notebook"
+               else self.server.url(f"/lab/tree/{self.path}") + "&reset")
+        self.page.goto(url, timeout=timeout * 1000)
         self.page.wait_for_function(
             f"""() => {{ const w = ({_NOTEBOOK_JS})();
                  return w && w.context.path === {json.dumps(self.path)} && w.context.isReady
@@ -87,6 +91,14 @@ class LabPage:
         """Run the cell at `index` and return its record (see :meth:`cells`)."""
         self._run("notebook:run-cell", index, timeout)
         return self.cells()[index]
+
+    def run_code(self, index: int, source: str, timeout: float = 60.0) -> dict:
+        """Replace cell `index` with `source` and run it; raises ``AssertionError`` with
+        the cell's errors if it raised."""
+        self.set_source(index, source)
+        ran = self.run_cell(index, timeout)
+        assert not ran["errors"], f"cell {index} raised: {ran['errors']}"
+        return ran
 
     def run_all(self, timeout: float = 180.0) -> list[dict]:
         """Run every code cell top to bottom, going on past cells tagged ``raises-exception``.

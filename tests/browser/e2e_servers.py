@@ -43,6 +43,7 @@ __all__ = [
     "chromium_path",
     "free_port",
     "jupyter_lab",
+    "jupyter_notebook",
     "require_chromium",
     "student_copies",
     "voila",
@@ -220,27 +221,45 @@ _LAB_SETTINGS = {
 }
 
 
-@contextmanager
-def jupyter_lab(root: Path, home: Path, *, timeout: float = 90.0) -> Iterator[Server]:
-    """Run JupyterLab on 127.0.0.1 (free port, random token) serving `root`."""
-    port, token = free_port(), secrets.token_hex(16)
+def _lab_argv(module: str, app: str, root: Path, home: Path, port: int, token: str,
+              extra: Sequence[str] = ()) -> list[str]:
+    """The command line of a JupyterLab-based server (`module`, its application class
+    `app`): the page exposes ``window.jupyterapp``; settings and workspaces in `home`."""
     settings = home / "lab-settings"
     for name, value in _LAB_SETTINGS.items():
         path = settings / name
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(value))
-    argv = [
-        sys.executable, "-m", "jupyterlab", "--no-browser",
+    return [
+        sys.executable, "-m", module, "--no-browser",
         "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
-        "--LabApp.expose_app_in_browser=True", f"--LabApp.user_settings_dir={settings}",
-        f"--LabApp.workspaces_dir={home / 'workspaces'}", "--LabApp.news_url=",
-        "--LabApp.extension_manager=readonly",
-        "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
-        *_root_flag("ServerApp"),
+        f"--{app}.expose_app_in_browser=True", f"--{app}.user_settings_dir={settings}",
+        f"--{app}.workspaces_dir={home / 'workspaces'}", *extra, *_root_flag("ServerApp"),
     ]
+
+
+@contextmanager
+def jupyter_lab(root: Path, home: Path, *, timeout: float = 90.0) -> Iterator[Server]:
+    """Run JupyterLab on 127.0.0.1 (free port, random token) serving `root`."""
+    port, token = free_port(), secrets.token_hex(16)
+    argv = _lab_argv("jupyterlab", "LabApp", root, home, port, token, (
+        "--LabApp.news_url=", "--LabApp.extension_manager=readonly",
+        "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"))
     with _serve(argv, home, port, token, "/api/status", timeout) as server:
         server.extra["root"] = root
+        yield server
+
+
+@contextmanager
+def jupyter_notebook(root: Path, home: Path, *, timeout: float = 90.0) -> Iterator[Server]:
+    """Run Notebook 7 (the ``notebook`` package) on 127.0.0.1 serving `root`; its pages
+    open a notebook at ``/notebooks/<path>`` (see :class:`e2e_lab.LabPage`)."""
+    port, token = free_port(), secrets.token_hex(16)
+    argv = _lab_argv("notebook", "JupyterNotebookApp", root, home, port, token)
+    with _serve(argv, home, port, token, "/api/status", timeout) as server:
+        server.extra["root"] = root
+        server.extra["app"] = "notebook"
         yield server
 
 

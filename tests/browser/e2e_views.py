@@ -7,13 +7,22 @@ mouse like a student would, and the picture's pixels are read back through a can
 
 from __future__ import annotations
 
+import base64
+import io
 import re
 import time
 from pathlib import Path
 from typing import Any
 
-__all__ = ["drag_frame_rate", "drag_slider", "keep_image", "live_view",
-           "slider_changes_picture", "wait_image_change"]
+import numpy as np
+
+__all__ = ["JPEG_MEAN_ERROR", "browser_picture", "drag_frame_rate", "drag_picture",
+           "drag_slider", "keep_image", "live_view", "slider_changes_picture",
+           "wait_image_change", "wait_picture"]
+
+#: How far a picture shown in the page may be from the kernel's frame it encodes: the
+#: mean |browser - kernel| per channel, 0-255 (0.35 measured for JPEG at quality 85).
+JPEG_MEAN_ERROR = 1.5
 
 
 def _slider_label(page: Any, slider: str | None, selector: str = ".widget-slider .widget-label"
@@ -23,11 +32,65 @@ def _slider_label(page: Any, slider: str | None, selector: str = ".widget-slider
     return page.locator(selector, has_text=re.compile("^" + re.escape(slider) + "$"))
 
 
-def live_view(page: Any, slider: str | None, *, timeout: float = 60.0) -> Any:
-    """The first ``.labkit-live-view`` with a slider described `slider` (None: any)."""
-    view = page.locator(".labkit-live-view").filter(has=_slider_label(page, slider)).first
+def live_view(page: Any, slider: str | None, *, timeout: float = 60.0, nth: int = 0) -> Any:
+    """The `nth` ``.labkit-live-view`` (the first by default) with a slider described
+    `slider` (None: any)."""
+    view = page.locator(".labkit-live-view").filter(has=_slider_label(page, slider)).nth(nth)
     view.wait_for(state="visible", timeout=timeout * 1000)
     return view
+
+
+_PICTURE_JS = """img => {
+  if (!img.complete || !img.naturalWidth) return null;
+  const canvas = document.createElement('canvas');
+  canvas.width = img.naturalWidth; canvas.height = img.naturalHeight;
+  canvas.getContext('2d').drawImage(img, 0, 0);
+  return canvas.toDataURL('image/png');
+}"""
+
+
+def browser_picture(image: Any) -> np.ndarray | None:
+    """The pixels the page shows in `image` (an ``<img>`` locator), ``(H, W, 3)`` uint8;
+    None until it has loaded."""
+    from PIL import Image
+
+    url = image.evaluate(_PICTURE_JS)
+    if url is None:
+        return None
+    data = base64.b64decode(url.split(",", 1)[1])
+    return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
+
+
+def wait_picture(image: Any, frame: np.ndarray, *, within: float = 20.0,
+                 error: float = JPEG_MEAN_ERROR) -> tuple[np.ndarray | None, float]:
+    """Poll until `image` shows `frame` within `error` (the mean per channel), at most
+    `within` seconds. Returns the last picture read and its mean error (inf if it never
+    loaded or its size differs)."""
+    deadline = time.monotonic() + within
+    while True:
+        shown = browser_picture(image)
+        away = (float(np.abs(shown.astype(float) - frame).mean())
+                if shown is not None and shown.shape == frame.shape else float("inf"))
+        if away <= error or time.monotonic() > deadline:
+            return shown, away
+        time.sleep(0.1)
+
+
+def drag_picture(image: Any, dx: int, dy: int, *, steps: int = 16) -> tuple[int, int]:
+    """Drag the mouse across `image` as a student orbits: press near its centre, move
+    (dx, dy) pixels in `steps` real mouse moves, release. Whole pixels, so the moves the
+    page reports add up to exactly (dx, dy). Returns the point pressed (page pixels)."""
+    image.scroll_into_view_if_needed()
+    box = image.bounding_box()
+    assert box, "the picture is not visible"
+    x0, y0 = round(box["x"] + box["width"] / 2 - dx / 2), round(box["y"] + box["height"] / 2
+                                                                 - dy / 2)
+    mouse = image.page.mouse
+    mouse.move(x0, y0)
+    mouse.down()
+    mouse.move(x0 + dx, y0 + dy, steps=steps)
+    mouse.up()
+    return x0, y0
 
 
 _IMAGE_JS = """(img, mode) => {
