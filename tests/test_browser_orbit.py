@@ -1,8 +1,9 @@
 """Orbit drags on a live view's picture, in Chromium, checked by pixels and values.
 
-A notebook holds two live views of labkit's getting-started scene: ``camera``, a plain
-``LitScene`` (a drag on its picture turns the camera, :meth:`labkit.render.Scene.orbit`),
-and ``table``, a ``TurnTable`` whose ``orbit_params`` make a horizontal drag turn its
+A notebook holds two live views of labkit's getting-started scene (``LitScene``, its
+subclasses here noting the drags they are given and the values they draw): ``camera``,
+where a drag on the picture turns the camera (:meth:`labkit.render.Scene.orbit`), and
+``table``, a ``TurnTable`` whose ``orbit_params`` make a horizontal drag turn its
 rotation slider (as the environment-mapping scenes' θ/φ and azimuth sliders). The mouse
 is pressed on a picture and moved in real mouse events (ipyevents hears them on the
 picture's element), and the test checks what must hold however busy the machine is:
@@ -260,9 +261,12 @@ def _opened(server, browser, transport: str, name: str):
                 open_page.close()
 
 
-def _orbit_both(notebook: LabPage, folder: Path, artifacts: Path) -> dict:
+def _orbit_both(notebook: LabPage, folder: Path, artifacts: Path, transport: str) -> dict:
     """Drag on both pictures and check both views (the figures are returned)."""
     page = notebook.page
+    # the picture is the fast transport's widget, or ipywidgets' Image
+    fast_pictures = page.locator(".labkit-live-picture img.labkit-live-image").count()
+    assert fast_pictures == (2 if transport == "fast" else 0), fast_pictures
     camera = live_view(page, "rotation (°)", nth=0)
     table = live_view(page, "rotation (°)", nth=1)
     camera_image, before = _picture(camera)
@@ -288,7 +292,7 @@ def _orbit_both(notebook: LabPage, folder: Path, artifacts: Path) -> dict:
 def test_orbit_drag_on_the_picture_in_jupyterlab(transport, lab, browser, tmp_path):
     with _opened(lab, browser, transport, f"orbit_{transport}") as (
             notebook, artifacts):
-        _orbit_both(notebook, tmp_path, artifacts)
+        _orbit_both(notebook, tmp_path, artifacts, transport)
 
 
 def _drag_slider_and_check(notebook: LabPage, folder: Path, camera, to_fraction: float,
@@ -327,9 +331,7 @@ def test_live_view_in_notebook_7_follows_a_slider_and_an_orbit(browser, tmp_path
             _opened(server, browser, "fast", "orbit_notebook7") as (notebook, artifacts):
         page = notebook.page
         assert page.evaluate("() => window.jupyterapp.name") == "Jupyter Notebook"
-        # the fast transport's picture, not ipywidgets' Image
-        assert page.locator(".labkit-live-picture img.labkit-live-image").count() == 2
-        _orbit_both(notebook, tmp_path, artifacts)
+        _orbit_both(notebook, tmp_path, artifacts, "fast")
         _drag_slider_and_check(notebook, tmp_path, live_view(page, "rotation (°)", nth=0),
                                0.45, artifacts)
 
