@@ -1,6 +1,6 @@
 """Servers started by a test, and the browser that visits them.
 
-JupyterLab and Voilà on 127.0.0.1 with a free port and a random token, each bounded
+JupyterLab, Notebook 7 and Voilà on 127.0.0.1 with a free port and a random token, each bounded
 (start-up within a timeout, always terminated with its kernels), and headless Debian
 Chromium driven by Python playwright with a fresh profile; a browser is never
 downloaded. Student copies come from ``labkit assign``.
