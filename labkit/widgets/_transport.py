@@ -16,9 +16,12 @@ of labkit's own, ``LiveImage`` (:func:`live_image_class`). Its front end forward
 moves of the view's sliders (and its Play) as custom messages, which ipywidgets does
 not throttle, paced by the frames that come back: each frame carries the number of
 moves the kernel had received (a move that changed nothing is answered by a message of
-its own), at most two moves are on their way unanswered, and meanwhile only the newest
+its own), at most three moves are on their way unanswered, and meanwhile only the newest
 value of each slider is kept, to go when the next answer comes (or after 500 ms of
-silence). The kernel renders the newest values it has (see
+silence). Three, not two: with two, a move's round trip (90 ms and more on a loaded
+machine) capped a drag at 0.75-0.77 frames a mouse move, 18.6-21.2 frames/s; with three
+0.80-0.96, 20.7-22.1 frames/s and the last frame 93-135 ms after the release (four runs
+each, load 2-4). The kernel renders the newest values it has (see
 :class:`~labkit.widgets.LiveView`), so a drag shows as many frames as the kernel can
 draw, each of a value just moved to, and nothing queues up on either side. The
 slider's own state message still follows, so the kernel's widget ends on the final
@@ -43,7 +46,7 @@ __all__ = ["live_image_class", "make_image", "same_value", "slider_value"]
 # The front end. `initialize` runs once per widget model (forwarding slider moves must
 # not be repeated by every view of it); `render` once per displayed view.
 _ESM = r"""
-const AHEAD = 2;          // moves sent that the kernel has not answered yet, at most
+const AHEAD = 3;          // moves sent that the kernel has not answered yet, at most
 const SILENCE_MS = 500;   // no answer for this long (a busy or restarted kernel): go on
 
 function initialize({ model }) {
