@@ -10,10 +10,11 @@ from labkit import envmap
 from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Toggle
 from labkit.render.meshes import polydata
+from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
-           "orbit_eye", "place", "sphere_geometry", "view_matrix"]
+           "orbit_eye", "sphere_geometry", "view_matrix"]
 
 #: The cube maps a scene can reflect.
 ENVIRONMENTS = ("six colours", "room")
@@ -89,25 +90,6 @@ def view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarr
     view[:3, :3] = np.stack([right, _cross(right, forward), -forward])
     view[:3, 3] = -view[:3, :3] @ eye
     return view
-
-
-def place(plotter: Any, eye: np.ndarray, target: np.ndarray, up: np.ndarray, *,
-          ortho: float | None = None, view_angle: float = 30.0,
-          clipping: tuple[float, float] | None = None) -> None:
-    """:func:`labkit.render.place_camera`'s camera, with VTK's own calls (a quarter of
-    the time of PyVista's properties: a live view moves its camera every frame)."""
-    camera = plotter.renderer.GetActiveCamera()
-    camera.SetPosition(*eye)
-    camera.SetFocalPoint(*target)
-    camera.SetViewUp(*up)
-    camera.SetParallelProjection(ortho is not None)
-    if ortho is not None:
-        camera.SetParallelScale(float(ortho))
-    else:
-        camera.SetViewAngle(float(view_angle))
-    if clipping is not None:
-        camera.SetClippingRange(*clipping)
-    plotter.camera_set = True  # PyVista's first render must not move it
 
 
 def lecture_toggles() -> list[Control]:
@@ -197,8 +179,9 @@ class MirrorScene(Scene):
         key = (eye.tobytes(), target.tobytes(), up.tobytes(), eye_space)
         if getattr(self, "_looked", None) != (key, camera.GetMTime()):
             view = view_matrix(eye, target, up)
-            place(self._plotter, eye, target, up, ortho=self.ortho,
-                  view_angle=self.view_angle, clipping=(0.01, 20.0) if self.ortho else None)
+            place_camera(self._plotter, eye, target, up, ortho=self.ortho,
+                         view_angle=self.view_angle,
+                         clipping=(0.01, 20.0) if self.ortho else None)
             for actor in self.shaded():
                 actor.set_view(eye, view, eye_space=eye_space)
             self.view_matrix = view

@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 
 from labkit import envmap
-from labkit.render.envmap.base import place, view_matrix
+from labkit.render.envmap.base import view_matrix
+from labkit.render.plotter import place_camera
 
 __all__ = ["capture_cube", "capture_faces", "face_cameras"]
 
@@ -73,8 +74,8 @@ def capture_faces(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
         for forward, up in _face_cameras():
             if size is not None:  # again after each yield: the caller may have drawn
                 renderer.SetViewport(0.0, 0.0, size / width, size / height)
-            place(plotter, centre, centre + forward, up, view_angle=90.0,
-                  clipping=(0.05, 200.0))
+            place_camera(plotter, centre, centre + forward, up, view_angle=90.0,
+                         clipping=(0.05, 200.0))
             view = view_matrix(centre, centre + forward, up)
             for actor in shaded:
                 actor.set_view(centre, view)

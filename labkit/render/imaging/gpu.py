@@ -37,6 +37,7 @@ from labkit.render import textures
 from labkit.render.effects import GLSLEffect, read_shader
 from labkit.render.framebuffer import download, float_framebuffer_pass
 from labkit.render.imaging.pingpong import PingPong
+from labkit.render.plotter import place_camera
 
 __all__ = ["OPERATORS", "MatrixAdder", "PingPong", "TexturePass", "float_texture",
            "frame_texels", "glsl_operator", "gpgpu_add", "vtk_sobel"]
@@ -135,15 +136,7 @@ def frame_texels(plotter: Any, height: int, every: int = 1) -> None:
     rows = height // every * every
     across = plotter.ren_win.GetSize()[0] // every * every / 2 + shift
     up = rows / 2 + shift
-    # VTK's own calls: PyVista's camera properties cost half a millisecond a frame here
-    camera = plotter.renderer.GetActiveCamera()
-    camera.SetParallelProjection(True)
-    camera.SetParallelScale(rows / 2)
-    camera.SetPosition(across, up, 10.0)
-    camera.SetFocalPoint(across, up, 0.0)
-    camera.SetViewUp(0.0, 1.0, 0.0)
-    plotter.renderer.ResetCameraClippingRange()
-    plotter.camera_set = True  # PyVista's first render must not move it
+    place_camera(plotter, (across, up, 10.0), (across, up, 0.0), ortho=rows / 2)
 
 
 class TexturePass:

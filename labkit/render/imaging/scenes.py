@@ -179,6 +179,7 @@ class AccumulationScene(Scene):
     size = (400, 300)
     eye = (0.0, 1.4, 6.0)  # the camera at rest, looking at `target`
     target = (0.0, 0.0, 0.0)
+    view_angle = 40.0
     background = (0.93, 0.95, 1.0)
 
     def controls(self) -> list[Control]:
@@ -217,7 +218,8 @@ class AccumulationScene(Scene):
                              color="#d03020", smooth_shading=True, specular=0.5, ambient=0.2)
             for n in (40, 16))
         self._preview_ball.VisibilityOff()
-        place_camera(plotter, self.eye, self.target, view_angle=40.0, clipping=(0.5, 40.0))
+        place_camera(plotter, self.eye, self.target, view_angle=self.view_angle,
+                     clipping=(0.5, 40.0))
 
     def _ball_at(self, t: float) -> None:
         self.ball.position = (-1.2 + 2.4 * t, 0.6, 1.0)
@@ -235,25 +237,22 @@ class AccumulationScene(Scene):
 
     def _pose(self, offset: tuple[float, float] = (0.0, 0.0), eye: tuple[float, float] =
               (0.0, 0.0), focus: float = 6.0) -> None:
-        # VTK's own calls: PyVista's camera properties cost a millisecond a render here
-        camera = self.plotter.renderer.GetActiveCamera()
         rest, target = np.array(self.eye), np.array(self.target)
         forward = (target - rest) / np.linalg.norm(target - rest)
         right = np.cross(forward, (0.0, 1.0, 0.0))
         right /= np.linalg.norm(right)
         up = np.cross(right, forward)
         shift = eye[0] * right + eye[1] * up
-        camera.SetPosition(*(rest + shift))
-        camera.SetFocalPoint(*(rest + shift + focus * forward))
-        camera.SetViewUp(*up)
+        place_camera(self.plotter, rest + shift, rest + shift + focus * forward, up,
+                     view_angle=self.view_angle, clipping=(0.5, 40.0))
         # the plane at distance `focus` spans ±focus·tan(θ/2) vertically: moving the eye by
         # `shift` moves it by −shift in view, which this window offset undoes
-        half_h = focus * np.tan(np.radians(camera.GetViewAngle()) / 2)
+        half_h = focus * np.tan(np.radians(self.view_angle) / 2)
         aspect = self.size[0] / self.size[1]
         width, height = self.size
-        camera.SetWindowCenter(2.0 * offset[0] / width - eye[0] / (half_h * aspect),
-                               2.0 * offset[1] / height - eye[1] / half_h)
-        camera.SetClippingRange(0.5, 40.0)
+        self.plotter.renderer.GetActiveCamera().SetWindowCenter(
+            2.0 * offset[0] / width - eye[0] / (half_h * aspect),
+            2.0 * offset[1] / height - eye[1] / half_h)
 
     def frames(self, **changes: Any) -> list[np.ndarray]:
         """The individual renders that :meth:`render` averages, each ``(H, W, 3)`` uint8."""
