@@ -17,7 +17,7 @@ import numpy as np
 
 from labkit import imaging
 from labkit.render.controls import Control, Dropdown, Slider
-from labkit.render.imaging.gpu import TexturePass, float_texture, frame_texels
+from labkit.render.imaging.gpu import TexturePass, float_texture
 from labkit.render.scene import Scene
 from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
 
@@ -92,7 +92,7 @@ class SobelShaderScene(StudentShader, Scene):
         self._pass.set_uniforms(gain=float(gain))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
-        frame_texels(self.plotter, self.size[1], every=round(self.size[1] / size[1]))
+        self._pass.frame_viewport(size)
 
     def close(self) -> None:
         if self._pass is not None:

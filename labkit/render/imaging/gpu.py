@@ -217,6 +217,12 @@ class TexturePass:
             self._constants.update(values)
             self._replace_snippet()
 
+    def frame_viewport(self, size: tuple[int, int]) -> None:
+        """Frame the quad for a viewport of `size` (width, height): the window's, one
+        texel a pixel, or a preview's 1/k of it, every k-th texel (:func:`frame_texels`).
+        A scene drawn by a pass calls it from its :meth:`~labkit.render.Scene.drawn_size`."""
+        frame_texels(self.plotter, self.height, every=round(self.height / size[1]))
+
     def _blending_off(self, *_: Any) -> None:
         self.plotter.ren_win.GetState().vtkglDisable(_GL_BLEND)
 

@@ -74,9 +74,7 @@ class ImageOperatorScene(Scene):
                               spacing=float(spacing))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
-        from labkit.render.imaging.gpu import frame_texels
-
-        frame_texels(self.plotter, self.size[1], every=round(self.size[1] / size[1]))
+        self.gpu.frame_viewport(size)
 
     def close(self) -> None:
         if self.plotter is not None:
