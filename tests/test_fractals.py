@@ -306,7 +306,7 @@ def _wrong_escape_count(cx, cy, max_iter=100):
     zx = zy = 0.0
     for k in range(max_iter):
         zx, zy = zx * zx - zy * zy + cx, 2 * zx * zy + cy
-        if zx * zx + zy * zy > 16:  # the slide's |z| > 4 slip
+        if zx * zx + zy * zy > 16:  # |z| > 4 where |z|² > 4 is meant
             return k
     return max_iter
 

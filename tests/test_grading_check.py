@@ -113,6 +113,61 @@ def test_raises_cases() -> None:
     assert judge(exercise, exercise.cases[0], 0, error="TypeError: bad").status == "error"
 
 
+class _NotAnImage(ValueError):
+    """A student's own exception class, derived from the one a case expects."""
+
+
+@pytest.mark.parametrize("raised", [np.linalg.LinAlgError("Singular matrix"),
+                                    _NotAnImage("not 2-D"), ValueError("bad")],
+                         ids=["LinAlgError", "own subclass", "ValueError itself"])
+def test_a_case_expecting_an_exception_accepts_its_subclasses(raised: Exception) -> None:
+    from labkit.grading.scoring import error_text
+
+    exercise = Exercise("basics.lambert", reference=right,
+                        cases=(Case(([0, 0, 2], [0, 0, 1]), raises="ValueError"),))
+    outcome = judge(exercise, exercise.cases[0], 0, error=error_text(raised))
+    assert outcome.passed, outcome.message
+    assert "ValueError" in outcome.message
+
+
+@pytest.mark.parametrize("raised", [TypeError("bad"), KeyError("N"), ZeroDivisionError("x")])
+def test_a_case_expecting_an_exception_refuses_other_classes(raised: Exception) -> None:
+    from labkit.grading.scoring import error_text
+
+    exercise = Exercise("basics.lambert", reference=right,
+                        cases=(Case(([0, 0, 2], [0, 0, 1]), raises="ValueError"),))
+    assert judge(exercise, exercise.cases[0], 0, error=error_text(raised)).status == "error"
+    assert judge(exercise, exercise.cases[0], 0,
+                 error="the answer could not be sent: ValueError: x").status == "error"
+
+
+def test_labkit_check_accepts_linalg_error_for_value_error() -> None:
+    def normal_matrix(M):
+        M = np.asarray(M, float)
+        if M.shape not in ((3, 3), (4, 4)):
+            raise ValueError(f"M must be 3×3 or 4×4; got {M.shape}")
+        return np.linalg.inv(M[:3, :3]).T  # a singular 3×3 raises LinAlgError
+
+    report = labkit.check("envmap.normal_matrix", normal_matrix)
+    assert report.status == "passed", str(report)
+
+
+@pytest.mark.parametrize("dtype", [np.int64, np.int32, np.float64, np.float32, np.uint8])
+def test_counts_are_compared_as_counts_whatever_the_dtype(dtype) -> None:
+    from labkit import fractals
+
+    def mandelbrot_numpy(width, height, center=(-0.5, 0.0), size=3.0, max_iter=100):
+        counts = fractals.mandelbrot(width, height, center=center, size=size,
+                                     max_iter=max_iter)
+        return counts.astype(dtype)
+
+    report = labkit.check("fractals.mandelbrot_numpy", mandelbrot_numpy)
+    assert report.status == "passed", str(report)
+    off_by_one = labkit.check("fractals.mandelbrot_numpy",
+                              lambda *a, **k: mandelbrot_numpy(*a, **k) + 1)
+    assert off_by_one.points == 0
+
+
 def test_image_answers_get_a_difference_picture() -> None:
     reference = np.zeros((8, 8, 3), np.uint8)
     exercise = Exercise("basics.image", reference=lambda: reference, cases=(Case(),),

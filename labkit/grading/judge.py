@@ -7,6 +7,7 @@ its numbers, and the grader can carry answers between processes without pickle.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,7 +15,48 @@ import numpy as np
 
 from labkit.grading.exercise import Case, Exercise
 
-__all__ = ["Outcome", "call_case", "expected_answer", "judge", "plain"]
+__all__ = ["Outcome", "call_case", "expected_answer", "judge", "plain", "raised_name"]
+
+
+def raised_name(exc: BaseException) -> str:
+    """How a raised exception is named in an error text: its class, then the classes it
+    derives from below :class:`Exception` (``"LinAlgError (subclass of ValueError)"``).
+
+    The error text is all that comes back from where the student's code ran (the
+    notebook's kernel or the grader's sandbox), so it carries the ancestry that lets a
+    case expecting ``ValueError`` accept any subclass of it on every route.
+
+    Examples
+    --------
+    >>> raised_name(ValueError("bad"))
+    'ValueError'
+    >>> raised_name(np.linalg.LinAlgError("Singular matrix"))
+    'LinAlgError (subclass of ValueError)'
+    """
+    above = [k.__name__ for k in type(exc).__mro__[1:]
+             if k not in (Exception, BaseException, object)]
+    name = type(exc).__name__
+    return f"{name} (subclass of {', '.join(above)})" if above else name
+
+
+# "Name" or "Name (subclass of A, B)", the head of an error text before its first colon
+_RAISED = re.compile(r"\s*([^\s():,]+)(?: \(subclass of ([^()]*)\))?\s*")
+
+
+def _raised_classes(error: str) -> tuple[str, ...]:
+    """The class names an error text says were raised: the class first, then its
+    ancestors; empty when the text names no exception (e.g. an answer not sent)."""
+    found = _RAISED.fullmatch(error.partition(":")[0])
+    if found is None:
+        return ()
+    return (found.group(1), *(n.strip() for n in (found.group(2) or "").split(",")
+                              if n.strip()))
+
+
+def _raises_as_required(case: Case, raised: tuple[str, ...]) -> bool:
+    """A case expecting class E passes when E or any subclass of it was raised."""
+    return bool(raised) and (case.raises in raised
+                             or case.raises in ("Exception", "BaseException"))
 
 
 class NotPlainError(TypeError):
@@ -146,16 +188,21 @@ def judge(exercise: Exercise, case: Case, index: int, *, got: Any = None,
           error: str | None = None, expected: Any = None) -> Outcome:
     """Judge an answer (or the name and message of what the call raised).
 
-    `error` is ``"ExceptionName: message"`` when the student's call raised. The caller
-    passes `expected` already computed by the reference (see :func:`expected_answer`).
+    `error` is ``"ExceptionName: message"`` when the student's call raised (the name as
+    :func:`raised_name` writes it). A case that expects an exception class passes when
+    that class or any subclass of it was raised (``LinAlgError`` for ``ValueError``).
+    The caller passes `expected` already computed by the reference (see
+    :func:`expected_answer`).
     """
     if error is not None:
-        name = error.partition(":")[0].strip()
-        if name == "NotImplementedError":
+        raised = _raised_classes(error)
+        if raised[:1] == ("NotImplementedError",):
             return Outcome(case, index, "not attempted", "not attempted yet (the stub still "
                            "raises NotImplementedError)")
-        if case.raises is not None and name == case.raises:
-            return Outcome(case, index, "passed", f"raised {case.raises} as required")
+        if case.raises is not None and _raises_as_required(case, raised):
+            said = case.raises if raised[0] == case.raises else \
+                f"{raised[0]}, a {case.raises},"
+            return Outcome(case, index, "passed", f"raised {said} as required")
         return Outcome(case, index, "error", f"raised {error}", expected=expected)
     if case.raises is not None:
         return Outcome(case, index, "failed", f"should raise {case.raises}; returned a value "

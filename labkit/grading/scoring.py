@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.judge import Outcome, judge
+from labkit.grading.judge import Outcome, judge, raised_name
 
 __all__ = ["DEFAULT_TIMEOUT", "HIDDEN_MESSAGES", "RUN_FAILURES", "Score", "error_text",
            "hidden_case", "judge_answer", "run_failed", "score"]
@@ -70,13 +70,17 @@ class Score:
 
 
 def error_text(exc: BaseException, filename: str | None = None) -> str:
-    """``"Name: message (line L of your cell, in f)"``, as ``labkit grade`` reports a call
-    that raised; the line is the last one in `filename` (the student's cell).
+    """``"Name: message (line L of your cell, in f)"``, as every route reports a call
+    that raised; the line is the last one in `filename` (the student's cell). The name
+    carries the exception's ancestry (:func:`~labkit.grading.judge.raised_name`), so a
+    case expecting ``ValueError`` accepts ``LinAlgError`` wherever the call ran.
 
     Examples
     --------
     >>> error_text(ValueError("bad N"))
     'ValueError: bad N'
+    >>> error_text(KeyError("N"))
+    "KeyError (subclass of LookupError): 'N'"
     """
     try:
         message = str(exc)
@@ -90,7 +94,7 @@ def error_text(exc: BaseException, filename: str | None = None) -> str:
             if frame.f_code.co_filename == filename:
                 where = f" (line {line} of your cell, in {frame.f_code.co_name})"
                 break
-    return f"{type(exc).__name__}: {message}{where}"
+    return f"{raised_name(exc)}: {message}{where}"
 
 
 def hidden_case(case: Case, number: int) -> Case:

@@ -37,9 +37,9 @@ EXERCISES = [
         "fractals.mandelbrot_numpy",
         reference=fractals.mandelbrot_numpy,
         points=3.0,
-        compare="image",
-        pixel_tolerance=0.0,
-        pixel_fraction=0.99,
+        # Counts compared as counts: equal values pass whatever their numeric dtype (an
+        # image comparison would read integers as 8-bit levels and floats as [0, 1]).
+        compare="exact",
         hint="Column i is x = cx + size·(i/(width−1) − ½), row j is y = cy + "
              "size·(height/width)·(j/(height−1) − ½); iterate whole arrays and record "
              "the iteration at which each point first has |z|² > 4.",
