@@ -9,19 +9,36 @@ trusted process (:mod:`~labkit.grading.autograde.grader`). Results are Gradescop
 class report, ``report.html`` and ``summary.json``, is made from what is written
 (:mod:`~labkit.grading.autograde.report`).
 
-``grade`` and ``main`` load on first use, so the fork server (which imports this package
-on its way to :mod:`~labkit.grading.autograde.worker`) carries none of the grader.
+``grade`` and the command line load on first use, so the fork server (which imports this
+package on its way to :mod:`~labkit.grading.autograde.worker`) carries none of the grader.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 __all__ = ["grade", "main"]
 
 
+def main(argv: Sequence[str] | None = None) -> int:
+    """``labkit grade ...``: with ``--nbgrader`` an nbgrader course
+    (:mod:`~labkit.grading.autograde.nbgrader_route`), else a bundle and submissions
+    (:mod:`~labkit.grading.autograde.cli`)."""
+    import sys
+
+    arguments = list(sys.argv[1:] if argv is None else argv)
+    if any(a == "--nbgrader" or a.startswith("--nbgrader=") for a in arguments):
+        from labkit.grading.autograde.nbgrader_route import main as nbgrader_main
+
+        return nbgrader_main(arguments)
+    from labkit.grading.autograde.cli import main as grade_main
+
+    return grade_main(arguments)
+
+
 def __getattr__(name: str) -> Any:
-    if name in __all__:
+    if name == "grade":
         from labkit.grading.autograde import cli
 
         return getattr(cli, name)

@@ -306,7 +306,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                "figures in summary.json) and, per submission, RESULTS/<name>/results.json "
                "(Gradescope) and feedback.html. A rerun skips what is already graded. Exit "
                "status 0 when every submission was graded, 1 when some could not be (a "
-               "rerun retries exactly those), 2 for misuse.")
+               "rerun retries exactly those), 2 for misuse. An nbgrader course: 'labkit grade "
+               "--nbgrader COURSE_DIR ASSIGNMENT' (see its --help).")
     parser.add_argument("autograder", metavar="AUTOGRADER_DIR",
                         help="the folder 'labkit assign' wrote as OUT/autograder")
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
