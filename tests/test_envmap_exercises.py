@@ -125,7 +125,7 @@ def test_the_references_give_the_answers_worked_by_hand():
     np.testing.assert_array_equal(envmap.refract([0.8, 0.0, -0.6], [0, 0, 1], 1.5), 0.0)
 
 
-def _slide_reflect(I, N):          # R = 2(N·V)N V with the minus lost, V = I
+def _plus_for_minus_reflect(I, N):  # R = 2(N·V)N + V with V = I
     I, N = np.asarray(I, float), np.asarray(N, float)
     return 2 * np.sum(N * I, -1, keepdims=True) * N + I
 
@@ -224,7 +224,7 @@ def _sphere_no_half(R):
     ("envmap.sphere_map_uv", _sphere_no_factor_two),
     ("envmap.sphere_map_uv", _sphere_unnormalised),
     ("envmap.sphere_map_uv", _sphere_no_half),
-    ("envmap.reflect", _slide_reflect),
+    ("envmap.reflect", _plus_for_minus_reflect),
     ("envmap.cube_face_uv", _swapped_uv),
     ("envmap.sample_cube", _unclamped),
     ("envmap.sample_cube", _rows_as_s),

@@ -3,7 +3,7 @@
 Vectors are ``(..., 3)`` arrays and every function broadcasts over the leading axes.
 Directions follow OpenGL: GLSL's ``reflect(I, N)`` and ``refract(I, N, eta)`` take the
 incident vector `I` pointing *from* the eye toward the surface; the lecture's
-``R = 2(N·V)N − V`` takes `V` pointing *to* the viewer (the slide lost the minus sign).
+``R = 2(N·V)N − V`` takes `V` pointing *to* the viewer.
 
 Cube maps are six square faces in the order +x, −x, +y, −y, +z, −z. ``faces[f][j, i]``
 is the texel at ``(s, t) = ((i + ½)/n, (j + ½)/n)``: row ``j`` grows with `t`, which is
@@ -91,8 +91,8 @@ def reflect(I: ArrayLike, N: ArrayLike) -> NDArray[np.float64]:
 def reflect_toward_viewer(V: ArrayLike, N: ArrayLike) -> NDArray[np.float64]:
     """The lecture's form ``R = 2(N·V)N − V`` with `V` pointing *to* the viewer.
 
-    The slide prints ``R = 2(N·V)N V``: the minus sign got lost. Note
-    ``reflect_toward_viewer(V, N) == reflect(-V, N)``.
+    A text copy of the slides that lost its minus signs in transcription reads
+    ``R = 2(N·V)N V``. Note ``reflect_toward_viewer(V, N) == reflect(-V, N)``.
 
     Parameters
     ----------

@@ -34,7 +34,7 @@ EXERCISES = [
                  hint="Looking straight at a mirror you see straight back: (0, 0, 1)."),
             Case(([1.0, -1.0, 0.0], [0.0, 1.0, 0.0]), name="45° onto the floor"),
             Case(([0.3, 0.2, -0.5], [0.0, 0.0, 1.0]), name="the lecture's front face",
-                 hint="On the front face R = (x, y, 0.5): the minus sign the slide lost "
+                 hint="On the front face R = (x, y, 0.5): the minus sign of I − 2(N·I)N "
                       "matters."),
             Case((np.array([[0.0, 0.0, -1.0], [1.0, 2.0, 3.0]]),
                   np.array([[0.0, 0.0, 1.0], [_s, _s, 0.0]])), name="two at once",
@@ -81,11 +81,13 @@ EXERCISES = [
         reference=envmap.normal_matrix,
         points=2.0,
         hint="Take the upper-left 3×3 of M (translations do not move directions), invert "
-             "it and transpose: (M⁻¹)ᵀ. Raise ValueError when it cannot be inverted.",
+             "it and transpose: (M⁻¹)ᵀ. Raise ValueError when M is not 3×3 or 4×4 and "
+             "when the 3×3 cannot be inverted.",
         cases=(
             Case((_ROT_X30,), name="a rotation",
                  hint="For a rotation the normal matrix is the rotation itself; the inverse "
-                      "alone (reflectionMap.js's slip) turns normals the other way."),
+                      "alone (the slip in Angel's reflectionMap.js) turns normals the other "
+                      "way."),
             Case((np.diag([2.0, 1.0, 0.5]),), name="a non-uniform scale",
                  hint="Squash z by ½ and a slanted normal must tilt *toward* z: "
                       "scale normals by 2 there, not by ½."),
@@ -93,7 +95,7 @@ EXERCISES = [
                  hint="Here neither M, nor M⁻¹, nor Mᵀ is right: only (M⁻¹)ᵀ."),
             Case((_MODEL_VIEW,), name="a 4×4 model-view with a translation",
                  hint="Use M[:3, :3]: the translation column does not act on normals."),
-            Case((np.diag([1.0, 0.0, 1.0]),), name="a flattening matrix",
+            Case((np.diag([1.0, 0.0, 1.0]),), name="a singular matrix (it flattens y)",
                  raises="ValueError"),
         ),
     ),

@@ -67,7 +67,7 @@ EXERCISES = [
                  name="always the same corner: halfway, then halfway again",
                  hint="Toward one corner the distance halves each move: 0.8, 0.4, 0.2, 0.1."),
             Case(([0.0, 0.0], fractals.GASKET_TRIANGLE.tolist(), np.array([0, 3])),
-                 name="a corner that does not exist", raises="ValueError"),
+                 name="any other corner (3)", raises="ValueError"),
         ),
     ),
 ]

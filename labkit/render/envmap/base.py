@@ -94,7 +94,7 @@ def view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarr
 
 def lecture_toggles() -> list[Control]:
     return [Toggle("eye_space", False, "eye space as in the lecture"),
-            Toggle("as_coded", False, "as coded in the lecture")]
+            Toggle("as_coded", False, "as in Angel's example code")]
 
 
 class MirrorScene(Scene):
