@@ -278,6 +278,32 @@ def test_autograded_notebooks_hold_verdicts_not_hidden_inputs(course: dict) -> N
     assert values == ["1.0", "3.0", "3.0", "3.0"]
 
 
+def test_formgrader_lists_and_shows_them(course: dict) -> None:
+    """What formgrader reads: its API's list of submissions, and each autograded notebook
+    rendered with its own 'formgrade' template."""
+    from nbconvert.exporters import HTMLExporter
+    from nbgrader.apps.api import NbGraderAPI
+    from nbgrader.coursedir import CourseDirectory
+    from nbgrader.server_extensions.formgrader import handlers
+    from traitlets.config.loader import PyFileConfigLoader
+
+    config = PyFileConfigLoader("nbgrader_config.py", path=str(course["course"])).load_config()
+    api = NbGraderAPI(coursedir=CourseDirectory(config=config), config=config)
+    listed = {s["student"]: (s["score"], s["needs_manual_grade"])
+              for s in api.get_notebook_submissions(ASSIGNMENT, course["lecture"])}
+    assert listed == {"honest": (10, False), "stub": (0, False), "hostile": (0, False)}
+    exporter = HTMLExporter(template_name="formgrade",
+                            extra_template_basedirs=[handlers.template_path])
+    page, _ = exporter.from_filename(
+        str(course["course"] / "autograded" / "hostile" / ASSIGNMENT /
+            f"{course['fixture']}.ipynb"),
+        resources={"assignment_id": ASSIGNMENT, "notebook_id": course["fixture"],
+                   "submission_id": "1", "index": 0, "total": 1, "base_url": "",
+                   "student": "hostile", "last_name": None, "first_name": None,
+                   "notebook_path": "hostile.ipynb"})
+    assert "hidden case 3: wrong value" in page and LEAK not in page
+
+
 def test_feedback_and_export_work_and_show_no_hidden_input(course: dict) -> None:
     feedback = sorted((course["course"] / "feedback").rglob("*.html"))
     assert {(p.parts[-3], p.stem) for p in feedback} >= {

@@ -267,9 +267,9 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
             graded[student] = _Graded(problem=problem)
             continue
         graded[student] = _Graded(staged=staged)
-        by_path[clean_text(staged.resolve())] = student
+        by_path[clean_text(staged.name)] = student
     for stale in staging.glob("*.ipynb") if staging.is_dir() else ():
-        if clean_text(stale.resolve()) not in by_path:
+        if clean_text(stale.name) not in by_path:
             stale.unlink(missing_ok=True)
     if not by_path:
         return graded
@@ -284,7 +284,11 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
             record = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             continue
-        student = by_path.get(record.get("path")) if isinstance(record, dict) else None
+        # staged files are named after their students, all in one folder: the file's
+        # name says whose record it is, whether the record keeps its path whole or not
+        where = record.get("path") if isinstance(record, dict) else None
+        student = by_path.get(clean_text(os.path.basename(where))) \
+            if isinstance(where, str) else None
         if student is not None:
             graded[student].record = record
     for student, item in graded.items():
