@@ -368,6 +368,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--gradescope", action="store_true",
                         help="also write OUT/gradescope/autograder.zip for Gradescope (needs "
                              "labkit's source checkout: the zip carries a wheel built from it)")
+    parser.add_argument("--copied", choices=("flag", "zero"), default="flag",
+                        help="with --gradescope: what an answer equal to labkit's reference "
+                             "gets there, as 'labkit grade --copied' (default: %(default)s)")
     parser.add_argument("-q", "--quiet", action="store_true", help="print only errors")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
 
@@ -388,7 +391,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         try:
             archive = write_autograder_zip(Path(args.out) / "autograder",
-                                           Path(args.out) / "gradescope")
+                                           Path(args.out) / "gradescope", copied=args.copied)
         except (FileNotFoundError, RuntimeError) as exc:
             print(f"labkit assign: error: {exc}", file=sys.stderr)
             return 1

@@ -34,6 +34,7 @@ from labkit.grading.autograde.results import (
     write_submission,
 )
 from labkit.grading.autograde.scratch import scratch_folder
+from labkit.grading.similarity import COPIED_POLICIES
 
 __all__ = ["find_submissions", "grade", "main"]
 
@@ -101,8 +102,12 @@ def _own_folder(results: Path, folder: str, path: Path) -> str:
 
 def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | Path, *,
           jobs: int = 1, limits: Limits | None = None, force: bool = False,
-          progress: bool = True, stream: Any = None, report: bool = True) -> dict[str, Any]:
+          progress: bool = True, stream: Any = None, report: bool = True,
+          copied: str = "flag") -> dict[str, Any]:
     """Grade `submissions` against the bundle; write RESULTS; return run statistics.
+
+    `copied` is what an answer equal to labkit's reference gets: ``"flag"`` (a note in
+    its feedback and the report) or ``"zero"`` (0 points for that exercise).
 
     With `report` (the default) the run is recorded in RESULTS/runs.json and the class
     report, RESULTS/report.html and summary.json, is rewritten at the end.
@@ -113,6 +118,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
         For misuse (no bundle, no submissions); nothing a submission contains raises.
     """
     limits = Limits() if limits is None else limits
+    if copied not in COPIED_POLICIES:
+        raise UsageError(f"copied must be one of {', '.join(COPIED_POLICIES)}; got {copied!r}")
     bundle = Bundle(autograder)
     paths = find_submissions([str(s) for s in submissions])
     results = Path(out)
@@ -134,7 +141,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     plan = [(path, name, _own_folder(results, folder, path))
             for path, (name, folder) in zip(paths, _names(paths), strict=True)]
     for path, name, folder in plan:
-        print_ = fingerprint(path, bundle.sha256)
+        print_ = fingerprint(path, bundle.sha256 + ("" if copied == "flag" else copied))
         if not force and done_rows(results / folder, print_) is not None:
             skipped += 1
             continue
@@ -160,7 +167,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             except queue.Empty:
                 return
             try:
-                result = grade_submission(bundle, worker, path, name=name, limits=limits)
+                result = grade_submission(bundle, worker, path, name=name, limits=limits,
+                                          copied=copied)
             except Exception as exc:  # a grader bug must not stop the class being graded
                 result = SubmissionResult(name, clean_text(path), None, error=clean_text(
                     f"the grader failed on this file ({type(exc).__name__}: {exc}); it is "
@@ -324,6 +332,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                              "%(default)s)")
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
+    parser.add_argument("--copied", choices=COPIED_POLICIES, default="flag",
+                        help="an answer equal to labkit's reference after normalising names, "
+                             "comments and layout: 'flag' notes it in the feedback and the "
+                             "report, 'zero' also scores it 0 (default: %(default)s)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.add_argument("--no-report", action="store_true",
                         help="skip the class report (report.html, summary.json, runs.json), "
@@ -334,7 +346,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         stats = grade(args.autograder, args.submissions, args.out, jobs=args.jobs,
                       limits=Limits(timeout=args.timeout, memory_mb=args.memory,
                                     disk_mb=args.disk),
-                      force=args.force, progress=not args.quiet, report=not args.no_report)
+                      force=args.force, progress=not args.quiet, report=not args.no_report,
+                      copied=args.copied)
     except (BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
         return 2

@@ -27,6 +27,7 @@ from labkit.grading.feedback import Report
 from labkit.grading.judge import Outcome, expected_answer
 from labkit.grading.notebook import collect_hidden_cases
 from labkit.grading.scoring import hidden_case, judge_answer, run_failed, score
+from labkit.grading.similarity import answer_of, apply_policy
 
 __all__ = ["STATUSES", "USES_REFERENCE", "Bundle", "BundleError", "ExerciseResult",
            "SubmissionResult", "grade_submission"]
@@ -169,6 +170,8 @@ class ExerciseResult:
     notes: list[str] = field(default_factory=list)
     cases: int = 0
     hidden_cases: int = 0
+    #: The answer in canonical form (:class:`labkit.grading.similarity.Answer`), or None.
+    answer: Any = None
 
 
 @dataclass
@@ -253,8 +256,13 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
 
 
 def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: str,
-                     limits: Limits | None = None) -> SubmissionResult:
-    """Grade one submission file; never raises for anything the file contains."""
+                     limits: Limits | None = None, copied: str = "flag") -> SubmissionResult:
+    """Grade one submission file; never raises for anything the file contains.
+
+    Each answer is also compared, as text, with labkit's reference: a match is noted in
+    the feedback and, with `copied` ``"zero"``, scores 0
+    (:func:`labkit.grading.similarity.apply_policy`).
+    """
     limits = Limits() if limits is None else limits
     started = time.monotonic()
     submission = load_submission(path, bundle.notebooks)
@@ -272,6 +280,8 @@ def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: 
         located = submission.cells.get(entry["id"])
         exercise_result = _grade_exercise(worker, graded, located.source if located else None,
                                           limits)
+        apply_policy(exercise_result, answer_of(graded.exercise, located and located.source),
+                     copied)
         exercise_result.cases, exercise_result.hidden_cases = len(graded.cases), \
             graded.hidden_count
         exercise_result.notes[:0] = submission.exercise_notes.get(entry["id"], [])

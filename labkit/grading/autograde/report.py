@@ -8,8 +8,11 @@ several runs wrote into it):
 * ``RESULTS/report.html`` — one self-contained page (opens from disk, loads nothing):
   per exercise the points histogram, the share of each outcome and the median run time;
   per case the pass rate, public and hidden; the commonest failure messages, each linked
-  to one student's feedback; the students sortable by total, those that could not be
-  graded first; the runs (when, how long, workers, sandbox layers, labkit's version);
+  to one student's feedback; the similarity of the answers (those equal to labkit's
+  reference, and the groups of students who gave the same answer, once names, comments,
+  layout and literals are normalised; :mod:`labkit.grading.similarity`); the students
+  sortable by total, those that could not be graded first; the runs (when, how long,
+  workers, sandbox layers, labkit's version);
 * ``RESULTS/summary.json`` — the same figures as data
   (:func:`~labkit.grading.autograde.report_stats.summarise`).
 

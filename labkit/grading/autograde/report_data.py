@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["RUNS_FILE", "ExerciseRecord", "ReportError", "ResultsFolder", "StudentRecord",
-           "load_results"]
+__all__ = ["NOT_RECORDED", "RUNS_FILE", "ExerciseRecord", "ReportError", "ResultsFolder",
+           "StudentRecord", "load_results"]
 
 #: The file under RESULTS that lists every grading run, oldest first.
 RUNS_FILE = "runs.json"
@@ -34,7 +34,10 @@ class ExerciseRecord:
 
     `cases` is each case's ``{"name", "hidden", "status", "message"}``; None when the
     record holds no case verdicts (written by a labkit older than the report).
-    `seconds` is how long the exercise's code ran (None when not recorded).
+    `seconds` is how long the exercise's code ran (None when not recorded). `answer` is
+    the answer's canonical ``{"digest", "size", "reference"}``
+    (:mod:`labkit.grading.similarity`): None when there was no answer to compare, and
+    :data:`NOT_RECORDED` in a record older than the comparison.
     """
 
     exercise: str
@@ -44,6 +47,22 @@ class ExerciseRecord:
     message: str = ""
     seconds: float | None = None
     cases: list[dict[str, Any]] | None = None
+    answer: dict[str, Any] | str | None = None
+
+
+#: An :class:`ExerciseRecord`'s `answer` when grade.json does not say (an older labkit).
+NOT_RECORDED = "not recorded"
+
+
+def _answer(item: dict[str, Any]) -> dict[str, Any] | str | None:
+    if "answer" not in item:
+        return NOT_RECORDED
+    answer = item["answer"]
+    if not isinstance(answer, dict) or not isinstance(answer.get("digest"), str):
+        return None
+    size = answer.get("size")
+    return {"digest": answer["digest"][:64], "reference": answer.get("reference") is True,
+            "size": size if isinstance(size, int) and not isinstance(size, bool) else 0}
 
 
 @dataclass
@@ -103,13 +122,14 @@ def _exercises(record: dict[str, Any]) -> dict[str, ExerciseRecord]:
                     _text(item["exercise"]), _text(item.get("status")),
                     _number(item.get("points")), _number(item.get("max_points")),
                     _text(item.get("message")),
-                    None if seconds is None else _number(seconds), _cases(item.get("cases")))
+                    None if seconds is None else _number(seconds), _cases(item.get("cases")),
+                    _answer(item))
         return found
     for row in record.get("rows") or ():  # an older record: grades.csv's rows alone
         if isinstance(row, dict) and _text(row.get("exercise")):
             found[row["exercise"]] = ExerciseRecord(
                 row["exercise"], _text(row.get("status")), _number(row.get("points")),
-                _number(row.get("max_points")), _text(row.get("message")))
+                _number(row.get("max_points")), _text(row.get("message")), answer=NOT_RECORDED)
     return found
 
 

@@ -17,6 +17,7 @@ from typing import Any
 from urllib.parse import quote
 
 from labkit.grading.autograde.report_stats import OUTCOMES
+from labkit.grading.similarity import MATCHES_REFERENCE as _MATCHES
 
 __all__ = ["render_page"]
 
@@ -143,6 +144,38 @@ def _students(summary: Mapping[str, Any]) -> str:
     return "".join(parts) + f"<p class='muted'>{legend}. Click a heading to sort.</p>"
 
 
+def _similarity(exercises: list[Mapping[str, Any]]) -> str:
+    """Per exercise: the answers equal to labkit's reference, then the groups of students
+    whose answers are the same once names, comments, layout and literals are normalised."""
+    parts = ["<p class='muted'>Each answer (a Python function, or a shader's text) is "
+             "compared with labkit's reference and with every other answer after normalising "
+             "names, comments, layout and the way literals are written. Short answers "
+             "coincide by chance more often; the size is the answer's count of syntax nodes "
+             "(Python) or tokens (GLSL). Students see only whether theirs matches labkit's "
+             "reference, never who else gave it.</p>"]
+    for exercise in exercises:
+        found = exercise["similarity"]
+        matches, groups = found["matches_reference"], found["groups"]
+        parts.append(f"<h3>{_e(exercise['id'])}</h3><p class='muted'>{found['compared']} "
+                     "answer(s) compared</p>")
+        if matches:
+            parts.append(f"<p><b>{_e(_MATCHES)}</b> ({len(matches)}): " + ", ".join(
+                _link(s["submission"], s["feedback"]) for s in matches) + "</p>")
+        if groups:
+            parts.append("<table class='similar'><tr><th class='num'>students</th>"
+                         "<th class='num'>size</th><th>the same answer</th></tr>")
+            for group in groups:
+                label = f" ({_e(_MATCHES)})" if group["reference"] else ""
+                parts.append(f"<tr><td class='num'>{len(group['students'])}</td><td "
+                             f"class='num'>{group['size']}</td><td>" + ", ".join(
+                                 _link(s["submission"], s["feedback"])
+                                 for s in group["students"]) + f"{label}</td></tr>")
+            parts.append("</table>")
+        elif not matches:
+            parts.append("<p>No two answers are the same.</p>")
+    return "".join(parts)
+
+
 def _limits(limits: Mapping[str, Any]) -> str:
     def number(key: str) -> str:
         value = limits[key]
@@ -202,7 +235,9 @@ def render_page(summary: Mapping[str, Any], images: Mapping[str, str]) -> str:
                      f"{_points(notebook['median_points'])}</p>{picture}</div>")
     parts.append("</div></section><section id='exercises'><h2>Exercises</h2>")
     parts += [_exercise(e, images.get(f"exercise:{e['id']}")) for e in summary["exercises"]]
-    parts.append(f"</section><section><h2>Students</h2>{_students(summary)}</section>"
+    parts.append("</section><section id='similarity'><h2>Similarity</h2>"
+                 f"{_similarity(summary['exercises'])}</section>"
+                 f"<section><h2>Students</h2>{_students(summary)}</section>"
                  f"<section id='runs'><h2>Grading runs</h2>{_runs(summary['runs'])}</section>"
                  f"<script>{_SCRIPT}</script></body></html>\n")
     return "".join(parts)

@@ -5,8 +5,10 @@ the distribution of points, the median time its code ran, each case's pass rate 
 submissions whose code ran that case; a case *stands out* when under half pass it and
 its rate lies 25 points or more below the median of the exercise's other cases, as an
 unfair hidden case would), and the commonest failure messages, grouped with their
-numbers normalised (:func:`normalise`), each with one student to look at. Per student: the
-total and each exercise's outcome. The report shows no more than feedback does: a
+numbers normalised (:func:`normalise`), each with one student to look at, and the
+similarity of the answers: which match labkit's reference and which groups of students
+gave the same answer (:mod:`labkit.grading.similarity`). Per student: the total and each
+exercise's outcome. The report shows no more than feedback does: a
 hidden case appears by its label ("hidden case 2") with a message of the fixed hidden
 vocabulary (:data:`labkit.grading.scoring.HIDDEN_MESSAGES`); a recorded message outside
 it (a record from an older labkit) is replaced by the vocabulary's word for its status,
@@ -23,6 +25,7 @@ from typing import Any
 
 import labkit
 from labkit.grading.autograde.report_data import (
+    NOT_RECORDED,
     ExerciseRecord,
     ResultsFolder,
     StudentRecord,
@@ -30,6 +33,7 @@ from labkit.grading.autograde.report_data import (
     _text,
 )
 from labkit.grading.scoring import HIDDEN_MESSAGES
+from labkit.grading.similarity import Answer, same_answers
 
 __all__ = ["OUTCOMES", "SUMMARY_FORMAT", "normalise", "outcome_of", "summarise"]
 
@@ -171,6 +175,7 @@ def _exercise(exercise_id: str, entry: dict[str, Any], students: list[StudentRec
                          "example": {"submission": example.submission,
                                      "feedback": _feedback(example)}})
     total = len(students)
+    similarity = _similarity(exercise_id, students)
     distinct: dict[float, int] = {}
     for value in points:
         distinct[round(value, 6)] = distinct.get(round(value, 6), 0) + 1
@@ -184,7 +189,32 @@ def _exercise(exercise_id: str, entry: dict[str, Any], students: list[StudentRec
         "median_seconds": statistics.median(seconds) if seconds else None,
         "timed_runs": len(seconds), "without_case_verdicts": without_cases,
         "cases": list(cases.values()), "failures": failures,
-        "more_failures": max(0, len(ordered) - _TOP_FAILURES)}
+        "more_failures": max(0, len(ordered) - _TOP_FAILURES), "similarity": similarity}
+
+
+def _similarity(exercise_id: str, students: list[StudentRecord]) -> dict[str, Any]:
+    """Which answers match labkit's reference, and the groups of students with the same
+    answer (the stub and a missing cell are no answer to compare)."""
+    answers, unrecorded = {}, 0
+    for student in students:
+        record = student.exercises.get(exercise_id)
+        if record is None or outcome_of(record) in ("not attempted", "missing"):
+            continue
+        if record.answer == NOT_RECORDED:
+            unrecorded += 1
+        elif isinstance(record.answer, dict):
+            answers[student.folder] = Answer(**record.answer)
+    by_folder = {s.folder: s for s in students}
+
+    def who(folder: str) -> dict[str, Any]:
+        return {"submission": by_folder[folder].submission,
+                "feedback": _feedback(by_folder[folder])}
+
+    groups = same_answers(answers, key=lambda f: by_folder[f].submission)
+    return {"compared": len(answers), "not_recorded": unrecorded,
+            "matches_reference": [who(f) for f, a in sorted(
+                answers.items(), key=lambda fa: by_folder[fa[0]].submission) if a.reference],
+            "groups": [{**g, "students": [who(f) for f in g["students"]]} for g in groups]}
 
 
 def _feedback(student: StudentRecord) -> str | None:
@@ -206,6 +236,10 @@ def _missing(exercises: list[dict[str, Any]], ungradable: int) -> list[str]:
         if counts["no result"]:
             lines.append(f"{name}: {counts['no result']} submission(s) have no result for it "
                          "(graded with an older bundle?); rerun 'labkit grade --force'")
+        if exercise["similarity"]["not_recorded"]:
+            lines.append(f"{name}: {exercise['similarity']['not_recorded']} record(s) hold no "
+                         "answer digest (graded by an older labkit), so the similarity section "
+                         "leaves them out; rerun 'labkit grade --force' to compare them")
         if exercise["without_case_verdicts"]:
             lines.append(f"{name}: {exercise['without_case_verdicts']} record(s) hold no case "
                          "verdicts (graded by an older labkit), so its case pass rates leave "

@@ -30,7 +30,7 @@ __all__ = ["GRADER_VERSION", "atomic_write", "clean_text", "done_rows", "exercis
            "write_submission"]
 
 #: Part of every fingerprint: bump it when grading changes, so reruns regrade.
-GRADER_VERSION = "3"
+GRADER_VERSION = "4"
 _TEMPORARY = (".results.json.", ".feedback.html.", ".grade.json.", ".grades.csv.")
 
 
@@ -176,8 +176,9 @@ def _feedback_html(result: SubmissionResult) -> str:
 
 
 def exercise_details(result: SubmissionResult) -> list[dict[str, Any]]:
-    """Per exercise what the class report needs: status, points, seconds and each case's
-    verdict, with the message feedback shows (never a case's inputs or expected value)."""
+    """Per exercise what the class report needs: status, points, seconds, each case's
+    verdict, with the message feedback shows (never a case's inputs or expected value),
+    and the answer's canonical digest (:mod:`labkit.grading.similarity`; never its text)."""
     details = []
     for exercise in result.exercises:
         outcomes = exercise.report.outcomes if exercise.report is not None else []
@@ -186,7 +187,8 @@ def exercise_details(result: SubmissionResult) -> list[dict[str, Any]]:
             "points": exercise.points, "max_points": exercise.max_points,
             "seconds": round(exercise.seconds, 4), "message": exercise.message,
             "cases": [{"name": o.case.label(o.index), "hidden": o.case.hidden,
-                       "status": o.status, "message": o.message} for o in outcomes]})
+                       "status": o.status, "message": o.message} for o in outcomes],
+            "answer": exercise.answer.record() if exercise.answer is not None else None})
     return details
 
 

@@ -13,11 +13,15 @@ the image, and for each submission runs ``run_autograder`` with the student's fi
 ``labkit-<version>-py3-none-any.whl``
     built from the labkit checkout that made the zip, so the grader is that code;
 ``autograder/manifest.json``
-    the bundle ``labkit assign`` wrote, hidden tests included.
+    the bundle ``labkit assign`` wrote, hidden tests included;
+``grading.json``
+    how ``labkit grade`` is run there: ``{"copied": "flag"}`` or ``"zero"`` (what an
+    answer equal to labkit's reference gets; :mod:`labkit.grading.similarity`).
 """
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import tempfile
@@ -74,7 +78,7 @@ def _add(archive: zipfile.ZipFile, name: str, data: bytes) -> None:
 
 
 def write_autograder_zip(autograder: str | Path, out: str | Path, *,
-                         wheel: str | Path | None = None) -> Path:
+                         wheel: str | Path | None = None, copied: str = "flag") -> Path:
     """Write ``out/autograder.zip`` for the bundle folder `autograder`.
 
     Parameters
@@ -85,7 +89,14 @@ def write_autograder_zip(autograder: str | Path, out: str | Path, *,
         The folder to write ``autograder.zip`` into (created when missing).
     wheel : path, optional
         A labkit wheel to carry; default: one built now from the checkout.
+    copied : {"flag", "zero"}, default: "flag"
+        ``labkit grade --copied`` on Gradescope: flag an answer equal to labkit's
+        reference, or score it 0.
     """
+    from labkit.grading.similarity import COPIED_POLICIES
+
+    if copied not in COPIED_POLICIES:
+        raise ValueError(f"copied must be one of {COPIED_POLICIES}; got {copied!r}")
     autograder, out = Path(autograder), Path(out)
     out.mkdir(parents=True, exist_ok=True)
     target = out / "autograder.zip"
@@ -96,6 +107,7 @@ def write_autograder_zip(autograder: str | Path, out: str | Path, *,
             for name in ("setup.sh", "setup_python.py", "run_autograder"):
                 _add(archive, name, (_FILES / name).read_bytes())
             _add(archive, wheel.name, wheel.read_bytes())
+            _add(archive, "grading.json", json.dumps({"copied": copied}).encode())
             for path in sorted(autograder.rglob("*")):
                 if path.is_file():
                     _add(archive, f"autograder/{path.relative_to(autograder).as_posix()}",

@@ -2,9 +2,10 @@
 write ``ROOT/results/results.json`` in Gradescope's format.
 
 ``ROOT`` is ``/autograder`` on Gradescope (``AUTOGRADER_ROOT`` moves it); the bundle is
-``ROOT/source/autograder``, where the zip unpacked. Whatever happens, a results.json is
-written: a submission with no notebook, or a grader that could not run, scores 0 with
-the reason as its output.
+``ROOT/source/autograder``, where the zip unpacked, and ``ROOT/source/grading.json`` says
+what an answer equal to labkit's reference gets (``labkit grade --copied``). Whatever
+happens, a results.json is written: a submission with no notebook, or a grader that
+could not run, scores 0 with the reason as its output.
 """
 
 from __future__ import annotations
@@ -26,6 +27,18 @@ def _write(results: Path, data: dict[str, Any]) -> None:
     (results / "results.json").write_text(text + "\n", encoding="utf-8")
 
 
+def _copied(root: Path) -> str:
+    """``--copied`` as the zip's grading.json says (``"flag"`` when it says nothing)."""
+    from labkit.grading.similarity import COPIED_POLICIES
+
+    try:
+        options = json.loads((root / "source" / "grading.json").read_text("utf-8"))
+    except (OSError, ValueError):
+        return "flag"
+    copied = options.get("copied") if isinstance(options, dict) else None
+    return copied if copied in COPIED_POLICIES else "flag"
+
+
 def run(root: str | Path, *, timeout: float = 10.0, memory_mb: float = 512.0
         ) -> dict[str, Any]:
     """Grade the submission under `root`; write and return its results.json."""
@@ -45,7 +58,8 @@ def run(root: str | Path, *, timeout: float = 10.0, memory_mb: float = 512.0
     try:
         argv = [str(root / "source" / "autograder"), *map(str, notebooks), "--out",
                 str(scratch), "--jobs", "1", "--timeout", f"{timeout:g}", "--memory",
-                f"{memory_mb:g}", "--quiet", "--no-report"]  # one student: no class report
+                f"{memory_mb:g}", "--copied", _copied(root), "--quiet",
+                "--no-report"]  # one student: no class report
         status = cli.main(argv)  # labkit grade
         parts = [json.loads(p.read_text("utf-8")) for p in sorted(scratch.glob("*/results.json"))]
         output = "" if status == 0 and parts else (
