@@ -11,8 +11,9 @@ Targets: at least 10 submissions a second with two workers, the fork server unde
 resident, whatever sandbox layers the machine allows (printed with the table).
 
 Run ``python benchmarks/bench_grading.py [--quick]`` (quick: 50 submissions, one run,
-one baseline notebook). A row shows what judging and scoring (labkit/grading/scoring.py,
-the rule labkit.check shares) cost of the grader's time per submission.
+one baseline notebook). Two rows show what judging and scoring (labkit/grading/scoring.py,
+the rule labkit.check shares) and comparing the answers as text
+(labkit/grading/similarity.py) cost of the grader's time per submission.
 """
 
 from __future__ import annotations
@@ -146,6 +147,29 @@ def _scoring_seconds(autograder: Path) -> float:
     return median_time(judge_all, repeat=21, warmup=2)
 
 
+def _similarity_seconds(autograder: Path) -> float:
+    """Seconds the grader's own process spends reducing one submission's answers (the
+    lecture's own solutions) to their canonical form and comparing them with labkit's
+    references (labkit/grading/similarity.py; the references' forms are computed once)."""
+    from _common import median_time
+
+    from labkit.grading.autograde.grader import Bundle
+    from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
+    from labkit.grading.similarity import answer_of
+
+    graded = Bundle(autograder).exercises
+    master = json.loads(_lecture().read_text(encoding="utf-8"))
+    cells = [(graded[exercise_id].exercise, source) for exercise_id, source in (
+        (split_grade_id(grade_id(c))[0], cell_source(c)) for c in master["cells"]
+        if cell_role(c) == "solution") if exercise_id in graded]
+
+    def compare_all() -> None:
+        for exercise, source in cells:
+            answer_of(exercise, source)
+
+    return median_time(compare_all, repeat=21, warmup=2)
+
+
 def rows(quick: bool = False) -> list[Row]:
     count = 50 if quick else SUBMISSIONS  # with fewer, start-up would dominate the rate
     baseline_count = 1 if quick else 3
@@ -157,6 +181,7 @@ def rows(quick: bool = False) -> list[Row]:
         report = runs[-1][1]
         per_notebook = statistics.median(_baseline_seconds(subs, baseline_count))
         scoring = _scoring_seconds(autograder)
+        similarity = _similarity_seconds(autograder)
     baseline = per_notebook * count
     sandbox = re.search(r"^sandbox: (.*)$", report, flags=re.MULTILINE)
     print(f"sandbox: {sandbox.group(1) if sandbox else '(not reported)'}")
@@ -172,6 +197,9 @@ def rows(quick: bool = False) -> list[Row]:
         Row("grading: speed-up over a kernel per notebook", baseline / ours, unit="×",
             target=20.0, at_most=False),
         Row("grading: judge + score one submission (grader process)", scoring,
+            target=0.05 * ours / count, baseline=ours / count,
+            baseline_name="labkit grade, per submission"),
+        Row("grading: compare one submission's answers with the references", similarity,
             target=0.05 * ours / count, baseline=ours / count,
             baseline_name="labkit grade, per submission"),
         Row("grading: nbclient, one notebook in a fresh kernel", per_notebook),

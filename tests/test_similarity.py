@@ -471,3 +471,18 @@ def test_the_gradescope_route_follows_the_zips_policy(graded_class: dict,
         scores[policy] = data["score"]
         assert MATCHES_REFERENCE in data["tests"][0]["output"]
     assert scores == {"zero": 0, None: 2}
+
+
+def test_a_policy_labkit_does_not_know_is_a_clear_error(graded_class: dict,
+                                                        capsys: pytest.CaptureFixture[str]
+                                                        ) -> None:
+    from labkit.grading.autograde.cli import UsageError
+
+    with pytest.raises(UsageError, match=r"copied must be one of flag, zero; got 'maybe'"):
+        grade(graded_class["autograder"], [graded_class["root"] / "subs"],
+              graded_class["root"] / "maybe", copied="maybe", progress=False)
+    assert not (graded_class["root"] / "maybe").exists()
+    with pytest.raises(SystemExit):
+        cli_main(["grade", str(graded_class["autograder"]), str(graded_class["root"] / "subs"),
+                  "--out", str(graded_class["root"] / "maybe"), "--copied", "maybe"])
+    assert "invalid choice: 'maybe'" in capsys.readouterr().err

@@ -33,6 +33,7 @@ import hashlib
 import inspect
 import re
 import textwrap
+from collections import deque
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -73,81 +74,54 @@ def _digest(text: str) -> str:
 # ---------------------------------------------------------------------------- Python
 
 
-class _Canonical(ast.NodeTransformer):
-    """Drops what does not change the code and renames names in order of appearance."""
-
-    def __init__(self, tree: ast.AST) -> None:
-        self.names: dict[str, str] = {}
-        self.bound = _bound(tree)  # a builtin's name bound here (``filter=...``) is renamed
-
-    def _name(self, name: str) -> str:
-        if name in _BUILTINS and name not in self.bound:
-            return name
-        return self.names.setdefault(name, f"_{len(self.names)}")
-
-    def _body(self, body: list[ast.stmt]) -> list[ast.stmt]:
-        kept = [s for s in body
-                if not (isinstance(s, ast.Expr) and isinstance(s.value, ast.Constant))]
-        return kept or [ast.Pass()]  # a docstring-only body still needs a statement
-
-    def generic_visit(self, node: ast.AST) -> ast.AST:
-        for field in ("body", "orelse", "finalbody"):
-            value = getattr(node, field, None)
-            if isinstance(value, list) and value and isinstance(value[0], ast.stmt):
-                setattr(node, field, self._body(value))
-        return super().generic_visit(node)
-
-    def visit_FunctionDef(self, node: ast.FunctionDef | ast.AsyncFunctionDef) -> ast.AST:
-        node.name = self._name(node.name)
-        node.returns = None
-        return self.generic_visit(node)
-
-    visit_AsyncFunctionDef = visit_FunctionDef
-
-    def visit_ClassDef(self, node: ast.ClassDef) -> ast.AST:
-        node.name = self._name(node.name)
-        return self.generic_visit(node)
-
-    def visit_arg(self, node: ast.arg) -> ast.AST:
-        node.arg = self._name(node.arg)
-        node.annotation = None
-        return node
-
-    def visit_Name(self, node: ast.Name) -> ast.AST:
-        node.id = self._name(node.id)
-        return node
-
-    def visit_AnnAssign(self, node: ast.AnnAssign) -> ast.AST | None:
-        if node.value is None:  # ``x: int`` binds nothing
-            return None
-        return self.visit(ast.Assign(targets=[node.target], value=node.value, lineno=0))
-
-    def visit_Global(self, node: ast.Global | ast.Nonlocal) -> ast.AST:
-        node.names = [self._name(n) for n in node.names]
-        return node
-
-    visit_Nonlocal = visit_Global
-
-    def visit_ExceptHandler(self, node: ast.ExceptHandler) -> ast.AST:
-        if node.name:
-            node.name = self._name(node.name)
-        return self.generic_visit(node)
-
-    def visit_alias(self, node: ast.alias) -> ast.AST:
-        if node.asname:
-            node.asname = self._name(node.asname)
-        return node
+_BODIES = ("body", "orelse", "finalbody")
+_DEFINITIONS = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)
 
 
-def _bound(tree: ast.AST) -> set[str]:
-    """Every name `tree` binds: arguments, assignment targets, definitions, imports."""
+def _plain_body(body: list[ast.stmt]) -> list[ast.stmt]:
+    """`body` without docstrings and other lone constants, ``x: int = v`` as ``x = v``."""
+    kept: list[ast.stmt] = []
+    for statement in body:
+        if isinstance(statement, ast.Expr) and isinstance(statement.value, ast.Constant):
+            continue
+        if isinstance(statement, ast.AnnAssign):
+            if statement.value is None:  # ``x: int`` binds nothing
+                continue
+            statement = ast.Assign(targets=[statement.target], value=statement.value,
+                                   lineno=statement.lineno)
+        kept.append(statement)
+    return kept or [ast.Pass()]  # a docstring-only body still needs a statement
+
+
+def _stripped_nodes(root: ast.AST) -> list[ast.AST]:
+    """Every node under `root`, breadth first, once docstrings and annotations are gone
+    (removed before their names are seen, so they take no place in the renaming)."""
+    nodes, todo = [], deque([root])
+    while todo:
+        node = todo.popleft()
+        if isinstance(node, ast.arg):
+            node.annotation = None
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            node.returns = None
+        for field in _BODIES:
+            body = getattr(node, field, None)
+            if isinstance(body, list) and body and isinstance(body[0], ast.stmt):
+                setattr(node, field, _plain_body(body))
+        if not isinstance(node, ast.expr_context):
+            nodes.append(node)
+        todo.extend(ast.iter_child_nodes(node))
+    return nodes
+
+
+def _bound(nodes: list[ast.AST]) -> set[str]:
+    """Every name `nodes` bind: arguments, assignment targets, definitions, imports."""
     bound = set()
-    for node in ast.walk(tree):
+    for node in nodes:
         if isinstance(node, ast.arg):
             bound.add(node.arg)
-        elif isinstance(node, ast.Name) and isinstance(node.ctx, (ast.Store, ast.Del)):
+        elif isinstance(node, ast.Name) and not isinstance(node.ctx, ast.Load):
             bound.add(node.id)
-        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+        elif isinstance(node, _DEFINITIONS):
             bound.add(node.name)
         elif isinstance(node, ast.alias):
             bound.add(node.asname or node.name.partition(".")[0])
@@ -156,6 +130,32 @@ def _bound(tree: ast.AST) -> set[str]:
         elif isinstance(node, (ast.Global, ast.Nonlocal)):
             bound.update(node.names)
     return bound
+
+
+def _rename(nodes: list[ast.AST]) -> None:
+    """Rename, in order of appearance, every name but the builtins the code does not
+    bind itself (``len`` stays ``len``; an argument called ``filter`` is renamed)."""
+    bound = _bound(nodes)
+    names: dict[str, str] = {}
+
+    def new(name: str) -> str:
+        if name in _BUILTINS and name not in bound:
+            return name
+        return names.setdefault(name, f"_{len(names)}")
+
+    for node in nodes:
+        if isinstance(node, ast.Name):
+            node.id = new(node.id)
+        elif isinstance(node, ast.arg):
+            node.arg = new(node.arg)
+        elif isinstance(node, _DEFINITIONS):
+            node.name = new(node.name)
+        elif isinstance(node, ast.alias) and node.asname:
+            node.asname = new(node.asname)
+        elif isinstance(node, ast.ExceptHandler) and node.name:
+            node.name = new(node.name)
+        elif isinstance(node, (ast.Global, ast.Nonlocal)):
+            node.names = [new(n) for n in node.names]
 
 
 def _is_stub(function: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
@@ -209,14 +209,13 @@ def normalise_python(source: str, function: str | None) -> tuple[str, int] | Non
     found = _function_in(source, function)
     if found is None or _is_stub(found):
         return None
-    canonical = _Canonical(found)
-    canonical._name(found.name)  # the function's own name first, then its arguments
     try:
-        tree = ast.fix_missing_locations(canonical.visit(found))
-        text = ast.unparse(tree)
+        nodes = _stripped_nodes(found)
+        _rename(nodes)  # the function's own name first (breadth first), then its arguments
+        text = ast.unparse(found)
     except (RecursionError, ValueError, MemoryError):
         return None
-    size = sum(not isinstance(n, ast.expr_context) for n in ast.walk(tree))
+    size = len(nodes)
     return text, size
 
 
