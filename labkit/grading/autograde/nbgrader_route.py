@@ -289,8 +289,10 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
         where = record.get("path") if isinstance(record, dict) else None
         student = by_path.get(clean_text(os.path.basename(where))) \
             if isinstance(where, str) else None
-        if student is not None:
-            graded[student].record = record
+        earlier = graded[student].record if student is not None else None
+        if student is not None and (earlier is None or str(record.get("graded_at", "")) >=
+                                    str(earlier.get("graded_at", ""))):
+            graded[student].record = record  # the latest, should a renamed folder linger
     for student, item in graded.items():
         if item.staged is not None and (item.record is None or item.record.get("error")):
             run.failed.append(f"{student}/{notebook.name}")
