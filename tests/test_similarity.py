@@ -486,3 +486,45 @@ def test_a_policy_labkit_does_not_know_is_a_clear_error(graded_class: dict,
         cli_main(["grade", str(graded_class["autograder"]), str(graded_class["root"] / "subs"),
                   "--out", str(graded_class["root"] / "maybe"), "--copied", "maybe"])
     assert "invalid choice: 'maybe'" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_nbgrader_route_follows_copied_zero(tmp_path: Path) -> None:
+    """``labkit grade --nbgrader … --copied zero``: the gradebook holds 0 for labkit's
+    reference renamed, full marks for an honest answer."""
+    pytest.importorskip("nbgrader")
+    import os
+    import subprocess
+    import sys
+
+    from nbgrader.api import Gradebook
+
+    from labkit.grading.autograde.nbgrader_route import main
+
+    course = tmp_path / "course"
+    (course / "source" / "ps1").mkdir(parents=True)
+    (course / "nbgrader_config.py").write_text(
+        f"c = get_config()\nc.CourseDirectory.root = {str(course)!r}\n"
+        "c.CourseDirectory.course_id = 'labkit'\n"
+        f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n", "utf-8")
+    (course / "source" / "ps1" / "fixture.ipynb").write_bytes(
+        (MASTERS / "fixture.ipynb").read_bytes())
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}"
+                                 f"{os.environ.get('PATH', '')}"}  # nbgrader calls alembic
+    done = subprocess.run([sys.executable, "-m", "nbgrader", "generate_assignment", "ps1",
+                           "--force"], cwd=course, env=env, capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    released = json.loads((course / "release" / "ps1" / "fixture.ipynb").read_text("utf-8"))
+    for student, cell in (("copier", CLASS["renamed_hal"]), ("honest", HONEST[1])):
+        folder = course / "submitted" / student / "ps1"
+        folder.mkdir(parents=True)
+        (folder / "fixture.ipynb").write_text(json.dumps(submission(
+            released, {"basics.lambert": cell})), "utf-8")
+    assert main(["--nbgrader", str(course), "ps1", "--copied", "zero", "--jobs", "1",
+                 "--timeout", "3", "--quiet"]) == 0
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "labkit") as gradebook:
+        scores = {s.student.id: s.score for s in gradebook.assignment_submissions("ps1")}
+    assert scores == {"copier": 0, "honest": 2}
+    rows = (course / "labkit-grade" / "ps1" / "fixture" / "grades.csv").read_text("utf-8")
+    assert f'failed,"{MATCHES_REFERENCE}' in rows

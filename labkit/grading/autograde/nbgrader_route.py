@@ -521,8 +521,11 @@ def _say(run: _Run) -> Any:
 def grade_course(course_dir: str | Path, assignment: str, *, out: str | Path | None = None,
                  students: Sequence[str] | None = None, jobs: int = 1,
                  limits: Limits | None = None, force: bool = False, progress: bool = True,
-                 report: bool = True) -> dict[str, Any]:
+                 report: bool = True, copied: str = "flag") -> dict[str, Any]:
     """Grade an nbgrader course's submissions of `assignment` in labkit's sandbox.
+
+    `copied` is ``labkit grade --copied``: an answer equal to labkit's reference is
+    flagged (``"flag"``) or scores 0 (``"zero"``) (:mod:`labkit.grading.similarity`).
 
     Fills nbgrader's gradebook and ``autograded/`` as ``nbgrader autograde`` does (see the
     module's description); labkit's own results go to `out`, by default
@@ -579,7 +582,7 @@ def grade_course(course_dir: str | Path, assignment: str, *, out: str | Path | N
     run = _Run()
     warn = _say(run)
     options = {"jobs": jobs, "limits": Limits() if limits is None else limits,
-               "force": force, "progress": progress, "report": report}
+               "force": force, "progress": progress, "report": report, "copied": copied}
     with tempfile.TemporaryDirectory(prefix="labkit-nbgrader-") as folder:
         notebooks = _bundles(coursedir, assignment, names, cells, Path(folder), warn)
         graded = {nb.name: _grade_notebook(nb, learners, coursedir, assignment, results,
@@ -687,6 +690,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="disk space per exercise (default: %(default)s)")
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
+    parser.add_argument("--copied", choices=("flag", "zero"), default="flag",
+                        help="an answer equal to labkit's reference: 'flag' it, or score it "
+                             "0 (default: %(default)s)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.add_argument("--no-report", action="store_true",
                         help="skip labkit's class report of each notebook")
@@ -699,7 +705,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                                limits=Limits(timeout=args.timeout, memory_mb=args.memory,
                                              disk_mb=args.disk),
                                force=args.force, progress=not args.quiet,
-                               report=not args.no_report)
+                               report=not args.no_report, copied=args.copied)
     except (NbgraderError, BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
         return 2
