@@ -136,7 +136,9 @@ def test_a_case_expecting_an_exception_refuses_other_classes(raised: Exception) 
 
     exercise = Exercise("basics.lambert", reference=right,
                         cases=(Case(([0, 0, 2], [0, 0, 1]), raises="ValueError"),))
-    assert judge(exercise, exercise.cases[0], 0, error=error_text(raised)).status == "error"
+    outcome = judge(exercise, exercise.cases[0], 0, error=error_text(raised))
+    assert outcome.status == "error"
+    assert outcome.message.startswith(f"raised {type(raised).__name__}: ")  # no ancestry
     assert judge(exercise, exercise.cases[0], 0,
                  error="the answer could not be sent: ValueError: x").status == "error"
 

@@ -53,6 +53,14 @@ def _raised_classes(error: str) -> tuple[str, ...]:
                               if n.strip()))
 
 
+def _shown(error: str) -> str:
+    """The error text as a student reads it: the class's ancestry, there for judging, left
+    out (``"LinAlgError: Singular matrix"``)."""
+    head, colon, rest = error.partition(":")
+    found = _RAISED.fullmatch(head)
+    return f"{found.group(1)}{colon}{rest}" if found else error
+
+
 def _raises_as_required(case: Case, raised: tuple[str, ...]) -> bool:
     """A case expecting class E passes when E or any subclass of it was raised."""
     return bool(raised) and (case.raises in raised
@@ -203,7 +211,7 @@ def judge(exercise: Exercise, case: Case, index: int, *, got: Any = None,
             said = case.raises if raised[0] == case.raises else \
                 f"{raised[0]}, a {case.raises},"
             return Outcome(case, index, "passed", f"raised {said} as required")
-        return Outcome(case, index, "error", f"raised {error}", expected=expected)
+        return Outcome(case, index, "error", f"raised {_shown(error)}", expected=expected)
     if case.raises is not None:
         return Outcome(case, index, "failed", f"should raise {case.raises}; returned a value "
                        "instead", expected=f"{case.raises} raised", got=got)
