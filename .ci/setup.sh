@@ -34,9 +34,22 @@ labkit_apt() {  # labkit_apt PACKAGE... : install Debian packages if missing
 
 labkit_setup() {  # labkit_setup [--with-browser]
     local system=(libosmesa6 libegl1 libgl1-mesa-dri)
-    [ "${1:-}" = "--with-browser" ] && system+=(chromium)
-    labkit_apt "${system[@]}" || return 1
+    # playwright's own node needs libatomic (Chromium itself comes from Debian)
+    [ "${1:-}" = "--with-browser" ] && system+=(chromium libatomic1)
     local python=${PYTHON:-python3}
+    # Debian and Ubuntu ship python3 without venv (and a minimal server without python3):
+    # Debian's python3-venv brings ensurepip. A Python of one's own (PYTHON=...) must
+    # have venv already.
+    if [ -z "${PYTHON:-}" ] && [ ! -x .venv/bin/python ] \
+            && ! python3 -c "import ensurepip, venv" 2>/dev/null; then
+        system+=(python3 python3-venv)
+    fi
+    labkit_apt "${system[@]}" || return 1
+    if ! "$python" -c "import sys; sys.exit(sys.version_info < (3, 10))" 2>/dev/null; then
+        echo "labkit: needs Python >= 3.10; $python is $("$python" --version 2>&1)" >&2
+        echo "        (set PYTHON=/path/to/python3.10-or-later)" >&2
+        return 1
+    fi
     if [ ! -x .venv/bin/python ]; then
         echo "labkit: creating .venv with $($python --version)"
         "$python" -m venv .venv || return 1

@@ -237,6 +237,23 @@ def test_an_unwritable_cache_only_means_computing_again(tmp_path, monkeypatch) -
     assert np.array_equal(cached_array("test: x", lambda: np.arange(4)), np.arange(4))
 
 
+def test_no_home_folder_only_means_computing_again(monkeypatch) -> None:
+    from labkit.render import _cache
+
+    def nowhere() -> object:
+        raise RuntimeError("Could not determine home directory.")
+
+    for name in ("LABKIT_CACHE", "XDG_CACHE_HOME"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(_cache.Path, "home", staticmethod(nowhere))
+    assert _cache.cache_folder() is None
+    made = []
+    for _ in range(2):
+        assert np.array_equal(_cache.cached_array("test: y", lambda: made.append(1) or
+                                                  np.arange(3)), np.arange(3))
+    assert len(made) == 2
+
+
 # the base passes, or their own that fall back on them (MandelbrotScene's shader method)
 PREVIEWED = [cls for cls in scene_classes() if cls.preview_scale > 1 and cls.passes in (
     Scene.passes, DynamicCubeMap.passes, MandelbrotScene.passes)]
