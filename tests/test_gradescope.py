@@ -81,7 +81,8 @@ def autograder(tmp_path_factory: pytest.TempPathFactory) -> dict:
 
 def test_the_zip_holds_what_gradescope_runs(autograder: dict) -> None:
     names = set(autograder["modes"])
-    assert {"setup.sh", "run_autograder", "setup_python.py", "autograder/manifest.json"} <= names
+    assert {"setup.sh", "run_autograder", "setup_python.py", "requirements.lock",
+            "autograder/manifest.json"} <= names
     (wheel,) = [n for n in names if n.endswith(".whl")]
     assert wheel.startswith("labkit-") and "/" not in wheel
     assert autograder["modes"]["run_autograder"] & stat.S_IXUSR
@@ -127,4 +128,47 @@ def test_no_notebook_in_the_submission_scores_zero_with_a_reason(autograder: dic
     subprocess.run([str(gradescope / "run_autograder")], env=autograder["env"], check=True,
                    capture_output=True, timeout=120)
     data = json.loads((gradescope / "results" / "results.json").read_text("utf-8"))
-    assert data["score"] == 0 and data["tests"] == [] and "No .ipynb" in data["output"]
+    assert data["score"] == 0 and data["tests"] == []
+    assert "No notebook of this assignment was submitted" in data["output"]
+
+
+def _run_autograder(autograder: dict, files: dict[str, str | None]) -> dict:
+    """run_autograder on a submission of `files` (name -> a SCORING_TABLE entry, or None
+    for a link to /dev/zero); its results.json."""
+    gradescope = autograder["gradescope"]
+    shutil.rmtree(gradescope / "submission", ignore_errors=True)
+    shutil.rmtree(gradescope / "results", ignore_errors=True)
+    for name, entry in files.items():
+        target = gradescope / "submission" / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        if entry is None:
+            os.symlink("/dev/zero", target)
+        else:
+            shutil.copy(autograder["root"] / "subs" / f"{entry}.ipynb", target)
+    subprocess.run([str(gradescope / "run_autograder")], env=autograder["env"], check=True,
+                   capture_output=True, timeout=300)
+    return json.loads((gradescope / "results" / "results.json").read_text("utf-8"))
+
+
+def test_three_uploads_of_one_notebook_score_it_once(autograder: dict) -> None:
+    data = _run_autograder(autograder, {"fixture.ipynb": "full", "fixture (1).ipynb": "full",
+                                        "copy/fixture.ipynb": "stub"})
+    assert data["score"] == 2.0 and len(data["tests"]) == 2
+    assert data["output"].count("another copy of fixture.ipynb") == 2, data["output"]
+
+
+def test_a_link_to_dev_zero_is_not_read(autograder: dict) -> None:
+    data = _run_autograder(autograder, {"fixture.ipynb": None, "mine.ipynb": "partial"})
+    assert data["score"] == autograder["results"]["partial"]["score"]
+    assert "fixture.ipynb was not graded: it is a symbolic link" in data["output"]
+
+
+def test_the_zip_pins_what_it_was_built_with(autograder: dict) -> None:
+    from importlib import metadata
+
+    from labkit.grading.gradescope.lock import parse_lock
+
+    pins = parse_lock((autograder["gradescope"] / "source" / "requirements.lock").read_text())
+    assert pins["vtk"] == metadata.version("vtk") and pins["numpy"] == metadata.version("numpy")
+    setup_python = (autograder["gradescope"] / "source" / "setup_python.py").read_text()
+    assert '"--constraint"' in setup_python

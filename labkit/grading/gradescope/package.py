@@ -7,7 +7,12 @@ the image, and for each submission runs ``run_autograder`` with the student's fi
 ``setup.sh``
     installs Debian's OSMesa and Python, then runs ``setup_python.py``;
 ``setup_python.py``
-    makes ``/autograder/venv`` and installs the labkit wheel below into it;
+    makes ``/autograder/venv`` and installs the labkit wheel below into it, its
+    dependencies pinned by the lock;
+``requirements.lock``
+    the versions of labkit's dependencies in the environment that wrote the zip
+    (:mod:`~labkit.grading.gradescope.lock`); ``run_autograder`` refuses to grade in an
+    image whose rendering and grading packages differ from it;
 ``run_autograder``
     grades the submission with ``labkit grade`` (:mod:`labkit.grading.gradescope.run`);
 ``labkit-<version>-py3-none-any.whl``
@@ -27,6 +32,8 @@ import sys
 import tempfile
 import zipfile
 from pathlib import Path
+
+from labkit.grading.gradescope.lock import LOCK_NAME, lock_text
 
 __all__ = ["build_wheel", "checkout_root", "write_autograder_zip"]
 
@@ -106,6 +113,7 @@ def write_autograder_zip(autograder: str | Path, out: str | Path, *,
         with zipfile.ZipFile(partial, "w") as archive:
             for name in ("setup.sh", "setup_python.py", "run_autograder"):
                 _add(archive, name, (_FILES / name).read_bytes())
+            _add(archive, LOCK_NAME, lock_text().encode("utf-8"))
             _add(archive, wheel.name, wheel.read_bytes())
             _add(archive, "grading.json", json.dumps({"copied": copied}).encode())
             for path in sorted(autograder.rglob("*")):
