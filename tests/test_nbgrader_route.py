@@ -276,6 +276,8 @@ def test_autograded_notebooks_hold_verdicts_not_hidden_inputs(course: dict) -> N
     values = [_text(o["data"]["text/plain"]) for c in honest["cells"] if cell_role(c) == "hidden"
               for o in c["outputs"] if o["output_type"] == "execute_result"]
     assert values == ["1.0", "3.0", "3.0", "3.0"]
+    check = next(c for c in honest["cells"] if grade_id(c) == "fractals-mandelbrot_glsl-check")
+    assert "matches labkit's reference" in _text(check["outputs"][0]["data"]["text/plain"])
 
 
 def test_formgrader_lists_and_shows_them(course: dict) -> None:
@@ -330,3 +332,17 @@ def test_misuse_is_told_plainly(tmp_path: Path, capsys: pytest.CaptureFixture) -
     assert "is not a folder" in capsys.readouterr().err
     assert main(["--nbgrader", str(tmp_path), ASSIGNMENT]) == 2
     assert "has no gradebook" in capsys.readouterr().err
+
+
+def test_copied_zero_scores_a_reference_match_0(course: dict) -> None:
+    """Last, since it regrades: the master's shader, which the honest student handed in,
+    is labkit's reference once normalised."""
+    from labkit.grading.autograde import main
+
+    before = _grades(course["course"])
+    assert main(["--nbgrader", str(course["course"]), ASSIGNMENT, "--student", "honest",
+                 "--copied", "zero", "--quiet", "--no-report", "--memory", "1024"]) == 0
+    after = _grades(course["course"])
+    changed = {k for k in before if before[k] != after[k]}
+    assert changed == {("honest", course["lecture"], "fractals-mandelbrot_glsl-hidden")}
+    assert after[("honest", course["lecture"], "fractals-mandelbrot_glsl-hidden")] == 0

@@ -57,6 +57,7 @@ from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.results import atomic_write, clean_text
 from labkit.grading.notebook import MAX_NOTEBOOK_BYTES
 from labkit.grading.scoring import HIDDEN_MESSAGES
+from labkit.grading.similarity import COPIED_POLICIES, MATCHES_REFERENCE
 
 __all__ = ["NbgraderError", "grade_course", "main"]
 
@@ -425,8 +426,12 @@ def _autograded(notebook: _Notebook, student: str, item: _Graded, coursedir: Any
             exercise = notebook.checks[name]
             row = rows.get(exercise)
             summary = _summary(exercise, row, details.get(exercise), notebook.points[exercise])
-            cell.outputs = [nbformat.from_dict(_verdict_output(
-                summary, _case_lines(details.get(exercise), hidden=False), _status(row)))]
+            lines = _case_lines(details.get(exercise), hidden=False)
+            answer = (details.get(exercise) or {}).get("answer")
+            if isinstance(answer, dict) and answer.get("reference"):
+                lines.append(f"{MATCHES_REFERENCE} (after normalising names, comments and "
+                             "layout)")
+            cell.outputs = [nbformat.from_dict(_verdict_output(summary, lines, _status(row)))]
     nb = _preprocess(["CheckCellMetadata"], nb, resources, config, log)
     folder = Path(coursedir.format_path(coursedir.autograded_directory, student, assignment))
     folder.mkdir(parents=True, exist_ok=True)
@@ -690,9 +695,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="disk space per exercise (default: %(default)s)")
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
-    parser.add_argument("--copied", choices=("flag", "zero"), default="flag",
-                        help="an answer equal to labkit's reference: 'flag' it, or score it "
-                             "0 (default: %(default)s)")
+    parser.add_argument("--copied", choices=COPIED_POLICIES, default="flag",
+                        help="an answer equal to labkit's reference: 'flag' notes it, 'zero' "
+                             "also scores it 0 (default: %(default)s)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.add_argument("--no-report", action="store_true",
                         help="skip labkit's class report of each notebook")
