@@ -154,6 +154,25 @@ def test_no_answer_to_compare(cell: str) -> None:
     assert answer_of(get_exercise("basics.lambert"), cell) is None
 
 
+def test_helpers_in_the_cell_are_part_of_the_answer_when_grouping() -> None:
+    def wrapper(body: str, helper: str = "impl", extra: str = "") -> str:
+        return (f"import numpy as np\n{extra}\ndef {helper}(a, b):\n    {body}\n\n"
+                f"def lambert(N, L):\n    return {helper}(N, L)\n")
+
+    exercise = get_exercise("basics.lambert")
+    one = answer_of(exercise, wrapper("return np.maximum((a * b).sum(-1), 0.0)"))
+    same = answer_of(exercise, wrapper("return np.maximum((x * b).sum(-1), 0.0)",
+                                       "mine").replace("(a, b)", "(x, b)"))
+    other = answer_of(exercise, wrapper("return np.clip((a * b).sum(-1), 0.0, None)"))
+    constant = answer_of(exercise, wrapper("return np.maximum((a * b).sum(-1), ZERO)",
+                                           extra="ZERO = 0.0\nUNUSED = 1"))
+    assert one.digest == other.digest  # the function alone is the same call
+    assert one.whole and one.whole == same.whole != other.whole != constant.whole
+    groups = same_answers({"one": one, "same": same, "other": other, "constant": constant})
+    assert [g["students"] for g in groups] == [["one", "same"]]
+    assert one.size > answer_of(exercise, "def lambert(N, L):\n    return impl(N, L)").size
+
+
 def test_the_cells_last_definition_is_the_answer() -> None:
     cell = "def lambert(N, L):\n    return 1\n\n" + LAMBERT
     assert normalise_python(cell, "lambert") == normalise_python(LAMBERT, "lambert")
@@ -410,9 +429,10 @@ def test_the_summary_groups_the_same_answers(graded_class: dict) -> None:
         {f"{n}.ipynb" for n in FLAGGED}
     groups = {frozenset(s["submission"].removesuffix(".ipynb") for s in g["students"]):
               g["reference"] for g in similarity["groups"]}
+    # both copies of the reference are listed as such; not grouped with each other, as
+    # renamed_hal's cell does the validation in a helper of its own
     assert groups == {frozenset({"honest_ann", "copier_eve"}): False,
-                      frozenset({"honest_bob", XSS}): False,
-                      frozenset(FLAGGED): True}
+                      frozenset({"honest_bob", XSS}): False}
     assert all(g["size"] > 20 for g in similarity["groups"])
 
 

@@ -16,13 +16,15 @@ cell, with other names. So the grader reads every answer as text, never running 
   what the lecture's scene declares (uniforms such as ``actortexture``) keep theirs, and
   float literals are written one way (``1.``, ``1.0f`` and ``1.0`` alike).
 
-The :class:`Answer` keeps a digest of that form and its size. It is compared with the
-same form of labkit's reference (:func:`reference_answer`, the reference function's
-source or the shader exercise's solution) and, in the class report, with every other
-student's (:func:`same_answers`). A reference match is a note in the student's feedback
-("matches labkit's reference") and, with ``labkit grade --copied zero``, scores 0
-(:func:`apply_policy`); which students share an answer is shown only to the instructor.
-Short answers coincide by chance more often than long ones, hence the size.
+The :class:`Answer` keeps a digest of that form and its size. The answer alone is
+compared with the same form of labkit's reference (:func:`reference_answer`: the
+reference function's source, or the shader exercise's solution). In the class report it
+is compared with every other student's (:func:`same_answers`), a Python answer together
+with what it reaches of its cell's own top-level definitions (helpers, constants), so
+that two wrappers of different helpers are no group. A reference match is a note in the
+student's feedback ("matches labkit's reference") and, with ``labkit grade --copied
+zero``, scores 0 (:func:`apply_policy`); which students share an answer is shown only to
+the instructor. Short answers coincide by chance more often than long ones, hence the size.
 """
 
 from __future__ import annotations
@@ -61,10 +63,14 @@ class Answer:
     digest: str
     size: int
     reference: bool = False
+    #: The digest of the answer with the helpers it reaches in its cell (a Python
+    #: answer that has some; "" when it is `digest`): what students are grouped by.
+    whole: str = ""
 
     def record(self) -> dict[str, Any]:
-        """What grade.json keeps (the digest alone, never the student's text)."""
-        return {"digest": self.digest, "size": self.size, "reference": self.reference}
+        """What grade.json keeps (digests alone, never the student's text)."""
+        return {"digest": self.digest, "whole": self.whole, "size": self.size,
+                "reference": self.reference}
 
 
 def _digest(text: str) -> str:
@@ -173,7 +179,7 @@ def _is_stub(function: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
 
 
 def _function_in(source: str, function: str | None
-                 ) -> ast.FunctionDef | ast.AsyncFunctionDef | None:
+                 ) -> tuple[ast.Module, ast.FunctionDef | ast.AsyncFunctionDef] | None:
     try:
         tree = ast.parse(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
@@ -182,14 +188,48 @@ def _function_in(source: str, function: str | None
                and (function is None or s.name == function)]
     if not defined:
         return None
-    return defined[0] if function is None else defined[-1]  # the cell's last def wins
+    return tree, defined[0] if function is None else defined[-1]  # the cell's last def wins
 
 
-def normalise_python(source: str, function: str | None) -> tuple[str, int] | None:
+def _helpers(tree: ast.Module, function: ast.stmt) -> list[ast.stmt]:
+    """The cell's top-level definitions `function` reaches by name (functions, classes,
+    assigned constants), and those they reach, in the order they are first reached."""
+    defined: dict[str, ast.stmt] = {}
+    for statement in tree.body:
+        if isinstance(statement, _DEFINITIONS):
+            defined[statement.name] = statement
+        elif isinstance(statement, (ast.Assign, ast.AnnAssign)):
+            targets = statement.targets if isinstance(statement, ast.Assign) else \
+                [statement.target]
+            defined.update((t.id, statement) for t in targets if isinstance(t, ast.Name))
+    reached = [function]
+    for statement in reached:  # grows while it is read
+        for node in ast.walk(statement):
+            if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load):
+                helper = defined.get(node.id)
+                if helper is not None and all(helper is not r for r in reached):
+                    reached.append(helper)
+    return reached[1:]
+
+
+def _canonical(statements: list[ast.stmt]) -> tuple[str, int] | None:
+    module = ast.Module(body=statements, type_ignores=[])
+    try:
+        nodes = _stripped_nodes(module)[1:]
+        _rename(nodes)  # the function's own name first (breadth first), then its arguments
+        return ast.unparse(module), len(nodes)
+    except (RecursionError, ValueError, MemoryError):
+        return None
+
+
+def normalise_python(source: str, function: str | None, *, helpers: bool = False
+                     ) -> tuple[str, int] | None:
     """The canonical text of `function` defined at the top of `source`, and its size.
 
     `function` None takes the first function (a reference's source); None comes back
-    when `source` does not parse, defines no such function, or only has the stub.
+    when `source` does not parse, defines no such function, or only has the stub. With
+    `helpers`, what the function reaches of the cell's own top-level definitions is part
+    of the text (an answer whose work is done in a helper is compared whole).
 
     Examples
     --------
@@ -205,18 +245,19 @@ def normalise_python(source: str, function: str | None) -> tuple[str, int] | Non
     True
     >>> normalise_python("def f(x):\\n    raise NotImplementedError('write f')", "f") is None
     True
+    >>> cell = "K = 2\\ndef g(x):\\n    return K * x\\ndef f(x):\\n    return g(x)"
+    >>> print(normalise_python(cell, "f", helpers=True)[0])
+    def _0(_3):
+        return _1(_3)
+    <BLANKLINE>
+    def _1(_3):
+        return _2 * _3
+    _2 = 2
     """
     found = _function_in(source, function)
-    if found is None or _is_stub(found):
+    if found is None or _is_stub(found[1]):
         return None
-    try:
-        nodes = _stripped_nodes(found)
-        _rename(nodes)  # the function's own name first (breadth first), then its arguments
-        text = ast.unparse(found)
-    except (RecursionError, ValueError, MemoryError):
-        return None
-    size = len(nodes)
-    return text, size
+    return _canonical([found[1], *(_helpers(*found) if helpers else ())])
 
 
 # ------------------------------------------------------------------------------ GLSL
@@ -390,9 +431,13 @@ def answer_of(exercise: Any, cell_source: str | None) -> Answer | None:
     found = _normalised(exercise, cell_source)
     if found is None:
         return None
-    digest = _digest(found[0])
+    digest, size, whole = _digest(found[0]), found[1], ""
+    if exercise.glsl is None:  # compared alone with the reference, grouped with helpers
+        helped = normalise_python(cell_source, exercise.function, helpers=True)
+        if helped is not None and helped[0] != found[0]:
+            whole, size = _digest(helped[0]), helped[1]
     reference = reference_answer(exercise)
-    return Answer(digest, found[1], reference is not None and reference.digest == digest)
+    return Answer(digest, size, reference is not None and reference.digest == digest, whole)
 
 
 def apply_policy(result: Any, answer: Answer | None, copied: str = "flag") -> None:
@@ -433,8 +478,8 @@ def same_answers(answers: Mapping[str, Answer | None] | Iterable[tuple[str, Answ
     groups: dict[str, dict[str, Any]] = {}
     for student, answer in items:
         if answer is not None:
-            group = groups.setdefault(answer.digest, {"students": [], "size": answer.size,
-                                                      "reference": answer.reference})
+            group = groups.setdefault(answer.whole or answer.digest, {
+                "students": [], "size": answer.size, "reference": answer.reference})
             group["students"].append(student)
     found = [g for g in groups.values() if len(g["students"]) > 1]
     for group in found:

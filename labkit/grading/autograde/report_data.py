@@ -35,7 +35,7 @@ class ExerciseRecord:
     `cases` is each case's ``{"name", "hidden", "status", "message"}``; None when the
     record holds no case verdicts (written by a labkit older than the report).
     `seconds` is how long the exercise's code ran (None when not recorded). `answer` is
-    the answer's canonical ``{"digest", "size", "reference"}``
+    the answer's canonical ``{"digest", "whole", "size", "reference"}``
     (:mod:`labkit.grading.similarity`): None when there was no answer to compare, and
     :data:`NOT_RECORDED` in a record older than the comparison.
     """
@@ -61,8 +61,10 @@ def _answer(item: dict[str, Any]) -> dict[str, Any] | str | None:
     if not isinstance(answer, dict) or not isinstance(answer.get("digest"), str):
         return None
     size = answer.get("size")
+    whole = answer.get("whole")
     return {"digest": answer["digest"][:64], "reference": answer.get("reference") is True,
-            "size": size if isinstance(size, int) and not isinstance(size, bool) else 0}
+            "size": size if isinstance(size, int) and not isinstance(size, bool) else 0,
+            "whole": whole[:64] if isinstance(whole, str) else ""}
 
 
 @dataclass
