@@ -428,14 +428,22 @@ def answer_of(exercise: Any, cell_source: str | None) -> Answer | None:
     """The student's answer to `exercise` in the cell `cell_source` (never run), in
     canonical form and compared with labkit's reference; None when there is none to
     compare (no cell, the stub, a cell that does not parse or computes its shader)."""
-    found = _normalised(exercise, cell_source)
+    whole, helped = "", None
+    if exercise.glsl is not None or cell_source is None:
+        found = _normalised(exercise, cell_source)
+    else:  # compared alone with the reference, grouped with the helpers it reaches
+        parsed = _function_in(cell_source, exercise.function)
+        if parsed is None or _is_stub(parsed[1]):
+            return None
+        helpers = bool(_helpers(*parsed))
+        found = _canonical([parsed[1]])
+        if helpers:  # the first form renamed the nodes: the whole answer from a new tree
+            helped = normalise_python(cell_source, exercise.function, helpers=True)
     if found is None:
         return None
-    digest, size, whole = _digest(found[0]), found[1], ""
-    if exercise.glsl is None:  # compared alone with the reference, grouped with helpers
-        helped = normalise_python(cell_source, exercise.function, helpers=True)
-        if helped is not None and helped[0] != found[0]:
-            whole, size = _digest(helped[0]), helped[1]
+    digest, size = _digest(found[0]), found[1]
+    if helped is not None:
+        whole, size = _digest(helped[0]), helped[1]
     reference = reference_answer(exercise)
     return Answer(digest, size, reference is not None and reference.digest == digest, whole)
 
