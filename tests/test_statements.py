@@ -132,13 +132,15 @@ def test_an_answer_from_the_statement_earns_full_marks(exercise_id: str) -> None
 
 @pytest.mark.slow
 def test_answers_from_the_statements_earn_full_marks_in_labkit_grade(tmp_path: Path) -> None:
-    """The same answers in student copies, graded in the sandbox: every exercise in full."""
+    """The same answers in student copies, graded in the sandbox: every exercise in full,
+    and none of them the reference's code in another layout."""
     import csv
 
     from labkit.grading.assign import assign
     from labkit.grading.autograde import grade
     from labkit.grading.autograde.pool import Limits
     from labkit.grading.autograde.samples import submission
+    from labkit.grading.similarity import MATCHES_REFERENCE
 
     assign(NOTEBOOKS, tmp_path / "bundle")
     subs = tmp_path / "subs"
@@ -155,3 +157,4 @@ def test_answers_from_the_statements_earn_full_marks_in_labkit_grade(tmp_path: P
     assert {row["exercise"] for row in rows} == set(ANSWERS)
     for row in rows:
         assert row["status"] == "passed" and row["points"] == row["max_points"], row
+        assert MATCHES_REFERENCE not in row["message"], row   # written, not copied
