@@ -346,3 +346,23 @@ def test_copied_zero_scores_a_reference_match_0(course: dict) -> None:
     changed = {k for k in before if before[k] != after[k]}
     assert changed == {("honest", course["lecture"], "fractals-mandelbrot_glsl-hidden")}
     assert after[("honest", course["lecture"], "fractals-mandelbrot_glsl-hidden")] == 0
+
+
+def test_a_score_given_in_formgrader_is_kept_and_flagged(course: dict) -> None:
+    """As nbgrader autograde leaves it: the manual score stands, the cell asks review."""
+    from nbgrader.api import Gradebook
+
+    from labkit.grading.autograde import main
+
+    url = f"sqlite:///{course['course'] / 'gradebook.db'}"
+    cell = "fractals-escape_count-hidden"
+    with Gradebook(url, "labkit") as gradebook:
+        grade = gradebook.find_grade(cell, course["lecture"], ASSIGNMENT, "stub")
+        grade.manual_score = 1.5
+        gradebook.db.commit()
+    assert main(["--nbgrader", str(course["course"]), ASSIGNMENT, "--student", "stub",
+                 "--quiet", "--no-report"]) == 0
+    with Gradebook(url, "labkit") as gradebook:
+        grade = gradebook.find_grade(cell, course["lecture"], ASSIGNMENT, "stub")
+        assert (grade.manual_score, grade.auto_score, grade.score) == (1.5, 0.0, 1.5)
+        assert grade.needs_manual_grade
