@@ -548,3 +548,41 @@ def test_the_nbgrader_route_follows_copied_zero(tmp_path: Path) -> None:
     assert scores == {"copier": 0, "honest": 2}
     rows = (course / "labkit-grade" / "ps1" / "fixture" / "grades.csv").read_text("utf-8")
     assert f'failed,"{MATCHES_REFERENCE}' in rows
+
+
+@pytest.mark.slow
+def test_a_shader_copy_is_flagged_and_zeroed_next_to_an_honest_shader(tmp_path: Path) -> None:
+    """lecture 01's shader exercise alone, graded with --copied zero: labkit's reference
+    renamed and reformatted scores 0, an honest shader that draws the same keeps its
+    points, and the report groups nobody else with either."""
+    lecture = json.loads((NOTEBOOKS / "01_environment_maps.ipynb").read_text("utf-8"))
+    keep = ("01_environment_maps-setup", "envmap-mirror_glsl")
+    cells = [c for c in lecture["cells"]
+             if c.get("metadata", {}).get("nbgrader", {}).get("grade_id", "").startswith(keep)]
+    (tmp_path / "masters").mkdir()
+    (tmp_path / "masters" / "mirror.ipynb").write_text(
+        json.dumps({**lecture, "cells": [lecture["cells"][0], *cells]}), "utf-8")
+    assign(tmp_path / "masters", tmp_path / "bundle")
+    student = json.loads((tmp_path / "bundle" / "student" / "mirror.ipynb").read_text("utf-8"))
+    solution = get_exercise("envmap.mirror_glsl").glsl.solution
+    copied = _renamed_glsl(solution, GLSL_RENAMES["envmap.mirror_glsl"]).replace(
+        "mirrorIt", "mirror")  # the scene calls mirror(): only the other names differ
+    honest = ("vec3 mirror(vec3 P, vec3 N, vec3 eye)\n{\n  return texture(actortexture, "
+              "reflect(P - eye, normalize(N))).rgb;\n}\n")
+    (tmp_path / "subs").mkdir()
+    for name, text in (("copied", copied), ("honest", honest), ("stub", None)):
+        notebook = student if text is None else submission(
+            student, {"envmap.mirror_glsl": f'mirror_glsl = """{text}"""\n'})
+        (tmp_path / "subs" / f"{name}.ipynb").write_text(json.dumps(notebook), "utf-8")
+    grade(tmp_path / "bundle" / "autograder", [tmp_path / "subs"], tmp_path / "results",
+          limits=Limits(timeout=20.0, memory_mb=1024), progress=False, copied="zero")
+    rows = _rows(tmp_path / "results")
+    assert (rows["honest"]["status"], rows["honest"]["points"]) == ("passed", "2")
+    assert (rows["copied"]["status"], rows["copied"]["points"]) == ("failed", "0")
+    assert rows["copied"]["message"].startswith(MATCHES_REFERENCE)
+    assert rows["stub"]["status"] == "not attempted"
+    summary = json.loads((tmp_path / "results" / "summary.json").read_text("utf-8"))
+    (exercise,) = summary["exercises"]
+    assert exercise["similarity"]["compared"] == 2 and exercise["similarity"]["groups"] == []
+    assert [s["submission"] for s in exercise["similarity"]["matches_reference"]] == \
+        ["copied.ipynb"]
