@@ -27,6 +27,7 @@ from labkit.grading.feedback import Report
 from labkit.grading.registry import all_exercises, get_exercise
 from labkit.grading.similarity import (
     MATCHES_REFERENCE,
+    MAX_ANSWER_CHARS,
     Answer,
     answer_of,
     apply_policy,
@@ -171,6 +172,13 @@ def test_helpers_in_the_cell_are_part_of_the_answer_when_grouping() -> None:
     groups = same_answers({"one": one, "same": same, "other": other, "constant": constant})
     assert [g["students"] for g in groups] == [["one", "same"]]
     assert one.size > answer_of(exercise, "def lambert(N, L):\n    return impl(N, L)").size
+
+
+def test_a_huge_cell_is_not_parsed() -> None:
+    exercise = get_exercise("basics.lambert")
+    padded = LAMBERT + "#" * MAX_ANSWER_CHARS
+    assert answer_of(exercise, padded) is None
+    assert answer_of(exercise, padded[:MAX_ANSWER_CHARS]) is not None
 
 
 def test_the_cells_last_definition_is_the_answer() -> None:

@@ -40,13 +40,18 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["COPIED_POLICIES", "MATCHES_REFERENCE", "Answer", "answer_of", "apply_policy",
-           "cell_literal", "normalise_glsl", "normalise_python", "reference_answer",
-           "same_answers"]
+__all__ = ["COPIED_POLICIES", "MATCHES_REFERENCE", "MAX_ANSWER_CHARS", "Answer", "answer_of",
+           "apply_policy", "cell_literal", "normalise_glsl", "normalise_python",
+           "reference_answer", "same_answers"]
 
 #: What ``labkit grade --copied`` may say: flag a reference match for the instructor
 #: (the default) or score it 0.
 COPIED_POLICIES = ("flag", "zero")
+
+#: The longest cell (in characters) whose answer is compared: far above any answer, and
+#: low enough that parsing it costs the grader well under a second and 100 MB (a cell
+#: can be as big as the notebook, 100 MB, which would take minutes and gigabytes).
+MAX_ANSWER_CHARS = 200_000
 
 #: The words feedback, grades.csv and report.html use for an answer equal to labkit's
 #: reference after normalising.
@@ -393,7 +398,7 @@ def cell_literal(source: str, name: str) -> str | None:
 
 # ------------------------------------------------------------------------- answers
 
-_REFERENCES: dict[str, Answer | None] = {}
+_REFERENCES: dict[tuple[str, Any], Answer | None] = {}
 
 
 def _normalised(exercise: Any, source: str | None, *, reference: bool = False
@@ -410,7 +415,9 @@ def reference_answer(exercise: Any) -> Answer | None:
     """labkit's reference of `exercise` in canonical form (computed once per exercise):
     the solution GLSL of a shader exercise, the reference function's own source
     otherwise; None when that source cannot be read."""
-    if exercise.id not in _REFERENCES:
+    key = (exercise.id, exercise.glsl.solution if exercise.glsl is not None else
+           exercise.reference)  # an exercise made again (in a test) is its own
+    if key not in _REFERENCES:
         if exercise.glsl is not None:
             source = exercise.glsl.solution
         else:
@@ -419,16 +426,19 @@ def reference_answer(exercise: Any) -> Answer | None:
             except (OSError, TypeError):  # a builtin, a ufunc, a lambda typed at a prompt
                 source = None
         found = _normalised(exercise, source, reference=True)
-        _REFERENCES[exercise.id] = None if found is None else Answer(_digest(found[0]),
-                                                                      found[1], True)
-    return _REFERENCES[exercise.id]
+        _REFERENCES[key] = None if found is None else Answer(_digest(found[0]), found[1],
+                                                              True)
+    return _REFERENCES[key]
 
 
 def answer_of(exercise: Any, cell_source: str | None) -> Answer | None:
     """The student's answer to `exercise` in the cell `cell_source` (never run), in
     canonical form and compared with labkit's reference; None when there is none to
-    compare (no cell, the stub, a cell that does not parse or computes its shader)."""
+    compare (no cell, the stub, a cell that does not parse or computes its shader, one
+    longer than :data:`MAX_ANSWER_CHARS`)."""
     whole, helped = "", None
+    if cell_source is not None and len(cell_source) > MAX_ANSWER_CHARS:
+        return None
     if exercise.glsl is not None or cell_source is None:
         found = _normalised(exercise, cell_source)
     else:  # compared alone with the reference, grouped with the helpers it reaches

@@ -3,11 +3,12 @@
 
 ``ROOT`` is ``/autograder`` on Gradescope (``AUTOGRADER_ROOT`` moves it); the bundle is
 ``ROOT/source/autograder``, where the zip unpacked, and ``ROOT/source/grading.json`` says
-what an answer equal to labkit's reference gets (``labkit grade --copied``). What is graded is what the
-assignment asked for: one notebook per notebook of the bundle, found by its name (or,
-when the student renamed it, by what it holds), read from regular files only and never
-past :data:`~labkit.grading.notebook.MAX_NOTEBOOK_BYTES`; another copy of the same
-notebook, a link, a device or a pipe is left alone and named in results.json's output.
+what an answer equal to labkit's reference gets (``labkit grade --copied``). What is
+graded is what the assignment asked for: one notebook per notebook of the bundle, found
+by its name (or, when the student renamed it, by what it holds), read from regular files
+only and never past :data:`~labkit.grading.notebook.MAX_NOTEBOOK_BYTES`; another copy of
+the same notebook, a link, a device or a pipe is left alone and named in results.json's
+output.
 
 A results.json is always written: one saying the grading did not finish is in place
 before anything runs, so a grader stopped by Gradescope's time limit still leaves a
