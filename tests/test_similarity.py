@@ -594,3 +594,27 @@ def test_a_shader_copy_is_flagged_and_zeroed_next_to_an_honest_shader(tmp_path: 
     assert exercise["similarity"]["compared"] == 2 and exercise["similarity"]["groups"] == []
     assert [s["submission"] for s in exercise["similarity"]["matches_reference"]] == \
         ["copied.ipynb"]
+
+
+def test_records_without_answers_or_with_odd_ones_still_give_a_report(tmp_path: Path) -> None:
+    from labkit.grading.autograde.report import write_report
+    from labkit.grading.autograde.samples import synthetic_results
+
+    results = synthetic_results(tmp_path / "results", 12, notebooks=1, exercises=2)
+    odd = [None, "text", {"digest": 5}, {"digest": "ab", "size": True, "whole": 3},
+           {"digest": "ab", "size": 10**30, "reference": "yes"}]
+    records = sorted(results.glob("*/grade.json"))
+    for index, path in enumerate(records):
+        record = json.loads(path.read_text("utf-8"))
+        for exercise in record.get("exercises") or ():
+            if index < 3:
+                del exercise["answer"]  # written by a labkit older than the comparison
+            else:
+                exercise["answer"] = odd[index % len(odd)]
+        path.write_text(json.dumps(record), "utf-8")
+    summary = write_report(results)
+    missing = " ".join(summary["missing"])
+    assert "hold no answer digest (graded by an older labkit)" in missing
+    for exercise in summary["exercises"]:
+        assert exercise["similarity"]["matches_reference"] == []  # "yes" is not True
+    assert "<section id='similarity'>" in (results / "report.html").read_text("utf-8")
