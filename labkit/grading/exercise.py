@@ -80,6 +80,11 @@ class Exercise:
     glsl : labkit.grading.glsl.GLSL, optional
         For a shader exercise: the answer is GLSL source (a string named `function`),
         rendered at each case's parameters; see :func:`labkit.grading.glsl.glsl_exercise`.
+    blocks : tuple of str, default: ()
+        The building blocks: labkit functions the solution may use, by the import path a
+        student writes (``"labkit.envmap.cube_face_uv"``). Where student code is graded,
+        these are the only names of labkit it can import; everything else of labkit,
+        the exercise's own reference first, is out of its reach.
 
     Examples
     --------
@@ -99,6 +104,7 @@ class Exercise:
     pixel_fraction: float = 0.99
     hint: str = ""
     glsl: Any = None
+    blocks: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         module, dot, function = self.id.partition(".")
@@ -109,6 +115,13 @@ class Exercise:
         if not self.cases:
             raise ValueError(f"Exercise {self.id!r} must have at least one public case")
         object.__setattr__(self, "cases", tuple(self.cases))
+        object.__setattr__(self, "blocks", tuple(self.blocks))
+        for block in self.blocks:
+            parts = block.split(".") if isinstance(block, str) else []
+            if len(parts) < 2 or parts[0] != "labkit" or not all(p.isidentifier()
+                                                                 for p in parts):
+                raise ValueError(f"Exercise {self.id!r}: each of blocks must be an import "
+                                 f"path like 'labkit.envmap.cube_face_uv'; got {block!r}")
         if self.glsl is not None and self.compare != "image":
             raise ValueError(f"a shader exercise compares images; {self.id!r} has "
                              f"compare={self.compare!r}")

@@ -15,13 +15,18 @@ time limit; ``labkit grade`` renders inside the sandboxed exercise process.
 
 from __future__ import annotations
 
+import ast
 import functools
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["GLSL", "glsl_exercise", "is_stub", "student_function"]
+__all__ = ["GLSL", "ShaderLiteralError", "glsl_exercise", "is_not_yet", "is_stub",
+           "not_yet_source", "shader_literal", "student_function"]
+
+#: Longest cell the grader parses for a shader's string literal.
+MAX_CELL_CHARS = 200_000
 
 # A stub still calls labkit's "not yet" picture, or still holds nbgrader's Python stub.
 _STUB = re.compile(r"labkitNotYet|^\s*raise NotImplementedError\(.*\)\s*$", re.M)
@@ -72,6 +77,94 @@ def is_stub(source: str) -> bool:
     return _STUB.search(source) is not None
 
 
+class ShaderLiteralError(ValueError):
+    """A shader cell whose GLSL is not one string literal the grader can read."""
+
+
+def shader_literal(source: str, name: str) -> str:
+    r"""The GLSL of a shader cell: the string literal assigned to `name` at its top level.
+
+    The grader reads the shader from the cell's syntax tree and never runs the cell, so
+    the answer must be a literal (``name = '...'`` with triple quotes; adjacent literals
+    are one). The last such assignment counts, as it would when the cell runs.
+
+    Raises
+    ------
+    ShaderLiteralError
+        When the cell does not parse, assigns `name` something computed, or not at all.
+
+    Examples
+    --------
+    >>> shader_literal("mirror = 'vec3 mirror() { return vec3(1.0); }'", "mirror")
+    'vec3 mirror() { return vec3(1.0); }'
+    >>> shader_literal("mirror = 'vec3 ' + 'mirror()'", "mirror")
+    Traceback (most recent call last):
+    ...
+    labkit.grading.glsl.ShaderLiteralError: mirror must be your shader written as one ...
+    line 1 computes it
+    """
+    if not isinstance(source, str) or len(source) > MAX_CELL_CHARS:
+        raise ShaderLiteralError(f"the cell must be text of at most {MAX_CELL_CHARS} "
+                                 "characters")
+    try:
+        tree = ast.parse(source)
+    except (SyntaxError, ValueError) as exc:
+        line = getattr(exc, "lineno", None)
+        raise ShaderLiteralError(f"the cell does not parse as Python (line {line}: "
+                                 f"{getattr(exc, 'msg', exc)}); {name} must be one string "
+                                 "literal") from None
+    except (RecursionError, MemoryError):
+        raise ShaderLiteralError("the cell is nested too deeply to read") from None
+    found: ast.expr | None = None
+    for node in tree.body:
+        targets: list[ast.expr] = []
+        if isinstance(node, ast.Assign):
+            targets = node.targets
+        elif isinstance(node, (ast.AnnAssign, ast.AugAssign)) and node.value is not None:
+            targets = [node.target]
+        if any(isinstance(t, ast.Name) and t.id == name for t in targets):
+            found = node.value if not isinstance(node, ast.AugAssign) else node  # type: ignore[assignment]
+    if found is None:
+        raise ShaderLiteralError(f"the cell does not assign {name} (write {name} = "
+                                 '"""...""" with your shader)')
+    if not (isinstance(found, ast.Constant) and isinstance(found.value, str)):
+        raise ShaderLiteralError(f'{name} must be your shader written as one string literal '
+                                 f'({name} = """..."""), since the grader reads it without '
+                                 f"running the cell; line {found.lineno} computes it")
+    return found.value
+
+
+def not_yet_source(glsl: GLSL) -> str:
+    r"""The stub shader: the reference's signature with the stub as its body, which
+    draws labkit's "not yet" picture.
+
+    Examples
+    --------
+    >>> g = GLSL(render=print, solution="vec3 f(vec2 p)\n{\n  return vec3(p, 0.0);\n}\n",
+    ...          stub="return labkitNotYet(p);", scene=print)
+    >>> print(not_yet_source(g))
+    vec3 f(vec2 p)
+    {
+      return labkitNotYet(p);
+    }
+    <BLANKLINE>
+    """
+    signature = glsl.solution[:glsl.solution.index("{")].rstrip()
+    return f"{signature}\n{{\n  {glsl.stub.strip()}\n}}\n"
+
+
+def is_not_yet(frame: Any, not_yet: Any) -> bool:
+    """Whether `frame` is the "not yet" picture `not_yet` (99.9% of its pixels within
+    2/255): what an untouched stub draws, whatever its text says."""
+    import numpy as np
+
+    got, want = np.asarray(frame), np.asarray(not_yet)
+    if got.shape != want.shape or got.dtype.kind not in "uif":
+        return False
+    close = np.abs(got.astype(np.float64) - want.astype(np.float64)) <= 2.0
+    return bool(np.all(close, axis=-1).mean() >= 0.999)
+
+
 def _reference(render: Callable[..., Any], solution: str, *args: Any, **params: Any) -> Any:
     return render(solution, *args, **params)
 
@@ -93,9 +186,10 @@ def student_function(exercise: Any, source: Any, *,
                      render: Callable[..., Any] | None = None) -> Callable[..., Any]:
     """The student's `source` as the function the cases call: ``f(**params) -> frame``.
 
-    A stub raises ``NotImplementedError`` (so it is "not attempted", 0 points, as a
-    Python stub is); anything but a string is a TypeError naming the variable.
-    `render` replaces the exercise's renderer (the notebook passes its helper process).
+    Anything but a string is a TypeError naming the variable. Whether it is still the
+    stub is decided by the picture it draws (:func:`is_not_yet`), by the judge, never by
+    its text. `render` replaces the exercise's renderer (the notebook passes its helper
+    process).
     """
     name = exercise.function
     if not isinstance(source, str):
@@ -104,8 +198,6 @@ def student_function(exercise: Any, source: Any, *,
     draw = exercise.glsl.render if render is None else render
 
     def shade(*args: Any, **params: Any) -> Any:
-        if is_stub(source):
-            raise NotImplementedError(f"{name} is still the stub (it draws 'not yet')")
         return draw(source, *args, **params)
 
     shade.__name__ = name

@@ -12,8 +12,13 @@ The rule:
 * otherwise every case is run and the exercise earns ``points * passed / cases``, the
   cases being the public ones and the hidden ones together; a later
   ``NotImplementedError`` is an error of that case ("a part is not written yet");
+* a case that expects an exception (bad input) counts as passed only when at least one
+  case that expects a value passed too: a function that only raises earns nothing;
+* a shader is the untouched stub when its first frame is labkit's "not yet" picture,
+  whatever its text (:func:`labkit.grading.glsl.is_not_yet`);
 * a run that ends early (timed out, crashed, ran out of memory, the cell does not define
-  the function) earns 0 points, whatever it answered before.
+  the function) earns 0 points, whatever it answered before; one that ends during a
+  hidden case is reported in the hidden vocabulary (:func:`hidden_run_failure`).
 
 A hidden case is reported in a fixed vocabulary (:data:`HIDDEN_MESSAGES`): nothing in its
 message is derived from the student's text (an exception's name or message) or from
@@ -31,8 +36,9 @@ from typing import Any
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.judge import Outcome, judge, raised_name
 
-__all__ = ["DEFAULT_TIMEOUT", "HIDDEN_MESSAGES", "RUN_FAILURES", "Score", "error_text",
-           "hidden_case", "judge_answer", "run_failed", "score"]
+__all__ = ["DEFAULT_TIMEOUT", "HIDDEN_MESSAGES", "HIDDEN_RUN_FAILURES", "RUN_FAILURES", "Score",
+           "error_text", "hidden_case", "hidden_run_failure", "judge_answer", "run_failed",
+           "score"]
 
 #: Seconds an exercise's calls may take together, in the notebook and in ``labkit grade``.
 DEFAULT_TIMEOUT = 10.0
@@ -46,9 +52,19 @@ HIDDEN_MESSAGES = ("passed", "wrong value", "wrong shape", "wrong type",
                    "NaN or infinity where the reference has numbers",
                    "booleans instead of numbers", "answer is not numbers",
                    "should raise an exception", "raised an exception",
+                   "counts only once a case that expects a value passes (raising on every "
+                   "input is not an answer)",
                    "not written yet (raised NotImplementedError)")
 
+#: How a run that ended during a hidden case is reported, by its status: nothing the
+#: student's code said (its exit text, a frame it wrote, its exit code) is kept.
+HIDDEN_RUN_FAILURES = {"timeout": "did not finish in time during a hidden case",
+                       "memory": "ran out of memory during a hidden case",
+                       "crashed": "crashed during a hidden case"}
+
+_NOT_YET_PICTURE = "NotImplementedError: it draws labkit's 'not yet' picture (the stub)"
 _NOT_WRITTEN = "raised NotImplementedError (a part of the function is not written yet)"
+_ONLY_RAISES = HIDDEN_MESSAGES[8]
 _STUB = "not attempted (the stub still raises NotImplementedError)"
 # judge's message for a failed comparison -> the hidden vocabulary
 _HIDDEN_FAILURE = (("expected shape", "wrong shape"), ("expected a tuple", "wrong type"),
@@ -118,13 +134,20 @@ def _hide(outcome: Outcome) -> Outcome:
 
 
 def judge_answer(exercise: Exercise, case: Case, index: int, kind: str, value: Any,
-                 expected: Any) -> Outcome:
+                 expected: Any, *, not_yet: Any = None) -> Outcome:
     """Judge what one call gave.
 
     `kind` is ``"ok"`` with the answer as `value`, ``"error"`` with :func:`error_text`
     of what the call raised, or ``"unplain"`` with the type name of an answer that was
-    not plain data. `expected` is the reference's answer to `case`.
+    not plain data. `expected` is the reference's answer to `case`; `not_yet`, for a
+    shader exercise, the stub's frame at this case: a frame equal to it is the untouched
+    stub, as a Python stub's ``NotImplementedError`` is.
     """
+    if kind == "ok" and not_yet is not None:
+        from labkit.grading.glsl import is_not_yet
+
+        if is_not_yet(value, not_yet):
+            kind, value = "error", _NOT_YET_PICTURE
     if kind == "error":
         outcome = judge(exercise, case, index, error=str(value), expected=expected)
         if outcome.status == "not attempted" and index > 0:
@@ -154,6 +177,10 @@ def score(cases: Sequence[Case], outcomes: Sequence[Outcome], max_points: float)
     """
     if not outcomes or outcomes[0].status == "not attempted":
         return Score("not attempted", 0.0, _STUB)
+    if not any(o.passed and o.case.raises is None for o in outcomes):
+        # bad input refused, but nothing computed: raising is not an answer
+        outcomes = [Outcome(o.case, o.index, "failed", _ONLY_RAISES, expected=o.expected)
+                    if o.passed else o for o in outcomes]
     passed = sum(o.passed for o in outcomes)
     total = len(cases)
     if passed == total:
@@ -170,6 +197,17 @@ def score(cases: Sequence[Case], outcomes: Sequence[Outcome], max_points: float)
     if failing is not None:
         text += f"; {failing.case.label(failing.index)}: {failing.message or failing.status}"
     return Score(status, max_points * passed / total, text)
+
+
+def hidden_run_failure(status: str) -> str:
+    """The message of a run that ended during a hidden case, from its status alone.
+
+    Examples
+    --------
+    >>> hidden_run_failure("crashed")
+    'crashed during a hidden case'
+    """
+    return HIDDEN_RUN_FAILURES.get(status, "ended early during a hidden case")
 
 
 def run_failed(status: str, function: str, message: str) -> Score:

@@ -33,8 +33,8 @@ from pathlib import Path
 
 from labkit.grading.autograde._seccomp import load_filter
 
-__all__ = ["enter_namespaces", "enter_sandbox", "landlock_abi", "own_uid", "readable_roots",
-           "set_parent_death_signal"]
+__all__ = ["enter_namespaces", "enter_sandbox", "labkit_folder", "landlock_abi", "own_uid",
+           "readable_roots", "set_parent_death_signal"]
 
 _SYS_LANDLOCK = {"x86_64": (444, 445, 446), "aarch64": (444, 445, 446)}
 _CLONE_NEWNET, _CLONE_NEWIPC, _CLONE_NEWPID = 0x40000000, 0x08000000, 0x20000000
@@ -75,19 +75,50 @@ def landlock_abi() -> int:
     return max(int(version), 0)
 
 
-def readable_roots() -> list[str]:
-    """The folders a sandboxed worker may read: the Python installation and labkit."""
+def labkit_folder() -> str:
+    """The folder of labkit's package (its modules, references included)."""
     import labkit
 
-    roots = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix,
-             str(Path(labkit.__file__).resolve().parent), "/usr", "/lib", "/lib64",
-             "/etc/ld.so.cache", "/etc/localtime"}
+    return os.path.realpath(Path(labkit.__file__).parent)
+
+
+def readable_roots(*, hide_labkit: bool = True) -> list[str]:
+    """The folders (and files) a sandboxed worker may read: the Python installation,
+    without labkit's own package when `hide_labkit` (where labkit is installed inside the
+    installation, the folders around it are listed one by one instead)."""
+    roots = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix, "/usr",
+             "/lib", "/lib64", "/etc/ld.so.cache", "/etc/localtime"}
+    if not hide_labkit:
+        roots.add(labkit_folder())
     for entry in sys.path:
         if entry and os.path.isdir(entry) and any(
                 os.path.realpath(entry).startswith(os.path.realpath(p) + os.sep)
                 for p in (sys.prefix, sys.base_prefix)):
             roots.add(entry)
-    return sorted(os.path.realpath(p) for p in roots if os.path.exists(p))
+    found = sorted({os.path.realpath(p) for p in roots if os.path.exists(p)})
+    return _without(found, labkit_folder()) if hide_labkit else found
+
+
+def _without(roots: list[str], hidden: str) -> list[str]:
+    """`roots` with `hidden` left out: a root that holds it is replaced by what lies
+    beside each folder on the way down to it (Landlock can only allow, never deny)."""
+    kept: set[str] = set()
+    for root in roots:
+        if hidden == root:
+            continue
+        if not hidden.startswith(root + os.sep):
+            kept.add(root)
+            continue
+        folder = root
+        for part in Path(os.path.relpath(hidden, root)).parts:
+            try:
+                names = os.listdir(folder)
+            except OSError:
+                names = []
+            kept.update(os.path.join(folder, n) for n in names if n != part)
+            folder = os.path.join(folder, part)
+    inside = {p for p in kept if p == hidden or p.startswith(hidden + os.sep)}
+    return sorted(kept - inside)
 
 
 def _set_limits(memory_mb: float, cpu_seconds: float, fsize_mb: float) -> None:

@@ -10,7 +10,11 @@ the address-space limit does not count), no ``io_uring``, no namespaces (``unsha
 ``setns``), no ``execve``, no ``mount``, no ``ptrace`` and no call that names another
 process: ``prlimit64``, ``setpriority``, ``sched_*`` and the signal calls are allowed only
 on the process itself, and ``pidfd_*``, ``kcmp``, ``process_madvise``,
-``process_vm_readv/writev``, ``ioprio_set`` and ``migrate_pages`` not at all.
+``process_vm_readv/writev``, ``ioprio_set`` and ``migrate_pages`` not at all. Nor is any
+call that changes a file's metadata (``chmod``, ``chown``, ``utime`` and their variants,
+extended attributes): Landlock governs reading, writing, linking, renaming and
+truncating, but not these, so without the filter's word they would reach any file the
+child's user owns.
 
 The filter is built with `pyseccomp <https://pypi.org/project/pyseccomp/>`_ (ctypes
 over the system's ``libseccomp.so.2``), which knows each machine's system-call numbers,
@@ -44,8 +48,7 @@ ALLOWED = (
     "faccessat", "faccessat2", "readlink", "readlinkat", "getcwd", "getdents", "getdents64",
     "chdir", "fchdir", "mkdir", "mkdirat", "rmdir", "unlink", "unlinkat", "rename",
     "renameat", "renameat2", "link", "linkat", "symlink", "symlinkat", "truncate",
-    "ftruncate", "fallocate", "fsync", "fdatasync", "chmod", "fchmod", "fchmodat",
-    "utimensat", "futimesat", "utime", "utimes", "umask", "fadvise64", "flock", "fcntl",
+    "ftruncate", "fallocate", "fsync", "fdatasync", "umask", "fadvise64", "flock", "fcntl",
     "dup", "dup2", "dup3", "pipe", "pipe2", "copy_file_range", "sendfile", "splice", "tee",
     # sockets it already has (it cannot make new ones)
     "recvfrom", "recvmsg", "recvmmsg", "sendto", "sendmsg", "sendmmsg", "shutdown",

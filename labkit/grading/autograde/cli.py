@@ -21,15 +21,15 @@ from labkit.grading.autograde.grader import (
     SubmissionResult,
     grade_submission,
 )
-from labkit.grading.autograde.pool import Limits, Worker
+from labkit.grading.autograde.pool import Limits, Workers
 from labkit.grading.autograde.progress import Progress, summary_table
 from labkit.grading.autograde.results import (
     clean_text,
     done_rows,
     fingerprint,
+    folder_name,
     remove_temporary_files,
     rows_of,
-    safe_name,
     write_grades_csv,
     write_submission,
 )
@@ -51,77 +51,93 @@ def find_submissions(arguments: Sequence[str]) -> list[Path]:
     UsageError
         For a path that does not exist and matches nothing, or when nothing is found.
     """
-    found: list[Path] = []
+    return [path for path, _ in locate_submissions(arguments)]
+
+
+def locate_submissions(arguments: Sequence[str]) -> list[tuple[Path, str]]:
+    """Each submission :func:`find_submissions` finds, with its name: its path relative
+    to the folder it was found in (``alice/lab01/x.ipynb`` names the student), or its
+    file name; names that two files share are made longer by their folders until unique.
+    """
+    found: list[tuple[Path, str]] = []
     for argument in arguments:
         path = Path(argument)
         if path.is_dir():
-            found.extend(sorted(p for p in path.rglob("*.ipynb")
-                                if ".ipynb_checkpoints" not in p.parts and p.is_file()))
+            found.extend((p, p.relative_to(path).as_posix()) for p in sorted(path.rglob("*.ipynb"))
+                         if ".ipynb_checkpoints" not in p.parts and p.is_file())
         elif path.exists():
-            found.append(path)
+            found.append((path, path.name))
         elif glob.has_magic(argument):
             matches = sorted(Path(p) for p in glob.glob(argument, recursive=True))
             if not matches:
                 raise UsageError(f"no file matches {argument!r}")
-            found.extend(p for p in matches if p.is_file())
+            found.extend((p, p.name) for p in matches if p.is_file())
         else:
             raise UsageError(f"submission {argument!r} does not exist")
-    unique = list(dict.fromkeys(p.resolve() for p in found))
+    unique: dict[Path, str] = {}
+    for path, name in found:
+        unique.setdefault(path.resolve(), name)
     if not unique:
         raise UsageError("no submissions found (give .ipynb files, folders or globs)")
-    return unique
+    return list(_distinct(unique).items())
 
 
-def _names(paths: Sequence[Path]) -> list[tuple[str, str]]:
-    """(name in grades.csv, folder under RESULTS) for each submission; unique."""
-    folders = [safe_name(p.stem) for p in paths]
-    result = []
-    for path, folder in zip(paths, folders, strict=True):
-        if folders.count(folder) > 1:
-            folder = f"{folder}-{_short_hash(path)}"
-            result.append((f"{path.parent.name}/{path.name}", folder))
-        else:
-            result.append((path.name, folder))
-    return result
-
-
-def _short_hash(path: Path) -> str:
-    return hashlib.sha1(os.fsencode(path)).hexdigest()[:8]
+def _distinct(names: dict[Path, str]) -> dict[Path, str]:
+    """`names` with each name that several paths share lengthened by their folders."""
+    names = dict(names)
+    for _ in range(64):
+        counts: dict[str, int] = {}
+        for name in names.values():
+            counts[name] = counts.get(name, 0) + 1
+        shared = [p for p, n in names.items() if counts[n] > 1]
+        if not shared:
+            return names
+        for path in shared:
+            depth = names[path].count("/") + 1
+            parts = path.parts[-depth - 1:]
+            names[path] = "/".join(parts) if len(parts) > depth else path.as_posix()
+    return {path: path.as_posix() for path in names}
 
 
 def _own_folder(results: Path, folder: str, path: Path) -> str:
-    """`folder`, unless an earlier run put another file's results there."""
+    """`folder`, unless an earlier run put another file's results there (then the folder
+    ends in ``%%`` and a hash of the path, which no other name does)."""
     try:
         record = json.loads((results / folder / "grade.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return folder
     if isinstance(record, dict) and record.get("path") not in (None, clean_text(path)):
-        return f"{folder}-{_short_hash(path)}"
+        return f"{folder}%%{hashlib.sha1(os.fsencode(path)).hexdigest()[:12]}"
     return folder
 
 
 def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | Path, *,
           jobs: int = 1, limits: Limits | None = None, force: bool = False,
           progress: bool = True, stream: Any = None, report: bool = True,
-          copied: str = "flag") -> dict[str, Any]:
+          copied: str = "flag", weak_sandbox: bool = False) -> dict[str, Any]:
     """Grade `submissions` against the bundle; write RESULTS; return run statistics.
 
     `copied` is what an answer equal to labkit's reference gets: ``"flag"`` (a note in
     its feedback and the report) or ``"zero"`` (0 points for that exercise).
 
     With `report` (the default) the run is recorded in RESULTS/runs.json and the class
-    report, RESULTS/report.html and summary.json, is rewritten at the end.
+    report, RESULTS/report.html and summary.json, is rewritten at the end. Each
+    submission's results go to a folder of its own, named by its path
+    (:func:`~labkit.grading.autograde.results.folder_name`).
 
     Raises
     ------
     BundleError, UsageError
-        For misuse (no bundle, no submissions); nothing a submission contains raises.
+        For misuse (no bundle, no submissions), or a machine where no sandbox layer
+        isolates the child in some respect (unless `weak_sandbox` accepts that);
+        nothing a submission contains raises.
     """
     limits = Limits() if limits is None else limits
     if copied not in COPIED_POLICIES:
         raise UsageError(f"copied must be one of {', '.join(COPIED_POLICIES)}; got {copied!r}")
     bundle = Bundle(autograder)
-    paths = find_submissions([str(s) for s in submissions])
+    located = locate_submissions([str(s) for s in submissions])
+    paths = [path for path, _ in located]
     results = Path(out)
     try:
         results.mkdir(parents=True, exist_ok=True)
@@ -138,8 +154,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             records[existing.parent.name] = record
     todo = []
     skipped = 0
-    plan = [(path, name, _own_folder(results, folder, path))
-            for path, (name, folder) in zip(paths, _names(paths), strict=True)]
+    plan = [(path, name, _own_folder(results, folder_name(name), path))
+            for path, name in located]
     for path, name, folder in plan:
         print_ = fingerprint(path, bundle.sha256 + ("" if copied == "flag" else copied))
         if not force and done_rows(results / folder, print_) is not None:
@@ -151,7 +167,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     bar = Progress(len(paths), done=skipped, enabled=progress, stream=stream)
     lock = threading.Lock()
     started = time.monotonic()
-    workers: list[Worker] = []
+    workers: list[Workers] = []
     stats: dict[str, Any] = {"graded": 0, "skipped": skipped, "peak_child_kb": 0,
                              "restarts": 0, "sandbox": (), "worker_rss_kb": 0, "failed": []}
     last_csv = [time.monotonic()]
@@ -160,7 +176,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     for item in todo:
         work.put(item)
 
-    def run(worker: Worker) -> None:
+    def run(worker: Workers) -> None:
         while True:
             try:
                 path, name, folder, print_ = work.get_nowait()
@@ -202,10 +218,10 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             if todo:
                 count = max(1, min(jobs, len(todo)))
                 shaders = any(g.exercise.glsl is not None for g in bundle.exercises.values())
-                workers = [Worker(scratch, shaders=shaders) for _ in range(count)]
+                workers = [Workers(scratch, shaders=shaders) for _ in range(count)]
                 failures: list[BaseException] = []
 
-                def start(worker: Worker) -> None:
+                def start(worker: Workers) -> None:
                     try:
                         worker.start()
                     except BaseException as exc:
@@ -218,6 +234,11 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                     thread.join()
                 if failures:
                     raise failures[0]
+                missing = workers[0].isolation_problems()
+                if missing and not weak_sandbox:
+                    raise UsageError("the sandbox cannot isolate student code on this machine: "
+                                     + "; ".join(missing) + ". Fix that, or pass "
+                                     "--weak-sandbox to grade with the layers there are")
                 threads = [threading.Thread(target=run, args=(w,), daemon=True)
                            for w in workers]
                 for thread in threads:
@@ -229,8 +250,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                 worker.close()
                 stats["peak_child_kb"] = max(stats["peak_child_kb"], worker.peak_child_kb)
                 stats["restarts"] += worker.restarts
-                stats["worker_rss_kb"] = max(stats["worker_rss_kb"],
-                                             worker.info.get("rss_kb", 0))
+                stats["worker_rss_kb"] = max(stats["worker_rss_kb"], worker.rss_kb)
             try:
                 write_grades_csv(results, list(records.values()))
             except OSError as exc:
@@ -241,6 +261,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
         raise UsageError(write_errors[0])
     stats["seconds"] = time.monotonic() - started
     stats["records"] = [records[folder] for _, _, folder in plan if folder in records]
+    stats["failed"] += [name for _, name, folder in plan if not (records.get(folder) or {}
+                                                                 ).get("rows")]
     stats["workers"] = len(workers)
     stats["sandbox"] = _sandbox_layers(workers)
     stats["warnings"] = _warnings(bundle.folder, stats["sandbox"])
@@ -285,7 +307,7 @@ def _warnings(autograder: Path, layers: Sequence[str]) -> list[str]:
     return found
 
 
-def _sandbox_layers(workers: Sequence[Worker]) -> tuple[str, ...]:
+def _sandbox_layers(workers: Sequence[Workers]) -> tuple[str, ...]:
     """The layers that held, in order; one a worker lacked is reported as missing."""
     seen: dict[str, None] = {}
     for worker in workers:
@@ -337,6 +359,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                              "comments and layout: 'flag' notes it in the feedback and the "
                              "report, 'zero' also scores it 0 (default: %(default)s)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    parser.add_argument("--weak-sandbox", action="store_true",
+                        help="grade even where no layer isolates student code in some "
+                             "respect (the error without it says which); only for code you "
+                             "trust")
     parser.add_argument("--no-report", action="store_true",
                         help="skip the class report (report.html, summary.json, runs.json), "
                              "e.g. when each run grades one submission; 'labkit report "
@@ -347,7 +373,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                       limits=Limits(timeout=args.timeout, memory_mb=args.memory,
                                     disk_mb=args.disk),
                       force=args.force, progress=not args.quiet, report=not args.no_report,
-                      copied=args.copied)
+                      copied=args.copied, weak_sandbox=args.weak_sandbox)
     except (BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
         return 2

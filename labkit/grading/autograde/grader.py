@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 import threading
 import time
 from collections.abc import Mapping
@@ -20,20 +21,28 @@ from pathlib import Path
 from typing import Any
 
 from labkit.grading.autograde._wire import Unplain, decode, encode
-from labkit.grading.autograde.pool import Limits, Worker, answer_limit
+from labkit.grading.autograde.pool import Limits, Worker, Workers, answer_limit
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
 from labkit.grading.judge import Outcome, expected_answer
 from labkit.grading.notebook import collect_hidden_cases
-from labkit.grading.scoring import hidden_case, judge_answer, run_failed, score
+from labkit.grading.scoring import (
+    hidden_case,
+    hidden_run_failure,
+    judge_answer,
+    run_failed,
+    score,
+)
 from labkit.grading.similarity import answer_of, apply_policy
 
 __all__ = ["STATUSES", "USES_REFERENCE", "Bundle", "BundleError", "ExerciseResult",
            "SubmissionResult", "grade_submission"]
 
-#: The note on an exercise that called labkit's reference of itself.
+#: The note on an exercise whose solution reached for labkit beyond its building blocks.
 USES_REFERENCE = "uses labkit's reference"
+#: What the child's stand-in labkit says when it refuses a name (labkit.grading.blocks).
+_REFUSED = re.compile(r"(labkit(?:\.[A-Za-z_][A-Za-z0-9_]*)*) is not available while ")
 
 #: Every status a row of grades.csv can have.
 STATUSES = ("passed", "partial", "failed", "error", "not attempted", "timeout", "crashed",
@@ -58,6 +67,22 @@ class _Graded:
 
     _calls: list[bytes] | None = None
     _answer_limits: list[int] | None = None
+    _not_yet: list[Any] | None = None
+
+    @property
+    def not_yet(self) -> Any:
+        """A shader exercise's stub frame at its first case (None for Python): a first
+        answer equal to it is the untouched stub."""
+        if self.exercise.glsl is None:
+            return None
+        with self._lock:
+            if self._not_yet is None:
+                from labkit.grading.glsl import not_yet_source
+
+                case = self.cases[0]
+                self._not_yet = [self.exercise.glsl.render(not_yet_source(self.exercise.glsl),
+                                                           *case.args, **case.kwargs)]
+            return self._not_yet[0]
 
     @property
     def expected(self) -> list[Any]:
@@ -101,6 +126,7 @@ def _prepare(graded: _Graded) -> None:
     graded.expected  # noqa: B018  (computed once, here)
     graded.calls  # noqa: B018
     graded.answer_limits  # noqa: B018
+    graded.not_yet  # noqa: B018
 
 
 class Bundle:
@@ -173,6 +199,9 @@ class ExerciseResult:
     #: The answer in canonical form (:class:`labkit.grading.similarity.Answer`), or None.
     answer: Any = None
 
+    def __post_init__(self) -> None:
+        self.seconds = round(self.seconds, 1)  # a run's time says no more than this
+
 
 @dataclass
 class SubmissionResult:
@@ -213,11 +242,25 @@ def _outcome(graded: _Graded, index: int, kind: str, value: Any) -> Outcome:
     unplain = _has_unplain(value) if kind == "ok" else None
     if unplain:
         kind, value = "unplain", unplain
-    return judge_answer(exercise, case, index, kind, value, graded.expected[index])
+    return judge_answer(exercise, case, index, kind, value, graded.expected[index],
+                        not_yet=graded.not_yet if index == 0 else None)
 
 
-def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits: Limits
-                    ) -> ExerciseResult:
+def _refused_name(graded: _Graded, run: Any) -> str | None:
+    """The labkit name the solution reached for beyond its building blocks, as the
+    cell or a public case met the refusal (a hidden case's text is never read)."""
+    texts = [run.cell_error or ""] + [str(value) for (kind, value), case in
+                                      zip(run.answers, graded.cases, strict=False)
+                                      if kind == "error" and not case.hidden]
+    for text in texts:
+        found = _REFUSED.search(text)
+        if found and len(found[1]) <= 120:
+            return found[1]
+    return None
+
+
+def _grade_exercise(workers: Worker | Workers, graded: _Graded, source: str | None,
+                    limits: Limits) -> ExerciseResult:
     entry, exercise = graded.entry, graded.exercise
     points = float(entry["points"])
     if source is None:
@@ -230,15 +273,23 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
     limits = Limits(timeout=own.get("timeout", limits.timeout),
                     memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb,
                     disk_mb=limits.disk_mb)
+    shader = exercise.glsl is not None
+    worker = workers.for_exercise(shader) if isinstance(workers, Workers) else workers
     run = worker.run(source, exercise.function, calls, limits, exercise=exercise.id,
                      answer_limits=graded.answer_limits,
-                     glsl=exercise.id if exercise.glsl is not None else None)
-    if run.uses_reference:  # whatever else it did
+                     glsl=exercise.id if shader else None, blocks=exercise.blocks)
+    refused = None if shader else _refused_name(graded, run)
+    if refused:  # whatever else it did
+        blocks = ", ".join(exercise.blocks) or "none"
         return ExerciseResult(exercise.id, 0.0, points, "failed", USES_REFERENCE + (
-            f": {exercise.function}() called labkit's own {exercise.id}, which answers "
-            "nothing while it is graded"), seconds=run.seconds)
+            f" or another part of labkit: {refused} is not available while {exercise.id} is "
+            f"graded (its building blocks: {blocks})"), seconds=run.seconds)
     if run.status != "ok":
-        verdict = run_failed(run.status, exercise.function, run.message)
+        message = run.message
+        if run.ended_at is not None and run.ended_at < len(graded.cases) and \
+                graded.cases[run.ended_at].hidden:
+            message = hidden_run_failure(run.status)  # nothing the child said is kept
+        verdict = run_failed(run.status, exercise.function, message)
         return ExerciseResult(exercise.id, 0.0, points, verdict.status, verdict.message,
                               seconds=run.seconds)
     report = Report(exercise.id, max_points=points)
@@ -255,12 +306,15 @@ def _grade_exercise(worker: Worker, graded: _Graded, source: str | None, limits:
     return result
 
 
-def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: str,
-                     limits: Limits | None = None, copied: str = "flag") -> SubmissionResult:
+def grade_submission(bundle: Bundle, worker: Worker | Workers, path: str | Path, *,
+                     name: str, limits: Limits | None = None, copied: str = "flag"
+                     ) -> SubmissionResult:
     """Grade one submission file; never raises for anything the file contains.
 
-    Each answer is also compared, as text, with labkit's reference: a match is noted in
-    the feedback and, with `copied` ``"zero"``, scores 0
+    `worker` runs the exercises: :class:`~labkit.grading.autograde.pool.Workers` (a
+    Python server and a shader server), or one Worker for a bundle of one kind. Each
+    answer is also compared, as text, with labkit's reference: a match is noted in the
+    feedback and, with `copied` ``"zero"``, scores 0
     (:func:`labkit.grading.similarity.apply_policy`).
     """
     limits = Limits() if limits is None else limits
@@ -269,7 +323,7 @@ def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: 
     result = SubmissionResult(name, str(path), None, max_points=bundle.max_points())
     if submission.invalid:
         result.invalid = submission.invalid
-        result.seconds = time.monotonic() - started
+        result.seconds = round(time.monotonic() - started, 1)
         return result
     notebook = submission.notebook
     result.notebook = notebook["name"]
@@ -288,5 +342,5 @@ def grade_submission(bundle: Bundle, worker: Worker, path: str | Path, *, name: 
         if exercise_result.notes:
             exercise_result.message += "; " + "; ".join(exercise_result.notes)
         result.exercises.append(exercise_result)
-    result.seconds = time.monotonic() - started
+    result.seconds = round(time.monotonic() - started, 1)
     return result

@@ -9,6 +9,7 @@ and the server is restarted if it ever went down.
 
 from __future__ import annotations
 
+import builtins
 import os
 import shutil
 import signal
@@ -24,13 +25,14 @@ from typing import Any
 
 from labkit.grading.autograde._wire import WireError, decode, encode, recv_message, send_message
 
-__all__ = ["Limits", "TaskResult", "Worker"]
+__all__ = ["Limits", "TaskResult", "Worker", "Workers"]
 
 _START_TIMEOUT = 120.0  # seconds for a fork server to import numpy and labkit
 _REPORT_TIMEOUT = 10.0  # seconds for the server to report a child's pid or its end
 _MAX_ANSWER = 128 * 2**20  # bytes: a bigger answer is refused, not read
 _MAX_REPLY = 64 * 2**10  # bytes: the sandbox's report, the cell's reply, an error
-_MAX_NOTES = 100  # "uses the reference" notes read before an answer, at most
+_MAX_BLOCK_CALLS = 10_000  # building-block calls an exercise's run may make, at most
+_MAX_BLOCK_ARGS = 8 * 2**20  # bytes: the inputs of one building-block call
 
 
 @dataclass(frozen=True)
@@ -59,6 +61,8 @@ class TaskResult:
     ``"memory"``, ``"error"`` (the cell raised before defining the function) or
     ``"missing"`` (the cell does not define it). `answers`
     holds one ``("ok", value)`` or ``("error", "Name: message")`` per call made.
+    `ended_at` is the index of the call under way when the run ended early (None: it
+    ended in the cell, or did not end early).
     """
 
     status: str
@@ -68,7 +72,7 @@ class TaskResult:
     seconds: float = 0.0
     maxrss_kb: int = 0
     sandbox: tuple[str, ...] = ()
-    uses_reference: bool = False
+    ended_at: int | None = None
 
 
 def _scrubbed_env(landlock: bool = True, shaders: bool = False) -> dict[str, str]:
@@ -107,7 +111,11 @@ def _describe_signal(number: int, limits: Limits) -> tuple[str, str]:
 
 
 class Worker:
-    """One fork server and the code to run exercises in its sandboxed children."""
+    """One fork server and the code to run exercises in its sandboxed children.
+
+    With `shaders`, the server is ready to render and runs shader exercises only (no
+    student Python runs in it); otherwise it runs Python exercises only.
+    """
 
     def __init__(self, scratch: str | Path | None = None, *, landlock: bool = True,
                  shaders: bool = False) -> None:
@@ -174,20 +182,41 @@ class Worker:
     def run(self, source: str, function: str,
             calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits | None = None,
             *, exercise: str | None = None, answer_limits: Sequence[int] | None = None,
-            glsl: str | None = None) -> TaskResult:
+            glsl: str | None = None, blocks: Sequence[str] = ()) -> TaskResult:
         """Run a cell in a fresh sandboxed child, then call `function` on each input.
 
         Each call is ``(args, kwargs)``, or those already encoded with
         :func:`~labkit.grading.autograde._wire.encode` as ``[args, kwargs]`` (the grader
         encodes each case once for the whole class). When the first call raises
-        ``NotImplementedError`` (the untouched stub) no more calls are made. While it
-        runs, the reference of `exercise` (an exercise id) answers nothing; the
-        answer to call ``i`` may be at most ``answer_limits[i]`` bytes.
+        ``NotImplementedError`` (the untouched stub) no more calls are made. The child
+        can import of labkit only `blocks` (import paths of functions), which this
+        process computes when it asks; the answer to call ``i`` may be at most
+        ``answer_limits[i]`` bytes.
 
-        `glsl` names a shader exercise: `function` is then the name of the cell's GLSL
-        string, rendered by that exercise's renderer in the child (a worker made with
-        ``shaders=True`` is ready to render).
+        `glsl` names a shader exercise (a worker made with ``shaders=True``): `source` is
+        the cell, and `function` the name of its GLSL string, which is read here from
+        the cell's string literal (:func:`~labkit.grading.glsl.shader_literal`); the
+        child renders that text and runs none of the cell's Python.
         """
+        if (glsl is not None) != self._shaders:
+            raise ValueError("a shader exercise runs in a worker made with shaders=True, and "
+                             "only there (it runs no student Python)")
+        if glsl is not None:
+            from labkit.grading.glsl import ShaderLiteralError, shader_literal
+
+            try:
+                text = shader_literal(source, function)
+            except ShaderLiteralError as exc:
+                return TaskResult("error", str(exc))
+            task: dict[str, Any] = {"glsl": text, "function": function, "exercise": glsl}
+        else:
+            task = {"source": source, "function": function, "exercise": exercise,
+                    "blocks": list(blocks)}
+        return self._run_task(task, calls, limits, answer_limits, blocks)
+
+    def _run_task(self, task: dict[str, Any], calls: Iterable[tuple[Sequence, dict] | bytes],
+                  limits: Limits | None, answer_limits: Sequence[int] | None,
+                  blocks: Sequence[str]) -> TaskResult:
         limits = Limits() if limits is None else limits
         if self._control is None:
             self.start()
@@ -209,9 +238,8 @@ class Worker:
             finally:
                 theirs.close()
         started = time.monotonic()  # the child exists: its clock starts (not a restart's)
-        task = {"source": source, "function": function, "exercise": exercise,
-                "glsl": glsl}
-        result = self._converse(ours, pid, task, calls, limits, started, answer_limits)
+        result = self._converse(ours, pid, task, calls, limits, started, answer_limits,
+                                _Blocks(blocks))
         ours.close()
         result.seconds = time.monotonic() - started
         self.last_sandbox = result.sandbox or self.last_sandbox
@@ -256,18 +284,21 @@ class Worker:
 
     def _converse(self, sock: socket.socket, pid: int, task: dict[str, Any],
                   calls: Iterable[tuple[Sequence, dict] | bytes], limits: Limits,
-                  started: float, answer_limits: Sequence[int] | None) -> TaskResult:
+                  started: float, answer_limits: Sequence[int] | None,
+                  blocks: _Blocks) -> TaskResult:
         deadline = started + limits.timeout
         result = TaskResult("ok")
         function = task["function"]
 
         def receive(limit: int) -> dict[str, Any]:
-            for _ in range(_MAX_NOTES):
-                reply = decode(recv_message(sock, deadline=deadline, limit=limit))
-                if not isinstance(reply, dict) or reply.keys() != {"uses_reference"}:
-                    return reply if isinstance(reply, dict) else {"not an answer": True}
-                result.uses_reference = True
-            raise WireError("too many messages")
+            while True:  # building-block calls come first, as many as the child makes
+                reply = decode(recv_message(sock, deadline=deadline,
+                                            limit=blocks.frame_limit(limit)))
+                if not isinstance(reply, dict):
+                    return {"not an answer": True}
+                if reply.keys() != {"block", "call"}:
+                    return reply
+                send_message(sock, blocks.answer(reply["block"], reply["call"]))
 
         try:
             # The source goes at once (the child reads it once confined); its first
@@ -295,6 +326,7 @@ class Worker:
                 return replace(result, status="missing",
                                message=f"the cell does not define a function {function}()")
             for index, call in enumerate(calls):
+                result.ended_at = index
                 send_message(sock, call if isinstance(call, bytes) else encode(
                     [tuple(call[0]), dict(call[1])]))
                 limit = answer_limits[index] if answer_limits is not None else _MAX_ANSWER
@@ -310,6 +342,7 @@ class Worker:
                         break  # the untouched stub: the other cases would say the same
                 else:
                     raise WireError("a reply that is neither an answer nor an error")
+            result.ended_at = None
             send_message(sock, encode("done"))
         except TimeoutError:
             self._kill(pid)
@@ -322,6 +355,39 @@ class Worker:
         except (EOFError, ConnectionError, BrokenPipeError):
             return replace(result, status="died", answers=[])
         return result
+
+
+class _Blocks:
+    """The building blocks a run may ask for, computed here, in the trusted process."""
+
+    def __init__(self, names: Sequence[str]) -> None:
+        from labkit.grading.blocks import resolve
+
+        self.functions = {name: resolve(name) for name in names}
+        self.calls = 0
+
+    def frame_limit(self, answer_limit: int) -> int:
+        """The most bytes read for the next message: an answer, or a block's inputs."""
+        return max(answer_limit, _MAX_BLOCK_ARGS) if self.functions else answer_limit
+
+    def answer(self, name: Any, call: Any) -> bytes:
+        """The reply to one building-block call (its value, or its error by the name
+        of the builtin exception it is)."""
+        self.calls += 1
+        if self.calls > _MAX_BLOCK_CALLS:
+            raise WireError(f"called labkit's building blocks more than {_MAX_BLOCK_CALLS} "
+                            "times")
+        if name not in self.functions or not (isinstance(call, list) and len(call) == 2 and
+                                               isinstance(call[0], tuple) and
+                                               isinstance(call[1], dict)):
+            raise WireError("asked for a building block its exercise does not have")
+        args, kwargs = call
+        try:
+            return encode({"kind": "ok", "value": self.functions[name](*args, **kwargs)},
+                          compact=True)
+        except Exception as exc:
+            kind = next(k for k in type(exc).__mro__ if getattr(builtins, k.__name__, None) is k)
+            return encode({"kind": "error", "value": f"{kind.__name__}: {str(exc)[:300]}"})
 
 
 def _number(value: Any) -> int:
@@ -352,3 +418,65 @@ def _kill(pid: int) -> None:
             kill(pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
             pass
+
+
+class Workers:
+    """What one grading job runs exercises in: a Python worker, and a shader worker when
+    the bundle has shader exercises (each kind of fork server holds only its own).
+
+    The statistics are the two servers' together.
+    """
+
+    def __init__(self, scratch: str | Path | None = None, *, shaders: bool = False,
+                 landlock: bool = True) -> None:
+        self.python = Worker(scratch, landlock=landlock)
+        self.shader = Worker(scratch, landlock=landlock, shaders=True) if shaders else None
+
+    @property
+    def all(self) -> list[Worker]:
+        return [w for w in (self.python, self.shader) if w is not None]
+
+    def start(self) -> None:
+        for worker in self.all:
+            worker.start()
+
+    def close(self) -> None:
+        for worker in self.all:
+            worker.close()
+
+    def for_exercise(self, shader: bool) -> Worker:
+        """The worker that runs a shader exercise (`shader`) or a Python one."""
+        if shader:
+            if self.shader is None:
+                raise ValueError("this job has no shader worker (Workers(shaders=True))")
+            return self.shader
+        return self.python
+
+    def isolation_problems(self) -> list[str]:
+        """What no layer stops on this machine, as the servers found (empty: all held)."""
+        found: dict[str, None] = {}
+        for worker in self.all:
+            for problem in (worker.info.get("isolation") or {}).values():
+                if problem:
+                    found.setdefault(str(problem))
+        return list(found)
+
+    @property
+    def restarts(self) -> int:
+        return sum(w.restarts for w in self.all)
+
+    @property
+    def peak_child_kb(self) -> int:
+        return max(w.peak_child_kb for w in self.all)
+
+    @property
+    def rss_kb(self) -> int:
+        """The largest fork server's resident memory when it was ready."""
+        return max(int(w.info.get("rss_kb", 0) or 0) for w in self.all)
+
+    @property
+    def sandbox_seen(self) -> dict[str, None]:
+        seen: dict[str, None] = {}
+        for worker in self.all:
+            seen.update(worker.sandbox_seen)
+        return seen

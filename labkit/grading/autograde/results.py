@@ -16,7 +16,6 @@ import html
 import io
 import json
 import os
-import re
 import tempfile
 import time
 from collections.abc import Iterable
@@ -25,9 +24,9 @@ from typing import Any
 
 from labkit.grading.autograde.grader import SubmissionResult
 
-__all__ = ["GRADER_VERSION", "atomic_write", "clean_text", "done_rows", "exercise_details",
-           "fingerprint", "remove_temporary_files", "rows_of", "safe_name", "write_grades_csv",
-           "write_submission"]
+__all__ = ["GRADER_VERSION", "RUN_FILES", "atomic_write", "clean_text", "done_rows",
+           "exercise_details", "fingerprint", "folder_name", "remove_temporary_files", "rows_of",
+           "write_grades_csv", "write_submission"]
 
 #: Part of every fingerprint: bump it when grading changes, so reruns regrade.
 GRADER_VERSION = "4"
@@ -90,18 +89,52 @@ def atomic_write(path: Path, data: bytes) -> None:
         raise
 
 
-def safe_name(stem: str) -> str:
-    """A folder name for a submission: letters (any script), digits, ``-_.``; nothing else.
+#: The names of the run's own files in RESULTS, which no submission's folder can take.
+RUN_FILES = ("grades.csv", "report.html", "summary.json", "runs.json")
+_KEPT = "_.-"
+
+
+def _escape_char(char: str) -> str:
+    if char.isalnum() or char in _KEPT:
+        return char
+    if char == "/":
+        return "+"
+    try:
+        raw = char.encode("utf-8", "surrogateescape")
+    except UnicodeEncodeError:
+        raw = char.encode("utf-8", "surrogatepass")
+    return "".join(f"%{byte:02X}" for byte in raw)
+
+
+def folder_name(relative: str) -> str:
+    """The results folder of the submission found at `relative` (a path relative to the
+    folder it was found in, with ``/``): distinct paths get distinct folders.
+
+    Letters of any script, digits and ``_.-`` stay; ``/`` becomes ``+``; every other
+    character is written ``%XX`` per UTF-8 byte (``%`` and ``+`` too), so the mapping is
+    one to one; the ``.ipynb`` suffix is dropped. A name that would start with ``.`` or
+    be one of the run's own files (:data:`RUN_FILES`) has its first character escaped;
+    a long one is cut and ended with ``%%`` and a hash (``%%`` is never an escape).
 
     Examples
     --------
-    >>> safe_name("Zoë Ångström (late) 01")
-    'Zoë_Ångström_late_01'
-    >>> safe_name("../../etc")
-    'etc'
+    >>> folder_name("a b.ipynb"), folder_name("a_b.ipynb"), folder_name("alice/lab01/x.ipynb")
+    ('a%20b', 'a_b', 'alice+lab01+x')
+    >>> folder_name("grades.csv.ipynb"), folder_name("../../etc")
+    ('%67rades.csv', '%2E.+..+etc')
     """
-    name = re.sub(r"[^\w.-]+", "_", stem, flags=re.UNICODE).strip("._-")
-    return name[:120] or "submission"
+    stem = relative[:-len(".ipynb")] if relative.endswith(".ipynb") else relative
+    if not stem:
+        return "%00"  # no path holds a NUL: no other name is this
+    escaped = [_escape_char(char) for char in stem]
+    name = "".join(escaped)
+    if stem.startswith(".") or name.lower() in RUN_FILES:
+        name = "".join(f"%{byte:02X}" for byte in stem[0].encode("utf-8")) + "".join(
+            escaped[1:])
+    if len(name.encode("utf-8", "surrogateescape")) > 150:
+        digest = hashlib.sha1(name.encode("utf-8", "surrogatepass")).hexdigest()[:16]
+        name = name[:100] + "%%" + digest
+    return name
 
 
 def fingerprint(submission: Path, bundle_sha256: str) -> str:

@@ -1,4 +1,4 @@
-"""The fork server: numpy and labkit's math pre-imported, one sandboxed child per exercise.
+"""The fork server: numpy pre-imported, one sandboxed child per exercise.
 
 Started by the grader as ``python -m labkit.grading.autograde.worker FD`` with a scrubbed
 environment, a temporary working directory and only one inherited descriptor: a Unix
@@ -11,11 +11,19 @@ ended (exit code or signal, peak memory, whether its folder filled up). The chil
 enters its own namespaces and forks once more (the grandchild is process 1 of a fresh
 process-id namespace), confines itself (see :mod:`labkit.grading.autograde._sandbox`)
 and says which layers hold *before* any student code runs; then it talks to the grader
-alone over the task channel: it receives the cell's source and runs it, then one call's
-inputs at a time, and sends back each answer as plain data
-(:mod:`labkit.grading.autograde._wire`). The exercise's own reference is trapped first
-(:mod:`labkit.grading._guard`): a call to it is reported to the grader and answers
-nothing.
+alone over the task channel (:mod:`labkit.grading.autograde._wire`).
+
+There are two kinds of server, and neither holds an answer a student could use:
+
+* a **Python** server (the default) imports numpy and the standard library, and of
+  labkit only its own sandbox modules: no lecture module, no exercise, no reference.
+  As root it also lays an empty folder over labkit's package, and Landlock leaves that
+  folder out of what a child may read. A child replaces ``labkit`` by a stand-in that
+  holds the exercise's building blocks alone (:mod:`labkit.grading.blocks`), each
+  computed by the grader on request; then it runs the cell and one call at a time.
+* a **shader** server (``LABKIT_GRADE_SHADERS=1``) has VTK, Mesa and labkit's
+  renderers loaded, and runs no student Python at all: a child gets the GLSL text the
+  grader read from the cell's string literal and renders it at each case.
 
 As root the server also lives in a mount namespace of its own and gives each exercise a
 tmpfs of ``disk_mb`` as its working folder (:mod:`labkit.grading.autograde._disk`).
@@ -37,11 +45,17 @@ from typing import Any
 
 import numpy as np
 
-from labkit.grading._guard import UsesReferenceError, trap_reference
-from labkit.grading.autograde._disk import mount_folder, private_mounts, release_folder
+from labkit.grading.autograde._disk import (
+    hide_folder,
+    mount_folder,
+    open_to_children,
+    private_mounts,
+    release_folder,
+)
 from labkit.grading.autograde._sandbox import (
     enter_namespaces,
     enter_sandbox,
+    labkit_folder,
     landlock_abi,
     own_uid,
     readable_roots,
@@ -55,17 +69,17 @@ from labkit.grading.autograde._wire import (
     recv_message_with_fds,
     send_message,
 )
+from labkit.grading.blocks import install_stand_in
 from labkit.grading.scoring import error_text
 
 __all__ = ["PRELOADED", "SHADERS_ENV", "main", "serve"]
 
 #: Imported once in the server so a child starts with them (students' cells may use them).
+#: Nothing of labkit: a Python child must hold no code that computes an exercise.
 PRELOADED = ("numpy.linalg", "numpy.random", "numpy.fft", "numpy.polynomial", "math", "cmath",
              "itertools", "functools", "collections", "dataclasses", "typing", "fractions",
              "decimal", "statistics", "random", "colorsys", "re", "string", "heapq", "bisect",
-             "operator", "copy", "warnings", "json", "labkit", "labkit._validation",
-             "labkit.grading", "labkit.basics", "labkit.envmap", "labkit.bumpmap",
-             "labkit.blending", "labkit.imaging", "labkit.fractals")
+             "operator", "copy", "warnings", "json")
 
 #: Set to "1" in the server's environment when the bundle has shader exercises.
 SHADERS_ENV = "LABKIT_GRADE_SHADERS"
@@ -75,20 +89,21 @@ _GRACE_SECONDS = 5.0  # past the exercise's limit, the server kills a child by i
 _MEMORY_MESSAGE = encode({"memory": "ran out of memory (MemoryError)"})
 
 
-def _preload() -> list[str]:
+def _preload(shaders: bool) -> list[str]:
     loaded = []
     for name in PRELOADED:
         try:
             importlib.import_module(name)
             loaded.append(name)
-        except Exception:  # a lecture module not written yet, or one that cannot load
+        except Exception:  # a module this Python lacks
             continue
-    try:  # the exercises too: each child traps its exercise's reference through them
-        from labkit.grading.registry import all_exercises
+    if shaders:  # a shader server's children render the exercises' scenes
+        try:
+            from labkit.grading.registry import all_exercises
 
-        all_exercises()
-    except Exception:
-        pass
+            all_exercises()
+        except Exception:
+            pass
     return loaded
 
 
@@ -116,11 +131,13 @@ def _send(sock: socket.socket, reply: dict[str, Any]) -> None:
 
 
 def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable: list[str],
-           abi: int, uid: int | None, outer_layers: list[str], seccomp: bytes | str) -> None:
+           abi: int, uid: int | None, outer_layers: list[str], seccomp: bytes | str,
+           shaders: bool) -> None:
     try:
         layers = enter_sandbox(workdir, memory_mb=request["memory_mb"],
                                cpu_seconds=request["cpu_seconds"], fsize_mb=request["fsize_mb"],
                                readable=readable, abi=abi, uid=uid, seccomp=seccomp)
+        os.environ["HOME"] = workdir  # its user id has no home (PyVista asks for one)
         output = os.open("output.txt", os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
         os.dup2(output, 1)
         os.dup2(output, 2)
@@ -131,30 +148,13 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
     # Said before any student code runs: nothing the cell sends later can change it.
     send_message(sock, encode({"sandbox": outer_layers + layers}))
     task = decode(recv_message(sock), max_values=None)
-
-    def refuse(exercise_id: str, args: tuple, kwargs: dict) -> Any:
-        send_message(sock, encode({"uses_reference": exercise_id}))
-        raise UsesReferenceError(f"labkit's reference of {exercise_id} cannot be used to "
-                                 "answer it")
-
-    if task.get("exercise"):
-        trap_reference(task["exercise"], refuse)
-    namespace: dict[str, Any] = {"__name__": "__main__", "__builtins__": builtins, "np": np}
-    cell_error = None
-    try:
-        exec(compile(task["source"], _CELL, "exec"), namespace)
-    except SystemExit as exc:
-        _send(sock, {"crashed": f"your cell called sys.exit({_short_repr(exc.code)})"})
-        return
-    except MemoryError:
-        send_message(sock, _MEMORY_MESSAGE)
-        return
-    except BaseException as exc:
-        cell_error = _error_text(exc)
-    function = namespace.get(task["function"])
-    if task.get("glsl"):  # a shader exercise: the cell defines GLSL source, not a function
-        function = _shader(task["glsl"], function)
-    _send(sock, {"defined": callable(function), "cell_error": cell_error})
+    if shaders:  # the GLSL the grader read from the cell; no student Python runs here
+        function = _shader(task["exercise"], task["glsl"])
+        _send(sock, {"defined": callable(function), "cell_error": None})
+    else:
+        function = _run_cell(sock, task)
+        if function is _ENDED:
+            return
     while True:
         message = decode(recv_message(sock), max_values=None)
         if message == "done":
@@ -175,8 +175,40 @@ def _child(sock: socket.socket, workdir: str, request: dict[str, Any], readable:
         _send(sock, reply)
 
 
+_ENDED: Any = object()  # the cell ended the run
+
+
+def _run_cell(sock: socket.socket, task: dict[str, Any]) -> Any:
+    """Put the stand-in labkit in place, run the student's cell and report what it
+    defined; the function it defined, or :data:`_ENDED`."""
+
+    def call_block(block: str, args: tuple, kwargs: dict) -> tuple[str, Any]:
+        _send(sock, {"block": block, "call": [args, kwargs]})
+        reply = decode(recv_message(sock), max_values=None)
+        return reply["kind"], reply["value"]
+
+    install_stand_in(task.get("blocks") or (), call_block, graded=task.get("exercise") or
+                     task["function"])
+    namespace: dict[str, Any] = {"__name__": "__main__", "__builtins__": builtins, "np": np}
+    cell_error = None
+    try:
+        exec(compile(task["source"], _CELL, "exec"), namespace)
+    except SystemExit as exc:
+        _send(sock, {"crashed": f"your cell called sys.exit({_short_repr(exc.code)})"})
+        return _ENDED
+    except MemoryError:
+        send_message(sock, _MEMORY_MESSAGE)
+        return _ENDED
+    except BaseException as exc:
+        cell_error = _error_text(exc)
+    function = namespace.get(task["function"])
+    _send(sock, {"defined": callable(function), "cell_error": cell_error})
+    return function
+
+
 def _shader(exercise_id: str, source: Any) -> Any:
-    """The student's GLSL bound to the exercise's renderer (None if not a string)."""
+    """The student's GLSL bound to the exercise's renderer (None if not a string): a
+    shader server's child, where no student Python runs."""
     from labkit.grading.glsl import student_function
     from labkit.grading.registry import get_exercise
 
@@ -196,6 +228,28 @@ def _prepare_rendering() -> str:
     except Exception as exc:  # the shader exercises will report that they cannot render
         return f"cannot render: {_error_text(exc)}"
     return "ready"
+
+
+def _isolation(abi: int, uid: int | None, seccomp: bytes | str, hidden: str | None,
+               mounts: str | None, shaders: bool) -> dict[str, str | None]:
+    """For each thing a child must not do, None when a layer stops it, else what is
+    missing and how to get it (``labkit grade`` refuses to start on such a machine unless
+    told to accept a weaker sandbox)."""
+    landlock = abi > 0
+    filtered = not isinstance(seccomp, str)
+    why_uid = "run labkit grade as root (each child then has a user id of its own)"
+    why_landlock = "a Linux kernel with Landlock (5.13 or later, enabled in the LSM list)"
+    why_seccomp = "libseccomp and the pyseccomp package (pip install pyseccomp)"
+    return {
+        "files": None if landlock or uid is not None else
+        f"nothing isolates the machine's files: needs {why_landlock}, or to {why_uid}",
+        "metadata": None if uid is not None or filtered else
+        f"nothing stops chmod, chown or utime on the machine's files: needs {why_seccomp}, "
+        f"or to {why_uid}",
+        "labkit": None if shaders or landlock or (hidden is None and not mounts) else
+        f"labkit's own files (its references) are readable: needs {why_landlock}, or to "
+        f"{why_uid}",
+    }
 
 
 def _exit_report(status: int, usage: Any) -> dict[str, Any]:
@@ -258,16 +312,25 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
     when it has a mount namespace of its own, else why not); `key` makes the children's
     user id (the server's process id on the machine).
     """
-    loaded = _preload()
+    shaders = os.environ.get(SHADERS_ENV) == "1"
+    loaded = _preload(shaders)
     rendering = _prepare_rendering()
-    readable = readable_roots()
+    readable = readable_roots(hide_labkit=not shaders)
     abi = landlock_abi()
+    hidden = None
+    if not mounts:  # root, in a mount namespace of its own
+        if not shaders:  # labkit's files, references included, out of every child's reach
+            hidden = hide_folder(labkit_folder())
+        open_to_children(readable)  # a Python under /root, readable by the children's uid
     uid, uid_layer = own_uid(readable, os.getpid() if key is None else key)
     try:
         seccomp: bytes | str = compile_filter(None)
     except OSError as exc:
         seccomp = exc.strerror or str(exc)
     outer = [namespaces, *([uid_layer] if uid is None else [])]
+    if not shaders:
+        outer.append("labkit-hidden" if hidden is None and not mounts else
+                     f"no-labkit-hidden ({hidden or mounts})")
     outer.append(f"no-disk-quota ({mounts})" if mounts else "")
     gc.collect()
     gc.freeze()  # children then share the preloaded pages instead of copying them
@@ -276,7 +339,11 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
     send_message(control, encode({"ready": True, "pid": os.getpid(), "landlock": abi,
                                   "rss_kb": rss_kb, "preloaded": loaded,
                                   "vtk_loaded": "vtk" in sys.modules or "vtkmodules" in sys.modules,
-                                  "rendering": rendering,
+                                  "rendering": rendering, "shaders": shaders,
+                                  "labkit_modules": sorted(m for m in sys.modules
+                                                           if m.split(".")[0] == "labkit"),
+                                  "isolation": _isolation(abi, uid, seccomp, hidden, mounts,
+                                                          shaders),
                                   "pid_namespace": not namespaces.startswith("no-")}))
     base = os.getcwd()
     while True:
@@ -308,7 +375,7 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
                 signal.signal(signal.SIGXFSZ, signal.SIG_DFL)  # a flood ends the child
                 os.setpgid(0, 0)
                 _child(socket.socket(fileno=fds[0]), workdir, request, readable, abi, uid,
-                       layers, seccomp)
+                       layers, seccomp, shaders)
             except BaseException:
                 code = 70
             os._exit(code)

@@ -63,6 +63,7 @@ EXERCISES = [
         "envmap.sample_cube",
         reference=envmap.sample_cube,
         points=2.0,
+        blocks=("labkit.envmap.cube_face_uv",),
         hint="Find (face, s, t), then take texel faces[face][j][i] with i = floor(s·n) and "
              "j = floor(t·n), clamped to 0..n-1 (nearest filtering).",
         cases=(
