@@ -221,9 +221,10 @@ def test_gradescope_results_json(graded: dict) -> None:
 
 def test_odd_names_get_safe_folders(graded: dict) -> None:
     names = {p.name for p in (graded["root"] / "results").iterdir()}
-    assert "Zoë_Ångström_提出_late_rm_-rf" in names
-    assert "spaces_and_dollars" in names
+    assert "Zoë%20Ångström%20%E2%80%93%20提出%20%28late%21%29%20%3Brm%20-rf" in names
+    assert "%20%20spaces%20%20and%20%24dollars" in names
     assert not [n for n in names if n.startswith(".")]  # no temporary files left behind
+    assert all("/" not in n and n not in ("..", ".") for n in names)
 
 
 def test_rerun_skips_and_force_regrades(graded: dict, tmp_path: Path) -> None:
@@ -351,15 +352,20 @@ def test_an_exercise_own_limits_win(graded: dict, tmp_path: Path) -> None:
 
 
 def test_names_of_submissions_with_the_same_stem(tmp_path: Path) -> None:
-    from labkit.grading.autograde.cli import _names
+    from labkit.grading.autograde.cli import locate_submissions
+    from labkit.grading.autograde.results import folder_name
 
     paths = [tmp_path / "alice" / "hw.ipynb", tmp_path / "bob" / "hw.ipynb",
              tmp_path / "carol.ipynb"]
-    names = _names(paths)
-    assert [n for n, _ in names] == ["alice/hw.ipynb", "bob/hw.ipynb", "carol.ipynb"]
-    folders = [f for _, f in names]
-    assert len(set(folders)) == 3 and folders[2] == "carol"
-    assert all(f.startswith("hw-") for f in folders[:2])
+    for path in paths:
+        path.parent.mkdir(exist_ok=True)
+        path.write_text("{}")
+    names = [name for _, name in locate_submissions([str(p) for p in paths])]
+    assert names == ["alice/hw.ipynb", "bob/hw.ipynb", "carol.ipynb"]
+    assert [folder_name(n) for n in names] == ["alice+hw", "bob+hw", "carol"]
+    # found in a folder, a submission keeps its path below it (the student's folder)
+    assert sorted(n for _, n in locate_submissions([str(tmp_path)])) == \
+        ["alice/hw.ipynb", "bob/hw.ipynb", "carol.ipynb"]
 
 
 def test_worker_restarts_when_the_fork_server_dies() -> None:
@@ -426,7 +432,7 @@ def test_another_file_with_the_same_name_later_keeps_both(graded: dict, tmp_path
     grade(graded["autograder"], [tmp_path / "alice"], out, limits=LIMITS, progress=False)
     grade(graded["autograder"], [tmp_path / "bob"], out, limits=LIMITS, progress=False)
     folders = sorted(p.name for p in out.iterdir() if p.is_dir())
-    assert folders[0] == "hw" and folders[1].startswith("hw-") and len(folders) == 2
+    assert folders[0] == "hw" and folders[1].startswith("hw%%") and len(folders) == 2
     assert sorted(r["status"] for r in _csv(out / "grades.csv")) == ["not attempted", "passed"]
 
 

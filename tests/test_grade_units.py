@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from labkit.grading import all_exercises
-from labkit.grading._guard import UsesReferenceError, guarded, trap_reference
+from labkit.grading._guard import UsesReferenceError, guarded
 from labkit.grading.autograde._wire import MAX_VALUES, WireError, decode, encode
 from labkit.grading.judge import expected_answer, judge
 
@@ -47,48 +47,29 @@ def test_answers_send_long_lists_of_numbers_as_arrays() -> None:
     assert decode(encode([1, 2], compact=True)) == [1, 2]  # short lists stay lists
 
 
-def test_the_guard_refuses_on_its_thread_only() -> None:
+def test_the_guard_refuses_on_every_thread_and_keeps_no_working_copy() -> None:
     from labkit import basics
+    from labkit.grading import _guard
 
-    answers = []
+    answers: list = []
+
+    def other() -> None:
+        try:
+            answers.append(float(basics.lambert([0, 0, 1], [0, 0, 1])))
+        except UsesReferenceError:
+            answers.append("refused")
+
     with guarded("basics.lambert") as refused:
         with pytest.raises(UsesReferenceError):
             basics.lambert([0, 0, 1], [0, 0, 1])
-        other = threading.Thread(target=lambda: answers.append(
-            float(basics.lambert([0, 0, 1], [0, 0, 1]))))
-        other.start()
-        other.join()
-    assert refused == [1] and answers == [1.0]
+        thread = threading.Thread(target=other)
+        thread.start()
+        thread.join()
+        # what the guard keeps while it is on: counts, never a function that answers
+        kept = list(_guard._active.values())
+        assert kept and all(isinstance(v, list) and all(x == 1 for x in v) for v in kept)
+    assert refused == [1, 1] and answers == ["refused"]
     assert float(basics.lambert([0, 0, 1], [0, 0, 1])) == 1.0
-
-
-def test_the_trap_for_good_reports_every_alias() -> None:
-    """What the sandboxed child does (in a fork, so this process keeps its reference)."""
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:
-        try:
-            from labkit import basics
-            from labkit.grading import get_exercise, solution_or_reference
-
-            saved = basics.lambert
-            trap_reference("basics.lambert", lambda key, a, k: os.write(write, b"R") and None)
-            answers = [saved([0, 0, 1], [0, 0, 1]), get_exercise("basics.lambert").reference(
-                [0, 0, 1], [0, 0, 1])]
-
-            def stub(N, L):
-                raise NotImplementedError
-
-            answers.append(solution_or_reference("basics.lambert", stub)([0, 0, 1], [0, 0, 1]))
-            os._exit(0 if answers == [None, None, None] else 1)
-        finally:
-            os._exit(2)
-    os.close(write)
-    _, status = os.waitpid(pid, 0)
-    calls = os.read(read, 100)
-    os.close(read)
-    assert os.waitstatus_to_exitcode(status) == 0
-    assert calls.count(b"R") >= 3
 
 
 def test_a_layer_named_no_something_is_not_a_warning(tmp_path) -> None:

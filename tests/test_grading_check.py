@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import types
-
 import numpy as np
 import pytest
 
 import labkit
 from labkit.grading import Case, Exercise, get_exercise
+from labkit.grading._guard import reference_copy
 from labkit.grading.judge import NotPlainError, judge, plain
 
 
@@ -237,8 +236,6 @@ def test_every_registered_exercise_passes_its_own_reference() -> None:
             assert report.status == "passed", str(report)
             continue
         ref = exercise.reference  # a copy: the reference itself is refused while checked
-        copy = types.FunctionType(ref.__code__, ref.__globals__, ref.__name__, ref.__defaults__)
-        copy.__kwdefaults__ = ref.__kwdefaults__
-        report = labkit.check(exercise_id, copy)
+        report = labkit.check(exercise_id, reference_copy(exercise_id))
         assert report.status == "passed", str(report)
         assert "uses labkit's reference" in labkit.check(exercise_id, ref).message

@@ -8,18 +8,24 @@ saved before grading — then runs the trap instead, which reports the call and 
 :class:`UsesReferenceError`. Other exercises' references are untouched, so they stay
 usable as building blocks.
 
-In the grader's sandboxed child the trap is installed for good (that process grades one
-exercise and ends); in the notebook, :func:`guarded` installs it only around the
-student's calls, and outside them (or on other threads) the reference works as usual.
+In the notebook, :func:`guarded` installs it around the student's calls: while they run,
+the reference refuses on every thread (a thread the student started cannot answer for
+them), and no working copy of it is kept anywhere a student's code could look; outside
+them it works as usual. (The grader's sandbox needs no trap: nothing of labkit but the
+exercise's building blocks is there.)
 
 Examples
 --------
 >>> from labkit import basics
+>>> import threading
 >>> with guarded("basics.lambert") as calls:
-...     try:
-...         basics.lambert([0, 0, 1], [0, 0, 1])
-...     except UsesReferenceError as exc:
-...         print(exc)
+...     def other_thread():
+...         try:
+...             basics.lambert([0, 0, 1], [0, 0, 1])
+...         except UsesReferenceError as exc:
+...             print(exc)
+...     thread = threading.Thread(target=other_thread)
+...     thread.start(); thread.join()
 labkit's reference basics.lambert cannot answer while basics.lambert is checked
 >>> calls, float(basics.lambert([0, 0, 1], [0, 0, 1]))
 ([1], 1.0)
@@ -29,16 +35,16 @@ from __future__ import annotations
 
 import threading
 import types
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["UsesReferenceError", "guarded", "reference_copy", "trap_reference"]
+__all__ = ["UsesReferenceError", "guarded", "reference_copy"]
 
 _HOOK = "__labkit_reference_trap__"
 _TRAP_SOURCE = f"def trap(*args, **kwargs):\n    return {_HOOK}(KEY, args, kwargs)\n"
 _lock = threading.Lock()
-_active: dict[str, tuple[types.FunctionType, types.CodeType, Any, list[int]]] = {}
+_active: dict[str, list[int]] = {}
 
 
 class UsesReferenceError(Exception):
@@ -85,39 +91,23 @@ def reference_copy(exercise_id: str) -> types.FunctionType:
                               function.__defaults__, function.__closure__)
     copy.__kwdefaults__ = function.__kwdefaults__
     copy.__doc__ = function.__doc__
+    copy._labkit_reference_copy = True  # type: ignore[attr-defined]  # not a solution
     return copy
-
-
-def trap_reference(exercise_id: str, hook: Callable[[str, tuple, dict], Any]) -> int:
-    """Replace the reference of `exercise_id`, for good, by ``hook(exercise_id, args,
-    kwargs)``; return how many function objects were trapped (0: nothing to trap)."""
-    functions = _functions(exercise_id)
-    for function in functions:
-        function.__globals__[_HOOK] = hook
-        if _is_trapped(function):
-            continue
-        function.__code__ = _trap_code(function.__code__, exercise_id)
-    return len(functions)
 
 
 @contextmanager
 def guarded(exercise_id: str) -> Iterator[list[int]]:
-    """Within the block, on this thread, the exercise's reference raises
+    """Within the block, on every thread, the exercise's reference raises
     :class:`UsesReferenceError`; the yielded list counts the calls it refused."""
     functions = _functions(exercise_id)
     calls: list[int] = []
-    owner = threading.get_ident()
     saved = []
     with _lock:
         for number, function in enumerate(functions):
             if _is_trapped(function):  # already guarded (a check inside a check)
                 continue
             key = f"{exercise_id}#{number}"
-            working = types.FunctionType(function.__code__, function.__globals__,
-                                         function.__name__, function.__defaults__,
-                                         function.__closure__)
-            working.__kwdefaults__ = function.__kwdefaults__
-            _active[key] = (working, function.__code__, owner, calls)
+            _active[key] = calls
             function.__globals__[_HOOK] = _notebook_hook
             saved.append((key, function, function.__code__))
             function.__code__ = _trap_code(function.__code__, key)
@@ -131,10 +121,7 @@ def guarded(exercise_id: str) -> Iterator[list[int]]:
 
 
 def _notebook_hook(key: str, args: tuple, kwargs: dict) -> Any:
-    working, _, owner, calls = _active[key]
-    if threading.get_ident() != owner:
-        return working(*args, **kwargs)
-    calls.append(1)
+    _active[key].append(1)
     exercise_id = key.partition("#")[0]
     raise UsesReferenceError(f"labkit's reference {exercise_id} cannot answer while "
                              f"{exercise_id} is checked")

@@ -73,13 +73,15 @@ def _dotted(node: ast.AST) -> str | None:
     return None
 
 
-def names_beyond_blocks(source: str, blocks: Sequence[str]) -> list[str]:
+def names_beyond_blocks(source: str, blocks: Sequence[str],
+                        bound: dict[str, str] | None = None) -> list[str]:
     """The labkit names `source` uses that are not among `blocks`, as it spells them.
 
     It reads imports (``import labkit.x``, ``from labkit.x import y``) and attribute
     chains on a name bound to labkit (``labkit.envmap.reflect``). A name that imports a
     package holding a block (``import labkit.envmap`` for ``labkit.envmap.cube_face_uv``)
-    is allowed; its other attributes used in `source` are not. Source that does not
+    is allowed; its other attributes used in `source` are not. `bound` maps names
+    defined outside `source` to the labkit path they stand for. Source that does not
     parse gives ``[]`` (its syntax error is reported elsewhere).
     """
     try:
@@ -89,7 +91,7 @@ def names_beyond_blocks(source: str, blocks: Sequence[str]) -> list[str]:
     allowed = set(blocks)
     packages = {b.rsplit(".", i)[0] for b in blocks for i in range(1, b.count(".") + 1)}
     found: dict[str, None] = {}
-    bound: dict[str, str] = {}  # local name -> the labkit path it stands for
+    bound = dict(bound or {})  # local name -> the labkit path it stands for
 
     def use(path: str) -> None:
         if path not in allowed and path not in packages and not any(

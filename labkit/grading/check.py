@@ -13,6 +13,7 @@ from typing import Any
 
 from labkit.grading._glsl_child import RenderTimeout, shared_renderer
 from labkit.grading._guard import guarded
+from labkit.grading._reach import uses_beyond_blocks, watch
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Report
 from labkit.grading.glsl import student_function
@@ -31,6 +32,10 @@ from labkit.grading.scoring import (
 #: What a report says when the function called labkit's own answer to the exercise.
 USES_REFERENCE = ("uses labkit's reference: your function called labkit's own "
                   "{id}, which answers nothing while {id} is checked or graded (0 points)")
+
+#: What a report says when the solution reaches labkit beyond its building blocks.
+BEYOND_BLOCKS = ("uses {name}, which is not among {id}'s building blocks ({blocks}): when "
+                 "graded, labkit gives a solution nothing else of itself, so this scores 0")
 
 __all__ = ["check", "shader_scene", "solution_or_reference"]
 
@@ -62,7 +67,8 @@ def _deadline(seconds: float) -> Iterator[None]:
 
 
 def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
-         max_points: float, timeout: float, quiet: bool) -> Report:
+         max_points: float, timeout: float, quiet: bool,
+         not_yet: Callable[[Case], Any] | None = None) -> Report:
     """Call `func` on each case and score the answers as ``labkit grade`` does."""
     report = Report(exercise.id, max_points=max_points)
     filename = None if exercise.glsl is not None else getattr(
@@ -71,11 +77,15 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
     started = time.monotonic()
     verdict: Score | None = None
     uses_reference = ""
+    # labkit's own copies of a reference (the tests') are not a student's solution
+    watched = exercise.glsl is None and not getattr(func, "_labkit_reference_copy", False)
+    beyond = uses_beyond_blocks(func, exercise.blocks) if watched else []
+    watching = watch(exercise.blocks, call_case) if watched else contextlib.nullcontext([])
     # nbgrader gives a grade cell 0 points for any output on stderr (numpy's warnings
     # too), which labkit grade never sees: a grade cell keeps the student's stderr apart.
     quieted = contextlib.redirect_stderr(sys.stdout) if quiet else contextlib.nullcontext()
     try:
-        with quieted, warnings.catch_warnings(), _deadline(timeout):
+        with quieted, warnings.catch_warnings(), _deadline(timeout), watching as met:
             if quiet:
                 warnings.simplefilter("ignore")
             for index, case in enumerate(cases):
@@ -84,13 +94,15 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
                         kind, value = "ok", call_case(func, case)
                     except Exception as exc:  # the student's bug is what we report
                         kind, value = "error", error_text(exc, filename)
+                beyond += [name for name in met if name not in beyond]
                 if refused:
                     uses_reference = USES_REFERENCE.format(id=exercise.id)
                     report.outcomes.append(Outcome(case, index, "failed", uses_reference,
                                                    expected=expected[index]))
                     continue
-                report.outcomes.append(judge_answer(exercise, case, index, kind, value,
-                                                    expected[index]))
+                report.outcomes.append(judge_answer(
+                    exercise, case, index, kind, value, expected[index],
+                    not_yet=not_yet(case) if exercise.glsl is not None and index == 0 else None))
                 if report.outcomes[0].status == "not attempted":
                     break
                 if time.monotonic() - started > timeout:
@@ -102,6 +114,9 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
         verdict = run_failed("memory", exercise.function, "ran out of memory")
     if verdict is None and uses_reference:
         verdict = Score("failed", 0.0, uses_reference)
+    if beyond and (verdict is None or verdict.points > 0):
+        verdict = Score("failed", 0.0, BEYOND_BLOCKS.format(
+            name=beyond[0], id=exercise.id, blocks=", ".join(exercise.blocks) or "none"))
     if verdict is None:
         verdict = score(cases, report.outcomes, max_points)
     elif not uses_reference:
@@ -125,6 +140,19 @@ def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[...,
                                deadline=started[0] + timeout)
 
     return student_function(exercise, source, render=draw)
+
+
+def _not_yet_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case], Any]:
+    """The stub's frame at a case, rendered in the helper process (the "not yet"
+    picture a first answer is compared with)."""
+    from labkit.grading.glsl import not_yet_source
+
+    def frame(case: Case) -> Any:
+        return shared_renderer().render(exercise.glsl.render, not_yet_source(exercise.glsl),
+                                        tuple(case.args), dict(case.kwargs),
+                                        deadline=time.monotonic() + timeout)
+
+    return frame
 
 
 def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] | None = None,
@@ -174,7 +202,9 @@ def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] |
                                         for i, c in enumerate(cases or ()))
     else:
         chosen = tuple(exercise.cases if cases is None else cases)
-    report = _run(exercise, func, chosen, float(exercise.points), float(timeout), hidden)
+    not_yet = _not_yet_in_helper(exercise, float(timeout)) if exercise.glsl is not None else None
+    report = _run(exercise, func, chosen, float(exercise.points), float(timeout), hidden,
+                  not_yet)
     report.grade_cell = hidden
     return report
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import ctypes
 import os
 import shutil
+import tempfile
 from pathlib import Path
 
 __all__ = ["hide_folder", "mount_folder", "open_to_children", "private_mounts", "release_folder"]
@@ -96,10 +97,10 @@ def open_to_children(paths: list[str]) -> None:
             except OSError:
                 break
     for folder, inside in closed.items():
-        keep = f"/tmp/.labkit-keep-{os.getpid()}"
-        os.makedirs(keep, exist_ok=True)
+        keep = tempfile.mkdtemp(prefix=".labkit-keep-")  # where the folder waits meanwhile
         if _libc.mount(os.fsencode(folder), os.fsencode(keep), None, _MS_BIND | _MS_REC,
                        None) != 0:
+            os.rmdir(keep)
             continue
         if _libc.mount(b"labkit-open", os.fsencode(folder), b"tmpfs", _MS_NOSUID | _MS_NODEV,
                        b"size=64k,mode=0755") == 0:
