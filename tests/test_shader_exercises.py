@@ -15,7 +15,7 @@ import pytest
 import labkit
 from labkit.grading._glsl_child import shared_renderer
 from labkit.grading.autograde.pool import Limits, Worker
-from labkit.grading.glsl import is_stub
+from labkit.grading.glsl import is_stub, not_yet_source
 from labkit.grading.notebook import stub_solution
 from labkit.grading.registry import all_exercises, get_exercise
 
@@ -124,8 +124,17 @@ def test_the_reference_passes_and_the_stub_is_not_attempted(exercise_id: str) ->
     exercise = get_exercise(exercise_id)
     report = labkit.check(exercise_id, exercise.glsl.solution, timeout=TIMEOUT)
     assert report.status == "passed" and report.points == exercise.points, str(report)
-    stub = f"vec4 f()\n{{\n  {exercise.glsl.stub}\n}}"
+    stub = not_yet_source(exercise.glsl)
     assert labkit.check(exercise_id, stub, timeout=TIMEOUT).status == "not attempted"
+    # what it draws decides, not its text: the stub's line left below a right answer
+    signature, _, body = exercise.glsl.solution.partition("{")
+    right = f"{signature}{{{body.rstrip().removesuffix('}')}  {exercise.glsl.stub}\n}}\n"
+    assert "labkitNotYet" in right
+    report = labkit.check(exercise_id, right, timeout=TIMEOUT)
+    assert report.status == "passed", str(report)
+    broken = labkit.check(exercise_id, f"{signature}{{\n  return 1.0 +;\n}}\n",
+                          timeout=TIMEOUT)
+    assert broken.status == "error" and "line 3" in broken.message, str(broken)
 
 
 @pytest.mark.parametrize("exercise_id", SHADERS)
@@ -230,13 +239,21 @@ def test_grading_renders_in_the_sandbox(worker: Worker, exercise_id: str) -> Non
         assert np.array_equal(frame, exercise.reference(**case.kwargs))
 
 
-def test_a_shader_exercise_process_still_may_not_start_threads(worker: Worker) -> None:
+def test_grading_a_shader_runs_none_of_its_cells_python(worker: Worker) -> None:
+    """The shader is read from the cell's string literal; the cell itself never runs."""
     exercise = get_exercise("fractals.mandelbrot_glsl")
-    cell = ("import threading\nthreading.Thread(target=print).start()\n"
+    cell = ("import os, threading\nthreading.Thread(target=print).start()\nos._exit(3)\n"
             + _cell(exercise.id, exercise.glsl.solution))
     run = worker.run(cell, exercise.function, [((), dict(exercise.cases[0].kwargs))],
                      Limits(timeout=30), glsl=exercise.id)
-    assert run.status == "crashed", (run.status, run.message)
+    assert run.status == "ok", (run.status, run.message)
+    assert np.array_equal(run.answers[0][1], exercise.reference(**exercise.cases[0].kwargs))
+    computed = f"{exercise.function} = 'vec4 ' + 'mandelbrot(vec2 fragCoord) {{}}'\n"
+    run = worker.run(computed, exercise.function, [((), dict(exercise.cases[0].kwargs))],
+                     Limits(timeout=30), glsl=exercise.id)
+    assert run.status == "error" and "one string literal" in run.message, run
+    with pytest.raises(ValueError, match="shaders=True"):
+        worker.run("def f(x):\n    return x\n", "f", [((1,), {})])
 
 
 def test_grading_a_shader_that_never_ends_times_out(worker: Worker) -> None:
