@@ -8,7 +8,10 @@ helper from another cell), with a fixed seed. ``labkit grade --jobs 2`` grades t
 nbgrader's way: the submission with its hidden-tests cells put back, executed top to
 bottom in a fresh Jupyter kernel with nbclient; a subset is timed and scaled to 100.
 Targets: at least 10 submissions a second with two workers, the fork server under 60 MB
-resident, whatever sandbox layers the machine allows (printed with the table).
+resident, whatever sandbox layers the machine allows (printed with the table). Each job
+runs two fork servers when the bundle has a shader exercise, a Python one (numpy only:
+it holds no labkit math) and a shader one (VTK and Mesa, no student Python); their
+start-up times and the Python one's memory are rows of their own.
 
 Run ``python benchmarks/bench_grading.py [--quick]`` (quick: 50 submissions, one run,
 one baseline notebook). Two rows show what judging and scoring (labkit/grading/scoring.py,
@@ -170,6 +173,23 @@ def _similarity_seconds(autograder: Path) -> float:
     return median_time(compare_all, repeat=21, warmup=2)
 
 
+def _server_startup() -> list[tuple[str, float, float]]:
+    """(kind, seconds to start, resident MB when ready) of each kind of fork server: the
+    Python one (numpy, no labkit math) and the shader one (VTK and Mesa readied)."""
+    from labkit.grading.autograde.pool import Worker
+
+    found = []
+    for kind, shaders in (("Python", False), ("shader", True)):
+        with tempfile.TemporaryDirectory(prefix="bench-server-") as scratch:
+            worker = Worker(scratch, shaders=shaders)
+            start = time.perf_counter()
+            worker.start()
+            found.append((kind, time.perf_counter() - start,
+                          worker.info.get("rss_kb", 0) / 1024))
+            worker.close()
+    return found
+
+
 def rows(quick: bool = False) -> list[Row]:
     count = 50 if quick else SUBMISSIONS  # with fewer, start-up would dominate the rate
     baseline_count = 1 if quick else 3
@@ -188,7 +208,13 @@ def rows(quick: bool = False) -> list[Row]:
     peak = _PEAK.search(report)
     server_mb, child_mb = (float(peak.group(1)), float(peak.group(2))) if peak else (0.0, 0.0)
     name = _lecture().stem[:2]
+    started = _server_startup()
+    servers = [Row(f"grading: {kind} fork server start-up", seconds)
+               for kind, seconds, _ in started] + \
+              [Row(f"grading: {kind} fork server resident when ready", rss, unit=" MB")
+               for kind, _, rss in started]
     return [
+        *servers,
         Row(f"grading: {count} lecture-{name} submissions, labkit grade -j2", ours,
             target=baseline / 20, baseline=baseline,
             baseline_name=f"nbclient ({baseline_count} timed, scaled)"),

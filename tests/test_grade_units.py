@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -116,3 +117,36 @@ def test_a_cell_imports_what_the_server_did_not_preload() -> None:
     with Worker() as worker:
         run = worker.run(source, "f", [((7,), {})], Limits(timeout=30))
     assert (run.status, run.answers) == ("ok", [("ok", 7)]), run
+
+
+def test_a_machine_without_isolation_is_named_layer_by_layer() -> None:
+    from labkit.grading.autograde.worker import _isolation
+
+    assert _isolation(6, 1_500_000_001, b"bpf", None, None, False) == {
+        "files": None, "metadata": None, "labkit": None}
+    found = _isolation(0, None, "libseccomp is not available", "not root", "not root", False)
+    assert "Landlock" in found["files"] and "root" in found["files"]
+    assert "pyseccomp" in found["metadata"] and "chmod" in found["metadata"]
+    assert "labkit's own files" in found["labkit"]
+    # a shader server runs no student Python: labkit's files are not its concern
+    assert _isolation(0, None, b"bpf", None, "not root", True)["labkit"] is None
+
+
+def test_grade_refuses_a_weak_sandbox_unless_told(tmp_path, monkeypatch) -> None:
+    from labkit.grading.assign import assign
+    from labkit.grading.autograde import cli
+    from labkit.grading.autograde.pool import Workers
+
+    lecture = Path(__file__).parents[1] / "notebooks" / "00_getting_started.ipynb"
+    assign(lecture, tmp_path / "bundle")
+    monkeypatch.setattr(Workers, "isolation_problems",
+                        lambda self: ["nothing isolates the machine's files: needs X"])
+    student = tmp_path / "bundle" / "student" / lecture.name
+    with pytest.raises(cli.UsageError, match="--weak-sandbox") as refused:
+        cli.grade(tmp_path / "bundle" / "autograder", [student], tmp_path / "r",
+                  progress=False, report=False)
+    assert "needs X" in str(refused.value)
+    assert not (tmp_path / "r" / "00_getting_started" / "grade.json").exists()
+    stats = cli.grade(tmp_path / "bundle" / "autograder", [student], tmp_path / "r",
+                      progress=False, report=False, weak_sandbox=True)
+    assert stats["graded"] == 1

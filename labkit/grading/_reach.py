@@ -19,10 +19,10 @@ from __future__ import annotations
 import inspect
 import linecache
 import os
-import textwrap
-import types
 import sys
+import textwrap
 import threading
+import types
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
