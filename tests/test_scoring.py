@@ -124,3 +124,32 @@ def test_a_zero_dimensional_answer_keeps_its_shape_on_the_wire() -> None:
     from labkit.grading.autograde._wire import decode, encode
 
     assert decode(encode(np.array(0.5))).shape == ()
+
+
+def test_raising_on_every_input_earns_nothing_on_any_route() -> None:
+    cases = (Case(name="value"), Case(name="bad input", raises="ValueError"))
+    only_raises = [Outcome(cases[0], 0, "error", "ValueError: no"),
+                   Outcome(cases[1], 1, "passed")]
+    verdict = score(cases, only_raises, 2.0)
+    assert (verdict.status, verdict.points) == ("error", 0.0)
+    assert verdict.message.startswith("0/2 cases passed")
+    one_value = [Outcome(cases[0], 0, "passed"), Outcome(cases[1], 1, "passed")]
+    assert score(cases, one_value, 2.0).points == 2.0
+
+    def cube_face_uv(R):
+        raise ValueError("no")
+
+    report = labkit.check("envmap.cube_face_uv", cube_face_uv)
+    assert report.points == 0.0 and not any(o.passed for o in report.outcomes)
+    hidden = labkit.check("envmap.cube_face_uv", cube_face_uv, hidden=True,
+                          cases=[Case(([0.0, 0.0, 0.0],), raises="ValueError")])
+    assert hidden.points == 0.0
+
+
+def test_the_hidden_vocabulary_names_a_run_that_ended_in_a_hidden_case() -> None:
+    from labkit.grading.scoring import HIDDEN_RUN_FAILURES, hidden_run_failure
+
+    for status in ("crashed", "timeout", "memory"):
+        assert hidden_run_failure(status) == HIDDEN_RUN_FAILURES[status]
+    assert hidden_run_failure("anything else").endswith("during a hidden case")
+    assert HIDDEN_MESSAGES[-2].startswith("counts only once")

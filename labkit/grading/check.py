@@ -27,6 +27,7 @@ from labkit.grading.scoring import (
     judge_answer,
     run_failed,
     score,
+    settle,
 )
 
 #: What a report says when the function called labkit's own answer to the exercise.
@@ -118,6 +119,7 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
         verdict = Score("failed", 0.0, BEYOND_BLOCKS.format(
             name=beyond[0], id=exercise.id, blocks=", ".join(exercise.blocks) or "none"))
     if verdict is None:
+        report.outcomes = settle(report.outcomes)
         verdict = score(cases, report.outcomes, max_points)
     elif not uses_reference:
         report.outcomes.clear()

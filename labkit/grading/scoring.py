@@ -38,7 +38,7 @@ from labkit.grading.judge import Outcome, judge, raised_name
 
 __all__ = ["DEFAULT_TIMEOUT", "HIDDEN_MESSAGES", "HIDDEN_RUN_FAILURES", "RUN_FAILURES", "Score",
            "error_text", "hidden_case", "hidden_run_failure", "judge_answer", "run_failed",
-           "score"]
+           "score", "settle"]
 
 #: Seconds an exercise's calls may take together, in the notebook and in ``labkit grade``.
 DEFAULT_TIMEOUT = 10.0
@@ -53,7 +53,7 @@ HIDDEN_MESSAGES = ("passed", "wrong value", "wrong shape", "wrong type",
                    "booleans instead of numbers", "answer is not numbers",
                    "should raise an exception", "raised an exception",
                    "counts only once a case that expects a value passes (raising on every "
-                   "input is not an answer)",
+                   "input is not an answer)",  # a passed "must raise" case, alone
                    "not written yet (raised NotImplementedError)")
 
 #: How a run that ended during a hidden case is reported, by its status: nothing the
@@ -64,7 +64,7 @@ HIDDEN_RUN_FAILURES = {"timeout": "did not finish in time during a hidden case",
 
 _NOT_YET_PICTURE = "NotImplementedError: it draws labkit's 'not yet' picture (the stub)"
 _NOT_WRITTEN = "raised NotImplementedError (a part of the function is not written yet)"
-_ONLY_RAISES = HIDDEN_MESSAGES[8]
+_ONLY_RAISES = HIDDEN_MESSAGES[-2]
 _STUB = "not attempted (the stub still raises NotImplementedError)"
 # judge's message for a failed comparison -> the hidden vocabulary
 _HIDDEN_FAILURE = (("expected shape", "wrong shape"), ("expected a tuple", "wrong type"),
@@ -162,6 +162,24 @@ def judge_answer(exercise: Exercise, case: Case, index: int, kind: str, value: A
     return _hide(outcome) if case.hidden else outcome
 
 
+def settle(outcomes: Sequence[Outcome]) -> list[Outcome]:
+    """`outcomes` with each passed "must raise" case failed when no case that expects a
+    value passed: refusing bad input is not an answer by itself. Both routes show the
+    outcomes settled, so the cases listed agree with the points.
+
+    Examples
+    --------
+    >>> cases = (Case(name="value"), Case(name="bad input", raises="ValueError"))
+    >>> [o.status for o in settle([Outcome(cases[0], 0, "error", "ValueError: no"),
+    ...                            Outcome(cases[1], 1, "passed")])]
+    ['error', 'failed']
+    """
+    if any(o.passed and o.case.raises is None for o in outcomes):
+        return list(outcomes)
+    return [Outcome(o.case, o.index, "failed", _ONLY_RAISES, expected=o.expected)
+            if o.passed else o for o in outcomes]
+
+
 def score(cases: Sequence[Case], outcomes: Sequence[Outcome], max_points: float) -> Score:
     """Status, points and message of an exercise whose calls all came back.
 
@@ -177,10 +195,7 @@ def score(cases: Sequence[Case], outcomes: Sequence[Outcome], max_points: float)
     """
     if not outcomes or outcomes[0].status == "not attempted":
         return Score("not attempted", 0.0, _STUB)
-    if not any(o.passed and o.case.raises is None for o in outcomes):
-        # bad input refused, but nothing computed: raising is not an answer
-        outcomes = [Outcome(o.case, o.index, "failed", _ONLY_RAISES, expected=o.expected)
-                    if o.passed else o for o in outcomes]
+    outcomes = settle(outcomes)
     passed = sum(o.passed for o in outcomes)
     total = len(cases)
     if passed == total:

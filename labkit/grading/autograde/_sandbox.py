@@ -33,8 +33,8 @@ from pathlib import Path
 
 from labkit.grading.autograde._seccomp import load_filter
 
-__all__ = ["enter_namespaces", "enter_sandbox", "labkit_folder", "landlock_abi", "own_uid",
-           "readable_roots", "set_parent_death_signal"]
+__all__ = ["enter_namespaces", "enter_sandbox", "labkit_folder", "landlock_abi", "open_to_others",
+           "own_uid", "readable_roots", "set_parent_death_signal"]
 
 _SYS_LANDLOCK = {"x86_64": (444, 445, 446), "aarch64": (444, 445, 446)}
 _CLONE_NEWNET, _CLONE_NEWIPC, _CLONE_NEWPID = 0x40000000, 0x08000000, 0x20000000
@@ -144,12 +144,12 @@ def own_uid(readable: Iterable[str], key: int) -> tuple[int | None, str]:
     if os.geteuid() != 0:
         return None, "no-own-uid (the grader does not run as root)"
     for root in readable:
-        if not _open_to_others(root):
+        if not open_to_others(root):
             return None, f"no-own-uid ({root} is not readable by other users)"
     return UID_BASE + key, "own-uid"
 
 
-def _open_to_others(path: str) -> bool:
+def open_to_others(path: str) -> bool:
     """Whether any user can read `path`: every folder above it searchable by others
     (``/root`` usually is not, and a Python installed under it then is not either)."""
     path = os.path.realpath(path)

@@ -33,6 +33,7 @@ from labkit.grading.scoring import (
     judge_answer,
     run_failed,
     score,
+    settle,
 )
 from labkit.grading.similarity import answer_of, apply_policy
 
@@ -295,6 +296,7 @@ def _grade_exercise(workers: Worker | Workers, graded: _Graded, source: str | No
     report = Report(exercise.id, max_points=points)
     for index, (kind, value) in enumerate(run.answers):
         report.outcomes.append(_outcome(graded, index, kind, value))
+    report.outcomes = settle(report.outcomes)
     verdict = score(graded.cases, report.outcomes, points)
     report.status, report.points, report.message = verdict.status, verdict.points, \
         verdict.message

@@ -57,6 +57,7 @@ from labkit.grading.autograde._sandbox import (
     enter_sandbox,
     labkit_folder,
     landlock_abi,
+    open_to_others,
     own_uid,
     readable_roots,
     set_parent_death_signal,
@@ -231,10 +232,12 @@ def _prepare_rendering() -> str:
 
 
 def _isolation(abi: int, uid: int | None, seccomp: bytes | str, hidden: str | None,
-               mounts: str | None, shaders: bool) -> dict[str, str | None]:
+               mounts: str | None, shaders: bool, *, closed: bool = False
+               ) -> dict[str, str | None]:
     """For each thing a child must not do, None when a layer stops it, else what is
     missing and how to get it (``labkit grade`` refuses to start on such a machine unless
-    told to accept a weaker sandbox)."""
+    told to accept a weaker sandbox). `closed`: labkit's folder is closed to the
+    children's user (a disposable container may make it so, e.g. Gradescope's)."""
     landlock = abi > 0
     filtered = not isinstance(seccomp, str)
     why_uid = "run labkit grade as root (each child then has a user id of its own)"
@@ -246,7 +249,7 @@ def _isolation(abi: int, uid: int | None, seccomp: bytes | str, hidden: str | No
         "metadata": None if uid is not None or filtered else
         f"nothing stops chmod, chown or utime on the machine's files: needs {why_seccomp}, "
         f"or to {why_uid}",
-        "labkit": None if shaders or landlock or (hidden is None and not mounts) else
+        "labkit": None if shaders or landlock or closed or (hidden is None and not mounts) else
         f"labkit's own files (its references) are readable: needs {why_landlock}, or to "
         f"{why_uid}",
     }
@@ -342,8 +345,10 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
                                   "rendering": rendering, "shaders": shaders,
                                   "labkit_modules": sorted(m for m in sys.modules
                                                            if m.split(".")[0] == "labkit"),
-                                  "isolation": _isolation(abi, uid, seccomp, hidden, mounts,
-                                                          shaders),
+                                  "isolation": _isolation(
+                                      abi, uid, seccomp, hidden, mounts, shaders,
+                                      closed=uid is not None and not open_to_others(
+                                          labkit_folder())),
                                   "pid_namespace": not namespaces.startswith("no-")}))
     base = os.getcwd()
     while True:

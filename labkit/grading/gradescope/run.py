@@ -29,7 +29,7 @@ from typing import Any
 
 from labkit.grading.notebook import MAX_NOTEBOOK_BYTES
 
-__all__ = ["main", "run", "select_notebooks"]
+__all__ = ["close_labkit_to_children", "main", "run", "select_notebooks"]
 
 _UNFINISHED = ("The grader did not finish (it was stopped before it wrote the results); "
                "please tell your instructor.")
@@ -215,6 +215,23 @@ def _grade(root: Path, scratch: Path, *, timeout: float, memory_mb: float) -> di
     return merge_results(parts, output="\n".join(notes))
 
 
+def close_labkit_to_children() -> bool:
+    """In Gradescope's container (root, thrown away after one submission): make labkit's
+    installed package readable by root alone, so that a sandboxed child, which runs
+    under a user id of its own, cannot read labkit's references even where the container
+    allows neither Landlock nor a mount namespace. True when done."""
+    import labkit
+
+    if os.geteuid() != 0:
+        return False
+    folder = Path(labkit.__file__).resolve().parent
+    try:
+        os.chmod(folder, 0o700)
+    except OSError:
+        return False
+    return True
+
+
 def run(root: str | Path, *, timeout: float = 10.0, memory_mb: float = 512.0
         ) -> dict[str, Any]:
     """Grade the submission under `root`; write and return its results.json."""
@@ -235,7 +252,10 @@ def run(root: str | Path, *, timeout: float = 10.0, memory_mb: float = 512.0
 def main(argv: list[str] | None = None) -> int:
     """``python -m labkit.grading.gradescope.run [ROOT]`` (default: /autograder)."""
     args = sys.argv[1:] if argv is None else argv
-    data = run(args[0] if args else os.environ.get("AUTOGRADER_ROOT", "/autograder"))
+    root = args[0] if args else os.environ.get("AUTOGRADER_ROOT", "/autograder")
+    if Path(root).resolve() == Path("/autograder"):  # Gradescope's own container
+        close_labkit_to_children()
+    data = run(root)
     import labkit
 
     print(f"labkit ({Path(labkit.__file__).parent}): {data['score']:g} points; "
