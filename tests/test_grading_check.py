@@ -157,10 +157,14 @@ def test_labkit_check_accepts_linalg_error_for_value_error() -> None:
 def test_counts_are_compared_as_counts_whatever_the_dtype(dtype) -> None:
     from labkit import fractals
 
-    def mandelbrot_numpy(width, height, center=(-0.5, 0.0), size=3.0, max_iter=100):
-        counts = fractals.mandelbrot(width, height, center=center, size=size,
-                                     max_iter=max_iter)
-        return counts.astype(dtype)
+    # the right counts, computed before the check (a solution that calls labkit's own
+    # mandelbrot is told it uses labkit beyond its building blocks)
+    cases = get_exercise("fractals.mandelbrot_numpy").cases
+    counts = {repr((c.args, sorted(c.kwargs.items()))): fractals.mandelbrot(*c.args, **c.kwargs)
+              for c in cases}
+
+    def mandelbrot_numpy(*args, **kwargs):
+        return counts[repr((args, sorted(kwargs.items())))].astype(dtype)
 
     report = labkit.check("fractals.mandelbrot_numpy", mandelbrot_numpy)
     assert report.status == "passed", str(report)

@@ -324,7 +324,7 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
     if not mounts:  # root, in a mount namespace of its own
         if not shaders:  # labkit's files, references included, out of every child's reach
             hidden = hide_folder(labkit_folder())
-        open_to_children(readable)  # a Python under /root, readable by the children's uid
+        open_to_children([*readable, os.getcwd()])  # a Python (or scratch) under /root
     uid, uid_layer = own_uid(readable, os.getpid() if key is None else key)
     try:
         seccomp: bytes | str = compile_filter(None)
