@@ -61,7 +61,10 @@ def test_summary_counts_the_known_mistakes(graded_class: dict) -> None:
         failures = {f["pattern"]: f["students"] for f in exercise["failures"]}
         for pattern, students in expected["failures"].items():
             assert failures.get(pattern) == students, (exercise_id, pattern, failures)
-        assert 0 < exercise["median_seconds"] < LIMITS.timeout
+        # run times are recorded to 0.1 s (a timing side channel): a fast exercise reads
+        # 0.0, and a median just under the limit reads as the limit
+        assert 0 <= exercise["median_seconds"] <= LIMITS.timeout
+        assert exercise["timed_runs"] > 0
         assert sum(count for _, count in exercise["points"]["counts"]) == 57
 
 
@@ -250,7 +253,7 @@ def test_bad_and_partial_inputs_still_give_a_whole_report(graded_class: dict,
     assert "grading did not finish" in reasons[folders[1].name]
     lambert = _exercises(summary)["basics.lambert"]
     assert sum(lambert["outcomes"].values()) == 55
-    assert lambert["without_case_verdicts"] == 1 and lambert["median_seconds"] > 0
+    assert lambert["without_case_verdicts"] == 1 and lambert["median_seconds"] is not None
     page = (results / "report.html").read_text(encoding="utf-8")
     assert "No run is recorded" in page and "grading did not finish" in page
 

@@ -381,19 +381,12 @@ def cell_literal(source: str, name: str) -> str | None:
     >>> cell_literal('mirror_glsl = "vec3 " + "m"', "mirror_glsl") is None
     True
     """
+    from labkit.grading.glsl import ShaderLiteralError, shader_literal
+
     try:
-        tree = ast.parse(source)
-    except (SyntaxError, ValueError, RecursionError, MemoryError):
+        return shader_literal(source, name)  # the grader's own reading of the cell
+    except ShaderLiteralError:
         return None
-    found = None
-    for statement in tree.body:
-        targets = statement.targets if isinstance(statement, ast.Assign) else \
-            [statement.target] if isinstance(statement, ast.AnnAssign) else []
-        if any(isinstance(t, ast.Name) and t.id == name for t in targets):
-            value = statement.value
-            found = value.value if isinstance(value, ast.Constant) and \
-                isinstance(value.value, str) else None
-    return found
 
 
 # ------------------------------------------------------------------------- answers

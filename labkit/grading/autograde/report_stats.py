@@ -141,7 +141,7 @@ def _exercise(exercise_id: str, entry: dict[str, Any], students: list[StudentRec
         outcome = outcome_of(record)
         counts[outcome] = counts.get(outcome, 0) + 1
         points.append(record.points)
-        if record.seconds is not None and record.seconds > 0 and outcome != "missing":
+        if record.seconds is not None and record.seconds >= 0 and outcome != "missing":
             seconds.append(record.seconds)
         without_cases += record.cases is None
         for case in record.cases or ():

@@ -29,7 +29,7 @@ __all__ = ["GRADER_VERSION", "RUN_FILES", "atomic_write", "clean_text", "done_ro
            "write_grades_csv", "write_submission"]
 
 #: Part of every fingerprint: bump it when grading changes, so reruns regrade.
-GRADER_VERSION = "4"
+GRADER_VERSION = "5"
 _TEMPORARY = (".results.json.", ".feedback.html.", ".grade.json.", ".grades.csv.")
 
 
