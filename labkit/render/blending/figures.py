@@ -54,7 +54,7 @@ def factor_grid(cell: int = 40, gap: int = 4) -> np.ndarray:
 def translucency_comparison(geometry: str = "cube", size: int = 256, **params: object
                             ) -> tuple[np.ndarray, dict[str, float]]:
     """Every method of :class:`TranslucencyScene` beside the numpy ground truth, with a
-    row of error images (|render − truth| ×4); returns the figure and each method's mean
+    row of error images (``|render − truth|`` ×4); returns the figure and each method's mean
     error in 8-bit levels."""
     from labkit.render.blending.translucency import METHODS, TranslucencyScene
 
