@@ -75,5 +75,6 @@ def test_top_level_is_the_course_layout() -> None:
     tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True,
                              check=True).stdout.split()
     top = {path.split("/")[0] for path in tracked}
-    assert top == {".ci", ".gitignore", "README.md", "benchmarks", "data", "docs",
-                   "environment.yml", "labkit", "notebooks", "pyproject.toml", "tests"}
+    assert top == {".ci", ".dockerignore", ".gitignore", "README.md", "benchmarks", "data",
+                   "deploy", "docs", "environment.yml", "labkit", "notebooks",
+                   "pyproject.toml", "tests"}
