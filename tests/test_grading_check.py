@@ -243,3 +243,34 @@ def test_every_registered_exercise_passes_its_own_reference() -> None:
         report = labkit.check(exercise_id, reference_copy(exercise_id))
         assert report.status == "passed", str(report)
         assert "uses labkit's reference" in labkit.check(exercise_id, ref).message
+
+
+def test_check_names_labkit_reached_beyond_the_building_blocks() -> None:
+    from labkit.envmap import reflect_toward_viewer
+
+    def reflect(I, N):  # a sibling function that computes the same thing
+        return -reflect_toward_viewer(-np.asarray(I, float), N)
+
+    report = labkit.check("envmap.reflect", reflect)
+    assert report.points == 0 and "labkit.envmap.core.reflect_toward_viewer" in report.message
+    assert "scores 0" in report.message
+    namespace: dict = {"np": np}  # no source to read: the call itself is seen
+    exec("import importlib\ndef reflect(I, N):\n"
+         "    core = importlib.import_module('labkit.' + 'envmap')\n"
+         "    return -core.reflect_toward_viewer(-np.asarray(I, float), N)\n", namespace)
+    report = labkit.check("envmap.reflect", namespace["reflect"])
+    assert report.points == 0 and "reflect_toward_viewer" in report.message, report.message
+
+
+def test_check_lets_a_building_block_through() -> None:
+    from labkit.envmap import cube_face_uv
+
+    def sample_cube(faces, R):
+        cube = np.asarray(faces, dtype=float)
+        face, s, t = cube_face_uv(R)
+        n = cube.shape[1]
+        i = np.clip(np.floor(s * n).astype(int), 0, n - 1)
+        j = np.clip(np.floor(t * n).astype(int), 0, n - 1)
+        return cube[face, j, i]
+
+    assert labkit.check("envmap.sample_cube", sample_cube).status == "passed"
