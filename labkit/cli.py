@@ -1,4 +1,4 @@
-"""The ``labkit`` command: doctor, gallery, assign, grade, report.
+"""The ``labkit`` command: doctor, gallery, assign, grade, report, gradebook, feedback.
 
 Each subcommand imports what it needs only when it runs, so ``labkit --help`` is instant.
 """
@@ -20,6 +20,10 @@ _COMMANDS = {
     "grade": ("labkit.grading.autograde", "grade student notebooks against the bundle"),
     "report": ("labkit.grading.autograde.report", "rebuild the class report of a results "
                "folder"),
+    "gradebook": ("labkit.grading.autograde.gradebook", "one row per student for the LMS "
+                  "(Canvas, Moodle, CSV)"),
+    "feedback": ("labkit.grading.autograde.handout", "each student's feedback page, one file "
+                 "per student id"),
 }
 
 

@@ -165,7 +165,7 @@ def test_messages_say_what_happened(graded: dict) -> None:
     assert "was edited" in rows["check_cell_edited.ipynb"]["message"]
     assert "kernel is 'julia-1.10'" in rows["julia_kernel.ipynb"]["message"]
     assert rows["empty.ipynb"]["message"] == "the file is empty"
-    assert "invalid JSON at line 1" in rows["invalid_json.ipynb"]["message"]
+    assert "cut off at line 1" in rows["invalid_json.ipynb"]["message"]
     assert "does not define a function lambert()" in rows["renamed_function.ipynb"]["message"]
     assert "SyntaxError" in rows["syntax_error.ipynb"]["message"]
 
@@ -256,8 +256,11 @@ def test_cli_exit_status_and_output(graded: dict, tmp_path: Path,
     ok = cli_main(["grade", autograder, str(subs / "correct.ipynb"), str(subs / "empty.ipynb"),
                    "--out", str(tmp_path / "r"), "--jobs", "1", "--timeout", "2"])
     captured = capsys.readouterr()
-    assert ok == 0
+    assert ok == 1  # the empty file could not be graded: exit 1, its row says why
     assert "basics.lambert" in captured.out and "1 invalid" in captured.out
+    assert "empty.ipynb" in captured.err
+    assert cli_main(["grade", autograder, str(subs / "correct.ipynb"), "--out",
+                     str(tmp_path / "r2"), "--jobs", "1", "--quiet"]) == 0
     assert "2/2" in captured.err  # the progress bar
     for argv, message in [
         ([str(tmp_path / "nowhere"), str(subs)], "does not exist"),

@@ -37,7 +37,7 @@ NAMES = ("full", "stub", "partial", "raises_after_a_pass", "leaks_inputs_by_type
 def autograder(tmp_path_factory: pytest.TempPathFactory) -> dict:
     root = tmp_path_factory.mktemp("gradescope")
     assert cli_main(["assign", "--quiet", "--gradescope", str(MASTERS), str(root / "out")]) == 0
-    archive = root / "out" / "gradescope" / "autograder.zip"
+    archive = root / "out" / "fixture" / "gradescope" / "autograder.zip"
     gradescope = root / "autograder"  # what Gradescope calls /autograder
     with zipfile.ZipFile(archive) as opened:
         opened.extractall(gradescope / "source")
@@ -57,7 +57,8 @@ def autograder(tmp_path_factory: pytest.TempPathFactory) -> dict:
     setup = subprocess.run(["bash", str(gradescope / "source" / "setup.sh")], env=env,
                            capture_output=True, text=True, timeout=300)
     assert setup.returncode == 0, setup.stderr
-    student = json.loads((root / "out" / "student" / "fixture.ipynb").read_text("utf-8"))
+    student = json.loads((root / "out" / "fixture" / "student" / "fixture.ipynb").read_text(
+        "utf-8"))
     subs = root / "subs"
     subs.mkdir()
     results = {}
@@ -73,7 +74,8 @@ def autograder(tmp_path_factory: pytest.TempPathFactory) -> dict:
         assert ran.returncode == 0, ran.stderr
         results[name] = json.loads((gradescope / "results" / "results.json").read_text("utf-8"))
         assert f"{gradescope}/venv/" in ran.stdout  # graded by the wheel's labkit
-    grade(root / "out" / "autograder", [subs], root / "labkit-results", limits=Limits(),
+    grade(root / "out" / "fixture" / "autograder", [subs], root / "labkit-results",
+          limits=Limits(),
           progress=False)
     return {"root": root, "gradescope": gradescope, "env": env, "results": results,
             "modes": modes, "archive": archive}

@@ -357,17 +357,23 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``labkit assign SOURCE... OUT``; returns the exit status."""
+    """``labkit assign SOURCE... OUT``: one bundle per master (:mod:`labkit.grading.bundles`);
+    returns the exit status."""
     parser = argparse.ArgumentParser(
         prog="labkit assign",
-        description="Write student copies (OUT/student) and the autograder bundle "
-                    "(OUT/autograder) from master notebooks.")
+        description="Write, per master notebook (one assignment each), the student copy "
+                    "(OUT/<name>/student) and the autograder bundle (OUT/<name>/autograder).",
+        epilog="OUT/<name>/autograder holds the hidden tests: keep it private. Inside a git "
+               "work tree OUT must be ignored (.gitignore), or nothing is written. Exit "
+               "status 0 when written, 1 for a malformed master or an OUT git would "
+               "commit, 2 for a missing source.")
     parser.add_argument("sources", nargs="+", metavar="SOURCE",
                         help="a folder of master notebooks, or master .ipynb files")
     parser.add_argument("out", metavar="OUT", help="output folder")
     parser.add_argument("--gradescope", action="store_true",
-                        help="also write OUT/gradescope/autograder.zip for Gradescope (needs "
-                             "labkit's source checkout: the zip carries a wheel built from it)")
+                        help="also write OUT/<name>/gradescope/autograder.zip for Gradescope, "
+                             "one per assignment (needs labkit's source checkout: the zip "
+                             "carries a wheel built from it)")
     parser.add_argument("--copied", choices=("flag", "zero"), default="flag",
                         help="with --gradescope: what an answer equal to labkit's reference "
                              "gets there, as 'labkit grade --copied' (default: %(default)s)")
@@ -377,31 +383,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     def warn(message: str) -> None:
         print(f"labkit assign: warning: {message}", file=sys.stderr)
 
+    from labkit.grading.bundles import assign_each
+
     try:
-        manifest = assign(args.sources, args.out, warn=warn)
+        done = assign_each(args.sources, args.out, warn=warn, gradescope=args.gradescope,
+                           copied=args.copied)
     except FileNotFoundError as exc:
         print(f"labkit assign: error: {exc}", file=sys.stderr)
         return 2
-    except AssignError as exc:
+    except (AssignError, RuntimeError) as exc:
         print(f"labkit assign: error: {exc}", file=sys.stderr)
         return 1
-    archive = None
-    if args.gradescope:
-        from labkit.grading.gradescope.package import write_autograder_zip
-
-        try:
-            archive = write_autograder_zip(Path(args.out) / "autograder",
-                                           Path(args.out) / "gradescope", copied=args.copied)
-        except (FileNotFoundError, RuntimeError) as exc:
-            print(f"labkit assign: error: {exc}", file=sys.stderr)
-            return 1
     if not args.quiet:
-        notebooks = manifest["notebooks"]
-        count = sum(len(n["exercises"]) for n in notebooks)
-        points = sum(n["total_points"] for n in notebooks)
-        out = os.fspath(args.out)
-        print(f"labkit assign: {len(notebooks)} notebook(s) -> {out}/student; "
-              f"{count} exercise(s), {points:g} points -> {out}/autograder/manifest.json")
-        if archive is not None:
-            print(f"labkit assign: Gradescope autograder -> {archive}")
+        for bundle in done:
+            notebooks = bundle["manifest"]["notebooks"]
+            count = sum(len(n["exercises"]) for n in notebooks)
+            points = sum(n["total_points"] for n in notebooks)
+            print(f"labkit assign: {bundle['name']}: {count} exercise(s), {points:g} points; "
+                  f"hand out {os.fspath(bundle['student'])}, keep "
+                  f"{os.fspath(bundle['autograder'])} private")
+            if bundle["gradescope"] is not None:
+                print(f"labkit assign: {bundle['name']}: Gradescope autograder -> "
+                      f"{os.fspath(bundle['gradescope'])}")
     return 0

@@ -78,6 +78,20 @@ class NotebookFormatError(ValueError):
     """A file that is not a readable Jupyter notebook; the message says why."""
 
 
+def _json_problem(text: str, exc: json.JSONDecodeError) -> str:
+    """What is wrong with a notebook's JSON, whole, with what to do about it: a file that
+    stops before its last ``}`` was cut off (an upload or a copy that did not finish)."""
+    where = f"line {exc.lineno}, column {exc.colno}"
+    what = exc.msg[:-len(" starting at")] if exc.msg.endswith(" starting at") else exc.msg
+    end = text.count("\n", 0, len(text.rstrip())) + 1
+    if not text.rstrip().endswith("}"):
+        return (f"invalid JSON: the file is cut off at line {end} (its JSON stops midway: "
+                f"{what.lower()} at {where}); the upload or copy did not finish: ask the "
+                "student for a new upload")
+    return (f"invalid JSON at {where}: {what} (the file was edited outside Jupyter or is "
+            "damaged; ask the student to open it in Jupyter, save it and upload it again)")
+
+
 def read_notebook_json(path: str | Path, *, max_bytes: int = MAX_NOTEBOOK_BYTES
                        ) -> dict[str, Any]:
     """Read an ``.ipynb`` file as JSON and check just enough of its structure.
@@ -116,8 +130,7 @@ def read_notebook_json(path: str | Path, *, max_bytes: int = MAX_NOTEBOOK_BYTES
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise NotebookFormatError(f"invalid JSON at line {exc.lineno}, column {exc.colno}: "
-                                  f"{exc.msg}") from None
+        raise NotebookFormatError(_json_problem(text, exc)) from None
     except RecursionError:
         raise NotebookFormatError("invalid notebook: JSON nested too deeply") from None
     if not isinstance(data, dict):

@@ -314,7 +314,10 @@ def student_copies(notebooks: Path, out: Path, *, timeout: float = 120.0) -> tup
     if result.returncode != 0:
         raise RuntimeError(f"labkit assign failed ({result.returncode}):\n{result.stdout}\n"
                            f"{result.stderr}")
-    student = out / "student"  # labkit assign writes OUT/student/<name>.ipynb
+    student = out / "student"  # labkit assign writes OUT/<name>/student/<name>.ipynb
+    student.mkdir(exist_ok=True)
+    for copy in sorted(out.glob("*/student/*.ipynb")):
+        shutil.copy2(copy, student / copy.name)
     if not any(student.glob("*.ipynb")):
         raise RuntimeError(f"labkit assign wrote no notebooks under {student}:\n"
                            f"{result.stdout}")

@@ -27,7 +27,6 @@ from labkit.grading.autograde.results import (
     clean_text,
     done_rows,
     fingerprint,
-    folder_name,
     remove_temporary_files,
     rows_of,
     write_grades_csv,
@@ -114,11 +113,26 @@ def _own_folder(results: Path, folder: str, path: Path) -> str:
 def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | Path, *,
           jobs: int = 1, limits: Limits | None = None, force: bool = False,
           progress: bool = True, stream: Any = None, report: bool = True,
-          copied: str = "flag", weak_sandbox: bool = False) -> dict[str, Any]:
+          copied: str = "flag", weak_sandbox: bool = False, roster: Any = None,
+          student: str | None = None, deadline: str | None = None,
+          late_penalty: str | None = None) -> dict[str, Any]:
     """Grade `submissions` against the bundle; write RESULTS; return run statistics.
 
     `copied` is what an answer equal to labkit's reference gets: ``"flag"`` (a note in
     its feedback and the report) or ``"zero"`` (0 points for that exercise).
+
+    Each submission's student (:func:`~labkit.grading.autograde.roster.student_of`) is
+    `student` (one submission only), or found from Gradescope's metadata, the `roster`
+    (a :class:`~labkit.grading.autograde.roster.Roster` or the path of its CSV) or the
+    path. A student the roster, `student` or Gradescope names has the results folder of
+    their id; a student found from the path alone keeps the folder of the path. Grading
+    a student again replaces their earlier results (another folder of the same student
+    and notebook is removed), so the class is counted by student.
+
+    With `deadline` (ISO 8601) each grade.json records when the file was submitted and
+    its lateness (:mod:`~labkit.grading.autograde.deadlines`; the roster's extensions
+    apply) and, with `late_penalty` (``"10%/day,max=3d"``), its penalty, kept apart from
+    the raw points.
 
     With `report` (the default) the run is recorded in RESULTS/runs.json and the class
     report, RESULTS/report.html and summary.json, is rewritten at the end. Each
@@ -138,6 +152,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     bundle = Bundle(autograder)
     located = locate_submissions([str(s) for s in submissions])
     paths = [path for path, _ in located]
+    term = _term(bundle, located, roster=roster, student=student, deadline=deadline,
+                 late_penalty=late_penalty)
     results = Path(out)
     try:
         results.mkdir(parents=True, exist_ok=True)
@@ -154,7 +170,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             records[existing.parent.name] = record
     todo = []
     skipped = 0
-    plan = [(path, name, _own_folder(results, folder_name(name), path))
+    plan = [(path, name, _own_folder(results, term.folder(path, name), path))
             for path, name in located]
     for path, name, folder in plan:
         print_ = fingerprint(path, bundle.sha256 + ("" if copied == "flag" else copied))
@@ -200,6 +216,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                 result = SubmissionResult(name, clean_text(path), None, error=clean_text(
                     message), max_points=result.max_points)
                 rows = rows_of(result)
+            for row in rows:
+                row["student"] = term.students[path][0]
             with lock:
                 records[folder] = {"submission": clean_text(name), "rows": rows}
                 stats["graded"] += result.error is None
@@ -252,6 +270,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                 stats["restarts"] += worker.restarts
                 stats["worker_rss_kb"] = max(stats["worker_rss_kb"], worker.rss_kb)
             try:
+                stats["replaced"] = term.settle(results, plan, records)
                 write_grades_csv(results, list(records.values()))
             except OSError as exc:
                 write_errors.append(f"cannot write {results / 'grades.csv'} "
@@ -265,14 +284,29 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
                                                                  ).get("rows")]
     stats["workers"] = len(workers)
     stats["sandbox"] = _sandbox_layers(workers)
-    stats["warnings"] = _warnings(bundle.folder, stats["sandbox"])
+    stats["warnings"] = _warnings(bundle.folder, stats["sandbox"]) + term.warnings
+    stats["invalid"] = [name for _, name, folder in plan if any(
+        row.get("status") == "invalid" for row in (records.get(folder) or {}).get("rows", ()))]
     stats["warnings"] += [f"{len(stats['failed'])} submission(s) could not be graded (their "
                           "rows say why); a rerun grades exactly those again"] \
         if stats["failed"] else []
+    stats["warnings"] += [f"{len(stats['invalid'])} file(s) are no notebook this assignment "
+                          f"can grade ({', '.join(stats['invalid'][:5])}"
+                          f"{', ...' if len(stats['invalid']) > 5 else ''}): their rows say "
+                          "why and what to ask the student for"] if stats["invalid"] else []
     stats["report"], stats["report_seconds"] = None, 0.0
     if report:
         stats["report"] = _class_report(results, bundle, stats, limits)
     return stats
+
+
+def _term(bundle: Bundle, located: Sequence[tuple[Path, str]], **options: Any) -> Any:
+    from labkit.grading.autograde.term import Term
+
+    try:
+        return Term(bundle, located, **options)
+    except ValueError as exc:  # a roster, deadline or policy that cannot be read
+        raise UsageError(str(exc)) from None
 
 
 def _class_report(results: Path, bundle: Bundle, stats: dict[str, Any], limits: Limits
@@ -327,7 +361,8 @@ def _positive(kind: type) -> Any:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``labkit grade ...``; 0 when every submission was graded, 1 when some could not be
-    (their rows say why; a rerun retries them), 2 for misuse."""
+    (their rows say why: a grader failure a rerun retries, or a file that is no notebook
+    of the assignment), 2 for misuse."""
     parser = argparse.ArgumentParser(
         prog="labkit grade",
         description="Grade student notebooks against what 'labkit assign' wrote to "
@@ -336,7 +371,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                "figures in summary.json) and, per submission, RESULTS/<name>/results.json "
                "(Gradescope) and feedback.html. A rerun skips what is already graded. Exit "
                "status 0 when every submission was graded, 1 when some could not be (a "
-               "rerun retries exactly those), 2 for misuse. An nbgrader course: 'labkit grade "
+               "rerun retries exactly those; or a file is no notebook it can grade, whose "
+               "row says what to ask for), 2 for misuse. An nbgrader course: 'labkit grade "
                "--nbgrader COURSE_DIR ASSIGNMENT' (see its --help).")
     parser.add_argument("autograder", metavar="AUTOGRADER_DIR",
                         help="the folder 'labkit assign' wrote as OUT/autograder")
@@ -358,6 +394,20 @@ def main(argv: Sequence[str] | None = None) -> int:
                         help="an answer equal to labkit's reference after normalising names, "
                              "comments and layout: 'flag' notes it in the feedback and the "
                              "report, 'zero' also scores it 0 (default: %(default)s)")
+    parser.add_argument("--roster", metavar="CSV",
+                        help="the class roster (columns id, name, email, extension, ...): "
+                             "submissions are matched to its ids, results folders named by "
+                             "them, extensions applied to --deadline")
+    parser.add_argument("--student", metavar="ID",
+                        help="the student of the one submission given (a regrade replaces "
+                             "that student's earlier results)")
+    parser.add_argument("--deadline", metavar="ISO-TIME",
+                        help="the deadline, e.g. 2025-03-01T23:59:00+01:00 (no zone: UTC); "
+                             "the submission time is nbgrader's timestamp.txt, Gradescope's "
+                             "metadata or the file's time")
+    parser.add_argument("--late-penalty", metavar="POLICY",
+                        help="e.g. '10%%/day,max=3d': 10%% of the raw points per started day "
+                             "late, at most 3 days' worth; kept apart from the raw points")
     parser.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     parser.add_argument("--weak-sandbox", action="store_true",
                         help="grade even where no layer isolates student code in some "
@@ -373,7 +423,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                       limits=Limits(timeout=args.timeout, memory_mb=args.memory,
                                     disk_mb=args.disk),
                       force=args.force, progress=not args.quiet, report=not args.no_report,
-                      copied=args.copied, weak_sandbox=args.weak_sandbox)
+                      copied=args.copied, weak_sandbox=args.weak_sandbox,
+                      roster=args.roster, student=args.student, deadline=args.deadline,
+                      late_penalty=args.late_penalty)
     except (BundleError, UsageError, RuntimeError) as exc:
         print(f"labkit grade: error: {exc}", file=sys.stderr)
         return 2
@@ -399,4 +451,4 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"peak memory: fork server {stats['worker_rss_kb'] / 1024:.0f} MB resident, "
                   f"largest exercise process {stats['peak_child_kb'] / 1024:.0f} MB; "
                   f"worker restarts: {stats['restarts']}")
-    return 1 if stats["failed"] else 0
+    return 1 if stats["failed"] or stats["invalid"] else 0

@@ -71,7 +71,7 @@ def remove_temporary_files(results: Path) -> None:
         for path in folder.glob(".*"):
             if path.name.startswith(_TEMPORARY) and path.is_file():
                 path.unlink(missing_ok=True)
-_COLUMNS = ("submission", "exercise", "points", "max_points", "status", "message")
+_COLUMNS = ("student", "submission", "exercise", "points", "max_points", "status", "message")
 
 
 def atomic_write(path: Path, data: bytes) -> None:
