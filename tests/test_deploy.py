@@ -45,7 +45,7 @@ def test_the_image_runs_one_install_script() -> None:
     assert "deploy/jupyterhub/install.sh" in containerfile
     install = (DEPLOY / "install.sh").read_text()
     assert "before-notebook.d/labkit-course" in install
-    assert 'cp "$scratch"/student/*.ipynb' in install and 'rm -rf "$scratch"' in install
+    assert 'cp "$scratch"/*/student/*.ipynb' in install and 'rm -rf "$scratch"' in install
     clean = (DEPLOY.parents[1] / ".ci" / "clean-machine").read_text()
     assert "deploy/jupyterhub/install.sh" in clean and "check-image.sh" in clean
 

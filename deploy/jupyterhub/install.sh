@@ -40,7 +40,7 @@ scratch=$(mktemp -d)
 "$python" -m labkit.cli assign --quiet "$source/notebooks" "$scratch"
 rm -rf "$prefix/course"
 mkdir -p "$prefix/course"
-cp "$scratch"/student/*.ipynb "$prefix/course/"
+cp "$scratch"/*/student/*.ipynb "$prefix/course/"  # one bundle per lab: OUT/<lab>/student
 rm -rf "$scratch"
 chmod -R a+rX "$prefix/course"
 
