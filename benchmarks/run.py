@@ -31,13 +31,15 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import Row, machine_line
 
+from labkit.lectures import LECTURES
+
 HERE = Path(__file__).resolve().parent
 
 __all__ = ["BenchResult", "discover", "main", "run_bench"]
 
 # The order of the table; benches not named here follow in alphabetical order.
-ORDER = ("foundation", "envmap", "bumpmap", "blending", "imaging", "fractals", "live",
-         "grading", "report", "shaders", "notebooks", "browser")
+ORDER = ("foundation", *LECTURES, "live", "grading", "report", "shaders", "notebooks",
+         "browser")
 _MARK = "LABKIT-BENCH-ROWS "
 
 

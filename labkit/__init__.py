@@ -10,6 +10,7 @@ import importlib
 from typing import Any
 
 from labkit._errors import AssignError, RenderError, ShaderError
+from labkit.lectures import TOPICS
 
 __version__ = "0.1.0"
 
@@ -22,8 +23,7 @@ _LAZY = {
     "shader_scene": "labkit.grading",
     "Case": "labkit.grading",
 }
-_SUBMODULES = {"basics", "envmap", "bumpmap", "blending", "imaging", "fractals", "render",
-               "widgets", "grading", "cli"}
+_SUBMODULES = {*TOPICS, "render", "widgets", "grading", "cli", "lectures"}
 
 
 def __getattr__(name: str) -> Any:

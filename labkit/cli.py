@@ -1,4 +1,5 @@
-"""The ``labkit`` command: doctor, gallery, assign, grade, report, gradebook, feedback.
+"""The ``labkit`` command: doctor, gallery, assign, new-exercise, grade, report, gradebook,
+feedback.
 
 Each subcommand imports what it needs only when it runs, so ``labkit --help`` is instant.
 """
@@ -17,6 +18,8 @@ _COMMANDS = {
     "doctor": ("labkit.doctor", "check that this machine can render, and say how to fix it"),
     "gallery": ("labkit.render.gallery_cli", "render every lecture's key figures to PNG"),
     "assign": ("labkit.grading.assign", "write student copies and the autograder bundle"),
+    "new-exercise": ("labkit.grading.scaffold", "add an exercise of the course's own: its "
+                     "declaration and its notebook cells"),
     "grade": ("labkit.grading.autograde", "grade student notebooks against the bundle"),
     "report": ("labkit.grading.autograde.report", "rebuild the class report of a results "
                "folder"),

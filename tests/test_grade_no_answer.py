@@ -28,6 +28,7 @@ from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.results import folder_name
 from labkit.grading.autograde.samples import submission
 from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
+from labkit.lectures import TOPICS
 
 pytestmark = pytest.mark.skipif(not os.path.exists("/proc/self/ns/pid"),
                                 reason="needs Linux")
@@ -276,7 +277,7 @@ def test_the_python_server_holds_no_labkit_math(tmp_path: Path) -> None:
     with Worker(tmp_path) as worker:
         loaded = worker.info["labkit_modules"]
         assert not [m for m in loaded if m.split(".")[1:2] and m.split(".")[1] in (
-            "envmap", "bumpmap", "blending", "imaging", "fractals", "basics", "render")]
+            *TOPICS, "render")]
         assert not [m for m in loaded if m.startswith("labkit.grading.exercises")]
         assert worker.info["isolation"] == {"files": None, "metadata": None, "labkit": None}
         result = worker.run(cell, "f", [((1,), {})], LIMITS, exercise="basics.double")

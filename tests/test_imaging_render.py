@@ -131,10 +131,10 @@ def test_operator_previews_are_the_exact_frames_texels(camera, every):
 
 
 def test_the_sobel_exercises_preview_is_the_exact_frames_texels():
-    from labkit.grading.exercises.imaging import SOBEL_GLSL
-    from labkit.render.imaging.exercise import SobelShaderScene
+    from labkit.grading import get_exercise
 
-    with SobelShaderScene(SOBEL_GLSL, size=(96, 96)) as scene:
+    glsl = get_exercise("imaging.sobel_glsl").glsl
+    with glsl.scene_type(glsl.solution, size=(96, 96)) as scene:
         scene.preview_scale, scene.preview_over_s, scene._exact_s = 2, 0.0, 1.0
         for image in ("terrain", "squares"):
             exact = scene.render(image=image, gain=2.0)

@@ -17,9 +17,10 @@ from pathlib import Path
 
 import pytest
 
+from labkit.lectures import LECTURES, NOTEBOOKS, TOPICS
+
 ROOT = Path(__file__).resolve().parents[1] / "labkit"
-LECTURES = ("envmap", "bumpmap", "blending", "imaging", "fractals")
-RENDER_LECTURES = ("basics", *LECTURES)
+RENDER_LECTURES = TOPICS
 #: What the lecture packages may import besides numpy, the standard library and their own
 #: package: the shared validation and errors.
 SHARED = {"labkit", "labkit._validation", "labkit._errors"}
@@ -225,3 +226,20 @@ def test_the_code_cites_only_what_the_repository_holds() -> None:
            for name in ("DESIGN.md", "COURSE.md")
            if name in path.read_text(encoding="utf-8")]
     assert not bad, "\n".join(bad)
+
+
+def test_the_one_list_of_lectures_matches_the_tree() -> None:
+    """labkit.lectures is the list: each lecture has its math and render packages, its
+    exercises and its master notebook, and the lint settings name exactly these."""
+    repo = ROOT.parent
+    for topic in TOPICS:
+        assert (ROOT / "render" / topic / "__init__.py").is_file(), topic
+        assert (ROOT / "grading" / "exercises" / f"{topic}.py").is_file(), topic
+        assert (repo / "notebooks" / f"{NOTEBOOKS[topic]}.ipynb").is_file(), topic
+    for lecture in LECTURES:
+        assert (ROOT / lecture / "__init__.py").is_file(), lecture
+    packages = {p.name for p in ROOT.iterdir() if (p / "__init__.py").is_file()}
+    assert packages - {"render", "grading", "widgets"} == set(LECTURES)
+    pyproject = (repo / "pyproject.toml").read_text(encoding="utf-8")
+    assert f'"labkit/{{{",".join(LECTURES)}}}/__init__.py"' in pyproject
+    assert f'"labkit/render/{{{",".join(TOPICS)}}}/__init__.py"' in pyproject

@@ -273,7 +273,7 @@ def _live(cls: type[Scene]) -> Scene:
     for exercise in all_exercises().values():
         if exercise.glsl is not None:
             scene = exercise.glsl.scene(exercise.glsl.solution)
-            if type(scene) is cls:
+            if type(scene).__mro__[1] is cls:  # the declaration's scene of host cls
                 return scene
             scene.close()
     return cls()

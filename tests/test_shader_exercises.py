@@ -18,11 +18,11 @@ from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.glsl import is_stub, not_yet_source
 from labkit.grading.notebook import stub_solution
 from labkit.grading.registry import all_exercises, get_exercise
+from labkit.lectures import LECTURES
 
 pytestmark = pytest.mark.render
 
 SHADERS = sorted(i for i, e in all_exercises().items() if e.glsl is not None)
-LECTURES = ("envmap", "bumpmap", "blending", "imaging", "fractals")
 #: The time limit of the checks below, which test outcomes, not speed: a student's 10 s
 #: default was reached by the fog exercise's reference at a load of 7-9 on 2 cores.
 TIMEOUT = 60

@@ -6,9 +6,10 @@ helper process, started once per kernel (``python -m labkit.grading._glsl_child`
 killed and replaced when a render overruns the time limit.
 
 The two talk through the helper's stdin and stdout: length-prefixed pickles of
-``("module:function", source, args, kwargs)`` one way, ``("ok", frame)`` or ``("error",
-"Name: message")`` the other. Only labkit's own process writes to the helper, which
-renders only labkit's renderers (by name, from the exercise data).
+``(glsl, source, args, kwargs)`` one way (`glsl` the exercise's declaration,
+:class:`labkit.grading.glsl.GLSL`, whose scene class is pickled by name), ``("ok",
+frame)`` or ``("error", "Name: message")`` the other. Only labkit's own process writes
+to the helper, which renders only with the declaration it is given.
 """
 
 from __future__ import annotations
@@ -78,17 +79,17 @@ class Renderer:
         if self._process is None or self._process.poll() is not None:
             self._process = self._start()
 
-    def render(self, render: Any, source: str, args: tuple, kwargs: dict, *,
+    def render(self, glsl: Any, source: str, args: tuple, kwargs: dict, *,
                deadline: float) -> Any:
-        """``render(source, *args, **kwargs)`` in the helper, by `deadline` (monotonic).
+        """``glsl.render(source, *args, **kwargs)`` in the helper, by `deadline`
+        (monotonic), `glsl` being a shader exercise's declaration.
 
         Past the deadline (or on any interruption) the helper is killed and
         :class:`RenderTimeout` raised; the next call starts a fresh one.
         """
         self.start()
-        name = f"{render.__module__}:{render.__qualname__}"
         try:
-            _write(self._process.stdin, (name, source, tuple(args), dict(kwargs)))
+            _write(self._process.stdin, (glsl, source, tuple(args), dict(kwargs)))
             kind, value = _read(self._process.stdout.fileno(), deadline)
         except (EOFError, OSError):
             self.close()
@@ -149,13 +150,14 @@ def _serve() -> None:
     _write(stdout, "ready")
     while True:
         try:
-            name, source, args, kwargs = _read(stdin.fileno(), None)
+            glsl, source, args, kwargs = _read(stdin.fileno(), None)
         except EOFError:
             return
-        module, _, function = name.partition(":")
+        except Exception as exc:  # a declaration whose scene this process cannot import
+            _write(stdout, ("error", f"{type(exc).__name__}: {exc}"))
+            continue
         try:
-            draw = getattr(importlib.import_module(module), function)
-            reply = ("ok", draw(source, *args, **kwargs))
+            reply = ("ok", glsl.render(source, *args, **kwargs))
         except Exception as exc:
             reply = ("error", f"{type(exc).__name__}: {exc}")
         _write(stdout, reply)

@@ -21,6 +21,7 @@ A malformed master raises :class:`labkit.AssignError` naming the notebook and th
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import shutil
@@ -107,8 +108,8 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
         same = sorted(k for k in known if k.partition(".")[0] == module)
         hint = f"; known in module {module!r}: {', '.join(same)}" if same else ""
         raise AssignError(f"{where}: grade_id {name!r} names {exercise_id!r}, which is not a "
-                          f"known exercise (define it in labkit/grading/exercises/{module}.py)"
-                          f"{hint}")
+                          f"known exercise (declare it in the course's exercises.py, the "
+                          f"folder above the notebooks' folder){hint}")
     exercise = known[exercise_id]
     source = cell_source(cell)
     try:
@@ -167,13 +168,33 @@ def _hidden_cell(notebook: str, index: int, cell: Mapping[str, Any],
     points = nbgrader_meta(cell).get("points")
     if points is not None and float(points) != float(exercise.points):
         raise AssignError(f"{where}: nbgrader points {points!r} differ from the exercise's "
-                          f"points {exercise.points:g} (labkit/grading/exercises/"
-                          f"{exercise.module}.py)")
+                          f"points {exercise.points:g} (field nbgrader.points; the exercise "
+                          f"is declared in {_declared_in(exercise_id)})")
     try:
         cases = collect_hidden_cases(source, exercise_id, exercise.function)
     except ValueError as exc:
         raise AssignError(f"{where}: {exc}") from None
     return exercise_id, len(cases)
+
+
+def _declared_in(exercise_id: str) -> str:
+    from labkit.grading.registry import declared_in
+
+    try:
+        return declared_in(exercise_id, _COURSE[0] if _COURSE else None)
+    except Exception:
+        return "its declaration"
+
+
+_COURSE: list[Any] = []  # the course of the assign run in progress (for messages)
+
+
+def course_of(masters: Sequence[Path]) -> Path | None:
+    """The course folder of these master notebooks: the one found from the first one's
+    folder (see :func:`labkit.grading.registry.find_course`), or None."""
+    from labkit.grading.registry import find_course
+
+    return find_course(masters[0].parent) if masters else None
 
 
 def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = None,
@@ -207,7 +228,7 @@ def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = 
 
     path = Path(path)
     notebook = path.name
-    known = all_exercises() if known is None else known
+    known = all_exercises(course_of([path])) if known is None else known
     try:
         # Read the JSON as it is: nbformat.read would silently renumber duplicate ids.
         nb = nbformat.from_dict(read_notebook_json(path))
@@ -312,7 +333,8 @@ def _replace_dir(staged: Path, target: Path) -> None:
 
 
 def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
-           known: Mapping[str, Exercise] | None = None, warn: Any = None) -> dict[str, Any]:
+           known: Mapping[str, Exercise] | None = None, warn: Any = None,
+           course: Any = "auto") -> dict[str, Any]:
     """Write ``out/student/`` and ``out/autograder/manifest.json`` from master notebooks.
 
     Everything is checked before anything is written; the two folders are then
@@ -324,6 +346,11 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
         Folders of masters (their ``*.ipynb``) and/or master notebooks.
     out : path
         Where ``student/`` and ``autograder/`` go (created when missing).
+    course : path or None, optional
+        The course folder whose ``exercises.py`` (or ``exercises/``) declares exercises
+        of its own; default: found from the first master's folder (:func:`course_of`).
+        Its files go into ``autograder/course/`` (which ``labkit grade`` and the
+        Gradescope zip load them from) and ``student/`` (for ``labkit.check``).
 
     Returns
     -------
@@ -332,10 +359,25 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
     """
     import nbformat
 
+    from labkit.grading.registry import CourseError, all_exercises, course_files
+
     sources = [sources] if isinstance(sources, (str, Path)) else list(sources)
     masters = _masters(sources)
-    results = [assign_notebook(path, known=known, warn=warn) for path in masters]
+    course = course_of(masters) if course == "auto" else course
+    try:
+        known = all_exercises(course) if known is None else known
+        carried = course_files(course) if course else {}
+    except CourseError as exc:
+        raise AssignError(str(exc)) from None
+    _COURSE[:] = [course]
+    try:
+        results = [assign_notebook(path, known=known, warn=warn) for path in masters]
+    finally:
+        _COURSE.clear()
     manifest = {"format": MANIFEST_FORMAT, "notebooks": [entry for _, entry in results]}
+    if carried:
+        manifest["course"] = {name: hashlib.sha256(data).hexdigest()
+                              for name, data in carried.items()}
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".assign-", dir=out))
@@ -347,6 +389,10 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
         for (nb, entry) in results:
             with open(student / entry["file"], "w", encoding="utf-8", newline="\n") as f:
                 nbformat.write(nb, f)
+        for name, data in carried.items():  # the course's exercises, for both
+            for folder in (autograder / "course", student):
+                (folder / name).parent.mkdir(parents=True, exist_ok=True)
+                (folder / name).write_bytes(data)
         text = json.dumps(manifest, indent=1, sort_keys=True, ensure_ascii=False) + "\n"
         (autograder / "manifest.json").write_text(text, encoding="utf-8")
         _replace_dir(student, out / "student")

@@ -138,7 +138,7 @@ def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[...,
     def draw(text: str, *args: Any, **params: Any) -> Any:
         if not started:
             started.append(time.monotonic())
-        return renderer.render(exercise.glsl.render, text, args, params,
+        return renderer.render(exercise.glsl, text, args, params,
                                deadline=started[0] + timeout)
 
     return student_function(exercise, source, render=draw)
@@ -150,7 +150,7 @@ def _not_yet_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case], A
     from labkit.grading.glsl import not_yet_source
 
     def frame(case: Case) -> Any:
-        return shared_renderer().render(exercise.glsl.render, not_yet_source(exercise.glsl),
+        return shared_renderer().render(exercise.glsl, not_yet_source(exercise.glsl),
                                         tuple(case.args), dict(case.kwargs),
                                         deadline=time.monotonic() + timeout)
 

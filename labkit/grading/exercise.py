@@ -63,9 +63,11 @@ class Exercise:
     id : str
         ``<module>.<function>``, e.g. ``"envmap.reflect"``.
     reference : callable
-        The correct implementation; it computes the expected answer of every case.
+        The correct implementation; it computes the expected answer of every case. A
+        shader exercise leaves it out: its reference is `glsl`'s reference shader.
     cases : tuple of Case
-        The public cases.
+        The public cases (a shader exercise's: the views it is checked at, as keyword
+        parameters of its scene).
     points : float, default: 1.0
         Full marks, split evenly over the cases that are graded.
     compare : {"allclose", "exact", "image"}, default: "allclose"
@@ -78,8 +80,8 @@ class Exercise:
     hint : str
         A general hint shown with any failure.
     glsl : labkit.grading.glsl.GLSL, optional
-        For a shader exercise: the answer is GLSL source (a string named `function`),
-        rendered at each case's parameters; see :func:`labkit.grading.glsl.glsl_exercise`.
+        For a shader exercise, its declaration: the answer is GLSL source (a string
+        named `function`), rendered at each case's parameters and compared as images.
     blocks : tuple of str, default: ()
         The building blocks: labkit functions the solution may use, by the import path a
         student writes (``"labkit.envmap.cube_face_uv"``). Where student code is graded,
@@ -94,8 +96,8 @@ class Exercise:
     """
 
     id: str
-    reference: Callable[..., Any]
-    cases: tuple[Case, ...]
+    reference: Callable[..., Any] | None = None
+    cases: tuple[Case, ...] = ()
     points: float = 1.0
     compare: str = "allclose"
     atol: float = 1e-6
@@ -106,6 +108,29 @@ class Exercise:
     glsl: Any = None
     blocks: tuple[str, ...] = ()
 
+    def changed(self, *, extra_cases: tuple[Case, ...] = (), **fields: Any) -> Exercise:
+        """This exercise with `fields` changed and `extra_cases` added to its cases: how
+        a course changes a shipped exercise.
+
+        Examples
+        --------
+        >>> ex = Exercise("basics.double", reference=lambda x: 2 * x, cases=(Case((1,)),))
+        >>> bigger = ex.changed(points=3.0, extra_cases=(Case((2,), name="two"),))
+        >>> bigger.points, len(bigger.cases)
+        (3.0, 2)
+        """
+        import dataclasses
+
+        known = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(fields) - known)
+        if unknown:
+            raise TypeError(f"{self.id}: changed() takes the fields {sorted(known)} and "
+                            f"extra_cases; got {', '.join(unknown)}")
+        cases = tuple(fields.pop("cases", self.cases)) + tuple(extra_cases)
+        if "glsl" in fields and "reference" not in fields:
+            fields["reference"] = None  # the new declaration's reference shader
+        return dataclasses.replace(self, cases=cases, **fields)
+
     def __post_init__(self) -> None:
         module, dot, function = self.id.partition(".")
         if not dot or not module.isidentifier() or not function.isidentifier():
@@ -114,6 +139,22 @@ class Exercise:
             raise ValueError(f"compare must be one of {COMPARISONS}; got {self.compare!r}")
         if not self.cases:
             raise ValueError(f"Exercise {self.id!r} must have at least one public case")
+        if not all(isinstance(case, Case) for case in self.cases):
+            raise ValueError(f"Exercise {self.id!r}: cases must be labkit.grading.Case "
+                             f"records; got {[type(c).__name__ for c in self.cases]}")
+        if self.glsl is not None:
+            from labkit.grading.glsl import reference_of
+
+            if not (hasattr(self.glsl, "scene_type") and hasattr(self.glsl, "signature")):
+                raise ValueError(f"Exercise {self.id!r}: glsl must be a "
+                                 f"labkit.grading.glsl.GLSL; got {self.glsl!r}")
+            if self.compare == "allclose":  # the default: a shader's answer is a frame
+                object.__setattr__(self, "compare", "image")
+            if self.reference is None:
+                object.__setattr__(self, "reference", reference_of(self.glsl))
+        if not callable(self.reference):
+            raise ValueError(f"Exercise {self.id!r}: reference must be the function that "
+                             f"answers every case; got {self.reference!r}")
         object.__setattr__(self, "cases", tuple(self.cases))
         object.__setattr__(self, "blocks", tuple(self.blocks))
         for block in self.blocks:

@@ -6,9 +6,9 @@ source bound to the exercise's renderer (:func:`student_function`), the referenc
 the same renderer with the reference source, and the frames are compared as images.
 So the one scoring rule of :mod:`labkit.grading.scoring` scores shaders too.
 
-The renderer is reached only through the exercise's data (``GLSL.render``, a function
-of a ``labkit.render.<lecture>`` module), so this module imports nothing of the
-render layer. In the notebook, :func:`labkit.check` renders in a helper process
+The renderer is reached only through the exercise's data (the declaration's host, a
+scene class of a ``labkit.render.<lecture>`` module), so this module imports nothing of
+the render layer. In the notebook, :func:`labkit.check` renders in a helper process
 (:mod:`labkit.grading._glsl_child`), so that a shader that never ends is stopped by the
 time limit; ``labkit grade`` renders inside the sandboxed exercise process.
 """
@@ -22,8 +22,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["GLSL", "ShaderLiteralError", "glsl_exercise", "is_not_yet", "is_stub",
-           "not_yet_source", "shader_literal", "student_function"]
+__all__ = ["GLSL", "ShaderLiteralError", "is_not_yet", "is_stub",
+           "not_yet_source", "reference_of", "shader_literal", "student_function"]
 
 #: Longest cell the grader parses for a shader's string literal.
 MAX_CELL_CHARS = 200_000
@@ -32,34 +32,173 @@ MAX_CELL_CHARS = 200_000
 _STUB = re.compile(r"labkitNotYet|^\s*raise NotImplementedError\(.*\)\s*$", re.M)
 
 
+#: The GLSL that returns labkit's "not yet" picture, by the function's return type.
+_NOT_YET_RETURNS = {
+    "vec3": "return labkitNotYet(gl_FragCoord.xy);",
+    "vec4": "return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);",
+    "float": "return labkitNotYet(gl_FragCoord.xy).r;",
+}
+_SIGNATURE = re.compile(r"^\s*(?P<returns>[A-Za-z_]\w*)\s+(?P<name>[A-Za-z_]\w*)\s*"
+                        r"\((?P<params>[^()]*)\)\s*$")
+
+#: One cache of the scene classes made from declarations (see :attr:`GLSL.scene_type`).
+_SCENE_TYPES: dict[Any, type] = {}
+
+
 @dataclass(frozen=True)
 class GLSL:
-    """The shader part of an exercise.
+    """The shader part of an exercise: everything about its GLSL, declared once.
+
+    From this one declaration follow the student's stub (:attr:`stub`), the scene that
+    draws their function (:attr:`scene_type`, :meth:`scene`), the frame a case is
+    checked by (:meth:`render`), ``labkit.shader_scene(...)``'s live view, and the shape
+    ``labkit assign`` expects of the notebook's solution cell.
 
     Parameters
     ----------
-    render : callable
-        ``render(source, **params) -> (H, W, 3) uint8``, a module-level function (the
-        notebook's helper process finds it by name); raises ``labkit.ShaderError`` with
-        the driver's message in the student's line numbers when `source` does not compile.
+    signature : str
+        The function the student writes, e.g. ``"vec3 bumpShade(vec2 st, vec3 toLight)"``;
+        it returns ``float``, ``vec3`` or ``vec4``.
     solution : str
-        The reference GLSL.
-    stub : str
-        The GLSL lines that replace the solution in a student copy; they compile and
-        draw labkit's "not yet" stripes (they call ``labkitNotYet``).
-    scene : callable
-        ``scene(source) -> Scene``: the lecture's live scene running `source`.
+        The reference shader: the whole function (starting with `signature`), or its
+        body alone (what goes between the braces).
+    host : type
+        The lecture's scene the function is drawn in: a
+        :class:`labkit.render.student.StudentShader` subclass, which says where the
+        student's code is declared and where `call` goes in its fragment shader.
+    call : str
+        The GLSL the scene runs to call the function (e.g. ``"fragOutput0 =
+        vec4(f(x), 1.0);"``), at the host's ``call_at`` tag.
+    uniforms : tuple of str
+        The host's uniforms the function may use (each must be one the host declares in
+        its ``uniforms``); said in the stub's docstring and checked here.
+    size : (int, int), default: (192, 192)
+        The frames the cases are checked at (width, height).
+    live_size : (int, int), optional
+        The live view's frame (``labkit.shader_scene``); default twice `size`.
+    name : str
+        How errors name the shader: ``"your {name} shader"`` (default: the function's
+        name).
+
+    Examples
+    --------
+    >>> from labkit.render.student import StudentShader
+    >>> class Quad(StudentShader):
+    ...     uniforms = ("tint",)
+    >>> g = GLSL("vec3 f(vec2 p)", "return vec3(p, 0.0);", host=Quad, call="f(p);",
+    ...          uniforms=("tint",))
+    >>> print(g.solution)
+    vec3 f(vec2 p)
+    {
+      return vec3(p, 0.0);
+    }
+    <BLANKLINE>
+    >>> g.stub
+    'return labkitNotYet(gl_FragCoord.xy);'
     """
 
-    render: Callable[..., Any]
+    signature: str
     solution: str
-    stub: str
-    scene: Callable[[str], Any]
+    host: Any
+    call: str
+    uniforms: tuple[str, ...] = ()
+    size: tuple[int, int] = (192, 192)
+    live_size: tuple[int, int] | None = None
+    name: str = ""
 
     def __post_init__(self) -> None:
-        if not _STUB.search(self.stub):
-            raise ValueError("a GLSL stub must call labkitNotYet(...), the 'not yet' picture; "
-                             f"got {self.stub!r}")
+        match = _SIGNATURE.match(self.signature) if isinstance(self.signature, str) else None
+        if match is None:
+            raise ValueError("GLSL signature must look like 'vec3 name(vec2 p, ...)'; got "
+                             f"{self.signature!r}")
+        if match["returns"] not in _NOT_YET_RETURNS:
+            raise ValueError(f"GLSL signature must return one of {tuple(_NOT_YET_RETURNS)} "
+                             f"(the 'not yet' picture is a colour); {self.signature!r} "
+                             f"returns {match['returns']!r}")
+        if not isinstance(self.solution, str) or not self.solution.strip():
+            raise ValueError(f"GLSL solution of {self.signature!r} must be the reference "
+                             "shader as a str")
+        solution = self.solution
+        head = solution.split("{", 1)[0]
+        if "{" not in solution or not _SIGNATURE.match(head):
+            solution = f"{self.signature.strip()}\n{{\n{_indent(solution)}}}\n"
+        elif " ".join(head.split()) != " ".join(self.signature.split()):
+            raise ValueError(f"GLSL solution must start with its signature "
+                             f"{self.signature.strip()!r}; it starts {head.strip()!r}")
+        object.__setattr__(self, "solution", solution)
+        object.__setattr__(self, "uniforms", tuple(self.uniforms))
+        # a StudentShader subclass (known by what it does: this module imports no render)
+        if not (isinstance(self.host, type) and callable(getattr(self.host, "frame", None))
+                and hasattr(self.host, "student_declarations")):
+            raise ValueError("GLSL host must be a labkit.render.student.StudentShader "
+                             f"subclass (the scene the function is drawn in); got {self.host!r}")
+        offered = tuple(getattr(self.host, "uniforms", ()))
+        unknown = [u for u in self.uniforms if u not in offered]
+        if unknown:
+            raise ValueError(f"GLSL uniforms: {self.host.__name__} declares "
+                             f"{', '.join(offered) or 'none'}; {', '.join(unknown)} is not "
+                             "among them")
+        if not isinstance(self.call, str) or self.function not in self.call:
+            raise ValueError(f"GLSL call must be the GLSL that calls {self.function}(...); "
+                             f"got {self.call!r}")
+        for label in ("size", "live_size"):
+            value = getattr(self, label)
+            if value is None:
+                continue
+            if (not isinstance(value, tuple) or len(value) != 2
+                    or not all(isinstance(v, int) and 8 <= v <= 4096 for v in value)):
+                raise ValueError(f"GLSL {label} must be (width, height), whole pixels from 8 "
+                                 f"to 4096; got {value!r}")
+
+    @property
+    def function(self) -> str:
+        """The GLSL function's name (``bumpShade``)."""
+        return _SIGNATURE.match(self.signature)["name"]
+
+    @property
+    def stub(self) -> str:
+        """The GLSL line that replaces the solution in a student copy: it compiles and
+        returns the "not yet" picture, in the function's return type."""
+        return _NOT_YET_RETURNS[_SIGNATURE.match(self.signature)["returns"]]
+
+    @property
+    def not_written(self) -> str:
+        """The whole stub function: what a scene made without the student's draws."""
+        return f"{self.signature.strip()}\n{{\n  {self.stub}\n}}\n"
+
+    @property
+    def scene_type(self) -> type:
+        """The host scene class made to draw this function (made once per declaration)."""
+        made = _SCENE_TYPES.get(self)
+        if made is None:
+            made = type(self.host.__name__, (self.host,), {
+                "__module__": self.host.__module__, "__qualname__": self.host.__qualname__,
+                "__doc__": f"{self.host.__name__} drawing the student's {self.function}.",
+                "not_written": self.not_written, "call": self.call, "glsl": self,
+                "shader_name": f"your {self.name or self.function} shader"})
+            _SCENE_TYPES[self] = made
+        return made
+
+    def scene(self, source: str) -> Any:
+        """The live scene running `source` (``labkit.shader_scene``'s view)."""
+        size = self.live_size or (2 * self.size[0], 2 * self.size[1])
+        return self.scene_type(source, stub=self.stub, size=size)
+
+    def render(self, source: str, *args: Any, **params: Any) -> Any:
+        """`source`'s frame at `params` over the scene's defaults: ``(H, W, 3)`` uint8.
+
+        Raises ``labkit.ShaderError`` in the student's lines when it does not compile.
+        The scene of each source is kept (compiled once); four are kept at most.
+        """
+        if args:
+            raise TypeError(f"a shader's views are keyword parameters; got {args!r}")
+        return self.scene_type.frame(source, stub=self.stub, size=self.size, params=params)
+
+
+def _indent(body: str) -> str:
+    lines = [line.rstrip() for line in body.strip("\n").split("\n")]
+    margin = min((len(line) - len(line.lstrip()) for line in lines if line.strip()), default=0)
+    return "".join(f"  {line[margin:]}\n" if line.strip() else "\n" for line in lines)
 
 
 def is_stub(source: str) -> bool:
@@ -140,17 +279,16 @@ def not_yet_source(glsl: GLSL) -> str:
 
     Examples
     --------
-    >>> g = GLSL(render=print, solution="vec3 f(vec2 p)\n{\n  return vec3(p, 0.0);\n}\n",
-    ...          stub="return labkitNotYet(p);", scene=print)
+    >>> from labkit.render.student import StudentShader
+    >>> g = GLSL("vec3 f(vec2 p)", "return vec3(p, 0.0);", host=StudentShader, call="f(p)")
     >>> print(not_yet_source(g))
     vec3 f(vec2 p)
     {
-      return labkitNotYet(p);
+      return labkitNotYet(gl_FragCoord.xy);
     }
     <BLANKLINE>
     """
-    signature = glsl.solution[:glsl.solution.index("{")].rstrip()
-    return f"{signature}\n{{\n  {glsl.stub.strip()}\n}}\n"
+    return glsl.not_written
 
 
 def is_not_yet(frame: Any, not_yet: Any) -> bool:
@@ -165,21 +303,13 @@ def is_not_yet(frame: Any, not_yet: Any) -> bool:
     return bool(np.all(close, axis=-1).mean() >= 0.999)
 
 
-def _reference(render: Callable[..., Any], solution: str, *args: Any, **params: Any) -> Any:
-    return render(solution, *args, **params)
+def _reference(glsl: GLSL, *args: Any, **params: Any) -> Any:
+    return glsl.render(glsl.solution, *args, **params)
 
 
-def glsl_exercise(exercise_id: str, *, glsl: GLSL, cases: tuple, points: float = 1.0,
-                  pixel_tolerance: float = 8 / 255, pixel_fraction: float = 0.99,
-                  hint: str = "") -> Any:
-    """An :class:`~labkit.grading.Exercise` whose answer is GLSL, judged as images."""
-    from labkit.grading.exercise import Exercise
-
-    return Exercise(exercise_id, reference=functools.partial(_reference, glsl.render,
-                                                             glsl.solution),
-                    cases=cases, points=points, compare="image",
-                    pixel_tolerance=pixel_tolerance, pixel_fraction=pixel_fraction,
-                    hint=hint, glsl=glsl)
+def reference_of(glsl: GLSL) -> Callable[..., Any]:
+    """The reference of a shader exercise: `glsl`'s renderer with its reference shader."""
+    return functools.partial(_reference, glsl)
 
 
 def student_function(exercise: Any, source: Any, *,

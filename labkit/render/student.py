@@ -66,17 +66,39 @@ def student_code(source: str, stub: str) -> str:
 
 
 _UNWRITTEN: Any = object()  # a scene made without the student's source
+_DRAWN: dict[Any, Any] = {}  # the scenes StudentShader.frame keeps
 
 
 class StudentShader:
-    """What every shader exercise's scene adds to its lecture's scene (mixed in first):
-    the student's GLSL `source` (the class's :attr:`not_written` "not yet" source when
-    none is given) with nbgrader's `stub`, and a compile error said in the student's own
-    lines (:meth:`student_error`), the scene closed."""
+    """A lecture's scene as the place a student's GLSL function is drawn (mixed in first).
 
-    #: The source of a scene made without the student's; how its errors name it.
+    A shader exercise's declaration (:class:`labkit.grading.glsl.GLSL`) names its host,
+    a subclass of this mixed into the lecture's scene, and makes of it the scene that
+    draws its function (:attr:`~labkit.grading.glsl.GLSL.scene_type`, which sets
+    :attr:`not_written`, :attr:`shader_name` and :attr:`call`). The host says where the
+    code goes: the student's function (after labkit's "not yet" picture) is declared at
+    the fragment shader's :attr:`student_at` tag and the declaration's :attr:`call` put
+    at :attr:`call_at`, in :meth:`student_effect`'s shader; :attr:`clear` says which of
+    the lecture's own replacements are removed first (``"call"``: the one at
+    :attr:`call_at`; ``"all"``). A scene that builds its own shader instead uses
+    :meth:`student_declarations` and :attr:`call` itself.
+
+    The scene takes the student's `source` (the :attr:`not_written` "not yet" source
+    when none is given) with nbgrader's `stub`, and says a compile error in the
+    student's own lines (:meth:`student_error`), the scene closed.
+    """
+
+    #: Set by the exercise's declaration: the source of a scene made without the
+    #: student's, how its errors name it, and the GLSL that calls the function.
     not_written: str = ""
     shader_name: str = "your shader"
+    call: str = ""
+    #: The host's: where the student's code and the call go, what is cleared first, and
+    #: the uniforms it declares for the student's function.
+    student_at: str = "//VTK::Light::Dec"
+    call_at: str = "//VTK::Light::Impl"
+    clear: str = "call"
+    uniforms: tuple[str, ...] = ()
 
     def __init__(self, source: str = _UNWRITTEN, *, stub: str = "",
                  size: tuple[int, int] | None = None, **params: Any) -> None:
@@ -86,6 +108,32 @@ class StudentShader:
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
         super().__init__(size=size, **params)  # type: ignore[call-arg]
+
+    def student_declarations(self) -> str:
+        """labkit's "not yet" picture and the student's code, ready for the shader."""
+        return NOT_YET + student_code(self.source, self.stub)
+
+    def student_effect(self) -> Any:
+        """The :class:`~labkit.render.effects.GLSLEffect` the student's code goes into."""
+        return self.effect  # type: ignore[attr-defined]
+
+    def build(self, plotter: Any) -> None:
+        super().build(plotter)  # type: ignore[misc]
+        effect = self.student_effect()
+        if self.clear == "all":
+            effect.shader_property.ClearAllFragmentShaderReplacements()
+        else:
+            effect.shader_property.ClearFragmentShaderReplacement(self.call_at, True)
+        effect.replace(stage="fragment", tag=self.student_at,
+                       code=f"{self.student_at}\n{self.student_declarations()}")
+        effect.replace(stage="fragment", tag=self.call_at, code=self.call.rstrip() + "\n")
+
+    @classmethod
+    def frame(cls, source: str, *, stub: str, size: tuple[int, int], params: dict) -> Any:
+        """`source`'s frame at `params` over the scene's defaults (a shader exercise's
+        check): the scene of each source is kept (compiled once), four at most."""
+        return render_source(_DRAWN, lambda: cls(source, stub=stub, size=size), source,
+                             params, key=(cls, source, stub, size))
 
     def render(self, **changes: Any) -> Any:
         try:
@@ -147,24 +195,26 @@ def prepare_rendering() -> None:
         plotter.close()
 
 
-def render_source(scenes: dict, make: Any, source: str, params: dict) -> Any:
+def render_source(scenes: dict, make: Any, source: str, params: dict, *,
+                  key: Any = None) -> Any:
     """Render `source` with the scene ``make()`` built for it, at `params` over the
     scene's defaults, so that a frame depends on its own parameters alone (not on the
     calls before it, whichever process makes them).
 
-    `scenes` keeps the scene of each source (compiled once; four at most); a scene whose
-    shader does not compile is dropped.
+    `scenes` keeps the scene of each source (or `key`: compiled once; four at most); a
+    scene whose shader does not compile is dropped.
     """
-    scene = scenes.get(source)
+    key = source if key is None else key
+    scene = scenes.get(key)
     if scene is None:
         scene = make()
         if len(scenes) >= 4:
             scenes.pop(next(iter(scenes))).close()
-        scenes[source] = scene
+        scenes[key] = scene
     defaults = {c.name: c.value for c in scene.controls() if hasattr(c, "value")
                 and c.name in scene.params}
     try:
         return scene.render(**{**defaults, **params})
     except ShaderError:
-        scenes.pop(source, None)
+        scenes.pop(key, None)
         raise

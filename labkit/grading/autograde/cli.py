@@ -236,7 +236,8 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             if todo:
                 count = max(1, min(jobs, len(todo)))
                 shaders = any(g.exercise.glsl is not None for g in bundle.exercises.values())
-                workers = [Workers(scratch, shaders=shaders) for _ in range(count)]
+                workers = [Workers(scratch, shaders=shaders, course=bundle.course)
+                           for _ in range(count)]
                 failures: list[BaseException] = []
 
                 def start(worker: Workers) -> None:

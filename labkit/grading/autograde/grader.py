@@ -142,7 +142,7 @@ class Bundle:
 
     def __init__(self, folder: str | Path) -> None:
         from labkit.grading.assign import MANIFEST_FORMAT
-        from labkit.grading.registry import get_exercise
+        from labkit.grading.registry import CourseError, all_exercises
 
         self.folder = Path(folder)
         path = self.folder / "manifest.json"
@@ -159,14 +159,19 @@ class Bundle:
             raise BundleError(f"{path} is not a {MANIFEST_FORMAT} manifest")
         self.sha256 = hashlib.sha256(raw).hexdigest()
         self.notebooks: list[dict[str, Any]] = self.manifest["notebooks"]
+        self.course = self._course()
+        try:
+            known = all_exercises(self.course)
+        except CourseError as exc:
+            raise BundleError(f"the bundle's course exercises cannot be loaded: {exc}"
+                              ) from None
         self.exercises: dict[str, _Graded] = {}
         for notebook in self.notebooks:
             for entry in notebook["exercises"]:
-                try:
-                    exercise = get_exercise(entry["id"])
-                except KeyError as exc:
-                    raise BundleError(f"the bundle grades {entry['id']!r}, which this labkit "
-                                      f"does not know ({exc.args[0]})") from None
+                exercise = known.get(entry["id"])
+                if exercise is None:
+                    raise BundleError(f"the bundle grades {entry['id']!r}, which neither this "
+                                      "labkit nor the bundle's course declares")
                 hidden = entry.get("hidden")
                 hidden_cases = collect_hidden_cases(hidden["source"], entry["id"],
                                                     entry["function"]) if hidden else ()
@@ -175,6 +180,29 @@ class Bundle:
                                  len(hidden_cases))
                 _prepare(graded)
                 self.exercises[entry["id"]] = graded
+
+    def _course(self) -> Path | None:
+        """The bundle's copy of the course's exercises module (``course/``), its files
+        checked against the manifest's sha256; None when it carries none. The grader
+        loads exercises from here only, never from where it happens to run."""
+        listed = self.manifest.get("course")
+        if not listed:
+            return None
+        folder = self.folder / "course"
+        if not isinstance(listed, dict):
+            raise BundleError(f"{self.folder / 'manifest.json'}: 'course' must map files to "
+                              "their sha256")
+        for name, digest in listed.items():
+            path = folder / name
+            try:
+                data = path.read_bytes()
+            except OSError as exc:
+                raise BundleError(f"the bundle's course file {path} cannot be read "
+                                  f"({exc.strerror or exc})") from None
+            if hashlib.sha256(data).hexdigest() != digest:
+                raise BundleError(f"the bundle's course file {path} differs from what "
+                                  "'labkit assign' wrote; assign again")
+        return folder
 
     def max_points(self, notebook: Mapping[str, Any] | None = None) -> float:
         """Full marks of a notebook (or of the only notebook; 0 when ambiguous)."""

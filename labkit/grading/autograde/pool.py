@@ -75,7 +75,8 @@ class TaskResult:
     ended_at: int | None = None
 
 
-def _scrubbed_env(landlock: bool = True, shaders: bool = False) -> dict[str, str]:
+def _scrubbed_env(landlock: bool = True, shaders: bool = False,
+                  course: str | Path | None = None) -> dict[str, str]:
     import labkit
 
     source_root = str(Path(labkit.__file__).resolve().parents[1])
@@ -87,6 +88,9 @@ def _scrubbed_env(landlock: bool = True, shaders: bool = False) -> dict[str, str
         env["LABKIT_GRADE_NO_LANDLOCK"] = "1"
     if shaders:  # the server loads VTK and readies Mesa (worker._prepare_rendering)
         env["LABKIT_GRADE_SHADERS"] = "1"
+        # and the shader exercises of the bundle's course, if any (never guessed); a
+        # Python server loads no exercise at all
+        env["LABKIT_COURSE"] = os.fspath(course) if course else ""
     return env
 
 
@@ -114,16 +118,18 @@ class Worker:
     """One fork server and the code to run exercises in its sandboxed children.
 
     With `shaders`, the server is ready to render and runs shader exercises only (no
-    student Python runs in it); otherwise it runs Python exercises only.
+    student Python runs in it), labkit's and those of the `course` folder (a bundle's
+    copy); otherwise it runs Python exercises only.
     """
 
     def __init__(self, scratch: str | Path | None = None, *, landlock: bool = True,
-                 shaders: bool = False) -> None:
+                 shaders: bool = False, course: str | Path | None = None) -> None:
         if not sys.platform.startswith("linux"):
             raise RuntimeError("labkit grade needs Linux (a fork server and a kernel "
                                f"sandbox); this is {sys.platform}")
         self._landlock = landlock
         self._shaders = shaders
+        self._course = course
         self._scratch = Path(scratch or tempfile.mkdtemp(prefix="labkit-grade-"))
         self._process: subprocess.Popen[bytes] | None = None
         self._control: socket.socket | None = None
@@ -145,7 +151,7 @@ class Worker:
             [sys.executable, "-s", "-m", "labkit.grading.autograde.worker",
              str(theirs.fileno())],
             pass_fds=(theirs.fileno(),), cwd=workdir,
-            env=_scrubbed_env(self._landlock, self._shaders),
+            env=_scrubbed_env(self._landlock, self._shaders, self._course),
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         theirs.close()
         self._control = ours
@@ -428,9 +434,10 @@ class Workers:
     """
 
     def __init__(self, scratch: str | Path | None = None, *, shaders: bool = False,
-                 landlock: bool = True) -> None:
+                 landlock: bool = True, course: str | Path | None = None) -> None:
         self.python = Worker(scratch, landlock=landlock)
-        self.shader = Worker(scratch, landlock=landlock, shaders=True) if shaders else None
+        self.shader = Worker(scratch, landlock=landlock, shaders=True,
+                             course=course) if shaders else None
 
     @property
     def all(self) -> list[Worker]:

@@ -102,10 +102,17 @@ def _preload(shaders: bool) -> list[str]:
         try:
             from labkit.grading.registry import all_exercises
 
-            all_exercises()
+            # labkit's and the bundle's course's (LABKIT_COURSE), found before any fork:
+            # a child, in its sandbox, looks them up here and reads no file for them
+            _SHADER_EXERCISES.update((i, e) for i, e in all_exercises().items()
+                                     if e.glsl is not None)
         except Exception:
             pass
     return loaded
+
+
+#: A shader server's exercises, by id (see :func:`_preload`).
+_SHADER_EXERCISES: dict[str, Any] = {}
 
 
 def _error_text(exc: BaseException) -> str:
@@ -211,11 +218,10 @@ def _shader(exercise_id: str, source: Any) -> Any:
     """The student's GLSL bound to the exercise's renderer (None if not a string): a
     shader server's child, where no student Python runs."""
     from labkit.grading.glsl import student_function
-    from labkit.grading.registry import get_exercise
 
-    if not isinstance(source, str):
+    if not isinstance(source, str) or exercise_id not in _SHADER_EXERCISES:
         return None
-    return student_function(get_exercise(exercise_id), source)
+    return student_function(_SHADER_EXERCISES[exercise_id], source)
 
 
 def _prepare_rendering() -> str:

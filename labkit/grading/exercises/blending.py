@@ -6,7 +6,8 @@ import numpy as np
 
 from labkit import blending
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL, glsl_exercise
+from labkit.grading.glsl import GLSL
+from labkit.render.blending.exercise import FogShaderScene
 
 __all__ = ["EXERCISES"]
 
@@ -114,8 +115,6 @@ EXERCISES = [
 #: The reference solution of the shader exercise: OpenGL's fixed-function fog, the
 #: factor f from the eye-plane distance z, then C' = f C + (1 − f) C_fog.
 FOG_GLSL = """\
-vec3 applyFog(vec3 colour, float z)
-{
   float f;
   if (fogMode == 0)
   {
@@ -131,28 +130,16 @@ vec3 applyFog(vec3 colour, float z)
   }
   f = clamp(f, 0.0, 1.0);
   return f * colour + (1.0 - f) * fogColor;
-}
 """
 
-#: What replaces the solution in a student copy: it compiles and draws "not yet".
-FOG_STUB = "return labkitNotYet(gl_FragCoord.xy);"
-
-
-def _fog_scene(source: str) -> object:
-    from labkit.render.blending.exercise import FogShaderScene
-
-    return FogShaderScene(source, stub=FOG_STUB, size=(384, 288))
-
-
-def _fog_render(source: str, **params: object) -> object:
-    from labkit.render.blending.exercise import render_fog_glsl
-
-    return render_fog_glsl(source, stub=FOG_STUB, **params)
-
-
-EXERCISES.append(glsl_exercise(
+EXERCISES.append(Exercise(
     "blending.fog_glsl",
-    glsl=GLSL(render=_fog_render, solution=FOG_GLSL, stub=FOG_STUB, scene=_fog_scene),
+    glsl=GLSL("vec3 applyFog(vec3 colour, float z)", solution=FOG_GLSL,
+              host=FogShaderScene,
+              call=("//VTK::Light::Impl\n"
+              "  fragOutput0.rgb = applyFog(fragOutput0.rgb, -vertexVC.z);"),
+              uniforms=("fogMode", "fogStart", "fogEnd", "fogDensity", "fogColor"),
+              size=(192, 144), name="fog"),
     points=2.0,
     # The same float32 arithmetic as the reference: 1/255 of rounding at most; a formula
     # slip changes the far cubes by tens of levels.

@@ -7,7 +7,8 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL, glsl_exercise
+from labkit.grading.glsl import GLSL
+from labkit.render.bumpmap.exercise import BumpShaderScene
 
 __all__ = ["EXERCISES"]
 
@@ -98,35 +99,22 @@ EXERCISES = [
 #: The reference solution of the shader exercise: the lecture's bump shader, diffuse in
 #: tangent space, the light taken into the square's frame per fragment.
 BUMP_GLSL = """\
-vec3 bumpShade(vec2 st, vec3 toLight)
-{
   // the map holds 0.5 n + 0.5 in tangent space (x along T, y along B, z along N)
   vec3 N = normalize(texture(normalMap, st).rgb * 2.0 - 1.0);
   vec3 L = normalize(vec3(dot(frameT, toLight), dot(frameB, toLight), dot(frameN, toLight)));
   float kd = max(dot(N, L), 0.0);
   return vec3(diffuseProduct * kd);
-}
 """
 
-#: What replaces the solution in a student copy: it compiles and draws "not yet".
-BUMP_STUB = "return labkitNotYet(gl_FragCoord.xy);"
-
-
-def _bump_scene(source: str) -> object:
-    from labkit.render.bumpmap.exercise import BumpShaderScene
-
-    return BumpShaderScene(source, stub=BUMP_STUB, size=(384, 384))
-
-
-def _bump_render(source: str, **params: object) -> object:
-    from labkit.render.bumpmap.exercise import render_bump_glsl
-
-    return render_bump_glsl(source, stub=BUMP_STUB, **params)
-
-
-EXERCISES.append(glsl_exercise(
+EXERCISES.append(Exercise(
     "bumpmap.bump_glsl",
-    glsl=GLSL(render=_bump_render, solution=BUMP_GLSL, stub=BUMP_STUB, scene=_bump_scene),
+    glsl=GLSL("vec3 bumpShade(vec2 st, vec3 toLight)", solution=BUMP_GLSL,
+              host=BumpShaderScene,
+              call=("//VTK::Light::Impl\n"
+              "  gl_FragData[0] = vec4(clamp(bumpShade(tcoordVCVSOutput, "
+              "lightPositionMC - bumpPositionMC), 0.0, 1.0), 1.0);"),
+              uniforms=("normalMap", "frameT", "frameB", "frameN", "diffuseProduct"),
+              size=(192, 192), name="bump"),
     points=2.0,
     # The reference's own arithmetic in float32: a level of rounding at most. The bump is
     # the outline of a square, 0.3% of the frame: swapped s and t change only those

@@ -7,7 +7,8 @@ import numpy as np
 
 from labkit import envmap
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL, glsl_exercise
+from labkit.grading.glsl import GLSL
+from labkit.render.envmap.exercise import MirrorShaderScene
 
 _s = float(np.sqrt(0.5))
 _ROT_X30 = envmap.rotation_xyz([30.0, 0.0, 0.0])
@@ -141,35 +142,20 @@ EXERCISES = [
 #: The reference solution of the shader exercise: the lecture's reflection map in the
 #: fragment shader, in world coordinates.
 MIRROR_GLSL = """\
-vec3 mirror(vec3 P, vec3 N, vec3 eye)
-{
   // the incident vector runs from the eye to the surface, as in the lecture
   vec3 I = P - eye;
   vec3 R = reflect(I, normalize(N));
   return texture(actortexture, R).rgb;
-}
 """
 
-#: What replaces the solution in a student copy: it compiles and draws "not yet".
-MIRROR_STUB = "return labkitNotYet(gl_FragCoord.xy);"
-
-
-def _mirror_scene(source: str) -> object:
-    from labkit.render.envmap.exercise import MirrorShaderScene
-
-    return MirrorShaderScene(source, stub=MIRROR_STUB, size=(320, 320))
-
-
-def _mirror_render(source: str, **params: object) -> object:
-    from labkit.render.envmap.exercise import render_mirror_glsl
-
-    return render_mirror_glsl(source, stub=MIRROR_STUB, **params)
-
-
-EXERCISES.append(glsl_exercise(
+EXERCISES.append(Exercise(
     "envmap.mirror_glsl",
-    glsl=GLSL(render=_mirror_render, solution=MIRROR_GLSL, stub=MIRROR_STUB,
-              scene=_mirror_scene),
+    glsl=GLSL("vec3 mirror(vec3 P, vec3 N, vec3 eye)", solution=MIRROR_GLSL,
+              host=MirrorShaderScene,
+              call=("fragOutput0 = vec4(clamp(mirror(envPosition, envNormal, envEye), 0.0, 1.0), "
+              "1.0);"),
+              uniforms=("actortexture",),
+              size=(192, 192), live_size=(320, 320), name="mirror"),
     points=2.0,
     # Nearest-texel look-ups of the same vector: only where two texels meet can float
     # rounding pick the other one (a few pixels); a wrong direction moves whole walls.

@@ -6,7 +6,8 @@ import numpy as np
 
 from labkit import fractals
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL, glsl_exercise
+from labkit.grading.glsl import GLSL
+from labkit.render.fractals.exercise import MandelbrotShaderScene
 
 EXERCISES = [
     Exercise(
@@ -77,8 +78,6 @@ EXERCISES = [
 #: escape loop, grey counts. Uniforms (declared by the scene): center, size, pixels,
 #: maxIter.
 MANDELBROT_GLSL = """\
-vec4 mandelbrot(vec2 fragCoord)
-{
   // pixel (i, j) samples the lecture's grid: x from cx - size/2 to cx + size/2
   vec2 ij = fragCoord - vec2(0.5);
   vec2 c = center + size * vec2(ij.x / (pixels.x - 1.0) - 0.5,
@@ -95,29 +94,15 @@ vec4 mandelbrot(vec2 fragCoord)
     }
   }
   return vec4(vec3(float(count) / float(maxIter)), 1.0);
-}
 """
 
-#: What replaces the solution in a student copy: it compiles and draws "not yet".
-MANDELBROT_STUB = "return vec4(labkitNotYet(fragCoord), 1.0);"
-
-
-def _mandelbrot_scene(source: str) -> object:
-    from labkit.render.fractals.exercise import MandelbrotShaderScene
-
-    return MandelbrotShaderScene(source, stub=MANDELBROT_STUB, size=(384, 288))
-
-
-def _mandelbrot_render(source: str, **params: object) -> object:
-    from labkit.render.fractals.exercise import render_mandelbrot_glsl
-
-    return render_mandelbrot_glsl(source, stub=MANDELBROT_STUB, **params)
-
-
-EXERCISES.append(glsl_exercise(
+EXERCISES.append(Exercise(
     "fractals.mandelbrot_glsl",
-    glsl=GLSL(render=_mandelbrot_render, solution=MANDELBROT_GLSL, stub=MANDELBROT_STUB,
-              scene=_mandelbrot_scene),
+    glsl=GLSL("vec4 mandelbrot(vec2 fragCoord)", solution=MANDELBROT_GLSL,
+              host=MandelbrotShaderScene,
+              call="fragOutput0 = mandelbrot(gl_FragCoord.xy);",
+              uniforms=("center", "size", "pixels", "maxIter"),
+              size=(160, 120), live_size=(384, 288), name="mandelbrot"),
     points=3.0,
     # Grey levels are count / max_iter: one iteration off is 1/max_iter (5/255 at 50), so
     # 2/255 passes only exact counts; a few pixels on the set's edge may count one more

@@ -6,7 +6,8 @@ import numpy as np
 
 from labkit import imaging
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL, glsl_exercise
+from labkit.grading.glsl import GLSL
+from labkit.render.imaging.exercise import SobelShaderScene
 
 __all__ = ["EXERCISES"]
 
@@ -108,8 +109,6 @@ EXERCISES = [
 #: The reference solution of the shader exercise: the standard (1-2-1) Sobel operator on
 #: the sampler `image`, gradient magnitude times the uniform `gain`. `d` is one texel.
 SOBEL_GLSL = """\
-vec4 sobel(vec2 tc, vec2 d)
-{
   // x to the right, y up (texture coordinates); weights 1-2-1 across the edge
   vec4 gx = texture(image, tc + vec2(d.x, d.y)) + 2.0 * texture(image, tc + vec2(d.x, 0.0))
           + texture(image, tc + vec2(d.x, -d.y)) - texture(image, tc + vec2(-d.x, d.y))
@@ -118,28 +117,15 @@ vec4 sobel(vec2 tc, vec2 d)
           + texture(image, tc + vec2(d.x, d.y)) - texture(image, tc + vec2(-d.x, -d.y))
           - 2.0 * texture(image, tc + vec2(0.0, -d.y)) - texture(image, tc + vec2(d.x, -d.y));
   return gain * sqrt(gx * gx + gy * gy);
-}
 """
 
-#: What replaces the solution in a student copy: it compiles and draws "not yet".
-SOBEL_STUB = "return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);"
-
-
-def _sobel_scene(source: str) -> object:
-    from labkit.render.imaging.exercise import SobelShaderScene
-
-    return SobelShaderScene(source, stub=SOBEL_STUB, size=(256, 256))
-
-
-def _sobel_render(source: str, **params: object) -> object:
-    from labkit.render.imaging.exercise import render_sobel_glsl
-
-    return render_sobel_glsl(source, stub=SOBEL_STUB, **params)
-
-
-EXERCISES.append(glsl_exercise(
+EXERCISES.append(Exercise(
     "imaging.sobel_glsl",
-    glsl=GLSL(render=_sobel_render, solution=SOBEL_GLSL, stub=SOBEL_STUB, scene=_sobel_scene),
+    glsl=GLSL("vec4 sobel(vec2 tc, vec2 d)", solution=SOBEL_GLSL,
+              host=SobelShaderScene,
+              call="fragOutput0 = vec4(sobel(tcoordVCVSOutput, labkitD).rgb, 1.0);",
+              uniforms=("image", "gain"),
+              size=(128, 128), name="sobel"),
     points=2.0,
     # 8-bit frames of the same float math: rounding moves a pixel by 1/255 at most; a
     # 1-3-1 kernel is 25% brighter on every edge, a missing neighbour far more.

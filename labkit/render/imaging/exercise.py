@@ -1,11 +1,12 @@
-"""Lecture 4's shader exercise: the student writes the Sobel operator as a fragment shader.
+"""Lecture 4's shader exercise scene: an image filtered by the student's function.
 
-The student's GLSL defines ``vec4 sobel(vec2 tc, vec2 d)``: the gradient magnitude at
-texture coordinate `tc`, `d` being one texel, read from the sampler ``image``, scaled by
-the uniform ``gain`` (all declared by VTK). One :class:`~labkit.render.imaging.gpu.TexturePass`
-on an n×m window over an n×m image makes one fragment a texel.
-:func:`render_sobel_glsl` is what the exercise's checks call; the reference shader and
-the stub are exercise data, in ``labkit/grading/exercises/imaging.py``.
+:class:`SobelShaderScene` is the host of a shader exercise
+(:class:`labkit.grading.glsl.GLSL`): one
+:class:`~labkit.render.imaging.gpu.TexturePass` on an n×m window over an n×m image makes
+one fragment a texel; the call may use the texture coordinate ``tcoordVCVSOutput`` and
+``labkitD``, one texel; the function may read the sampler ``image`` and the uniform
+``gain`` (all declared by VTK). The exercise itself is declared in
+``labkit/grading/exercises/imaging.py``.
 """
 
 from __future__ import annotations
@@ -19,15 +20,9 @@ from labkit import imaging
 from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.imaging.gpu import TexturePass, float_texture
 from labkit.render.scene import Scene
-from labkit.render.student import NOT_YET, StudentShader, render_source, student_code
+from labkit.render.student import StudentShader
 
-#: The source of a scene made without the student's: the "not yet" picture.
-NOT_WRITTEN = ("vec4 sobel(vec2 tc, vec2 d)\n"
-               "{\n"
-               "  return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);\n"
-               "}\n")
-
-__all__ = ["IMAGES", "NOT_WRITTEN", "SobelShaderScene", "render_sobel_glsl"]
+__all__ = ["IMAGES", "SobelShaderScene"]
 
 
 #: The pictures the exercise filters, by name (made n×n for an n-pixel frame).
@@ -46,20 +41,19 @@ def _picture(name: str, width: int, height: int) -> np.ndarray:
     return picture
 
 
-_CALL = ("vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n"
-         "  fragOutput0 = vec4(sobel(tcoordVCVSOutput, labkitD).rgb, 1.0);\n")
+#: What the pass runs before the declaration's call: ``labkitD``, one texel.
+_TEXEL = "vec2 labkitD = vec2(1.0) / vec2(textureSize(image, 0));\n  "
 
 
 class SobelShaderScene(StudentShader, Scene):
-    """The image filtered by `source` (the student's ``sobel``), one texel a pixel.
+    """The image filtered by the student's function, one texel a pixel.
 
     Parameters: ``image`` (one of :data:`IMAGES`) and ``gain``.
     """
 
     preview_scale = 2  # a preview of every other texel, each exact (frame_texels)
-    size = (64, 64)
-    not_written = NOT_WRITTEN
-    shader_name = "your sobel shader"
+    size = (128, 128)
+    uniforms = ("image", "gain")
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         self._pass: TexturePass | None = None
@@ -74,11 +68,12 @@ class SobelShaderScene(StudentShader, Scene):
     def open(self) -> Any:
         if self._pass is None:
             width, height = self.size
-            self._pass = TexturePass(width, height, _CALL, {"image": np.zeros((height, width))})
+            self._pass = TexturePass(width, height, _TEXEL + self.call.rstrip() + "\n",
+                                     {"image": np.zeros((height, width))})
             # after VTK's declaration of the sampler, which its own TCoord::Dec writes
             self._pass.effect.replace(stage="fragment", tag="//VTK::TCoord::Dec",
-                                      code="//VTK::TCoord::Dec\n" + NOT_YET
-                                      + student_code(self.source, self.stub))
+                                      code="//VTK::TCoord::Dec\n"
+                                      + self.student_declarations())
             self.plotter = self._pass.plotter
         return self.plotter
 
@@ -100,13 +95,3 @@ class SobelShaderScene(StudentShader, Scene):
             self._pass, self._image, self.plotter = None, None, None
             self._textures = {}
 
-
-_scenes: dict[str, SobelShaderScene] = {}
-
-
-def render_sobel_glsl(source: str, *, stub: str = "", **params: Any) -> np.ndarray:
-    """Render `source` at `params` (``image``, ``gain``): ``(64, 64, 3)`` uint8.
-
-    The scene of each source is kept (compiled once); at most four are kept.
-    """
-    return render_source(_scenes, lambda: SobelShaderScene(source, stub=stub), source, params)

@@ -1,0 +1,172 @@
+"""A course's own exercises, declared outside labkit: the sample course on every route.
+
+``tests/data/sample_course/`` declares in its ``exercises.py`` one Python exercise, one
+shader exercise (drawn in labkit's fractal quad) and a changed shipped one (basics.lambert
+at 4 points with one more case); its notebook holds their cells. It is assigned, checked
+in a kernel started in its notebooks folder, and graded by ``labkit grade`` and from the
+Gradescope zip's bundle, with the same points everywhere.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from labkit.cli import main as cli_main
+from labkit.grading.autograde import grade
+from labkit.grading.autograde.grader import Bundle
+from labkit.grading.autograde.pool import Limits
+from labkit.grading.registry import CourseError, all_exercises, find_course, get_exercise
+
+SAMPLE = Path(__file__).parent / "data" / "sample_course"
+#: The course's points: its Python and shader exercises, and the changed shipped one.
+POINTS = {"sample.smoothstep": 2.0, "sample.stripes_glsl": 1.0, "basics.lambert": 4.0}
+LIMITS = Limits(timeout=60, memory_mb=1024)
+
+pytestmark = pytest.mark.render
+
+
+@pytest.fixture(scope="module")
+def assigned(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("sample") / "out"
+    assert cli_main(["assign", str(SAMPLE / "notebooks"), str(out), "--quiet"]) == 0
+    return out
+
+
+def test_the_course_is_found_from_its_notebooks_folder(monkeypatch) -> None:
+    monkeypatch.delenv("LABKIT_COURSE", raising=False)
+    monkeypatch.chdir(SAMPLE / "notebooks")
+    assert find_course() == SAMPLE.resolve()
+    found = all_exercises()
+    assert {k: found[k].points for k in POINTS} == POINTS
+    assert len(found["basics.lambert"].cases) == len(
+        get_exercise("basics.lambert", course=None).cases) + 1
+    # the shipped one is left as it was for everyone else
+    assert get_exercise("basics.lambert", course=None).points == 2.0
+    monkeypatch.setenv("LABKIT_COURSE", "")
+    assert find_course() is None and "sample.smoothstep" not in all_exercises()
+
+
+def test_assign_carries_the_course_and_its_points(assigned: Path) -> None:
+    manifest = json.loads((assigned / "autograder" / "manifest.json").read_text())
+    (notebook,) = manifest["notebooks"]
+    assert {e["id"]: e["points"] for e in notebook["exercises"]} == POINTS
+    assert notebook["total_points"] == sum(POINTS.values())
+    assert set(manifest["course"]) == {"exercises.py"}
+    for folder in ("autograder/course", "student"):
+        assert (assigned / folder / "exercises.py").read_bytes() == \
+            (SAMPLE / "exercises.py").read_bytes()
+    student = json.loads((assigned / "student" / "sample.ipynb").read_text())
+    sources = "\n".join("".join(c["source"]) for c in student["cells"])
+    assert "BEGIN HIDDEN" not in sources and "BEGIN SOLUTION" not in sources
+    assert "return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);" in sources  # the derived stub
+    assert 'raise NotImplementedError("write smoothstep here")' in sources
+
+
+def _rows(results: Path) -> list[dict[str, str]]:
+    with open(results / "grades.csv", newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def test_labkit_grade_gives_the_courses_points(assigned: Path, tmp_path: Path) -> None:
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    shutil.copy(SAMPLE / "notebooks" / "sample.ipynb", subs / "master.ipynb")
+    shutil.copy(assigned / "student" / "sample.ipynb", subs / "student.ipynb")
+    grade(assigned / "autograder", [subs], tmp_path / "results", jobs=1, limits=LIMITS,
+          progress=False)
+    rows = _rows(tmp_path / "results")
+    master = {r["exercise"]: (r["status"], float(r["points"]), float(r["max_points"]))
+              for r in rows if r["submission"].startswith("master")}
+    assert master == {k: ("passed", v, v) for k, v in POINTS.items()}
+    student = {r["exercise"]: (r["status"], float(r["points"]))
+               for r in rows if r["submission"].startswith("student")}
+    assert student == {k: ("not attempted", 0.0) for k in POINTS}
+
+
+def test_the_bundle_loads_only_its_own_copy(assigned: Path, tmp_path: Path,
+                                            monkeypatch) -> None:
+    """The grader reads the course from the bundle, whatever folder it runs in, and
+    refuses a course file changed after assign."""
+    monkeypatch.chdir(SAMPLE / "notebooks")
+    copy = tmp_path / "autograder"
+    shutil.copytree(assigned / "autograder", copy)
+    assert Bundle(copy).exercises["basics.lambert"].exercise.points == 4.0
+    with open(copy / "course" / "exercises.py", "a", encoding="utf-8") as f:
+        f.write("\n# changed\n")
+    from labkit.grading.autograde.grader import BundleError
+
+    with pytest.raises(BundleError, match="differs from what 'labkit assign' wrote"):
+        Bundle(copy)
+
+
+def test_the_gradescope_zip_carries_the_course(assigned: Path, tmp_path: Path) -> None:
+    from labkit.grading.gradescope.package import write_autograder_zip
+
+    archive = write_autograder_zip(assigned / "autograder", tmp_path / "gradescope")
+    with zipfile.ZipFile(archive) as zipped:
+        assert "autograder/course/exercises.py" in zipped.namelist()
+        zipped.extractall(tmp_path / "unzipped")
+    bundle = Bundle(tmp_path / "unzipped" / "autograder")
+    assert {i: g.exercise.points for i, g in bundle.exercises.items()} == POINTS
+    assert bundle.max_points() == sum(POINTS.values())
+
+
+def test_the_master_checks_in_a_kernel_started_in_its_folder(tmp_path: Path) -> None:
+    """labkit.check in the master, run as Jupyter runs it from mycourse/notebooks/: each
+    hidden-tests cell's value is the course's points."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    course = tmp_path / "mycourse"
+    shutil.copytree(SAMPLE, course)
+    nb = nbformat.read(course / "notebooks" / "sample.ipynb", as_version=4)
+    NotebookClient(nb, timeout=300, kernel_name="python3",
+                   resources={"metadata": {"path": str(course / "notebooks")}}).execute()
+    got = {}
+    for cell in nb.cells:
+        name = cell.metadata.get("nbgrader", {}).get("grade_id", "")
+        if name.endswith("-hidden"):
+            text = "".join(o.get("data", {}).get("text/plain", "") for o in cell.outputs)
+            got[name] = float(text)
+    assert got == {f"{k.replace('.', '-')}-hidden": v for k, v in POINTS.items()}
+
+
+def test_a_course_module_that_is_wrong_is_named(tmp_path: Path) -> None:
+    (tmp_path / "exercises.py").write_text("EXERCISES = [1]\n")
+    with pytest.raises(CourseError, match=r"exercises\.py: EXERCISES\[0\] must be a "):
+        all_exercises(tmp_path)
+    (tmp_path / "exercises.py").write_text(
+        "from labkit.grading import Case, Exercise\n"
+        "EXERCISES = [Exercise('c.f', reference=abs, cases=(Case((1,), hidden=True),))]\n")
+    with pytest.raises(CourseError, match=r"c\.f, cases\[0\] has hidden=True"):
+        all_exercises(tmp_path)
+    (tmp_path / "exercises.py").write_text("EXERCISES = []\nLEAVE_OUT = ['basics.nope']\n")
+    with pytest.raises(CourseError, match=r"LEAVE_OUT names 'basics\.nope'"):
+        all_exercises(tmp_path)
+    (tmp_path / "exercises.py").write_text("EXERCISES = []\nLEAVE_OUT = ['basics.lambert']\n")
+    assert "basics.lambert" not in all_exercises(tmp_path)
+
+
+def test_new_exercise_writes_a_declaration_and_cells_assign_accepts(tmp_path: Path) -> None:
+    course = tmp_path / "mycourse"
+    notebook = course / "notebooks" / "week1.ipynb"
+    assert cli_main(["new-exercise", "week1.clamp", "--notebook", str(notebook),
+                     "--points", "3"]) == 0
+    assert cli_main(["new-exercise", "week1.tint_glsl", "--notebook", str(notebook),
+                     "--glsl"]) == 0
+    assert cli_main(["new-exercise", "week1.clamp", "--notebook", str(notebook)]) == 2
+    found = all_exercises(course)
+    assert found["week1.clamp"].points == 3.0 and found["week1.tint_glsl"].glsl is not None
+    nb = json.loads(notebook.read_text())
+    hidden = [c for c in nb["cells"] if c["metadata"].get("nbgrader", {}).get("grade")]
+    assert [c["metadata"]["nbgrader"]["points"] for c in hidden] == [3.0, 1.0]
+    from labkit.grading.assign import assign
+
+    manifest = assign(course / "notebooks", tmp_path / "out")
+    assert manifest["notebooks"][0]["total_points"] == 4.0
