@@ -35,7 +35,7 @@ pytestmark = pytest.mark.render
 def assigned(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("sample") / "out"
     assert cli_main(["assign", str(SAMPLE / "notebooks"), str(out), "--quiet"]) == 0
-    return out
+    return out / "sample"  # the one assignment: the notebook sample.ipynb
 
 
 def test_the_course_is_found_from_its_notebooks_folder(monkeypatch) -> None:
