@@ -190,3 +190,17 @@ def test_run_refuses_under_another_lock_scoring_zero(tmp_path: Path) -> None:
     assert data["score"] == 0 and data["tests"] == []
     assert f"vtk is {metadata.version('vtk')}, the lock says 8.0" in data["output"]
     assert "did not grade" in data["output"]
+
+
+def test_a_broken_image_still_leaves_a_results_json(tmp_path: Path) -> None:
+    import subprocess
+
+    script = Path(gradescope_run.__file__).with_name("files") / "run_autograder"
+    root = tmp_path / "autograder"
+    (root / "venv" / "bin").mkdir(parents=True)  # no Python in it
+    done = subprocess.run(["bash", str(script)], env={**os.environ, "AUTOGRADER_ROOT": str(root)},
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode != 0
+    data = json.loads((root / "results" / "results.json").read_text("utf-8"))
+    assert data["score"] == 0 and data["tests"] == []
+    assert "could not start labkit" in data["output"]
