@@ -170,3 +170,56 @@ def test_new_exercise_writes_a_declaration_and_cells_assign_accepts(tmp_path: Pa
 
     manifest = assign(course / "notebooks", tmp_path / "out")
     assert manifest["notebooks"][0]["total_points"] == 4.0
+
+
+@pytest.mark.slow
+@pytest.mark.notebook
+def test_labkit_grade_nbgrader_gives_the_courses_points(tmp_path: Path) -> None:
+    """An nbgrader course whose folder holds the sample's exercises.py: labkit grade
+    --nbgrader finds them from the masters in source/ and fills the gradebook with the
+    course's points."""
+    pytest.importorskip("nbgrader")
+    import os
+    import subprocess
+    import sys
+
+    from nbgrader.api import Gradebook
+
+    from labkit.grading.autograde.nbgrader_route import main
+    from labkit.grading.autograde.samples import submission
+    from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
+
+    course = tmp_path / "course"
+    (course / "source" / "ps1").mkdir(parents=True)
+    shutil.copy(SAMPLE / "exercises.py", course / "exercises.py")
+    shutil.copy(SAMPLE / "notebooks" / "sample.ipynb", course / "source" / "ps1")
+    (course / "nbgrader_config.py").write_text(
+        "c = get_config()\n"
+        f"c.CourseDirectory.root = {str(course)!r}\n"
+        "c.CourseDirectory.course_id = 'sample'\n"
+        f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n",
+        encoding="utf-8")
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}"
+                                 f"{os.environ.get('PATH', '')}"}
+    done = subprocess.run([sys.executable, "-m", "nbgrader", "generate_assignment", "ps1",
+                           "--force"], cwd=course, env=env, capture_output=True, text=True,
+                          timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    released = json.loads((course / "release" / "ps1" / "sample.ipynb").read_text("utf-8"))
+    master = json.loads((SAMPLE / "notebooks" / "sample.ipynb").read_text("utf-8"))
+    solved = {split_grade_id(grade_id(c))[0]: cell_source(c) for c in master["cells"]
+              if cell_role(c) == "solution"}
+    for student, notebook in (("honest", submission(released, solved)), ("stub", released)):
+        folder = course / "submitted" / student / "ps1"
+        folder.mkdir(parents=True)
+        (folder / "sample.ipynb").write_text(json.dumps(notebook), encoding="utf-8")
+    assert main(["--nbgrader", str(course), "ps1", "--quiet", "--memory", "1024"]) == 0
+    scores = {}
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "sample") as gradebook:
+        for handed in gradebook.assignment_submissions("ps1"):
+            for notebook in handed.notebooks:
+                for cell in notebook.grades:
+                    scores[(handed.student.id, cell.name)] = cell.score
+    hidden = {k: f"{k.replace('.', '-')}-hidden" for k in POINTS}
+    assert {k: scores[("honest", cell)] for k, cell in hidden.items()} == POINTS
+    assert {k: scores[("stub", cell)] for k, cell in hidden.items()} == dict.fromkeys(POINTS, 0)
