@@ -32,162 +32,14 @@ from pathlib import Path
 from typing import Any
 
 from labkit._errors import AssignError
+from labkit.grading.assign_stages import Assignment, run_stages
 from labkit.grading.exercise import Exercise
-from labkit.grading.notebook import (
-    BEGIN_HIDDEN,
-    BEGIN_SOLUTION,
-    END_HIDDEN,
-    END_SOLUTION,
-    GRADE_ID_PATTERN,
-    NotebookFormatError,
-    cell_checksum,
-    cell_role,
-    cell_source,
-    collect_hidden_cases,
-    defines_function,
-    exercise_grade_id,
-    grade_id,
-    has_marker,
-    marker_regions,
-    nbgrader_meta,
-    read_notebook_json,
-    split_grade_id,
-    stub_solution,
-)
+from labkit.grading.notebook import NotebookFormatError, read_notebook_json
 
 __all__ = ["MANIFEST_FORMAT", "assign", "assign_notebook", "main"]
 
 #: The ``format`` field of ``manifest.json``; ``labkit grade`` refuses other formats.
 MANIFEST_FORMAT = "labkit-autograder/1"
-
-#: Fewer hidden cases than this earns a warning (the course asks for at least 3).
-_MIN_HIDDEN_CASES = 3
-
-
-def _where(notebook: str, index: int, cell: Mapping[str, Any]) -> str:
-    cell_id = cell.get("id")
-    name = grade_id(cell)
-    label = f"cell {index}"
-    if cell_id:
-        label += f" (id {cell_id}"
-        label += f", grade_id {name!r})" if name else ")"
-    elif name:
-        label += f" (grade_id {name!r})"
-    return f"{notebook}: {label}"
-
-
-def _check_markers(notebook: str, index: int, cell: Mapping[str, Any], role: str) -> None:
-    source = cell_source(cell)
-    where = _where(notebook, index, cell)
-    if role != "solution":
-        marker = has_marker(source, BEGIN_SOLUTION, END_SOLUTION)
-        if marker:
-            raise AssignError(f"{where}: {marker!r} outside a solution cell (its nbgrader "
-                              "metadata must say solution: true)")
-    if role != "hidden":
-        marker = has_marker(source, BEGIN_HIDDEN, END_HIDDEN)
-        if marker:
-            raise AssignError(f"{where}: {marker!r} outside a hidden-tests cell (grade: true, "
-                              "locked: true, grade_id '<module>-<function>-hidden')")
-
-
-def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
-                   known: Mapping[str, Exercise]) -> tuple[Exercise, str]:
-    """Validate a solution cell; return its exercise and the stubbed source."""
-    where = _where(notebook, index, cell)
-    name = grade_id(cell)
-    if name is None:
-        raise AssignError(f"{where}: a solution cell needs an nbgrader grade_id naming its "
-                          "exercise (e.g. 'envmap-reflect' for envmap.reflect)")
-    exercise_id, part = split_grade_id(name)
-    if exercise_id is None or part:
-        raise AssignError(f"{where}: a solution cell's grade_id is its exercise's id with "
-                          f"'-' for '.' (e.g. 'envmap-reflect'); got {name!r}")
-    if exercise_id not in known:
-        module = exercise_id.partition(".")[0]
-        same = sorted(k for k in known if k.partition(".")[0] == module)
-        hint = f"; known in module {module!r}: {', '.join(same)}" if same else ""
-        raise AssignError(f"{where}: grade_id {name!r} names {exercise_id!r}, which is not a "
-                          f"known exercise (declare it in the course's exercises.py, the "
-                          f"folder above the notebooks' folder){hint}")
-    exercise = known[exercise_id]
-    source = cell_source(cell)
-    try:
-        regions = marker_regions(source, BEGIN_SOLUTION, END_SOLUTION)
-    except ValueError as exc:
-        raise AssignError(f"{where}: unbalanced solution markers: {exc}") from None
-    if not regions:
-        raise AssignError(f"{where}: a solution cell must mark its solution with "
-                          f"{BEGIN_SOLUTION!r} ... {END_SOLUTION!r}")
-    if not defines_function(source, exercise.function):
-        wanted = (f"'{exercise.function} = \"\"\"...\"\"\"' (its GLSL)" if exercise.glsl
-                  else f"'def {exercise.function}(...)'")
-        raise AssignError(f"{where}: the solution cell of {name!r} must define {wanted}")
-    glsl_stub = exercise.glsl.stub if exercise.glsl is not None else None
-    return exercise, stub_solution(source, exercise.function, glsl_stub=glsl_stub)
-
-
-def _limits(notebook: str, index: int, cell: Mapping[str, Any]) -> dict[str, float]:
-    """A solution cell's own grading limits: ``metadata.labkit.timeout`` (seconds) and
-    ``metadata.labkit.memory_mb``, for an exercise that needs more than the default."""
-    metadata = cell.get("metadata", {}).get("labkit", {})
-    if not isinstance(metadata, Mapping):
-        raise AssignError(f"{_where(notebook, index, cell)}: metadata.labkit must be an "
-                          f"object; got {metadata!r}")
-    limits = {}
-    for key in ("timeout", "memory_mb"):
-        if key in metadata:
-            value = metadata[key]
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
-                raise AssignError(f"{_where(notebook, index, cell)}: metadata.labkit.{key} "
-                                  f"must be a positive number; got {value!r}")
-            limits[key] = float(value)
-    return limits
-
-
-def _hidden_cell(notebook: str, index: int, cell: Mapping[str, Any],
-                 exercises: Mapping[str, dict[str, Any]], known: Mapping[str, Exercise]
-                 ) -> tuple[str, int]:
-    """Validate a hidden-tests cell; return its exercise id and its number of cases."""
-    where = _where(notebook, index, cell)
-    exercise_id, _ = split_grade_id(grade_id(cell) or "")
-    if exercise_id not in exercises:
-        raise AssignError(f"{where}: hidden tests for {exercise_id!r}, but no solution cell "
-                          f"of that exercise comes before it in this notebook")
-    if exercises[exercise_id]["hidden"] is not None:
-        raise AssignError(f"{where}: a second hidden-tests cell for {exercise_id!r}")
-    source = cell_source(cell)
-    try:
-        regions = marker_regions(source, BEGIN_HIDDEN, END_HIDDEN)
-    except ValueError as exc:
-        raise AssignError(f"{where}: unbalanced hidden-tests markers: {exc}") from None
-    if not regions:
-        raise AssignError(f"{where}: a hidden-tests cell must wrap its tests in "
-                          f"{BEGIN_HIDDEN!r} ... {END_HIDDEN!r}")
-    exercise = known[exercise_id]
-    points = nbgrader_meta(cell).get("points")
-    if points is not None and float(points) != float(exercise.points):
-        raise AssignError(f"{where}: nbgrader points {points!r} differ from the exercise's "
-                          f"points {exercise.points:g} (field nbgrader.points; the exercise "
-                          f"is declared in {_declared_in(exercise_id)})")
-    try:
-        cases = collect_hidden_cases(source, exercise_id, exercise.function)
-    except ValueError as exc:
-        raise AssignError(f"{where}: {exc}") from None
-    return exercise_id, len(cases)
-
-
-def _declared_in(exercise_id: str) -> str:
-    from labkit.grading.registry import declared_in
-
-    try:
-        return declared_in(exercise_id, _COURSE[0] if _COURSE else None)
-    except Exception:
-        return "its declaration"
-
-
-_COURSE: list[Any] = []  # the course of the assign run in progress (for messages)
-
 
 def course_of(masters: Sequence[Path]) -> Path | None:
     """The course folder of these master notebooks: the one found from the first one's
@@ -198,17 +50,21 @@ def course_of(masters: Sequence[Path]) -> Path | None:
 
 
 def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = None,
-                    warn: Any = None) -> tuple[Any, dict[str, Any]]:
-    """Turn one master notebook into its student copy and its manifest entry.
+                    warn: Any = None, course: Any = "auto") -> tuple[Any, dict[str, Any]]:
+    """Turn one master notebook into its student copy and its manifest entry: the
+    stages of :mod:`labkit.grading.assign_stages`, cell by cell.
 
     Parameters
     ----------
     path : path
         The master ``.ipynb``.
     known : mapping of str to Exercise, optional
-        The exercises a solution cell may name; default: every registered exercise.
+        The exercises a solution cell may name; default: every registered exercise
+        (labkit's and `course`'s).
     warn : callable, optional
         Called with a message for problems that are not errors (too few hidden cases).
+    course : path or None, optional
+        The course folder (for `known` and messages); default: found from `path`.
 
     Returns
     -------
@@ -219,88 +75,30 @@ def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = 
     Raises
     ------
     labkit.AssignError
-        Naming the notebook and the cell: unbalanced markers, duplicate ids, a marker
-        outside a solution or hidden-tests cell, an unknown exercise.
+        Naming the notebook, the cell and the field: unbalanced markers, duplicate ids,
+        a marker outside a solution or hidden-tests cell, an unknown exercise, points
+        that differ from the declaration's.
     """
     import nbformat
 
     from labkit.grading.registry import all_exercises
 
     path = Path(path)
-    notebook = path.name
-    known = all_exercises(course_of([path])) if known is None else known
+    course = course_of([path]) if course == "auto" else course
+    known = all_exercises(course) if known is None else known
     try:
         # Read the JSON as it is: nbformat.read would silently renumber duplicate ids.
         nb = nbformat.from_dict(read_notebook_json(path))
     except (OSError, NotebookFormatError) as exc:
-        raise AssignError(f"{notebook}: not a readable notebook: {exc}") from None
-    seen_grade_ids: dict[str, int] = {}
-    seen_cell_ids: dict[str, int] = {}
-    exercises: dict[str, dict[str, Any]] = {}
-    locked: list[dict[str, Any]] = []
-    kept = []
-    for index, cell in enumerate(nb.cells):
-        where = _where(notebook, index, cell)
-        role = cell_role(cell)
-        name = grade_id(cell)
-        if name is not None:
-            if not GRADE_ID_PATTERN.fullmatch(name):
-                raise AssignError(f"{where}: grade_id {name!r} is not valid for nbgrader, "
-                                  "which allows only letters, digits, '_' and '-' (exercise "
-                                  f"cells are named like {exercise_grade_id('envmap.reflect')!r})")
-            if name in seen_grade_ids:
-                raise AssignError(f"{where}: duplicate grade_id {name!r} (also cell "
-                                  f"{seen_grade_ids[name]})")
-            seen_grade_ids[name] = index
-        cell_id = cell.get("id")
-        if cell_id:
-            if cell_id in seen_cell_ids:
-                raise AssignError(f"{where}: duplicate cell id {cell_id!r} (also cell "
-                                  f"{seen_cell_ids[cell_id]})")
-            seen_cell_ids[cell_id] = index
-        _check_markers(notebook, index, cell, role)
-        if role == "hidden":
-            exercise_id, count = _hidden_cell(notebook, index, cell, exercises, known)
-            exercises[exercise_id]["hidden"] = {
-                "grade_id": name, "cell_id": cell_id, "source": cell_source(cell),
-                "cases": count}
-            if count < _MIN_HIDDEN_CASES and warn is not None:
-                warn(f"{where}: only {count} hidden case(s); the course asks for at least "
-                     f"{_MIN_HIDDEN_CASES}")
-            continue  # hidden tests never reach the student copy
-        student_cell = nbformat.from_dict(json.loads(json.dumps(cell)))
-        if student_cell.cell_type == "code":
-            student_cell.outputs = []
-            student_cell.execution_count = None
-        if role == "solution":
-            exercise, stubbed = _solution_cell(notebook, index, cell, known)
-            if exercise.id in exercises:
-                raise AssignError(f"{where}: a second solution cell for {exercise.id!r}")
-            student_cell.source = stubbed
-            exercises[exercise.id] = {
-                "id": exercise.id, "function": exercise.function,
-                "points": float(exercise.points), "solution_cell": name,
-                "cell_id": cell_id, "hidden": None}
-            limits = _limits(notebook, index, cell)
-            if limits:
-                exercises[exercise.id]["limits"] = limits
-            student_cell.metadata["deletable"] = False  # JupyterLab then refuses to delete it
-        elif role in ("check", "locked"):
-            owner = split_grade_id(name or "")[0]
-            locked.append({"grade_id": name, "cell_id": cell_id, "role": role,
-                           "sha256": cell_checksum(cell_source(cell)),
-                           "exercise": owner if owner in exercises else None})
-            student_cell.metadata["deletable"] = False
-            student_cell.metadata["editable"] = False
-        kept.append(student_cell)
-    for exercise_id, entry in exercises.items():
-        if entry["hidden"] is None and warn is not None:
-            warn(f"{notebook}: exercise {exercise_id!r} has no hidden-tests cell; only its "
-                 "public cases will be graded")
-    nb.cells = kept
-    entry = {"name": path.stem, "file": notebook, "exercises": list(exercises.values()),
-             "locked_cells": locked,
-             "total_points": float(sum(e["points"] for e in exercises.values()))}
+        raise AssignError(f"{path.name}: not a readable notebook: {exc}") from None
+    work = run_stages(Assignment(path.name, list(nb.cells), known, course=course))
+    for message in work.warnings:
+        if warn is not None:
+            warn(message)
+    nb.cells = [cell for cell in work.copy if cell is not None]
+    entry = {"name": path.stem, "file": path.name, "exercises": list(work.exercises.values()),
+             "locked_cells": work.locked,
+             "total_points": float(sum(e["points"] for e in work.exercises.values()))}
     return nb, entry
 
 
@@ -369,11 +167,8 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
         carried = course_files(course) if course else {}
     except CourseError as exc:
         raise AssignError(str(exc)) from None
-    _COURSE[:] = [course]
-    try:
-        results = [assign_notebook(path, known=known, warn=warn) for path in masters]
-    finally:
-        _COURSE.clear()
+    results = [assign_notebook(path, known=known, warn=warn, course=course)
+               for path in masters]
     manifest = {"format": MANIFEST_FORMAT, "notebooks": [entry for _, entry in results]}
     if carried:
         manifest["course"] = {name: hashlib.sha256(data).hexdigest()
