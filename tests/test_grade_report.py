@@ -4,6 +4,7 @@ parts, ``labkit report``, several runs into one folder, and bad or partial input
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -117,10 +118,17 @@ def test_the_page_has_every_part(graded_class: dict) -> None:
     assert "http://" not in page and "https://" not in page
 
 
-def test_report_shows_nothing_hidden(graded_class: dict) -> None:
+def test_report_shows_hidden_inputs_only_in_their_column(graded_class: dict) -> None:
     results = graded_class["results"]
-    for name in ("report.html", "summary.json"):
-        text = (results / name).read_text(encoding="utf-8")
+    summary = (results / "summary.json").read_text(encoding="utf-8")
+    page = (results / "report.html").read_text(encoding="utf-8")
+    # the instructor's page shows each hidden case's input from the bundle, in its column
+    shown = re.findall(r"<td class='hidden-input'><code>(.*?)</code></td>", page, re.DOTALL)
+    assert any("0.6, -0.8" in cell for cell in shown)
+    assert "[0., 0., 1.]" in page or "[0.0, 0.0, 1.0]" in page
+    elsewhere = re.sub(r"<td class='hidden-input'><code>.*?</code></td>", "", page,
+                       flags=re.DOTALL)
+    for name, text in (("report.html", elsewhere), ("summary.json", summary)):
         for hidden in HIDDEN_INPUT_TEXTS:
             assert hidden not in text, (name, hidden)
     # the raising students echo their inputs: public ones may show, hidden ones may not

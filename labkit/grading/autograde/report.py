@@ -113,6 +113,43 @@ def _pictures(summary: Mapping[str, Any]) -> dict[str, str]:
     return images
 
 
+def _shown(value: Any) -> str:
+    import numpy as np
+
+    if isinstance(value, np.ndarray):
+        return np.array2string(value, precision=4, threshold=12, separator=", ")
+    return repr(value)
+
+
+def hidden_inputs(runs: Sequence[Mapping[str, Any]], limit: int = 240
+                  ) -> dict[str, dict[str, str]]:
+    """Exercise id -> hidden case label -> its input, read from the bundle of the latest
+    run whose bundle is still there (empty when none is): for the instructor's page
+    only, never for feedback or summary.json."""
+    from labkit.grading.autograde.grader import Bundle
+
+    for run in reversed(list(runs)):
+        try:
+            bundle = Bundle(str(run.get("bundle")))
+        except Exception:  # moved, deleted or of another labkit: show no inputs
+            continue
+        found: dict[str, dict[str, str]] = {}
+        for exercise_id, graded in bundle.exercises.items():
+            for index, case in enumerate(graded.cases):
+                if not case.hidden:
+                    continue
+                text = ", ".join([*map(_shown, case.args),
+                                  *(f"{k}={_shown(v)}" for k, v in case.kwargs.items())])
+                if case.raises:
+                    text += f" → raises {case.raises}"
+                if case.name:
+                    text = f"{case.name}: {text}"
+                found.setdefault(exercise_id, {})[case.label(index)] = (
+                    text if len(text) <= limit else text[:limit - 1] + "…")
+        return found
+    return {}
+
+
 def write_report(results: str | Path) -> dict[str, Any]:
     """Write ``report.html`` and ``summary.json`` into `results`; return the summary.
 
@@ -124,8 +161,9 @@ def write_report(results: str | Path) -> dict[str, Any]:
         When the files cannot be written.
     """
     results = Path(results)
-    summary = summarise(load_results(results))
-    page = render_page(summary, _pictures(summary))
+    loaded = load_results(results)
+    summary = summarise(loaded)
+    page = render_page(summary, _pictures(summary), hidden_inputs(loaded.runs))
     atomic_write(results / "summary.json", json.dumps(
         summary, indent=1, ensure_ascii=False).encode("utf-8", "replace"))
     atomic_write(results / "report.html", page.encode("utf-8", "replace"))

@@ -79,6 +79,9 @@ class StudentRecord:
     ungradable: str | None = None
     exercises: dict[str, ExerciseRecord] = field(default_factory=dict)
     has_feedback: bool = False
+    #: the student's id (None in records of an older labkit) and lateness, if recorded
+    student: str | None = None
+    late: dict[str, Any] | None = None
 
 
 @dataclass
@@ -142,6 +145,8 @@ def _student(folder: Path, record: Any) -> StudentRecord:
         student.ungradable = "its grade.json holds no record (rerun 'labkit grade --force')"
         return student
     student.submission = _text(record.get("submission")) or folder.name
+    student.student = _text(record.get("student")) or None
+    student.late = record.get("late") if isinstance(record.get("late"), dict) else None
     student.notebook = _text(record.get("notebook")) or None
     student.points = _number(record.get("score"))
     student.max_points = _number(record.get("max_points"))

@@ -71,7 +71,20 @@ def _seconds(value: float | None) -> str:
 
 
 def _points(value: float | None) -> str:
-    return "–" if value is None else f"{value:.4g}"
+    """Points to two decimals at most, as exercises' points are given (6.62, 0.46, 13)."""
+    return "–" if value is None else f"{round(value, 2):g}"
+
+
+def _lateness(late: Mapping[str, Any] | None) -> str:
+    if not late:
+        return ""
+    if late["late_seconds"] <= 0:
+        return "on time" + (f" (extension {_e(late['extension'])})" if late["extension"]
+                            else "")
+    hours = late["late_seconds"] / 3600
+    span = f"{hours / 24:.1f} d" if hours >= 24 else f"{hours:.1f} h"
+    return (f"late {span}: −{_points(late['penalty_points'])} "
+            f"({100 * late['penalty']:g} %), {_points(late['after_penalty'])} after it")
 
 
 def _rate(part: int, whole: int, *, low: float = -1.0) -> str:
@@ -81,7 +94,11 @@ def _rate(part: int, whole: int, *, low: float = -1.0) -> str:
             f"style='width:{6 * share:.2f}em'></span> {100 * share:.0f}%</td>")
 
 
-def _exercise(exercise: Mapping[str, Any], image: str | None) -> str:
+def _exercise(exercise: Mapping[str, Any], image: str | None,
+              inputs: Mapping[str, str] | None = None) -> str:
+    """One exercise's card. `inputs`: the hidden cases' inputs, from the bundle (this page
+    is the instructor's; feedback never shows them)."""
+    inputs = inputs or {}
     name = exercise["id"]
     counts, total = exercise["outcomes"], exercise["submissions"]
     rows = "".join(f"<tr><td class='{k.replace(' ', '-')}'>{_SYMBOLS.get(k, '')} {_e(k)}</td>"
@@ -98,12 +115,15 @@ def _exercise(exercise: Mapping[str, Any], image: str | None) -> str:
              f"</tr>{rows}</table></div>"]
     if exercise["cases"]:
         parts.append("<table class='cases'><tr><th>case</th><th>kind</th><th colspan='2'>"
-                     "passed (of those whose code ran)</th><th></th></tr>")
+                     "passed (of those whose code ran)</th><th></th><th>hidden input (from "
+                     "the bundle; students never see it)</th></tr>")
         for case in exercise["cases"]:
             flag = "⚠ far below the other cases" if case["stands_out"] else ""
             parts.append(f"<tr class='{'stands-out' if flag else ''}'><td>{_e(case['name'])}"
                          f"</td><td>{'hidden' if case['hidden'] else 'public'}</td>"
-                         f"{_rate(case['passed'], case['ran'], low=0.5)}<td>{flag}</td></tr>")
+                         f"{_rate(case['passed'], case['ran'], low=0.5)}<td>{flag}</td>"
+                         f"<td class='hidden-input'><code>{_e(inputs.get(case['name'], ''))}"
+                         "</code></td></tr>")
         parts.append("</table>")
     if exercise["failures"]:
         parts.append("<table class='failures'><tr><th>commonest failures</th><th>cases</th>"
@@ -123,21 +143,24 @@ def _exercise(exercise: Mapping[str, Any], image: str | None) -> str:
 
 def _students(summary: Mapping[str, Any]) -> str:
     parts = ["<table id='students'><thead><tr><th data-sort='name'>submission</th>"
-             "<th>notebook</th><th data-sort='total' class='num'>total</th><th>exercises</th>"
-             "</tr></thead><tbody id='ungradable'>"]
+             "<th>student</th><th>notebook</th><th data-sort='total' class='num'>total "
+             "(raw)</th><th>late</th><th>exercises</th></tr></thead><tbody id='ungradable'>"]
     graded = []
     for student in summary["students"]:
         link = _link(student["submission"], student["feedback"])
         if student["ungradable"] is not None:
-            parts.append(f"<tr class='ungradable'><td>{link}</td><td colspan='3'>not graded: "
+            parts.append(f"<tr class='ungradable'><td>{link}</td><td>"
+                         f"{_e(student.get('student') or '')}</td><td colspan='4'>not graded: "
                          f"{_e(student['ungradable'])}</td></tr>")
             continue
         marks = "".join(f"<span class='{o.replace(' ', '-')}' title='{_e(k)}: {_e(o)}'>"
                         f"{_SYMBOLS.get(o, '?')}</span>" for k, o in student["outcomes"].items())
         graded.append(f"<tr data-name='{_e(student['submission'])}' "
                       f"data-total='{student['points']:.6g}'><td>{link}</td>"
+                      f"<td>{_e(student.get('student') or '')}</td>"
                       f"<td>{_e(student['notebook'] or '')}</td><td class='num'>"
                       f"{_points(student['points'])} / {_points(student['max_points'])}</td>"
+                      f"<td>{_lateness(student.get('late'))}</td>"
                       f"<td class='outcomes'>{marks}</td></tr>")
     parts.append("</tbody><tbody id='graded'>" + "".join(graded) + "</tbody></table>")
     legend = " · ".join(f"{s} {_e(k)}" for k, s in _SYMBOLS.items())
@@ -206,7 +229,8 @@ def _runs(runs: list[Mapping[str, Any]]) -> str:
     return "".join(parts) + "</table>" + more
 
 
-def render_page(summary: Mapping[str, Any], images: Mapping[str, str]) -> str:
+def render_page(summary: Mapping[str, Any], images: Mapping[str, str],
+                inputs: Mapping[str, Mapping[str, str]] | None = None) -> str:
     """The report page from :func:`~labkit.grading.autograde.report_stats.summarise`'s
     figures and the histograms (``"exercise:<id>"`` and ``"notebook:<name>"`` keys)."""
     counts = summary["submissions"]
@@ -234,7 +258,8 @@ def render_page(summary: Mapping[str, Any], images: Mapping[str, str]) -> str:
                      f"{_points(notebook['mean_points'])} · median "
                      f"{_points(notebook['median_points'])}</p>{picture}</div>")
     parts.append("</div></section><section id='exercises'><h2>Exercises</h2>")
-    parts += [_exercise(e, images.get(f"exercise:{e['id']}")) for e in summary["exercises"]]
+    parts += [_exercise(e, images.get(f"exercise:{e['id']}"), (inputs or {}).get(e["id"], {}))
+              for e in summary["exercises"]]
     parts.append("</section><section id='similarity'><h2>Similarity</h2>"
                  f"{_similarity(summary['exercises'])}</section>"
                  f"<section><h2>Students</h2>{_students(summary)}</section>"

@@ -8,11 +8,13 @@ unfair hidden case would), and the commonest failure messages, grouped with thei
 numbers normalised (:func:`normalise`), each with one student to look at, and the
 similarity of the answers: which match labkit's reference and which groups of students
 gave the same answer (:mod:`labkit.grading.similarity`). Per student: the total and each
-exercise's outcome. The report shows no more than feedback does: a
-hidden case appears by its label ("hidden case 2") with a message of the fixed hidden
-vocabulary (:data:`labkit.grading.scoring.HIDDEN_MESSAGES`); a recorded message outside
-it (a record from an older labkit) is replaced by the vocabulary's word for its status,
-so nothing the student's code wrote, and nothing of the case's input, shows.
+exercise's outcome. What the students' code wrote about a hidden case is no more than
+feedback shows: a hidden case appears by its label ("hidden case 2") with a message of
+the fixed hidden vocabulary (:data:`labkit.grading.scoring.HIDDEN_MESSAGES`); a recorded
+message outside it (a record from an older labkit) is replaced by the vocabulary's word
+for its status. The case's input is the instructor's own: the page (not this summary)
+shows it in a column of its own, read from the bundle
+(:func:`~labkit.grading.autograde.report.hidden_inputs`).
 """
 
 from __future__ import annotations
@@ -247,6 +249,22 @@ def _missing(exercises: list[dict[str, Any]], ungradable: int) -> list[str]:
     return lines
 
 
+def _late(student: StudentRecord) -> dict[str, Any] | None:
+    """The lateness the report shows: seconds late, the penalty's share and points, the
+    points after it (the raw points stay ``points``)."""
+    late = student.late
+    if not late:
+        return None
+    try:
+        penalty = float(late.get("penalty_points") or 0.0)
+        return {"late_seconds": float(late.get("late_seconds") or 0.0),
+                "penalty": float(late.get("penalty") or 0.0), "penalty_points": penalty,
+                "after_penalty": max(0.0, student.points - penalty),
+                "extension": str(late.get("extension") or "")}
+    except (TypeError, ValueError):
+        return None
+
+
 def summarise(folder: ResultsFolder) -> dict[str, Any]:
     """Every figure of the report, as JSON-ready data (the content of summary.json)."""
     graded = [s for s in folder.students if s.ungradable is None]
@@ -278,7 +296,8 @@ def summarise(folder: ResultsFolder) -> dict[str, Any]:
         "exercises": exercises,
         "students": [{"submission": s.submission, "folder": s.folder, "feedback": _feedback(s),
                       "notebook": s.notebook, "points": s.points, "max_points": s.max_points,
-                      "ungradable": s.ungradable,
+                      "ungradable": s.ungradable, "student": s.student,
+                      "late": _late(s),
                       "outcomes": {k: outcome_of(r) for k, r in s.exercises.items()}}
                      for s in ordered],
         "runs": [{k: v for k, v in run.items() if k != "notebooks"} for run in folder.runs],
