@@ -128,8 +128,9 @@ def rows(quick: bool = False) -> list[Row]:
             target=0.05 * term, baseline=term, baseline_name="the grading run"),
         Row(f"term: feedback pages for {count}", feedback, target=0.05 * term,
             baseline=term, baseline_name="the grading run"),
-        Row("term: grading job, fork server resident (peak)", server_mb, unit=" MB",
-            target=60.0),
+        # as labkit grade reports it: with a shader exercise the job's shader server (VTK,
+        # Mesa) counts too, so bench_grading's 60 MB target for the Python one is not this
+        Row("term: grading job, fork server resident (peak)", server_mb, unit=" MB"),
         Row("term: grading job, largest exercise process", child_mb, unit=" MB",
             target=512.0),
     ]

@@ -209,8 +209,8 @@ def test_gradescope_results_json(graded: dict) -> None:
     data = json.loads((graded["root"] / "results" / "unclamped" / "results.json").read_text())
     assert 0 < data["score"] < 2
     public, hidden = data["tests"]
-    assert public["name"] == "basics.lambert: public cases" and public["max_score"] == 1.142857
-    assert hidden["name"] == "basics.lambert: hidden cases" and hidden["max_score"] == 0.857143
+    assert public["name"] == "basics.lambert: public cases" and public["max_score"] == 1.14
+    assert hidden["name"] == "basics.lambert: hidden cases" and hidden["max_score"] == 0.86
     assert public["score"] + hidden["score"] == pytest.approx(data["score"])
     assert public["status"] == "failed" and public["visibility"] == "visible"
     assert hidden["visibility"] == "after_published"

@@ -182,6 +182,11 @@ _STYLE = ("body{font-family:system-ui,sans-serif;max-width:52em;margin:2em auto;
           "border:1px solid #ddd;border-radius:6px}.note{color:#6b6b6b}")
 
 
+def _shown_points(value: float) -> str:
+    """Points to two decimals at most (1.43, 2), as the check's report shows them."""
+    return f"{round(value, 2):g}"
+
+
 def _feedback_html(result: SubmissionResult) -> str:
     title = html.escape(f"Feedback: {result.name}")
     parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title}"
@@ -190,18 +195,21 @@ def _feedback_html(result: SubmissionResult) -> str:
         parts.append(f"<p class='status'>This file could not be graded: "
                      f"{html.escape(result.error or result.invalid)}</p>")
     else:
-        parts.append(f"<p class='status'>Score: {result.points:.4g} / "
-                     f"{result.max_points:.4g}</p>")
+        parts.append(f"<p class='status'>Score: {_shown_points(result.points)} / "
+                     f"{_shown_points(result.max_points)}</p>")
         for note in result.notes:
             parts.append(f"<p class='note'>{html.escape(note)}</p>")
         for exercise in result.exercises:
+            if exercise.report is not None and exercise.report.outcomes:
+                # the check's report opens with the exercise's one summary line
+                parts.append(f"<section><h2>{html.escape(exercise.exercise)}</h2>"
+                             f"{exercise.report._repr_html_()}</section>")
+                continue
             parts.append(f"<section><h2>{html.escape(exercise.exercise)} — "
                          f"<span class='status {exercise.status}'>{exercise.status}</span> "
-                         f"({exercise.points:.4g} / {exercise.max_points:.4g})</h2>"
-                         f"<p>{html.escape(exercise.message)}</p>")
-            if exercise.report is not None and exercise.report.outcomes:
-                parts.append(exercise.report._repr_html_())
-            parts.append("</section>")
+                         f"({_shown_points(exercise.points)} / "
+                         f"{_shown_points(exercise.max_points)})</h2>"
+                         f"<p>{html.escape(exercise.message)}</p></section>")
         parts.append("<p class='note'>Hidden cases are graded but their inputs are not "
                      "shown.</p>")
     parts.append("</body></html>\n")

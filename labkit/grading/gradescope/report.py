@@ -31,20 +31,22 @@ def _lines(exercise: ExerciseResult, hidden: bool) -> list[str]:
 def _tests(exercise: ExerciseResult) -> list[dict[str, Any]]:
     total = exercise.cases or 1
     public = total - exercise.hidden_cases
-    public_max = exercise.max_points * public / total
+    # shown to two decimals (1.64, not 1.636364); the hidden test takes the rest, so the
+    # two add up to the exercise's points, and the submission's score is exact
+    public_max = round(exercise.max_points * public / total, 2)
     scored = exercise.report is not None and exercise.status not in (
         "not attempted", *RUN_FAILURES)
     outcomes = exercise.report.outcomes if exercise.report is not None else []
     public_passed = sum(o.passed for o in outcomes if not o.case.hidden)
-    public_score = exercise.max_points * public_passed / total if scored else 0.0
+    public_score = round(exercise.max_points * public_passed / total, 2) if scored else 0.0
     passed = "passed" if exercise.status == "passed" else "failed"
     if scored:  # what the hidden cases did is the hidden test's to say
         head = f"{exercise.status}: {public_passed}/{public} public cases passed"
         head += "".join(f"; {note}" for note in exercise.notes)
     else:
         head = f"{exercise.status}: {exercise.message}"
-    tests = [{"name": f"{exercise.exercise}: public cases", "score": round(public_score, 6),
-              "max_score": round(public_max, 6), "status": passed, "visibility": "visible",
+    tests = [{"name": f"{exercise.exercise}: public cases", "score": public_score,
+              "max_score": public_max, "status": passed, "visibility": "visible",
               "output": "\n".join([head, *_lines(exercise, hidden=False)]),
               "tags": [exercise.status]}]
     if exercise.hidden_cases:
