@@ -227,8 +227,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     from labkit.grading.bundles import assign_each
 
     try:
-        done = assign_each(args.sources, args.out, warn=warn, gradescope=args.gradescope,
-                           copied=args.copied)
+        done = assign_each(_masters(args.sources), args.out, assign=assign, warn=warn,
+                           gradescope=args.gradescope, copied=args.copied)
     except FileNotFoundError as exc:
         print(f"labkit assign: error: {exc}", file=sys.stderr)
         return 2

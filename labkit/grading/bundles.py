@@ -74,14 +74,16 @@ def check_ignored(target: str | Path) -> None:
                       "the work tree")
 
 
-def assign_each(sources: Sequence[str | Path], out: str | Path, *, warn: Any = None,
-                gradescope: bool = False, copied: str = "flag",
-                assign: Callable[..., dict[str, Any]] | None = None) -> list[dict[str, Any]]:
-    """Write one bundle per master notebook into `out` (see the module's docstring).
+def assign_each(masters: Sequence[Path], out: str | Path, *,
+                assign: Callable[..., dict[str, Any]], warn: Any = None,
+                gradescope: bool = False, copied: str = "flag") -> list[dict[str, Any]]:
+    """Write one bundle per master notebook of `masters` into `out` (see the module's
+    docstring), each with `assign` (:func:`labkit.grading.assign.assign`, which calls
+    this: passed in, so neither module imports the other).
 
-    Every master is checked (:func:`labkit.grading.assign.assign` on each), and every
-    bundle's folder checked against git, before the first is written. Returns per
-    assignment ``{"name", "student", "autograder", "gradescope", "manifest"}``.
+    Every master is checked (`assign` into a scratch folder), and every bundle's folder
+    checked against git, before the first is written. Returns per assignment
+    ``{"name", "student", "autograder", "gradescope", "manifest"}``.
 
     Raises
     ------
@@ -89,12 +91,9 @@ def assign_each(sources: Sequence[str | Path], out: str | Path, *, warn: Any = N
         A source that is no master or folder; a malformed master; an output folder git
         would commit.
     """
-    from labkit.grading import assign as assign_module
-
-    run = assign if assign is not None else assign_module.assign
-    masters = assign_module._masters(list(sources))
+    run = assign
     if not masters:
-        raise FileNotFoundError(f"no master notebook (*.ipynb) in {', '.join(map(str, sources))}")
+        raise FileNotFoundError("found no master notebook (*.ipynb) in the SOURCE folders given")
     out = Path(out)
     for master in masters:
         check_ignored(out / master.stem / "autograder")
