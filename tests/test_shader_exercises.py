@@ -284,3 +284,26 @@ def test_each_exercise_scene_takes_a_str_draws_not_yet_without_one_and_names_its
     with scene_class("this is not glsl") as scene, pytest.raises(ShaderError) as caught:
         scene.render()
     assert scene_class.shader_name in str(caught.value) and scene.plotter is None
+
+
+@pytest.mark.parametrize(("cell", "read"), [
+    ("s = 'a'\n", "a"),
+    ("s = 'a'\nif x:\n    s = 'b'\ns: str = 'c'\n", "c"),  # the last binding counts
+    ("s = 'a'\ndef s():\n    pass\n", None),  # rebound to a function when the cell runs
+    ("s = 'a'\nif x:\n    s = 'b'\n", None),
+    ("s = 'a'\ns += '!'\n", None),
+    ("s = 'a'\nimport os as s\n", None),
+    ("s = 'a'\nfor s in ['b']:\n    pass\n", None),
+    ("s = 'a'\ntry:\n    pass\nexcept Exception as s:\n    pass\n", None),
+    ("def f():\n    s = 'b'\ns = 'a'\n", "a"),  # a function's own name is not the cell's
+    ("s = ''.join(['a'])\n", None),
+    ("t = 'a'\n", None),
+])
+def test_the_shader_is_the_literal_the_cell_leaves_in_its_name(cell: str, read: str | None) -> None:
+    from labkit.grading.glsl import ShaderLiteralError, shader_literal
+
+    if read is None:
+        with pytest.raises(ShaderLiteralError):
+            shader_literal(cell, "s")
+    else:
+        assert shader_literal(cell, "s") == read

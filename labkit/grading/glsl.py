@@ -225,7 +225,9 @@ def shader_literal(source: str, name: str) -> str:
 
     The grader reads the shader from the cell's syntax tree and never runs the cell, so
     the answer must be a literal (``name = '...'`` with triple quotes; adjacent literals
-    are one). The last such assignment counts, as it would when the cell runs.
+    are one). What counts is the cell's last binding of `name`, as when the cell runs:
+    it must be such an assignment at the cell's top level (a later ``def``, import,
+    loop, conditional or computed assignment of the name is refused).
 
     Raises
     ------
@@ -240,7 +242,7 @@ def shader_literal(source: str, name: str) -> str:
     Traceback (most recent call last):
     ...
     labkit.grading.glsl.ShaderLiteralError: mirror must be your shader written as one ...
-    line 1 computes it
+    line 1 computes or rebinds it
     """
     if not isinstance(source, str) or len(source) > MAX_CELL_CHARS:
         raise ShaderLiteralError(f"the cell must be text of at most {MAX_CELL_CHARS} "
@@ -254,23 +256,54 @@ def shader_literal(source: str, name: str) -> str:
                                  "literal") from None
     except (RecursionError, MemoryError):
         raise ShaderLiteralError("the cell is nested too deeply to read") from None
-    found: ast.expr | None = None
-    for node in tree.body:
-        targets: list[ast.expr] = []
-        if isinstance(node, ast.Assign):
-            targets = node.targets
-        elif isinstance(node, (ast.AnnAssign, ast.AugAssign)) and node.value is not None:
-            targets = [node.target]
-        if any(isinstance(t, ast.Name) and t.id == name for t in targets):
-            found = node.value if not isinstance(node, ast.AugAssign) else node  # type: ignore[assignment]
-    if found is None:
+    bindings = _bindings(tree, name)
+    if not bindings:
         raise ShaderLiteralError(f"the cell does not assign {name} (write {name} = "
                                  '"""...""" with your shader)')
-    if not (isinstance(found, ast.Constant) and isinstance(found.value, str)):
-        raise ShaderLiteralError(f'{name} must be your shader written as one string literal '
-                                 f'({name} = """..."""), since the grader reads it without '
-                                 f"running the cell; line {found.lineno} computes it")
-    return found.value
+    last = bindings[-1]  # what the cell leaves in the name, once it has run
+    literal = last in tree.body and isinstance(last, (ast.Assign, ast.AnnAssign)) and \
+        isinstance(last.value, ast.Constant) and isinstance(last.value.value, str)
+    if not literal:
+        raise ShaderLiteralError(
+            f'{name} must be your shader written as one string literal ({name} = '
+            f'"""...""" at the top of the cell), since the grader reads it without '
+            f"running the cell; line {last.lineno} computes or rebinds it")
+    return last.value.value  # type: ignore[attr-defined]
+
+
+def _bindings(tree: ast.Module, name: str) -> list[ast.stmt]:
+    """The statements of the cell's own scope that bind `name`, in order: assignments,
+    definitions, imports, loop and ``with`` targets, wherever they sit (inside an ``if``
+    too), but not inside a function or a class, which have scopes of their own."""
+    found: list[ast.stmt] = []
+
+    def binds(node: ast.AST) -> bool:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            return node.name == name
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            return any((a.asname or a.name.split(".")[0]) == name for a in node.names)
+        if isinstance(node, (ast.Global, ast.Nonlocal)):
+            return name in node.names
+        if any(getattr(h, "name", None) == name for h in getattr(node, "handlers", ())):
+            return True  # except ... as name
+        return any(isinstance(n, ast.Name) and n.id == name and isinstance(n.ctx, ast.Store)
+                   for n in ast.walk(node) if not isinstance(n, ast.stmt) or n is node)
+
+    def visit(statements: list[ast.stmt]) -> None:
+        for statement in statements:
+            if binds(statement):
+                found.append(statement)
+            if isinstance(statement, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                continue
+            for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+                inner = getattr(statement, field, None)
+                if isinstance(inner, list):
+                    visit([s for s in inner if isinstance(s, ast.stmt)] +
+                          [s for h in inner if not isinstance(h, ast.stmt)
+                           for s in getattr(h, "body", [])])
+
+    visit(tree.body)
+    return found
 
 
 def not_yet_source(glsl: GLSL) -> str:
