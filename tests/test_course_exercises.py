@@ -73,13 +73,15 @@ def _rows(results: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(f))
 
 
-def test_labkit_grade_gives_the_courses_points(assigned: Path, tmp_path: Path) -> None:
+def test_labkit_grade_gives_the_courses_points(assigned: Path, tmp_path: Path,
+                                              monkeypatch) -> None:
     subs = tmp_path / "subs"
     subs.mkdir()
     shutil.copy(SAMPLE / "notebooks" / "sample.ipynb", subs / "master.ipynb")
     shutil.copy(assigned / "student" / "sample.ipynb", subs / "student.ipynb")
-    grade(assigned / "autograder", [subs], tmp_path / "results", jobs=1, limits=LIMITS,
-          progress=False)
+    monkeypatch.chdir(assigned.parent)  # the bundle named relative to here, as on a shell
+    grade(Path(assigned.name) / "autograder", [subs], tmp_path / "results", jobs=1,
+          limits=LIMITS, progress=False)
     rows = _rows(tmp_path / "results")
     master = {r["exercise"]: (r["status"], float(r["points"]), float(r["max_points"]))
               for r in rows if r["submission"].startswith("master")}

@@ -73,8 +73,9 @@ def declaration(exercise_id: str, *, glsl: bool = False, points: float = 1.0) ->
     glsl_function = function.removesuffix("_glsl") or function
     text = (_GLSL_DECLARATION if glsl else _PYTHON_DECLARATION).format(
         id=exercise_id, function=glsl_function if glsl else function, points=float(points))
-    if glsl:
-        text = ("\nfrom labkit.render.fractals.exercise import MandelbrotShaderScene  "
+    if glsl:  # the names it uses, whatever the module imported before
+        text = ("\nfrom labkit.grading import GLSL  # noqa: E402\n"
+                "from labkit.render.fractals.exercise import MandelbrotShaderScene  "
                 "# noqa: E402\n" + text)
     return text
 

@@ -188,7 +188,7 @@ class Bundle:
         listed = self.manifest.get("course")
         if not listed:
             return None
-        folder = self.folder / "course"
+        folder = (self.folder / "course").resolve()  # the shader server runs elsewhere
         if not isinstance(listed, dict):
             raise BundleError(f"{self.folder / 'manifest.json'}: 'course' must map files to "
                               "their sha256")
