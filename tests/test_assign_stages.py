@@ -107,3 +107,13 @@ def test_note_missing_hidden_and_the_whole_run() -> None:
     assert any("has no hidden-tests cell" in w for w in work.warnings)
     work = stages.run_stages(_work(SOLUTION, CHECK, HIDDEN))
     assert [c is None for c in work.copy] == [False, False, True]
+
+
+def test_a_shader_cell_must_begin_with_the_declared_signature() -> None:
+    cell = _code('mirror_glsl = """\nvec3 mirror(vec3 P, vec3 N)\n{\n  ### BEGIN SOLUTION\n'
+                 '  return N;\n  ### END SOLUTION\n}\n"""', "m", grade_id="envmap-mirror_glsl",
+                 solution=True)
+    with pytest.raises(labkit.AssignError, match=r"cell 0 .*must begin with the declared "
+                                                 r"signature 'vec3 mirror\(vec3 P, vec3 N, "
+                                                 r"vec3 eye\)' \(field glsl\.signature"):
+        _all(stages.write_stubs, _work(cell))

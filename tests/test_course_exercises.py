@@ -225,3 +225,28 @@ def test_labkit_grade_nbgrader_gives_the_courses_points(tmp_path: Path) -> None:
     hidden = {k: f"{k.replace('.', '-')}-hidden" for k in POINTS}
     assert {k: scores[("honest", cell)] for k, cell in hidden.items()} == POINTS
     assert {k: scores[("stub", cell)] for k, cell in hidden.items()} == dict.fromkeys(POINTS, 0)
+
+
+def test_an_installed_package_registers_exercises_by_entry_point(tmp_path: Path,
+                                                                  monkeypatch) -> None:
+    """A distribution's entry point in the group labkit.exercises names a module whose
+    EXERCISES join labkit's (here a package on sys.path, as pip would install it)."""
+    import sys
+
+    (tmp_path / "extra_course.py").write_text(
+        "from labkit.grading import Case, Exercise\n"
+        "EXERCISES = [Exercise('extra.double', reference=lambda x: 2 * x,\n"
+        "                      cases=(Case((1.0,)),), points=1.5)]\n", encoding="utf-8")
+    info = tmp_path / "extra_course-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: extra-course\nVersion: 1.0\n",
+                                   encoding="utf-8")
+    (info / "entry_points.txt").write_text("[labkit.exercises]\nextra = extra_course\n",
+                                           encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("LABKIT_COURSE", "")
+    try:
+        assert get_exercise("extra.double").points == 1.5
+        assert "extra.double" in all_exercises(None)
+    finally:
+        sys.modules.pop("extra_course", None)

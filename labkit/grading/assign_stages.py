@@ -156,8 +156,27 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
         wanted = (f"'{exercise.function} = \"\"\"...\"\"\"' (its GLSL)" if exercise.glsl
                   else f"'def {exercise.function}(...)'")
         raise AssignError(f"{where}: the solution cell of {name!r} must define {wanted}")
+    if exercise.glsl is not None:
+        _check_signature(where, source, exercise)
     glsl_stub = exercise.glsl.stub if exercise.glsl is not None else None
     return exercise, stub_solution(source, exercise.function, glsl_stub=glsl_stub)
+
+
+def _check_signature(where: str, source: str, exercise: Exercise) -> None:
+    """A shader solution cell's literal is the declared function: it begins with the
+    declaration's signature (what the host scene calls)."""
+    from labkit.grading.glsl import ShaderLiteralError, shader_literal
+
+    try:
+        text = shader_literal(source, exercise.function)
+    except ShaderLiteralError as exc:
+        raise AssignError(f"{where}: {exc}") from None
+    head = " ".join(text.split("{", 1)[0].split())
+    wanted = " ".join(exercise.glsl.signature.split())
+    if head != wanted:
+        raise AssignError(f"{where}: the GLSL of {exercise.function} must begin with the "
+                          f"declared signature {wanted!r} (field glsl.signature of "
+                          f"{exercise.id}); the cell's begins {head[:80]!r}")
 
 
 def _require_markers(where: str, source: str, begin: str, end: str, kind: str,
