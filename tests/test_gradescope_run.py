@@ -204,3 +204,18 @@ def test_a_broken_image_still_leaves_a_results_json(tmp_path: Path) -> None:
     data = json.loads((root / "results" / "results.json").read_text("utf-8"))
     assert data["score"] == 0 and data["tests"] == []
     assert "could not start labkit" in data["output"]
+
+
+def test_a_dependency_missing_here_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
+    from labkit.grading.gradescope import lock
+
+    real = metadata.distribution
+
+    def distribution(name: str):  # as if pyvista had been uninstalled
+        if lock._normal(name) == "pyvista":
+            raise metadata.PackageNotFoundError(name)
+        return real(name)
+
+    monkeypatch.setattr(lock.metadata, "distribution", distribution)
+    with pytest.raises(RuntimeError, match="labkit needs 'pyvista', which is not installed"):
+        lock_text()

@@ -42,7 +42,7 @@ def _closure(root: str) -> dict[str, str]:
     from packaging.requirements import Requirement
 
     found: dict[str, str] = {}
-    pending = [root]
+    pending, seen = [root], {_normal(root)}
     while pending:
         name = pending.pop()
         try:
@@ -51,16 +51,16 @@ def _closure(root: str) -> dict[str, str]:
             raise RuntimeError(f"labkit needs {name!r}, which is not installed here; "
                                "install labkit's dependencies before writing the lock"
                                ) from None
+        found[_normal(name)] = dist.version
         for text in dist.requires or ():
             requirement = Requirement(text)
             if requirement.marker is not None and not requirement.marker.evaluate(
                     {"extra": ""}):
                 continue  # an extra's, or another Python's or platform's
-            key = _normal(requirement.name)
-            if key not in found:
-                found[key] = metadata.version(requirement.name)
+            if _normal(requirement.name) not in seen:
+                seen.add(_normal(requirement.name))
                 pending.append(requirement.name)
-    found.pop("labkit", None)  # the zip carries labkit itself, as a wheel
+    found.pop(_normal(root), None)  # the zip carries labkit itself, as a wheel
     return found
 
 
