@@ -676,7 +676,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                "into autograded/<student>/ASSIGNMENT/, so formgrader, 'nbgrader "
                "generate_feedback' and 'nbgrader export' work as after 'nbgrader "
                "autograde'; labkit's own results (grades.csv, report.html, feedback per "
-               "student) go to RESULTS/<notebook>/.")
+               "student) go to RESULTS/<notebook>/. Student copies: either nbgrader's "
+               "(release/) or 'labkit assign''s; the hidden tests come from source/, never "
+               "from the copy. 'nbgrader autograde' itself needs nbgrader's copies: "
+               "'labkit assign''s have no hidden-tests cells, which it would score 0 "
+               "without a word.")
     parser.add_argument("--nbgrader", required=True, metavar="COURSE_DIR",
                         help="the nbgrader course folder (with nbgrader_config.py)")
     parser.add_argument("assignment", metavar="ASSIGNMENT", help="the assignment's name")
