@@ -366,3 +366,31 @@ def test_a_score_given_in_formgrader_is_kept_and_flagged(course: dict) -> None:
         grade = gradebook.find_grade(cell, course["lecture"], ASSIGNMENT, "stub")
         assert (grade.manual_score, grade.auto_score, grade.score) == (1.5, 0.0, 1.5)
         assert grade.needs_manual_grade
+
+
+def test_labkit_assigns_copies_are_graded_right_too(tmp_path: Path) -> None:
+    """A copy from 'labkit assign' (no hidden-tests cells) scores by labkit's grade here:
+    the hidden tests come from source/, not from the copy (nbgrader autograde would
+    score it 0)."""
+    pytest.importorskip("nbgrader")
+    course = tmp_path / "course"
+    (course / "source" / ASSIGNMENT).mkdir(parents=True)
+    (course / "nbgrader_config.py").write_text(
+        "c = get_config()\n"
+        f"c.CourseDirectory.root = {str(course)!r}\n"
+        "c.CourseDirectory.course_id = 'labkit'\n"
+        f"c.CourseDirectory.db_url = 'sqlite:///{course / 'gradebook.db'}'\n",
+        encoding="utf-8")
+    master = MASTERS[0]
+    shutil.copy(master, course / "source" / ASSIGNMENT / master.name)
+    _nbgrader(course, "generate_assignment", ASSIGNMENT, "--force")
+    assign(master, tmp_path / "labkit")
+    copy = json.loads((tmp_path / "labkit" / "student" / master.name).read_text("utf-8"))
+    assert not any(cell_role(c) == "hidden" for c in copy["cells"])
+    solved = submission(copy, _solutions(json.loads(master.read_text("utf-8"))))
+    _hand_in(course, "lara", master.name, solved)
+    from labkit.grading.autograde.nbgrader_route import main
+
+    assert main(["--nbgrader", str(course), ASSIGNMENT, "--quiet"]) == 0
+    points = {cell: score for (_, _, cell), score in _grades(course).items()}
+    assert points and all(score == 2.0 for score in points.values()), points
