@@ -1,7 +1,8 @@
 """Shader exercises: checked by rendering, mistakes caught, graded in the sandbox.
 
-Every render here is small (the exercises' own 96×72 frames) and every run bounded by a
-time limit; the helper process and the fork servers are closed at the end of the module.
+Every render here is small (the exercises' own check frames, 128×128 to 192×192) and
+every run bounded by a time limit; the helper process and the fork servers are closed at
+the end of the module.
 """
 
 from __future__ import annotations
