@@ -250,3 +250,16 @@ def test_an_installed_package_registers_exercises_by_entry_point(tmp_path: Path,
         assert "extra.double" in all_exercises(None)
     finally:
         sys.modules.pop("extra_course", None)
+
+
+def test_a_shader_server_that_cannot_load_the_course_stops_the_grader(tmp_path: Path) -> None:
+    """Rather than every shader scoring 'missing', the worker does not start and says why."""
+    from labkit.grading.autograde.pool import Worker
+
+    (tmp_path / "exercises.py").write_text("raise RuntimeError('broken on purpose')\n")
+    (tmp_path / "scratch").mkdir()
+    worker = Worker(tmp_path / "scratch", shaders=True, course=tmp_path)
+    with pytest.raises(RuntimeError, match=r"could not load the shader exercises .*broken on "
+                                           r"purpose"):
+        worker.start()
+    worker.close()

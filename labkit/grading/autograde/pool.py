@@ -160,6 +160,11 @@ class Worker:
         except (EOFError, TimeoutError, WireError, OSError) as exc:
             self.close()
             raise RuntimeError(f"the grading worker did not start: {exc}") from exc
+        if self.info.get("exercises_error"):
+            self.close()
+            raise RuntimeError("the shader grading worker could not load the shader "
+                               f"exercises (course {self._course or 'none'}): "
+                               f"{self.info['exercises_error']}")
 
     def close(self) -> None:
         """Stop the fork server."""

@@ -106,13 +106,16 @@ def _preload(shaders: bool) -> list[str]:
             # a child, in its sandbox, looks them up here and reads no file for them
             _SHADER_EXERCISES.update((i, e) for i, e in all_exercises().items()
                                      if e.glsl is not None)
-        except Exception:
-            pass
+        except Exception as exc:  # said in the greeting: the grader refuses to go on
+            _SHADER_EXERCISES.clear()
+            _SHADER_EXERCISES[_LOAD_ERROR] = f"{type(exc).__name__}: {exc}"[:500]
     return loaded
 
 
-#: A shader server's exercises, by id (see :func:`_preload`).
+#: A shader server's exercises, by id (see :func:`_preload`); why they could not be
+#: loaded under :data:`_LOAD_ERROR`.
 _SHADER_EXERCISES: dict[str, Any] = {}
+_LOAD_ERROR = " load error"
 
 
 def _error_text(exc: BaseException) -> str:
@@ -349,6 +352,7 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
                                   "rss_kb": rss_kb, "preloaded": loaded,
                                   "vtk_loaded": "vtk" in sys.modules or "vtkmodules" in sys.modules,
                                   "rendering": rendering, "shaders": shaders,
+                                  "exercises_error": _SHADER_EXERCISES.get(_LOAD_ERROR),
                                   "labkit_modules": sorted(m for m in sys.modules
                                                            if m.split(".")[0] == "labkit"),
                                   "isolation": _isolation(
