@@ -39,7 +39,7 @@ __all__ = ["BenchResult", "discover", "main", "run_bench"]
 
 # The order of the table; benches not named here follow in alphabetical order.
 ORDER = ("foundation", *LECTURES, "live", "grading", "report", "shaders", "notebooks",
-         "browser")
+         "browser", "site")
 _MARK = "LABKIT-BENCH-ROWS "
 
 

@@ -1,0 +1,94 @@
+"""What the course website costs CI: building it, and opening every page in Chromium.
+
+One build of the site by ``docs/build.py`` into a temporary folder, as ``bash .ci/site``
+and ``tests/test_site.py`` do it; its rows come from the build's own log: executing the
+six student copies, rendering the gallery, ``sphinx-build``, and the whole. Then
+``tests/test_site.py`` on that site (``LABKIT_SITE``): the browser's share. The whole
+build is measured against executing the lectures in the same build, the part nbmake
+pays too. The targets come from CI's budget: the whole run must stay under 20 minutes
+and took about 14 before the site, so the build may take 4 minutes and build and
+browser checks together 6. The site's size has a target too: 50 MB, small enough for
+any static host. One run each (a build is minutes); skipped in ``--quick``.
+
+Run ``python benchmarks/bench_site.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _common import Row, print_rows
+
+__all__ = ["rows"]
+
+REPO = Path(__file__).resolve().parents[1]
+BUILD_TARGET_S, CI_TARGET_S, SIZE_TARGET_MB = 240.0, 360.0, 50.0
+_EXECUTED = re.compile(r"^site: executed (\S+) in (\d+(?:\.\d+)?) s$", re.MULTILINE)
+_GALLERY = re.compile(r"^site: rendered the gallery's (\d+) figures in (\d+(?:\.\d+)?) s$",
+                      re.MULTILINE)
+_SPHINX = re.compile(r"^site: sphinx-build took (\d+(?:\.\d+)?) s$", re.MULTILINE)
+_WROTE = re.compile(r"^site: wrote .*: (\d+) files, (\d+(?:\.\d+)?) MB, in "
+                    r"(\d+(?:\.\d+)?) s;", re.MULTILINE)
+_PASSED = re.compile(r"^(\d+) passed", re.MULTILINE)
+
+
+def _found(pattern: re.Pattern[str], text: str, what: str) -> re.Match[str]:
+    match = pattern.search(text)
+    if match is None:
+        tail = "\n".join(text.strip().splitlines()[-8:])
+        raise RuntimeError(f"docs/build.py printed no {what} line; its last lines:\n{tail}")
+    return match
+
+
+def rows(quick: bool = False) -> list[Row]:
+    """The build's rows, the browser checks' row, the two together and the size."""
+    if quick:
+        return []
+    with tempfile.TemporaryDirectory(prefix="labkit-bench-site-") as folder:
+        site = Path(folder) / "site"
+        start = time.perf_counter()
+        done = subprocess.run([sys.executable, str(REPO / "docs" / "build.py"), str(site)],
+                              cwd=REPO, capture_output=True, text=True, timeout=1800)
+        build_wall = time.perf_counter() - start
+        log = done.stdout + done.stderr
+        if done.returncode != 0:
+            tail = "\n".join(log.strip().splitlines()[-8:])
+            raise RuntimeError(f"docs/build.py failed ({done.returncode}):\n{tail}")
+        executed = [float(seconds) for _, seconds in _EXECUTED.findall(log)]
+        figures, gallery = _found(_GALLERY, log, "gallery").groups()
+        sphinx = float(_found(_SPHINX, log, "sphinx-build").group(1))
+        files, megabytes, whole = _found(_WROTE, log, "'wrote'").groups()
+
+        start = time.perf_counter()
+        checked = subprocess.run(
+            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+             str(REPO / "tests" / "test_site.py")], cwd=REPO, capture_output=True,
+            text=True, timeout=1800, env=dict(os.environ, LABKIT_SITE=str(site)))
+        browser_wall = time.perf_counter() - start
+    passed = _PASSED.search(checked.stdout)
+    verdict = (f"{passed.group(1)} passed" if checked.returncode == 0 and passed
+               else f"FAILED (exit {checked.returncode})")
+    lectures = sum(executed)
+    return [
+        Row(f"site: executing the {len(executed)} student copies (nbclient)", lectures),
+        Row(f"site: rendering the gallery's {figures} figures", float(gallery)),
+        Row("site: sphinx-build (pages, API, search index)", sphinx),
+        Row("site: docs/build.py, whole, 1 run", float(whole), target=BUILD_TARGET_S,
+            baseline=lectures, baseline_name="executing"),
+        Row(f"site: tests/test_site.py on the built site ({verdict}), 1 run", browser_wall),
+        Row("site: CI's cost, build + browser checks", build_wall + browser_wall,
+            target=CI_TARGET_S),
+        Row(f"site: size ({files} files)", float(megabytes), unit=" MB",
+            target=SIZE_TARGET_MB),
+    ]
+
+
+if __name__ == "__main__":
+    print_rows(rows(quick="--quick" in sys.argv), title="the course website")
