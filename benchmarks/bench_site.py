@@ -8,7 +8,10 @@ build is measured against executing the lectures in the same build, the part nbm
 pays too. The targets come from CI's budget: the whole run must stay under 20 minutes
 and took about 14 before the site, so the build may take 4 minutes and build and
 browser checks together 6. The site's size has a target too: 50 MB, small enough for
-any static host. One run each (a build is minutes); skipped in ``--quick``.
+any static host. One run each (a build is minutes); skipped in ``--quick``. On a
+machine shared with other work the wall times follow the load, so a row also gives the
+CPU time of every process the build and the checks ran (kernels and Chromium included),
+which the load does not change.
 
 Run ``python benchmarks/bench_site.py``.
 """
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -51,6 +55,7 @@ def rows(quick: bool = False) -> list[Row]:
     """The build's rows, the browser checks' row, the two together and the size."""
     if quick:
         return []
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     with tempfile.TemporaryDirectory(prefix="labkit-bench-site-") as folder:
         site = Path(folder) / "site"
         start = time.perf_counter()
@@ -72,6 +77,8 @@ def rows(quick: bool = False) -> list[Row]:
              str(REPO / "tests" / "test_site.py")], cwd=REPO, capture_output=True,
             text=True, timeout=1800, env=dict(os.environ, LABKIT_SITE=str(site)))
         browser_wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     passed = _PASSED.search(checked.stdout)
     verdict = (f"{passed.group(1)} passed" if checked.returncode == 0 and passed
                else f"FAILED (exit {checked.returncode})")
@@ -85,6 +92,7 @@ def rows(quick: bool = False) -> list[Row]:
         Row(f"site: tests/test_site.py on the built site ({verdict}), 1 run", browser_wall),
         Row("site: CI's cost, build + browser checks", build_wall + browser_wall,
             target=CI_TARGET_S),
+        Row("site: their CPU time, every process (user + sys)", cpu),
         Row(f"site: size ({files} files)", float(megabytes), unit=" MB",
             target=SIZE_TARGET_MB),
     ]

@@ -14,6 +14,8 @@ The site is Sphinx with myst-nb (the lectures), the PyData theme and numpydoc (t
    shader instead (its source is not shown, only its picture). A live view's output keeps
    the still frame it carries beside the widget; the widget itself, which needs a
    kernel, is dropped.
+   ``feedback.ipynb``, the site's own page of what a wrong answer gets, is executed
+   alike.
 2. The gallery: every lecture's key figures (``labkit gallery``), each linking to its
    lecture.
 3. The API reference: one page per package (the names its ``__all__`` lists), then one
@@ -163,35 +165,42 @@ def title_of(notebook: Any, name: str) -> str:
     raise SiteError(f"{name} has no level-1 heading ('# ...') to be its page title")
 
 
-def execute_lectures(student: Path, into: Path, *, timeout: float) -> list[Lecture]:
-    """Execute each student copy in `student` (in that folder, as nbmake does) and write
-    it, with its outputs, into `into`."""
+def execute(path: Path, into: Path, *, timeout: float) -> tuple[Any, float]:
+    """Execute the notebook `path` in its folder (as nbmake does), the prelude first, and
+    write it with its outputs (the prelude removed, the stills kept) to `into`; returns
+    the notebook and the seconds it took."""
     import nbformat
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError
 
-    into.mkdir(parents=True, exist_ok=True)
+    notebook = nbformat.read(path, as_version=4)
+    notebook.cells.insert(0, nbformat.v4.new_code_cell(PRELUDE))
+    client = NotebookClient(notebook, timeout=timeout, kernel_name="python3",
+                            store_widget_state=False,
+                            resources={"metadata": {"path": str(path.parent)}})
+    start = time.perf_counter()
+    try:
+        client.execute()
+    except CellExecutionError as exc:
+        raise SiteError(f"{path.name}: a cell failed while the site executed it:\n"
+                        f"{exc}") from None
+    except TimeoutError as exc:
+        raise SiteError(f"{path.name}: a cell ran past {timeout:.0f} s ({exc})") from None
+    seconds = time.perf_counter() - start
+    del notebook.cells[0]
+    keep_stills(notebook, path.name)
+    into.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(notebook, into)
+    log(f"executed {path.name} in {seconds:.1f} s")
+    return notebook, seconds
+
+
+def execute_lectures(student: Path, into: Path, *, timeout: float) -> list[Lecture]:
+    """Execute each student copy in `student` and write it into `into`."""
     lectures = []
     for path in sorted(student.glob("[0-9][0-9]_*.ipynb")):
-        notebook = nbformat.read(path, as_version=4)
-        notebook.cells.insert(0, nbformat.v4.new_code_cell(PRELUDE))
-        client = NotebookClient(notebook, timeout=timeout, kernel_name="python3",
-                                store_widget_state=False,
-                                resources={"metadata": {"path": str(student)}})
-        start = time.perf_counter()
-        try:
-            client.execute()
-        except CellExecutionError as exc:
-            raise SiteError(f"{path.name}: a cell failed while the site executed it:\n"
-                            f"{exc}") from None
-        except TimeoutError as exc:
-            raise SiteError(f"{path.name}: a cell ran past {timeout:.0f} s ({exc})") from None
-        seconds = time.perf_counter() - start
-        del notebook.cells[0]
-        keep_stills(notebook, path.name)
+        notebook, seconds = execute(path, into / path.name, timeout=timeout)
         lectures.append(Lecture(path.name, title_of(notebook, path.name), seconds))
-        nbformat.write(notebook, into / path.name)
-        log(f"executed {path.name} in {seconds:.1f} s")
     return lectures
 
 
@@ -370,7 +379,8 @@ def lectures_page(lectures: list[Lecture], thumbnails: dict[str, str]) -> str:
              "solved: each demo that needs an exercise shows labkit's reference at work, "
              "each check cell the feedback an untouched stub gets, and each live view the "
              "picture it opens with. To move the sliders, run the notebooks "
-             "(`bash .ci/course`).", "",
+             "(`bash .ci/course`). What a wrong answer gets instead, pictures and all: "
+             "[the feedback](../feedback.ipynb).", "",
              "::::{grid} 1 2 2 3", ":gutter: 3", ""]
     for lecture in lectures:
         lines += [":::{grid-item-card} " + lecture.title]
@@ -418,6 +428,8 @@ def stage(src: Path, timeout: float, *, reuse: bool = False
             # The grader's bundle (hidden tests) lands here too, outside the source folder.
             student = student_copies(Path(folder) / "course")
             lectures = execute_lectures(student, src / "lectures", timeout=timeout)
+    for page in sorted(src.glob("*.ipynb")):  # the site's own notebooks (feedback.ipynb)
+        execute(page, page, timeout=timeout)
     (src / "gallery.md").write_text(gallery_page(lectures, src / "gallery"))
     from labkit.render.gallery import figures
 

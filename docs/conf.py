@@ -88,7 +88,9 @@ html_theme_options = {
     "navigation_with_keys": False,
 }
 html_context = {"default_mode": "auto"}  # else the theme logs "invalid theme mode"
-html_sidebars = {"index": [], "gallery": [], "lectures/index": []}
+# pages with no pages beneath them: no empty "Section Navigation" column
+html_sidebars = {page: [] for page in ("index", "gallery", "lectures/index", "feedback",
+                                       "instructors", "threat-model", "developers", "about")}
 
 
 def _drop_type_docstring(app, what, name, obj, options, lines) -> None:

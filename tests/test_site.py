@@ -341,6 +341,15 @@ def test_lectures_show_every_picture_and_the_gallery_links_to_them(
     assert set(gallery.cards) == {f"{server}lectures/{p.stem}.html" for p in lectures}
 
 
+def test_feedback_page_shows_the_frames_of_a_wrong_shader(server: str,
+                                                          visits: dict[str, Visit]) -> None:
+    feedback = visits[server + "feedback.html"]
+    frames = [i for i in feedback.images if i["src"].startswith("data:image/png")]
+    # each case of the shader exercise: your frame, the reference, the difference
+    assert len(frames) >= 3, feedback.images
+    assert server + "feedback.html" in visits[server + "lectures/index.html"].links
+
+
 def test_api_reference_documents_the_public_names(server: str,
                                                   visits: dict[str, Visit]) -> None:
     import labkit.envmap
