@@ -125,17 +125,20 @@ class Lecture:
         return self.name[:2]
 
 
-def student_copies(into: Path) -> Path:
-    """``labkit assign notebooks INTO``; returns the folder of the student copies."""
+def student_copies(into: Path) -> list[Path]:
+    """``labkit assign notebooks INTO``; returns the student copies it wrote, one per
+    lecture (``INTO/<lecture>/student/<lecture>.ipynb``), in the lectures' order."""
     done = subprocess.run([sys.executable, "-m", "labkit", "assign", "--quiet",
                            str(NOTEBOOKS), str(into)], capture_output=True, text=True)
     if done.returncode != 0:
         raise SiteError(f"labkit assign failed (exit {done.returncode}):\n{done.stdout}"
                         f"{done.stderr}")
-    student = into / "student"
-    if not any(student.glob("[0-9][0-9]_*.ipynb")):
-        raise SiteError(f"labkit assign wrote no lecture notebooks into {student}")
-    return student
+    copies = sorted(into.glob("*/student/[0-9][0-9]_*.ipynb"), key=lambda p: p.name)
+    masters = sorted(p.name for p in NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))
+    if [p.name for p in copies] != masters:
+        raise SiteError(f"labkit assign wrote student copies {[p.name for p in copies]} "
+                        f"into {into}/<lecture>/student/; the masters are {masters}")
+    return copies
 
 
 def keep_stills(notebook: Any, name: str) -> None:
@@ -195,10 +198,10 @@ def execute(path: Path, into: Path, *, timeout: float) -> tuple[Any, float]:
     return notebook, seconds
 
 
-def execute_lectures(student: Path, into: Path, *, timeout: float) -> list[Lecture]:
-    """Execute each student copy in `student` and write it into `into`."""
+def execute_lectures(copies: list[Path], into: Path, *, timeout: float) -> list[Lecture]:
+    """Execute each student copy (in its folder) and write it into `into`."""
     lectures = []
-    for path in sorted(student.glob("[0-9][0-9]_*.ipynb")):
+    for path in copies:
         notebook, seconds = execute(path, into / path.name, timeout=timeout)
         lectures.append(Lecture(path.name, title_of(notebook, path.name), seconds))
     return lectures
@@ -426,8 +429,8 @@ def stage(src: Path, timeout: float, *, reuse: bool = False
     else:
         with tempfile.TemporaryDirectory(prefix="labkit-site-") as folder:
             # The grader's bundle (hidden tests) lands here too, outside the source folder.
-            student = student_copies(Path(folder) / "course")
-            lectures = execute_lectures(student, src / "lectures", timeout=timeout)
+            copies = student_copies(Path(folder) / "course")
+            lectures = execute_lectures(copies, src / "lectures", timeout=timeout)
     for page in sorted(src.glob("*.ipynb")):  # the site's own notebooks (feedback.ipynb)
         execute(page, page, timeout=timeout)
     (src / "gallery.md").write_text(gallery_page(lectures, src / "gallery"))
