@@ -285,7 +285,7 @@ def _summary(module: Any) -> str:
 
 
 def api_pages(into: Path) -> list[tuple[str, int]]:
-    """Write one MyST page per module into `into` and the index; returns (module, names
+    """Write one page per module into `into` and the index; returns (module, names
     documented there) in order.
 
     A name is documented once, on the first page whose module exports it (by
@@ -313,7 +313,11 @@ def api_pages(into: Path) -> list[tuple[str, int]]:
             continue
         for name, _ in own:
             documented.setdefault(name, []).append((module_name, getattr(module, name)))
-        lines = [f"# `{module_name}`", "", "```{eval-rst}", f".. automodule:: {module_name}",
+        # reStructuredText, not MyST: a docstring's own headings ("Examples", underlined)
+        # stay implicit targets there, where MyST would make each page's an explicit
+        # label that the next page's duplicates
+        title = f"``{module_name}``"
+        lines = [title, "=" * len(title), "", f".. automodule:: {module_name}",
                  "", f".. currentmodule:: {module_name}", ""]
         if own:
             lines += [".. list-table::", "   :widths: 30 70", "   :class: labkit-summary", ""]
@@ -329,8 +333,7 @@ def api_pages(into: Path) -> list[tuple[str, int]]:
             if directive in ("autoclass", "autoexception"):
                 lines.append("   :members:")
             lines.append("")
-        lines.append("```")
-        (into / f"{module_name}.md").write_text("\n".join(lines) + "\n")
+        (into / f"{module_name}.rst").write_text("\n".join(lines) + "\n")
         written.append((module_name, len(own)))
     packages = [(name, count) for name, count in written if name in PACKAGES]
     others = [(name, count) for name, count in written if name not in PACKAGES]
@@ -339,7 +342,7 @@ def api_pages(into: Path) -> list[tuple[str, int]]:
         out = ["| module | names | what it is |", "|---|---|---|"]
         for name, count in rows:
             summary = _summary(importlib.import_module(name)).replace("|", "\\|")
-            out.append(f"| [`{name}`]({name}.md) | {count} | {summary} |")
+            out.append(f"| [`{name}`]({name}.rst) | {count} | {summary} |")
         return out
 
     index = ["# API reference", "",

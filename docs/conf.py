@@ -21,6 +21,9 @@ extensions = [
 ]
 exclude_patterns = ["_repo", "**.ipynb_checkpoints", "_build_info.json"]
 root_doc = "index"
+# A code block in a language Pygments does not know (the README's ```csv) is shown as
+# plain text; that is no reason to fail the build.
+suppress_warnings = ["misc.highlighting_failure"]
 
 # --- the notebooks -----------------------------------------------------------------------
 nb_execution_mode = "off"  # build.py executed the student copies
