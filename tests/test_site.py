@@ -367,10 +367,21 @@ def test_api_reference_documents_the_public_names(server: str,
     assert "labkit.grading.Exercise" in grading.ids  # not re-exported by labkit itself
 
 
+def _public_text() -> str:
+    """The repository's Markdown (its guides, which the site includes), whitespace
+    normalised: a line a guide shows is public, wherever else it occurs."""
+    skip = {".venv", "build", "node_modules", ".git"}
+    texts = [path.read_text(errors="replace") for path in sorted(REPO.rglob("*.md"))
+             if not skip & set(path.relative_to(REPO).parts)]
+    return " ".join(" ".join(texts).split())
+
+
 def _secret_lines(master: Path, student_text: str) -> set[str]:
-    """Lines of a master notebook's solutions and hidden tests that its student copy
-    does not have (so that finding one on the site means it leaked)."""
+    """Lines of a master notebook's solutions and hidden tests that neither its student
+    copy nor the repository's guides have (so that finding one on the site means it
+    leaked)."""
     regions = re.compile(r"### BEGIN (SOLUTION|HIDDEN TESTS)\n(.*?)### END \1", re.DOTALL)
+    public = _public_text()
     secret = set()
     for cell in json.loads(master.read_text())["cells"]:
         for _, body in regions.findall("".join(cell["source"])):
@@ -378,7 +389,7 @@ def _secret_lines(master: Path, student_text: str) -> set[str]:
                 line = " ".join(line.split())
                 if line.startswith("labkit.check("):  # names the exercise; its cases follow
                     continue
-                if len(line) >= 12 and line not in student_text:
+                if len(line) >= 12 and line not in student_text and line not in public:
                     secret.add(line)
     return secret
 
