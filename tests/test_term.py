@@ -319,3 +319,27 @@ def test_regrading_one_student_alone_without_a_roster(term: dict, tmp_path: Path
     assert sorted(r[0] for r in rows) == ["erin", "frank", "gina"]
     erin = next(r for r in records if r["student"] == "erin")
     assert erin["score"] < 2.0  # the new file's grade replaced the old one
+
+
+def test_gradescope_metadata_and_nbgrader_timestamps(term: dict, tmp_path: Path) -> None:
+    """The student and the submission time from Gradescope's submission_metadata.json and
+    from nbgrader's timestamp.txt, both beating the file's own time."""
+    gradescope = tmp_path / "gs"
+    _write(gradescope / "submission", "x", term["student"], CORRECT, timedelta(days=9))
+    (gradescope / "submission_metadata.json").write_text(json.dumps({
+        "created_at": (DEADLINE + timedelta(hours=30)).isoformat(),
+        "users": [{"email": "gs@uni.example", "name": "G S", "sid": "g42"}]}))
+    nbgrader = tmp_path / "submitted"
+    _write(nbgrader / "nina", "ps1", term["student"], CORRECT, timedelta(days=9))
+    (nbgrader / "nina" / "ps1" / "timestamp.txt").write_text(
+        "2025-03-01 22:00:00.000000 UTC\n")
+    out = tmp_path / "results"
+    assert _grade(str(term["bundle"] / "autograder"), str(gradescope / "submission"),
+                  str(nbgrader), "--out", str(out)) == 0
+    g42, nina = (json.loads((out / f / "grade.json").read_text("utf-8"))
+                 for f in ("g42", "nina+ps1+fixture"))
+    assert (g42["student"], g42["student_source"]) == ("g42", "gradescope")
+    assert g42["late"]["source"] == "submission_metadata.json"
+    assert g42["late"]["penalty"] == pytest.approx(0.2)  # 30 h: two started days
+    assert (nina["student"], nina["late"]["source"]) == ("nina", "timestamp.txt")
+    assert nina["late"]["late_seconds"] == 0
