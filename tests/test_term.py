@@ -343,3 +343,22 @@ def test_gradescope_metadata_and_nbgrader_timestamps(term: dict, tmp_path: Path)
     assert g42["late"]["penalty"] == pytest.approx(0.2)  # 30 h: two started days
     assert (nina["student"], nina["late"]["source"]) == ("nina", "timestamp.txt")
     assert nina["late"]["late_seconds"] == 0
+
+
+def test_a_results_folder_holds_one_assignment(term: dict, tmp_path: Path,
+                                               capsys: pytest.CaptureFixture) -> None:
+    other = tmp_path / "masters" / "fixture_two.ipynb"
+    other.parent.mkdir()
+    shutil.copy(MASTERS / "fixture.ipynb", other)
+    assert cli_main(["assign", "--quiet", str(other.parent), str(tmp_path / "dist")]) == 0
+    copy = json.loads((tmp_path / "dist" / "fixture_two" / "student" / "fixture_two.ipynb"
+                       ).read_text("utf-8"))
+    subs = tmp_path / "two"
+    _write(subs, "s01", copy, CORRECT, timedelta(hours=-1))
+    (subs / "s01" / "fixture.ipynb").rename(subs / "s01" / "fixture_two.ipynb")
+    status = cli_main(["grade", str(tmp_path / "dist" / "fixture_two" / "autograder"),
+                       str(subs), "--out", str(term["results"]), "--roster",
+                       str(term["roster"]), "--quiet"])
+    assert status == 2
+    assert "already holds the grades of fixture" in capsys.readouterr().err
+    assert _record(term, "s01")["notebook"] == "fixture"  # untouched

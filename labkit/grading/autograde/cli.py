@@ -168,6 +168,7 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
             continue
         if isinstance(record, dict) and isinstance(record.get("rows"), list):
             records[existing.parent.name] = record
+    _one_assignment(results, bundle, records)
     todo = []
     skipped = 0
     plan = [(path, name, _own_folder(results, term.folder(path, name), path))
@@ -299,6 +300,19 @@ def grade(autograder: str | Path, submissions: Sequence[str | Path], out: str | 
     if report:
         stats["report"] = _class_report(results, bundle, stats, limits)
     return stats
+
+
+def _one_assignment(results: Path, bundle: Bundle, records: dict[str, dict[str, Any]]
+                    ) -> None:
+    """Refuse a RESULTS folder that holds another assignment's grades: a student's folder
+    there would be taken over, and the report and gradebook would mix two labs."""
+    names = {str(n.get("name")) for n in bundle.notebooks}
+    others = sorted({str(r["notebook"]) for r in records.values()
+                     if r.get("notebook") and str(r["notebook"]) not in names})
+    if others:
+        raise UsageError(f"{results} already holds the grades of {', '.join(others)}, not of "
+                         f"this bundle ({', '.join(sorted(names))}): give each assignment a "
+                         f"results folder of its own (e.g. results/{sorted(names)[0]}/)")
 
 
 def _term(bundle: Bundle, located: Sequence[tuple[Path, str]], **options: Any) -> Any:

@@ -66,7 +66,7 @@ class Term:
         for notebook in getattr(bundle, "notebooks", ()):
             notebooks.add(str(notebook.get("name", "")))
             notebooks.add(Path(str(notebook.get("file", ""))).stem)
-        self.single = len(getattr(bundle, "notebooks", ())) == 1
+        self.names = {str(n.get("name")) for n in getattr(bundle, "notebooks", ())}
         self.meta: dict[Path, dict[str, Any] | None] = {}
         self.students: dict[Path, tuple[str, str]] = {}
         for path, name in located:
@@ -150,8 +150,12 @@ class Term:
             if not isinstance(record, dict) or not record.get("student"):
                 continue
             notebooks = mine.get(record["student"])
-            if notebooks is not None and (self.single or None in notebooks
-                                          or record.get("notebook") in notebooks | {None}):
+            theirs = record.get("notebook")
+            # never a folder of another assignment's notebook (two labs graded into one
+            # RESULTS folder keep both); within this bundle, the same notebook, or a
+            # record that could not say which (a file that was no notebook)
+            if notebooks is not None and theirs in self.names | {None} and (
+                    theirs in notebooks or None in notebooks or theirs is None):
                 shutil.rmtree(other.parent, ignore_errors=True)
                 records.pop(folder, None)
                 removed.append(folder)
