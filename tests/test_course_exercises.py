@@ -117,6 +117,18 @@ def test_the_gradescope_zip_carries_the_course(assigned: Path, tmp_path: Path) -
     bundle = Bundle(tmp_path / "unzipped" / "autograder")
     assert {i: g.exercise.points for i, g in bundle.exercises.items()} == POINTS
     assert bundle.max_points() == sum(POINTS.values())
+    # run_autograder's work on the unpacked zip, as Gradescope runs it
+    from labkit.grading.gradescope import run as gradescope_run
+
+    root = tmp_path / "gradescope-root"
+    (root / "submission").mkdir(parents=True)
+    shutil.copytree(tmp_path / "unzipped", root / "source")
+    shutil.copy(SAMPLE / "notebooks" / "sample.ipynb", root / "submission" / "sample.ipynb")
+    results = gradescope_run.run(root, timeout=60.0, memory_mb=1024.0)
+    assert results["score"] == sum(POINTS.values()), results.get("output")
+    for exercise_id, points in POINTS.items():
+        assert sum(t["score"] for t in results["tests"]
+                   if t["name"].startswith(f"{exercise_id}:")) == pytest.approx(points)
 
 
 def test_the_master_checks_in_a_kernel_started_in_its_folder(tmp_path: Path) -> None:
