@@ -149,7 +149,15 @@ def _declared(source: str, value: Any) -> list[Exercise]:
     return list(listed)
 
 
+#: The entry points' exercises, found once for each sys.path (the scan of installed
+#: distributions costs tens of milliseconds, and labkit.check looks exercises up per case).
+_ENTRY_POINTS: dict[tuple[str, ...], list[tuple[str, Any]]] = {}
+
+
 def _entry_points() -> list[tuple[str, Any]]:
+    key = tuple(sys.path)
+    if key in _ENTRY_POINTS:
+        return _ENTRY_POINTS[key]
     from importlib.metadata import entry_points
 
     found = []
@@ -160,6 +168,7 @@ def _entry_points() -> list[tuple[str, Any]]:
             raise CourseError(f"entry point {point.name} ({point.value}) of group "
                               f"{ENTRY_POINT_GROUP!r} cannot be loaded: "
                               f"{type(exc).__name__}: {exc}") from exc
+    _ENTRY_POINTS[key] = found
     return found
 
 
@@ -235,7 +244,7 @@ def get_exercise(exercise_id: str, course: Any = AUTO) -> Exercise:
                         f"{exercise_id!r}")
     course = find_course() if course is AUTO else course
     module = exercise_id.partition(".")[0]
-    if course is None and not _has_entry_points():
+    if course is None and not _entry_points():
         found = _load(module)  # labkit's own: only this lecture's module is imported
     else:
         found = all_exercises(course)
@@ -244,9 +253,3 @@ def get_exercise(exercise_id: str, course: Any = AUTO) -> Exercise:
         known = ", ".join(repr(k) for k in same) or "none"
         raise KeyError(f"no exercise {exercise_id!r}; known in module {module!r}: {known}")
     return found[exercise_id]
-
-
-def _has_entry_points() -> bool:
-    from importlib.metadata import entry_points
-
-    return bool(entry_points(group=ENTRY_POINT_GROUP))
