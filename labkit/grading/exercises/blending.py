@@ -137,7 +137,7 @@ EXERCISES.append(Exercise(
     glsl=GLSL("vec3 applyFog(vec3 colour, float z)", solution=FOG_GLSL,
               host=FogShaderScene,
               call=("//VTK::Light::Impl\n"
-              "  fragOutput0.rgb = applyFog(fragOutput0.rgb, -vertexVC.z);"),
+                    "  fragOutput0.rgb = applyFog(fragOutput0.rgb, -vertexVC.z);"),
               uniforms=("fogMode", "fogStart", "fogEnd", "fogDensity", "fogColor"),
               size=(192, 144), name="fog"),
     points=2.0,

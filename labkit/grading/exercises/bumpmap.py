@@ -111,8 +111,8 @@ EXERCISES.append(Exercise(
     glsl=GLSL("vec3 bumpShade(vec2 st, vec3 toLight)", solution=BUMP_GLSL,
               host=BumpShaderScene,
               call=("//VTK::Light::Impl\n"
-              "  gl_FragData[0] = vec4(clamp(bumpShade(tcoordVCVSOutput, "
-              "lightPositionMC - bumpPositionMC), 0.0, 1.0), 1.0);"),
+                    "  gl_FragData[0] = vec4(clamp(bumpShade(tcoordVCVSOutput, "
+                    "lightPositionMC - bumpPositionMC), 0.0, 1.0), 1.0);"),
               uniforms=("normalMap", "frameT", "frameB", "frameN", "diffuseProduct"),
               size=(192, 192), name="bump"),
     points=2.0,

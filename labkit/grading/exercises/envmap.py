@@ -153,7 +153,7 @@ EXERCISES.append(Exercise(
     glsl=GLSL("vec3 mirror(vec3 P, vec3 N, vec3 eye)", solution=MIRROR_GLSL,
               host=MirrorShaderScene,
               call=("fragOutput0 = vec4(clamp(mirror(envPosition, envNormal, envEye), 0.0, 1.0), "
-              "1.0);"),
+                    "1.0);"),
               uniforms=("actortexture",),
               size=(192, 192), live_size=(320, 320), name="mirror"),
     points=2.0,
