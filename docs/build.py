@@ -66,8 +66,9 @@ INCLUDED = ("README.md", "labkit/README.md", "labkit/render/README.md", "noteboo
 
 #: From jupyter-server-mathjax's MathJax 2: its one combined configuration (TeX in,
 #: HTML-CSS out, with the menus) and the STIX web fonts it draws with. Left out: the
-#: translations of the menus and the speech rules of the accessibility explorer.
-MATHJAX_SKIP = ("localization", "extensions/a11y/mathmaps")
+#: translations of the menus, the speech rules of the accessibility explorer, and the
+#: SVG output's fonts (2.9 MB; conf.py hides the menu's choice of renderer).
+MATHJAX_SKIP = ("localization", "extensions/a11y/mathmaps", "jax/output/SVG")
 
 #: Run first in every lecture, and removed before the page is made (see the module doc).
 PRELUDE = '''\

@@ -63,7 +63,7 @@ mathjax2_config = {
         "styles": {"@font-face": {"font-family": "MathJax_Blank",
                                   "src": "local('MathJax_Blank')"}},
     },
-    "MathMenu": {"showLocale": False},
+    "MathMenu": {"showLocale": False, "showRenderer": False},  # HTML-CSS only is copied
     "menuSettings": {"zoom": "None"},
     "messageStyle": "none",
 }
