@@ -21,6 +21,7 @@ from labkit.grading.autograde.grader import (
     SubmissionResult,
     grade_submission,
 )
+from labkit.grading.autograde.options import add_run_options, limits_from
 from labkit.grading.autograde.pool import Limits, Workers
 from labkit.grading.autograde.progress import Progress, summary_table
 from labkit.grading.autograde.results import (
@@ -365,15 +366,6 @@ def _sandbox_layers(workers: Sequence[Workers]) -> tuple[str, ...]:
     return tuple(seen)
 
 
-def _positive(kind: type) -> Any:
-    def parse(text: str) -> Any:
-        value = kind(text)
-        if value <= 0:
-            raise argparse.ArgumentTypeError(f"must be positive; got {text}")
-        return value
-    return parse
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """``labkit grade ...``; 0 when every submission was graded, 1 when some could not be
     (their rows say why: a grader failure a rerun retries, or a file that is no notebook
@@ -394,15 +386,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
                         help="student .ipynb files, folders of them, or glob patterns")
     parser.add_argument("--out", required=True, metavar="RESULTS", help="results folder")
-    parser.add_argument("--jobs", type=_positive(int), default=min(2, os.cpu_count() or 1),
-                        help="parallel workers (default: %(default)s)")
-    parser.add_argument("--timeout", type=_positive(float), default=10.0, metavar="SECONDS",
-                        help="wall-clock limit per exercise (default: %(default)s)")
-    parser.add_argument("--memory", type=_positive(float), default=512.0, metavar="MB",
-                        help="memory limit per exercise (default: %(default)s)")
-    parser.add_argument("--disk", type=_positive(float), default=256.0, metavar="MB",
-                        help="disk space per exercise, all files together (default: "
-                             "%(default)s)")
+    add_run_options(parser)
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
     parser.add_argument("--copied", choices=COPIED_POLICIES, default="flag",
@@ -435,8 +419,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
     try:
         stats = grade(args.autograder, args.submissions, args.out, jobs=args.jobs,
-                      limits=Limits(timeout=args.timeout, memory_mb=args.memory,
-                                    disk_mb=args.disk),
+                      limits=limits_from(args),
                       force=args.force, progress=not args.quiet, report=not args.no_report,
                       copied=args.copied, weak_sandbox=args.weak_sandbox,
                       roster=args.roster, student=args.student, deadline=args.deadline,

@@ -53,6 +53,7 @@ from pathlib import Path
 from typing import Any
 
 from labkit.grading.autograde.grader import STATUSES, BundleError
+from labkit.grading.autograde.options import add_run_options, limits_from
 from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.results import atomic_write, clean_text
 from labkit.grading.notebook import MAX_NOTEBOOK_BYTES
@@ -649,18 +650,6 @@ def grade_course(course_dir: str | Path, assignment: str, *, out: str | Path | N
             "warnings": run.warnings, "results": results}
 
 
-def _positive(kind: type) -> Any:
-    def parse(text: str) -> Any:
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"must be a number; got {text!r}") from None
-        if value <= 0:
-            raise argparse.ArgumentTypeError(f"must be positive; got {text}")
-        return value
-    return parse
-
-
 def main(argv: Sequence[str] | None = None) -> int:
     """``labkit grade --nbgrader COURSE_DIR ASSIGNMENT``; 0 when every submission was
     graded, 1 when some could not be (a rerun retries them), 2 for misuse."""
@@ -689,14 +678,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", metavar="RESULTS",
                         help="labkit's results folder (default: COURSE_DIR/labkit-grade/"
                              "ASSIGNMENT)")
-    parser.add_argument("--jobs", type=_positive(int), default=min(2, os.cpu_count() or 1),
-                        help="parallel workers (default: %(default)s)")
-    parser.add_argument("--timeout", type=_positive(float), default=10.0, metavar="SECONDS",
-                        help="wall-clock limit per exercise (default: %(default)s)")
-    parser.add_argument("--memory", type=_positive(float), default=512.0, metavar="MB",
-                        help="memory limit per exercise (default: %(default)s)")
-    parser.add_argument("--disk", type=_positive(float), default=256.0, metavar="MB",
-                        help="disk space per exercise (default: %(default)s)")
+    add_run_options(parser)
     parser.add_argument("--force", action="store_true",
                         help="regrade submissions already graded")
     parser.add_argument("--copied", choices=COPIED_POLICIES, default="flag",
@@ -711,8 +693,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         outcome = grade_course(args.nbgrader, args.assignment, out=args.out,
                                students=args.student, jobs=args.jobs,
-                               limits=Limits(timeout=args.timeout, memory_mb=args.memory,
-                                             disk_mb=args.disk),
+                               limits=limits_from(args),
                                force=args.force, progress=not args.quiet,
                                report=not args.no_report, copied=args.copied)
     except (NbgraderError, BundleError, UsageError, RuntimeError) as exc:
