@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from labkit.grading._files import Refused, read_regular
 from labkit.grading.autograde.grader import STATUSES, BundleError
 from labkit.grading.autograde.options import add_run_options, limits_from
 from labkit.grading.autograde.pool import Limits
@@ -224,27 +225,15 @@ def _bundles(coursedir: Any, assignment: str, names: Sequence[str],
 
 def _copy_regular(source: Path, target: Path, limit: int) -> str | None:
     """Copy `source` to `target` if it is a regular file of at most `limit` bytes
-    (opened without following a link); otherwise say why not."""
+    (:func:`labkit.grading._files.read_regular`: opened without following a link);
+    otherwise say why not."""
     try:
-        handle = os.open(source, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
-    except FileNotFoundError:
-        return "missing"
-    except OSError as exc:
-        if os.path.islink(source):
-            return "is a symbolic link, not a file"
-        return f"cannot be read ({exc.strerror or exc})"
-    try:
-        info = os.fstat(handle)
-        if not stat.S_ISREG(info.st_mode):
-            return "is not a regular file"
-        if info.st_size > limit:
-            return f"is larger than {limit // 2**20} MB"
-        with os.fdopen(handle, "rb", closefd=False) as reader:
-            data = reader.read(limit + 1)
-    finally:
-        os.close(handle)
-    if len(data) > limit:
-        return f"is larger than {limit // 2**20} MB"
+        data = read_regular(source, limit)
+    except Refused as refused:
+        return {"missing": "missing", "link": "is a symbolic link, not a file",
+                "unreadable": f"cannot be read ({refused.detail})",
+                "not regular": "is not a regular file"}.get(
+                    refused.reason, f"is larger than {limit // 2**20} MB")
     target.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(target, data)
     return None

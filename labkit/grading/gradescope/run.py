@@ -27,6 +27,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from labkit.grading._files import Refused, read_regular
 from labkit.grading.notebook import MAX_NOTEBOOK_BYTES
 
 __all__ = ["close_labkit_to_children", "main", "run", "select_notebooks"]
@@ -72,31 +73,19 @@ def _size(count: int) -> str:
 
 
 def _read_capped(path: Path, cap: int) -> bytes | str:
-    """The bytes of the regular file `path`, or why it is not read: never follows a link,
-    never opens a device or pipe (no blocking open), never reads past `cap` + 1 bytes."""
+    """The bytes of the regular file `path`, or why it is not read
+    (:func:`labkit.grading._files.read_regular`: no link followed, no device or pipe
+    opened, never more than `cap` + 1 bytes read)."""
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
-    except OSError as exc:
-        return f"it cannot be opened ({exc.strerror})"
-    try:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
+        return read_regular(path, cap)
+    except Refused as refused:
+        if refused.reason == "not regular":
             return "it is not a regular file"
-        if info.st_size > cap:
-            return f"it is {_size(info.st_size)}; notebooks over {_size(cap)} are not graded"
-        chunks, left = [], cap + 1
-        while left > 0:
-            chunk = os.read(fd, min(left, 1 << 20))
-            if not chunk:
-                break
-            chunks.append(chunk)
-            left -= len(chunk)
-        data = b"".join(chunks)
-        if len(data) > cap:
+        if refused.reason == "too large":
+            return f"it is {_size(refused.size)}; notebooks over {_size(cap)} are not graded"
+        if refused.reason == "grew":
             return f"it grew past {_size(cap)} while it was read"
-        return data
-    finally:
-        os.close(fd)
+        return f"it cannot be opened ({refused.detail})"
 
 
 def _candidates(folder: Path) -> tuple[list[Path], list[str]]:
