@@ -22,6 +22,7 @@ dependencies:
   - pytest >=8
   - nbmake >=1.5
   - ruff >=0.4
+  - mypy >=1.10
   - jupyterlab >=4
   - ipyevents >=2
   - playwright >=1.40
