@@ -117,8 +117,16 @@ class Scene:
         """Add actors, textures, shaders and the camera to a fresh plotter."""
         raise NotImplementedError
 
-    def update(self, **params: Any) -> None:
-        """Change actors and uniforms to match `params` (all parameters, every time)."""
+    def update(self, *args: Any, **params: Any) -> None:
+        """Change actors and uniforms to match `params` (all parameters, every time).
+
+        :meth:`draw` calls it as ``update(**self.params)``, never with a positional
+        argument. A subclass names the parameters it reads as keyword-only arguments
+        and takes the rest as ``**_``: ``def update(self, *, angle, **_)``. The base
+        takes ``*args: Any, **params: Any`` because a type checker accepts any
+        override of that signature, which keyword-only ones need (each one requires
+        names the base does not).
+        """
 
     def advance(self, before: dict[str, Any]) -> None:
         """Change the model state that follows from how the parameters went from
