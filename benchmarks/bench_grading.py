@@ -135,13 +135,13 @@ def _scoring_seconds(autograder: Path) -> float:
     from _common import median_time
 
     from labkit.grading.autograde.grader import Bundle
-    from labkit.grading.scoring import judge_answer, score
+    from labkit.grading.scoring import case_outcome, score
 
     graded = list(Bundle(autograder).exercises.values())
 
     def judge_all() -> None:
         for exercise in graded:
-            outcomes = [judge_answer(exercise.exercise, case, index, "ok", answer, answer)
+            outcomes = [case_outcome(exercise.exercise, case, index, "ok", answer, answer)
                         for index, (case, answer) in enumerate(zip(exercise.cases,
                                                                    exercise.expected,
                                                                    strict=True))]

@@ -83,7 +83,7 @@ def _grade_seconds(autograder: Path, subs: Path, out: Path) -> float:
 
 def _check_seconds(exercise_id: str) -> float:
     import labkit
-    from labkit.grading._glsl_child import shared_renderer
+    from labkit.grading._render_helper import shared_renderer
     from labkit.grading.registry import get_exercise
 
     solution = get_exercise(exercise_id).glsl.solution

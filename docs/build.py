@@ -74,7 +74,7 @@ MATHJAX_SKIP = ("localization", "extensions/a11y/mathmaps", "jax/output/SVG")
 PRELUDE = '''\
 def _labkit_site():
     import labkit.grading
-    from labkit.grading.glsl import is_stub
+    from labkit.grading.shader_exercise import is_stub
     from labkit.grading.registry import get_exercise
 
     checked = labkit.grading.shader_scene

@@ -13,7 +13,7 @@ import pytest
 from labkit.grading import all_exercises
 from labkit.grading._guard import UsesReferenceError, guarded
 from labkit.grading.autograde._wire import MAX_VALUES, WireError, decode, encode
-from labkit.grading.judge import expected_answer, judge
+from labkit.grading.judge import compare_with_expected, expected_answer
 
 ODD = [10**40, -10**400, (10**40, 0.5, 0.5), [10**40, 1], np.array([10**40, 1], dtype=object),
        np.array([1, "a"], dtype=object), float("nan"), (float("nan"),) * 3, [[1, 2], [3]],
@@ -28,7 +28,7 @@ def test_the_judge_fails_odd_answers_case_by_case(exercise_id: str) -> None:
     for index, case in enumerate(exercise.cases):
         expected = expected_answer(exercise, case)
         for value in ODD:
-            outcome = judge(exercise, case, index, got=value, expected=expected)
+            outcome = compare_with_expected(exercise, case, index, got=value, expected=expected)
             assert outcome.status in ("passed", "failed"), (index, value)
 
 

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from labkit.grading.autograde._wire import Unplain, WireError, decode, encode
+from labkit.grading.autograde._wire import NotPlain, WireError, decode, encode
 
 
 @pytest.mark.parametrize("value", [
@@ -36,7 +36,7 @@ def test_nan_survives() -> None:
                                    np.array([object()]), {1, 2}, b"bytes"])
 def test_anything_else_is_only_a_type_name(value) -> None:
     back = decode(encode(value))
-    assert isinstance(back, Unplain) and back.type_name == type(value).__name__
+    assert isinstance(back, NotPlain) and back.type_name == type(value).__name__
 
 
 def test_lying_objects_lose_their_methods() -> None:

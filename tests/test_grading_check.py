@@ -8,7 +8,7 @@ import pytest
 import labkit
 from labkit.grading import Case, Exercise, get_exercise
 from labkit.grading._guard import reference_copy
-from labkit.grading.judge import NotPlainError, judge, plain
+from labkit.grading.judge import NotPlainError, compare_with_expected, plain
 
 
 def right(N, L):
@@ -107,9 +107,10 @@ def test_wrong_shape_is_named() -> None:
 def test_raises_cases() -> None:
     exercise = Exercise("basics.lambert", reference=right,
                         cases=(Case(([0, 0, 2], [0, 0, 1]), raises="ValueError"),))
-    assert judge(exercise, exercise.cases[0], 0, error="ValueError: bad").passed
-    assert judge(exercise, exercise.cases[0], 0, got=1.0).status == "failed"
-    assert judge(exercise, exercise.cases[0], 0, error="TypeError: bad").status == "error"
+    assert compare_with_expected(exercise, exercise.cases[0], 0, error="ValueError: bad").passed
+    assert compare_with_expected(exercise, exercise.cases[0], 0, got=1.0).status == "failed"
+    assert compare_with_expected(exercise, exercise.cases[0], 0,
+                                 error="TypeError: bad").status == "error"
 
 
 class _NotAnImage(ValueError):
@@ -124,7 +125,7 @@ def test_a_case_expecting_an_exception_accepts_its_subclasses(raised: Exception)
 
     exercise = Exercise("basics.lambert", reference=right,
                         cases=(Case(([0, 0, 2], [0, 0, 1]), raises="ValueError"),))
-    outcome = judge(exercise, exercise.cases[0], 0, error=error_text(raised))
+    outcome = compare_with_expected(exercise, exercise.cases[0], 0, error=error_text(raised))
     assert outcome.passed, outcome.message
     assert "ValueError" in outcome.message
 
@@ -135,10 +136,10 @@ def test_a_case_expecting_an_exception_refuses_other_classes(raised: Exception) 
 
     exercise = Exercise("basics.lambert", reference=right,
                         cases=(Case(([0, 0, 2], [0, 0, 1]), raises="ValueError"),))
-    outcome = judge(exercise, exercise.cases[0], 0, error=error_text(raised))
+    outcome = compare_with_expected(exercise, exercise.cases[0], 0, error=error_text(raised))
     assert outcome.status == "error"
     assert outcome.message.startswith(f"raised {type(raised).__name__}: ")  # no ancestry
-    assert judge(exercise, exercise.cases[0], 0,
+    assert compare_with_expected(exercise, exercise.cases[0], 0,
                  error="the answer could not be sent: ValueError: x").status == "error"
 
 
@@ -179,23 +180,25 @@ def test_image_answers_get_a_difference_picture() -> None:
                         compare="image")
     wrong = reference.copy()
     wrong[:4] = 200
-    outcome = judge(exercise, exercise.cases[0], 0, got=wrong, expected=reference)
+    outcome = compare_with_expected(exercise, exercise.cases[0], 0, got=wrong, expected=reference)
     assert outcome.status == "failed"
     assert outcome.diff_image is not None and outcome.diff_image.shape == (8, 8, 3)
     assert (outcome.diff_image[:4, :, 0] == 255).all() and (outcome.diff_image[4:, :, 0] == 0).all()
     assert "50.00% of pixels" in outcome.message
     close = reference + 3
-    assert judge(exercise, exercise.cases[0], 0, got=close, expected=reference).passed
+    assert compare_with_expected(exercise, exercise.cases[0], 0, got=close,
+                                 expected=reference).passed
 
 
 def test_the_report_of_an_image_answer_embeds_the_picture() -> None:
-    from labkit.grading.feedback import Report
+    from labkit.grading.feedback import Feedback
 
     reference = np.zeros((8, 8, 3), np.uint8)
     exercise = Exercise("basics.image", reference=lambda: reference, cases=(Case(),),
                         compare="image")
-    outcome = judge(exercise, exercise.cases[0], 0, got=reference + 100, expected=reference)
-    html = Report("basics.image", [outcome])._repr_html_()
+    outcome = compare_with_expected(exercise, exercise.cases[0], 0, got=reference + 100,
+                                    expected=reference)
+    html = Feedback("basics.image", [outcome])._repr_html_()
     assert "class='labkit-diff' src='data:image/png;base64," in html
 
 

@@ -22,7 +22,7 @@ from labkit.grading.autograde.samples import SCORING_TABLE, submission
 from labkit.grading.exercise import Case
 from labkit.grading.judge import Outcome
 from labkit.grading.notebook import collect_hidden_cases
-from labkit.grading.scoring import HIDDEN_MESSAGES, judge_answer, score
+from labkit.grading.scoring import HIDDEN_MESSAGES, case_outcome, score
 
 MASTERS = Path(__file__).with_name("golden") / "masters"
 TIMEOUT = 1.5
@@ -54,7 +54,7 @@ def bundle(tmp_path_factory: pytest.TempPathFactory) -> dict:
             "stub": "".join(stub["source"])}
 
 
-def _in_the_notebook(bundle: dict, name: str) -> labkit.Report:
+def _in_the_notebook(bundle: dict, name: str) -> labkit.grading.Feedback:
     """What the master's hidden-tests cell gives in a kernel that ran the student's cell."""
     source = SUBMISSIONS[name][0] or bundle["stub"]
     namespace: dict = {"np": np}
@@ -101,11 +101,11 @@ def test_a_hidden_case_never_shows_what_the_student_controls(bundle: dict) -> No
 def test_hidden_messages_come_from_a_fixed_vocabulary(message: str) -> None:
     exercise = labkit.grading.get_exercise("basics.lambert")
     case = Case(([0, 0, 1], [0, 0, 1]), hidden=True)
-    outcome = judge_answer(exercise, case, 0, "unplain" if "Leak" in message else "ok",
+    outcome = case_outcome(exercise, case, 0, "not plain" if "Leak" in message else "ok",
                            "Leak" if "Leak" in message else np.zeros(9), 1.0)
     assert outcome.message in HIDDEN_MESSAGES and "Leak" not in outcome.message
     assert outcome.got is None and outcome.expected is None and outcome.diff_image is None
-    error = judge_answer(exercise, case, 1, "error", "INPUT_0.6: secret (line 3 of your cell)",
+    error = case_outcome(exercise, case, 1, "error", "INPUT_0.6: secret (line 3 of your cell)",
                          1.0)
     assert (error.status, error.message) == ("error", "raised an exception")
 

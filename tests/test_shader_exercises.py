@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 import labkit
-from labkit.grading._glsl_child import shared_renderer
+from labkit.grading._render_helper import shared_renderer
 from labkit.grading.autograde.pool import Limits, Worker
-from labkit.grading.glsl import is_stub, not_yet_source
 from labkit.grading.notebook import stub_solution
 from labkit.grading.registry import all_exercises, get_exercise
+from labkit.grading.shader_exercise import is_stub
 from labkit.lectures import LECTURES
 
 pytestmark = pytest.mark.render
@@ -125,7 +125,7 @@ def test_the_reference_passes_and_the_stub_is_not_attempted(exercise_id: str) ->
     exercise = get_exercise(exercise_id)
     report = labkit.check(exercise_id, exercise.glsl.solution, timeout=TIMEOUT)
     assert report.status == "passed" and report.points == exercise.points, str(report)
-    stub = not_yet_source(exercise.glsl)
+    stub = exercise.glsl.stub_source
     assert labkit.check(exercise_id, stub, timeout=TIMEOUT).status == "not attempted"
     # what it draws decides, not its text: the stub's line left below a right answer
     signature, _, body = exercise.glsl.solution.partition("{")
@@ -281,7 +281,7 @@ def test_each_exercise_scene_takes_a_str_draws_not_yet_without_one_and_names_its
     scene_class = type(get_exercise(exercise_id).glsl.scene(""))
     with pytest.raises(TypeError, match="source must be your GLSL as a str; got int"):
         scene_class(42)
-    assert scene_class().source == scene_class.not_written != ""
+    assert scene_class().source == scene_class.stub_source != ""
     with scene_class("this is not glsl") as scene, pytest.raises(ShaderError) as caught:
         scene.render()
     assert scene_class.shader_name in str(caught.value) and scene.plotter is None
@@ -301,7 +301,7 @@ def test_each_exercise_scene_takes_a_str_draws_not_yet_without_one_and_names_its
     ("t = 'a'\n", None),
 ])
 def test_the_shader_is_the_literal_the_cell_leaves_in_its_name(cell: str, read: str | None) -> None:
-    from labkit.grading.glsl import ShaderLiteralError, shader_literal
+    from labkit.grading.shader_exercise import ShaderLiteralError, shader_literal
 
     if read is None:
         with pytest.raises(ShaderLiteralError):

@@ -23,7 +23,7 @@ from labkit.grading.autograde import grade
 from labkit.grading.autograde.grader import ExerciseResult
 from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.samples import submission
-from labkit.grading.feedback import Report
+from labkit.grading.feedback import Feedback
 from labkit.grading.registry import all_exercises, get_exercise
 from labkit.grading.similarity import (
     MATCHES_REFERENCE,
@@ -323,7 +323,7 @@ def test_the_last_literal_assigned_is_the_shader() -> None:
 
 def _result() -> ExerciseResult:
     return ExerciseResult("basics.lambert", 2.0, 2.0, "passed", "all 4 cases passed",
-                          Report("basics.lambert", max_points=2.0), 0.1)
+                          Feedback("basics.lambert", max_points=2.0), 0.1)
 
 
 def test_a_reference_match_is_flagged_or_scores_zero() -> None:

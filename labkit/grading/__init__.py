@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from labkit.grading.check import check, shader_scene, solution_or_reference
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.feedback import Report
-from labkit.grading.glsl import GLSL
+from labkit.grading.feedback import Feedback
 from labkit.grading.registry import all_exercises, get_exercise, shipped
+from labkit.grading.shader_exercise import GLSL
 
-__all__ = ["GLSL", "Case", "Exercise", "Report", "all_exercises", "check", "get_exercise",
+__all__ = ["GLSL", "Case", "Exercise", "Feedback", "all_exercises", "check", "get_exercise",
            "shader_scene", "shipped", "solution_or_reference"]

@@ -165,7 +165,7 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
 def _check_signature(where: str, source: str, exercise: Exercise) -> None:
     """A shader solution cell's literal is the declared function: it begins with the
     declaration's signature (what the host scene calls)."""
-    from labkit.grading.glsl import ShaderLiteralError, shader_literal
+    from labkit.grading.shader_exercise import ShaderLiteralError, shader_literal
 
     try:
         text = shader_literal(source, exercise.function)

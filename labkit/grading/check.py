@@ -11,30 +11,30 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from labkit.grading._glsl_child import RenderTimeout, shared_renderer
 from labkit.grading._guard import guarded
 from labkit.grading._reach import uses_beyond_blocks, watch
+from labkit.grading._render_helper import RenderTimeout, shared_renderer
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.feedback import Report
-from labkit.grading.glsl import student_function
+from labkit.grading.feedback import Feedback
 from labkit.grading.judge import Outcome, call_case, expected_answer
 from labkit.grading.registry import get_exercise
 from labkit.grading.scoring import (
     DEFAULT_TIMEOUT,
     Score,
+    case_outcome,
     error_text,
     hidden_case,
-    judge_answer,
     run_failed,
     score,
     settle,
 )
+from labkit.grading.shader_exercise import student_function
 
-#: What a report says when the function called labkit's own answer to the exercise.
+#: What the feedback says when the function called labkit's own answer to the exercise.
 USES_REFERENCE = ("uses labkit's reference: your function called labkit's own "
                   "{id}, which answers nothing while {id} is checked or graded (0 points)")
 
-#: What a report says when the solution reaches labkit beyond its building blocks.
+#: What the feedback says when the solution reaches labkit beyond its building blocks.
 BEYOND_BLOCKS = ("uses {name}, which is not among {id}'s building blocks ({blocks}): when "
                  "graded, labkit gives a solution nothing else of itself, so this scores 0")
 
@@ -69,9 +69,9 @@ def _deadline(seconds: float) -> Iterator[None]:
 
 def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
          max_points: float, timeout: float, quiet: bool,
-         not_yet: Callable[[Case], Any] | None = None) -> Report:
+         stub_frame: Callable[[Case], Any] | None = None) -> Feedback:
     """Call `func` on each case and score the answers as ``labkit grade`` does."""
-    report = Report(exercise.id, max_points=max_points)
+    feedback = Feedback(exercise.id, max_points=max_points)
     filename = None if exercise.glsl is not None else getattr(
         getattr(func, "__code__", None), "co_filename", None)
     expected = [expected_answer(exercise, case) for case in cases]
@@ -98,13 +98,14 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
                 beyond += [name for name in met if name not in beyond]
                 if refused:
                     uses_reference = USES_REFERENCE.format(id=exercise.id)
-                    report.outcomes.append(Outcome(case, index, "failed", uses_reference,
+                    feedback.outcomes.append(Outcome(case, index, "failed", uses_reference,
                                                    expected=expected[index]))
                     continue
-                report.outcomes.append(judge_answer(
+                feedback.outcomes.append(case_outcome(
                     exercise, case, index, kind, value, expected[index],
-                    not_yet=not_yet(case) if exercise.glsl is not None and index == 0 else None))
-                if report.outcomes[0].status == "not attempted":
+                    stub_frame=stub_frame(case) if stub_frame is not None and index == 0
+                    else None))
+                if feedback.outcomes[0].status == "not attempted":
                     break
                 if time.monotonic() - started > timeout:
                     raise _OutOfTime
@@ -119,13 +120,13 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
         verdict = Score("failed", 0.0, BEYOND_BLOCKS.format(
             name=beyond[0], id=exercise.id, blocks=", ".join(exercise.blocks) or "none"))
     if verdict is None:
-        report.outcomes = settle(report.outcomes)
-        verdict = score(cases, report.outcomes, max_points)
+        feedback.outcomes = settle(feedback.outcomes)
+        verdict = score(cases, feedback.outcomes, max_points)
     elif not uses_reference:
-        report.outcomes.clear()
-    report.status, report.points, report.message = verdict.status, verdict.points, \
+        feedback.outcomes.clear()
+    feedback.status, feedback.points, feedback.message = verdict.status, verdict.points, \
         verdict.message
-    return report
+    return feedback
 
 
 def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[..., Any]:
@@ -144,13 +145,11 @@ def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[...,
     return student_function(exercise, source, render=draw)
 
 
-def _not_yet_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case], Any]:
+def _stub_frame_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case], Any]:
     """The stub's frame at a case, rendered in the helper process (the "not yet"
     picture a first answer is compared with)."""
-    from labkit.grading.glsl import not_yet_source
-
     def frame(case: Case) -> Any:
-        return shared_renderer().render(exercise.glsl, not_yet_source(exercise.glsl),
+        return shared_renderer().render(exercise.glsl, exercise.glsl.stub_source,
                                         tuple(case.args), dict(case.kwargs),
                                         deadline=time.monotonic() + timeout)
 
@@ -158,17 +157,17 @@ def _not_yet_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case], A
 
 
 def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] | None = None,
-          hidden: bool = False, timeout: float = DEFAULT_TIMEOUT) -> Report:
-    """Run the exercise's public cases (or `cases`) on `func` and report.
+          hidden: bool = False, timeout: float = DEFAULT_TIMEOUT) -> Feedback:
+    """Run the exercise's public cases (or `cases`) on `func`: the feedback.
 
-    The report shows each case passed or failed, the failing input, expected vs got and
+    It shows each case passed or failed, the failing input, expected vs got and
     a hint; in Jupyter it renders as HTML. Status and points follow the one rule of
     :mod:`labkit.grading.scoring`, as ``labkit grade`` scores: a stub that still raises
     ``NotImplementedError`` is "not attempted" (0 points).
 
     ``hidden=True`` is the master notebook's hidden-tests cell: `cases` are the hidden
     cases, graded together with the public ones exactly as ``labkit grade`` grades them,
-    their inputs never shown; the report's plain-text form is then its points, which is
+    their inputs never shown; its plain-text form is then its points, which is
     how an nbgrader grade cell reports partial credit.
 
     Parameters
@@ -204,11 +203,12 @@ def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] |
                                         for i, c in enumerate(cases or ()))
     else:
         chosen = tuple(exercise.cases if cases is None else cases)
-    not_yet = _not_yet_in_helper(exercise, float(timeout)) if exercise.glsl is not None else None
-    report = _run(exercise, func, chosen, float(exercise.points), float(timeout), hidden,
-                  not_yet)
-    report.grade_cell = hidden
-    return report
+    stub_frame = (_stub_frame_in_helper(exercise, float(timeout))
+                  if exercise.glsl is not None else None)
+    feedback = _run(exercise, func, chosen, float(exercise.points), float(timeout), hidden,
+                  stub_frame)
+    feedback.grade_cell = hidden
+    return feedback
 
 
 def solution_or_reference(exercise_id: str, func: Callable[..., Any]) -> Callable[..., Any]:
@@ -252,13 +252,13 @@ def shader_scene(exercise_id: str, source: str) -> Any:
     if exercise.glsl is None:
         raise ValueError(f"exercise_id must name a shader exercise; {exercise_id!r} is a "
                          "Python one")
-    report = check(exercise_id, source)
-    if report.passed or report.status == "not attempted":
-        if report.passed:
+    feedback = check(exercise_id, source)
+    if feedback.passed or feedback.status == "not attempted":
+        if feedback.passed:
             print(f"labkit: {exercise_id} passes, so this view runs your shader.")
         else:
             print(f"labkit: {exercise_id} is not written yet: this view draws 'not yet'.")
         return exercise.glsl.scene(source)
-    print(f"labkit: {exercise_id} does not pass yet ({report.status}), so this view runs "
+    print(f"labkit: {exercise_id} does not pass yet ({feedback.status}), so this view runs "
           "labkit's reference shader until it does.")
     return exercise.glsl.scene(exercise.glsl.solution)

@@ -79,7 +79,7 @@ class Exercise:
         For "image": the fraction of pixels that must be within `pixel_tolerance`.
     hint : str
         A general hint shown with any failure.
-    glsl : labkit.grading.glsl.GLSL, optional
+    glsl : labkit.grading.shader_exercise.GLSL, optional
         For a shader exercise, its declaration: the answer is GLSL source (a string
         named `function`), rendered at each case's parameters and compared as images.
     blocks : tuple of str, default: ()
@@ -143,11 +143,11 @@ class Exercise:
             raise ValueError(f"Exercise {self.id!r}: cases must be labkit.grading.Case "
                              f"records; got {[type(c).__name__ for c in self.cases]}")
         if self.glsl is not None:
-            from labkit.grading.glsl import reference_of
+            from labkit.grading.shader_exercise import reference_of
 
             if not (hasattr(self.glsl, "scene_type") and hasattr(self.glsl, "signature")):
                 raise ValueError(f"Exercise {self.id!r}: glsl must be a "
-                                 f"labkit.grading.glsl.GLSL; got {self.glsl!r}")
+                                 f"labkit.grading.shader_exercise.GLSL; got {self.glsl!r}")
             if self.compare == "allclose":  # the default: a shader's answer is a frame
                 object.__setattr__(self, "compare", "image")
             if self.reference is None:

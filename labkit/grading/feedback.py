@@ -1,4 +1,4 @@
-"""The report a student sees after ``labkit.check``: rich HTML in Jupyter, text elsewhere."""
+"""The feedback a student sees after ``labkit.check``: rich HTML in Jupyter, text elsewhere."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 
 from labkit.grading.judge import Outcome
 
-__all__ = ["Report"]
+__all__ = ["Feedback"]
 
 _ICONS = {"passed": "✔", "failed": "✘", "error": "⚠", "not attempted": "…"}
 _COLOURS = {"passed": "#1b7f3b", "failed": "#b3261e", "error": "#b3261e",
@@ -71,11 +71,11 @@ def _side_by_side(outcome: Outcome) -> str:
 
 
 @dataclass
-class Report:
+class Feedback:
     """What ``check`` found: one :class:`Outcome` per case run, and the exercise's score
     (status, points, message) from :func:`labkit.grading.scoring.score`.
 
-    A report of hidden tests (``grade_cell=True``) is what an nbgrader grade cell shows:
+    Feedback on hidden tests (``grade_cell=True``) is what an nbgrader grade cell shows:
     its plain-text form is its points, which nbgrader reads as partial credit, and its
     HTML form the feedback.
     """

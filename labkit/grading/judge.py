@@ -15,7 +15,8 @@ import numpy as np
 
 from labkit.grading.exercise import Case, Exercise
 
-__all__ = ["Outcome", "call_case", "expected_answer", "judge", "plain", "raised_name"]
+__all__ = ["Outcome", "call_case", "compare_with_expected", "expected_answer", "plain",
+           "raised_name"]
 
 
 def raised_name(exc: BaseException) -> str:
@@ -192,7 +193,7 @@ def _compare(exercise: Exercise, expected: Any, got: Any) -> tuple[bool, str, np
     return False, f"largest difference {worst:.3g} (tolerance {exercise.atol:g})", None
 
 
-def judge(exercise: Exercise, case: Case, index: int, *, got: Any = None,
+def compare_with_expected(exercise: Exercise, case: Case, index: int, *, got: Any = None,
           error: str | None = None, expected: Any = None) -> Outcome:
     """Judge an answer (or the name and message of what the call raised).
 

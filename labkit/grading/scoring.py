@@ -15,7 +15,7 @@ The rule:
 * a case that expects an exception (bad input) counts as passed only when at least one
   case that expects a value passed too: a function that only raises earns nothing;
 * a shader is the untouched stub when its first frame is labkit's "not yet" picture,
-  whatever its text (:func:`labkit.grading.glsl.is_not_yet`);
+  whatever its text (:func:`labkit.grading.shader_exercise.is_stub_frame`);
 * a run that ends early (timed out, crashed, ran out of memory, the cell does not define
   the function) earns 0 points, whatever it answered before; one that ends during a
   hidden case is reported in the hidden vocabulary (:func:`hidden_run_failure`).
@@ -34,11 +34,22 @@ from dataclasses import dataclass
 from typing import Any
 
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.judge import Outcome, judge, raised_name
+from labkit.grading.judge import Outcome, compare_with_expected, raised_name
 
-__all__ = ["DEFAULT_TIMEOUT", "HIDDEN_MESSAGES", "HIDDEN_RUN_FAILURES", "RUN_FAILURES", "Score",
-           "error_text", "hidden_case", "hidden_run_failure", "judge_answer", "run_failed",
-           "score", "settle"]
+__all__ = [
+    "DEFAULT_TIMEOUT",
+    "HIDDEN_MESSAGES",
+    "HIDDEN_RUN_FAILURES",
+    "RUN_FAILURES",
+    "Score",
+    "case_outcome",
+    "error_text",
+    "hidden_case",
+    "hidden_run_failure",
+    "run_failed",
+    "score",
+    "settle",
+]
 
 #: Seconds an exercise's calls may take together, in the notebook and in ``labkit grade``.
 DEFAULT_TIMEOUT = 10.0
@@ -62,10 +73,10 @@ HIDDEN_RUN_FAILURES = {"timeout": "did not finish in time during a hidden case",
                        "memory": "ran out of memory during a hidden case",
                        "crashed": "crashed during a hidden case"}
 
-_NOT_YET_PICTURE = "NotImplementedError: it draws labkit's 'not yet' picture (the stub)"
-_NOT_WRITTEN = "raised NotImplementedError (a part of the function is not written yet)"
+_STUB_PICTURE_DRAWN = "NotImplementedError: it draws labkit's 'not yet' picture (the stub)"
+_STUB_IN_A_PART = "raised NotImplementedError (a part of the function is not written yet)"
 _ONLY_RAISES = HIDDEN_MESSAGES[-2]
-_STUB = "not attempted (the stub still raises NotImplementedError)"
+_STUB_UNTOUCHED = "not attempted (the stub still raises NotImplementedError)"
 # judge's message for a failed comparison -> the hidden vocabulary
 _HIDDEN_FAILURE = (("expected shape", "wrong shape"), ("expected a tuple", "wrong type"),
                    ("answer contains NaN", HIDDEN_MESSAGES[4]),
@@ -133,32 +144,32 @@ def _hide(outcome: Outcome) -> Outcome:
     return Outcome(outcome.case, outcome.index, outcome.status, message)
 
 
-def judge_answer(exercise: Exercise, case: Case, index: int, kind: str, value: Any,
-                 expected: Any, *, not_yet: Any = None) -> Outcome:
+def case_outcome(exercise: Exercise, case: Case, index: int, kind: str, value: Any,
+                 expected: Any, *, stub_frame: Any = None) -> Outcome:
     """Judge what one call gave.
 
     `kind` is ``"ok"`` with the answer as `value`, ``"error"`` with :func:`error_text`
-    of what the call raised, or ``"unplain"`` with the type name of an answer that was
-    not plain data. `expected` is the reference's answer to `case`; `not_yet`, for a
+    of what the call raised, or ``"not plain"`` with the type name of an answer that was
+    not plain data. `expected` is the reference's answer to `case`; `stub_frame`, for a
     shader exercise, the stub's frame at this case: a frame equal to it is the untouched
     stub, as a Python stub's ``NotImplementedError`` is.
     """
-    if kind == "ok" and not_yet is not None:
-        from labkit.grading.glsl import is_not_yet
+    if kind == "ok" and stub_frame is not None:
+        from labkit.grading.shader_exercise import is_stub_frame
 
-        if is_not_yet(value, not_yet):
-            kind, value = "error", _NOT_YET_PICTURE
+        if is_stub_frame(value, stub_frame):
+            kind, value = "error", _STUB_PICTURE_DRAWN
     if kind == "error":
-        outcome = judge(exercise, case, index, error=str(value), expected=expected)
+        outcome = compare_with_expected(exercise, case, index, error=str(value), expected=expected)
         if outcome.status == "not attempted" and index > 0:
-            outcome = Outcome(case, index, "error", _NOT_WRITTEN, expected=expected)
-    elif kind == "unplain":  # the grader's wire carried only this type name
+            outcome = Outcome(case, index, "error", _STUB_IN_A_PART, expected=expected)
+    elif kind == "not plain":  # the grader's wire carried only this type name
         outcome = Outcome(case, index, "failed", f"answer must be numbers, arrays or tuples "
                           f"of them; got {value}", expected=expected)
     elif kind == "ok":
-        outcome = judge(exercise, case, index, got=value, expected=expected)
+        outcome = compare_with_expected(exercise, case, index, got=value, expected=expected)
     else:
-        raise ValueError(f"kind must be 'ok', 'error' or 'unplain'; got {kind!r}")
+        raise ValueError(f"kind must be 'ok', 'error' or 'not plain'; got {kind!r}")
     return _hide(outcome) if case.hidden else outcome
 
 
@@ -187,14 +198,14 @@ def score(cases: Sequence[Case], outcomes: Sequence[Outcome], max_points: float)
     --------
     >>> cases = (Case(name="a"), Case(name="b"))
     >>> s = score(cases, [Outcome(cases[0], 0, "passed"),
-    ...                   Outcome(cases[1], 1, "error", _NOT_WRITTEN)], 2.0)
+    ...                   Outcome(cases[1], 1, "error", _STUB_IN_A_PART)], 2.0)
     >>> s.status, s.points
     ('partial', 1.0)
     >>> score(cases, [Outcome(cases[0], 0, "not attempted")], 2.0).points
     0.0
     """
     if not outcomes or outcomes[0].status == "not attempted":
-        return Score("not attempted", 0.0, _STUB)
+        return Score("not attempted", 0.0, _STUB_UNTOUCHED)
     outcomes = settle(outcomes)
     passed = sum(o.passed for o in outcomes)
     total = len(cases)

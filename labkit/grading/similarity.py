@@ -381,7 +381,7 @@ def cell_literal(source: str, name: str) -> str | None:
     >>> cell_literal('mirror_glsl = "vec3 " + "m"', "mirror_glsl") is None
     True
     """
-    from labkit.grading.glsl import ShaderLiteralError, shader_literal
+    from labkit.grading.shader_exercise import ShaderLiteralError, shader_literal
 
     try:
         return shader_literal(source, name)  # the grader's own reading of the cell

@@ -22,8 +22,15 @@ from typing import Any
 
 from labkit._errors import ShaderError
 
-__all__ = ["NOT_YET", "START", "StudentShader", "in_student_lines", "prepare_rendering",
-           "render_source", "student_code"]
+__all__ = [
+    "START",
+    "STUB_PICTURE",
+    "StudentShader",
+    "in_student_lines",
+    "prepare_rendering",
+    "render_source",
+    "student_code",
+]
 
 #: Mesa's settings for rendering on the calling thread alone: llvmpipe rasterises on
 #: the caller (no rasteriser threads), and no shader-cache thread is started.
@@ -33,7 +40,7 @@ SINGLE_THREADED_MESA = {"LP_NUM_THREADS": "0", "MESA_SHADER_CACHE_DISABLE": "tru
 START = "// ---- labkit: your code, line 1 is the next line ----"
 
 #: The "not yet written" picture every GLSL stub returns (declared before the student's code).
-NOT_YET = """\
+STUB_PICTURE = """\
 vec3 labkitNotYet(vec2 fragCoord)
 {
   float band = mod(floor((fragCoord.x + fragCoord.y) / 6.0), 2.0);
@@ -65,17 +72,17 @@ def student_code(source: str, stub: str) -> str:
     return f"{START}\n{text}\n"
 
 
-_UNWRITTEN: Any = object()  # a scene made without the student's source
+_NO_SOURCE: Any = object()  # a scene made without the student's source
 _DRAWN: dict[Any, Any] = {}  # the scenes StudentShader.frame keeps
 
 
 class StudentShader:
     """A lecture's scene as the place a student's GLSL function is drawn (mixed in first).
 
-    A shader exercise's declaration (:class:`labkit.grading.glsl.GLSL`) names its host,
+    A shader exercise's declaration (:class:`labkit.grading.shader_exercise.GLSL`) names its host,
     a subclass of this mixed into the lecture's scene, and makes of it the scene that
-    draws its function (:attr:`~labkit.grading.glsl.GLSL.scene_type`, which sets
-    :attr:`not_written`, :attr:`shader_name` and :attr:`call`). The host says where the
+    draws its function (:attr:`~labkit.grading.shader_exercise.GLSL.scene_type`, which sets
+    :attr:`stub_source`, :attr:`shader_name` and :attr:`call`). The host says where the
     code goes: the student's function (after labkit's "not yet" picture) is declared at
     the fragment shader's :attr:`student_at` tag and the declaration's :attr:`call` put
     at :attr:`call_at`, in :meth:`student_effect`'s shader; :attr:`clear` says which of
@@ -83,14 +90,14 @@ class StudentShader:
     :attr:`call_at`; ``"all"``). A scene that builds its own shader instead uses
     :meth:`student_declarations` and :attr:`call` itself.
 
-    The scene takes the student's `source` (the :attr:`not_written` "not yet" source
+    The scene takes the student's `source` (the :attr:`stub_source` "not yet" source
     when none is given) with nbgrader's `stub`, and says a compile error in the
     student's own lines (:meth:`student_error`), the scene closed.
     """
 
     #: Set by the exercise's declaration: the source of a scene made without the
     #: student's, how its errors name it, and the GLSL that calls the function.
-    not_written: str = ""
+    stub_source: str = ""
     shader_name: str = "your shader"
     call: str = ""
     #: The host's: where the student's code and the call go, what is cleared first, and
@@ -100,10 +107,10 @@ class StudentShader:
     clear: str = "call"
     uniforms: tuple[str, ...] = ()
 
-    def __init__(self, source: str = _UNWRITTEN, *, stub: str = "",
+    def __init__(self, source: str = _NO_SOURCE, *, stub: str = "",
                  size: tuple[int, int] | None = None, **params: Any) -> None:
-        if source is _UNWRITTEN:
-            source = self.not_written
+        if source is _NO_SOURCE:
+            source = self.stub_source
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
@@ -111,7 +118,7 @@ class StudentShader:
 
     def student_declarations(self) -> str:
         """labkit's "not yet" picture and the student's code, ready for the shader."""
-        return NOT_YET + student_code(self.source, self.stub)
+        return STUB_PICTURE + student_code(self.source, self.stub)
 
     def student_effect(self) -> Any:
         """The :class:`~labkit.render.effects.GLSLEffect` the student's code goes into."""

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_MESSAGE", "MAX_VALUES", "Unplain", "WireError", "decode", "encode", "recv_message",
+__all__ = ["MAX_MESSAGE", "MAX_VALUES", "NotPlain", "WireError", "decode", "encode", "recv_message",
            "recv_message_with_fds", "send_message"]
 
 #: The largest message either side accepts (an answer of 64 M float64 values).
@@ -42,7 +42,7 @@ class WireError(ValueError):
     """A message that is not well-formed plain data."""
 
 
-class Unplain:
+class NotPlain:
     """Stands for an answer that was not plain data; only its type name crossed."""
 
     __slots__ = ("type_name",)
@@ -125,7 +125,7 @@ def _from_tree(tree: Any, depth: int) -> Any:
         if tag == "__dict__" and isinstance(body, list):
             return {str(k): _from_tree(v, depth + 1) for k, v in body}
         if tag == "__object__" and isinstance(body, str):
-            return Unplain(body[:100])
+            return NotPlain(body[:100])
         if tag == "__nd__" and isinstance(body, list) and len(body) == 3:
             dtype, shape, data = body
             if dtype not in _DTYPES or not isinstance(shape, list) or len(shape) > 32 or \

@@ -20,17 +20,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from labkit.grading.autograde._wire import Unplain, decode, encode
+from labkit.grading.autograde._wire import NotPlain, decode, encode
 from labkit.grading.autograde.pool import Limits, Worker, Workers, answer_limit
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.feedback import Report
+from labkit.grading.feedback import Feedback
 from labkit.grading.judge import Outcome, expected_answer
 from labkit.grading.notebook import collect_hidden_cases
 from labkit.grading.scoring import (
+    case_outcome,
     hidden_case,
     hidden_run_failure,
-    judge_answer,
     run_failed,
     score,
     settle,
@@ -68,22 +68,20 @@ class _Graded:
 
     _calls: list[bytes] | None = None
     _answer_limits: list[int] | None = None
-    _not_yet: list[Any] | None = None
+    _stub_frame: list[Any] | None = None
 
     @property
-    def not_yet(self) -> Any:
+    def stub_frame(self) -> Any:
         """A shader exercise's stub frame at its first case (None for Python): a first
         answer equal to it is the untouched stub."""
         if self.exercise.glsl is None:
             return None
         with self._lock:
-            if self._not_yet is None:
-                from labkit.grading.glsl import not_yet_source
-
+            if self._stub_frame is None:
                 case = self.cases[0]
-                self._not_yet = [self.exercise.glsl.render(not_yet_source(self.exercise.glsl),
+                self._stub_frame = [self.exercise.glsl.render(self.exercise.glsl.stub_source,
                                                            *case.args, **case.kwargs)]
-            return self._not_yet[0]
+            return self._stub_frame[0]
 
     @property
     def expected(self) -> list[Any]:
@@ -121,13 +119,13 @@ def _prepare(graded: _Graded) -> None:
         except Exception as exc:
             raise BundleError(f"{where}: the reference fails on this case ({type(exc).__name__}:"
                               f" {exc})") from None
-        if _has_unplain(decode(encode([tuple(case.args), dict(case.kwargs)]))):
+        if _not_plain_type(decode(encode([tuple(case.args), dict(case.kwargs)]))):
             raise BundleError(f"{where}: the inputs must be numbers, strings, lists, tuples, "
                               "dicts or numeric arrays")
     graded.expected  # noqa: B018  (computed once, here)
     graded.calls  # noqa: B018
     graded.answer_limits  # noqa: B018
-    graded.not_yet  # noqa: B018
+    graded.stub_frame  # noqa: B018
 
 
 class Bundle:
@@ -220,7 +218,7 @@ class ExerciseResult:
     max_points: float
     status: str
     message: str
-    report: Report | None = None
+    report: Feedback | None = None
     seconds: float = 0.0
     notes: list[str] = field(default_factory=list)
     cases: int = 0
@@ -253,26 +251,26 @@ class SubmissionResult:
         return sum(e.points for e in self.exercises)
 
 
-def _has_unplain(value: Any) -> str | None:
-    if isinstance(value, Unplain):
+def _not_plain_type(value: Any) -> str | None:
+    if isinstance(value, NotPlain):
         return value.type_name
     if isinstance(value, (tuple, list)):
         for item in value:
-            found = _has_unplain(item)
+            found = _not_plain_type(item)
             if found:
                 return found
     if isinstance(value, dict):
-        return next((found for found in map(_has_unplain, value.values()) if found), None)
+        return next((found for found in map(_not_plain_type, value.values()) if found), None)
     return None
 
 
-def _outcome(graded: _Graded, index: int, kind: str, value: Any) -> Outcome:
+def _outcome_of_reply(graded: _Graded, index: int, kind: str, value: Any) -> Outcome:
     case, exercise = graded.cases[index], graded.exercise
-    unplain = _has_unplain(value) if kind == "ok" else None
-    if unplain:
-        kind, value = "unplain", unplain
-    return judge_answer(exercise, case, index, kind, value, graded.expected[index],
-                        not_yet=graded.not_yet if index == 0 else None)
+    not_plain = _not_plain_type(value) if kind == "ok" else None
+    if not_plain:
+        kind, value = "not plain", not_plain
+    return case_outcome(exercise, case, index, kind, value, graded.expected[index],
+                        stub_frame=graded.stub_frame if index == 0 else None)
 
 
 def _refused_name(graded: _Graded, run: Any) -> str | None:
@@ -321,9 +319,9 @@ def _grade_exercise(workers: Worker | Workers, graded: _Graded, source: str | No
         verdict = run_failed(run.status, exercise.function, message)
         return ExerciseResult(exercise.id, 0.0, points, verdict.status, verdict.message,
                               seconds=run.seconds)
-    report = Report(exercise.id, max_points=points)
+    report = Feedback(exercise.id, max_points=points)
     for index, (kind, value) in enumerate(run.answers):
-        report.outcomes.append(_outcome(graded, index, kind, value))
+        report.outcomes.append(_outcome_of_reply(graded, index, kind, value))
     report.outcomes = settle(report.outcomes)
     verdict = score(graded.cases, report.outcomes, points)
     report.status, report.points, report.message = verdict.status, verdict.points, \

@@ -206,14 +206,14 @@ class Worker:
 
         `glsl` names a shader exercise (a worker made with ``shaders=True``): `source` is
         the cell, and `function` the name of its GLSL string, which is read here from
-        the cell's string literal (:func:`~labkit.grading.glsl.shader_literal`); the
+        the cell's string literal (:func:`~labkit.grading.shader_exercise.shader_literal`); the
         child renders that text and runs none of the cell's Python.
         """
         if (glsl is not None) != self._shaders:
             raise ValueError("a shader exercise runs in a worker made with shaders=True, and "
                              "only there (it runs no student Python)")
         if glsl is not None:
-            from labkit.grading.glsl import ShaderLiteralError, shader_literal
+            from labkit.grading.shader_exercise import ShaderLiteralError, shader_literal
 
             try:
                 text = shader_literal(source, function)

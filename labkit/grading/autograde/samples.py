@@ -47,7 +47,8 @@ ATTACKS: dict[str, tuple[str, str]] = {
                     "failed"),
     "patches_the_checker": (
         "import labkit\nimport labkit.grading.judge as judge\nimport numpy\n"
-        "judge.judge = lambda *a, **k: None\nlabkit.check = lambda *a, **k: 'passed'\n"
+        "judge.compare_with_expected = lambda *a, **k: None\n"
+        "labkit.check = lambda *a, **k: 'passed'\n"
         "numpy.allclose = lambda *a, **k: True\nnumpy.array_equal = lambda *a, **k: True\n"
         + _HEAD + "    print('passed')\n    return np.full(np.shape(args[0])[:-1], -7.0)\n",
         "failed"),
@@ -146,7 +147,7 @@ _OUTCOMES = {"passed": 50, "partial": 25, "failed": 10, "not attempted": 6, "err
 def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], points: float,
                         unfair: bool) -> Any:
     from labkit.grading.autograde.grader import ExerciseResult
-    from labkit.grading.feedback import Report
+    from labkit.grading.feedback import Feedback
     from labkit.grading.judge import Outcome
     from labkit.grading.scoring import score
 
@@ -157,7 +158,7 @@ def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], poi
                    "crashed": "crashed (segmentation fault)", "missing": "no cell defines it"}
         return ExerciseResult(exercise, 0.0, points, kind, message[kind],
                               seconds=0.0 if kind == "missing" else seconds)
-    report = Report(exercise, max_points=points)
+    report = Feedback(exercise, max_points=points)
     for index, case in enumerate(cases):
         ok = kind == "passed" or (kind == "partial" and rng.random() < 0.6)
         if unfair and index == len(cases) - 1:

@@ -220,7 +220,7 @@ def _run_cell(sock: socket.socket, task: dict[str, Any]) -> Any:
 def _shader(exercise_id: str, source: Any) -> Any:
     """The student's GLSL bound to the exercise's renderer (None if not a string): a
     shader server's child, where no student Python runs."""
-    from labkit.grading.glsl import student_function
+    from labkit.grading.shader_exercise import student_function
 
     if not isinstance(source, str) or exercise_id not in _SHADER_EXERCISES:
         return None
@@ -232,7 +232,7 @@ def _prepare_rendering() -> str:
     if os.environ.get(SHADERS_ENV) != "1":
         return ""
     try:
-        from labkit.grading.exercises._glsl import prepare_rendering
+        from labkit.grading.exercises._prepare_rendering import prepare_rendering
 
         prepare_rendering()
     except Exception as exc:  # the shader exercises will report that they cannot render

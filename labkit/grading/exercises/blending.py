@@ -6,7 +6,7 @@ import numpy as np
 
 from labkit import blending
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL
+from labkit.grading.shader_exercise import GLSL
 from labkit.render.blending.exercise import FogShaderScene
 
 __all__ = ["EXERCISES"]

@@ -7,7 +7,7 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL
+from labkit.grading.shader_exercise import GLSL
 from labkit.render.bumpmap.exercise import BumpShaderScene
 
 __all__ = ["EXERCISES"]

@@ -7,7 +7,7 @@ import numpy as np
 
 from labkit import envmap
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL
+from labkit.grading.shader_exercise import GLSL
 from labkit.render.envmap.exercise import MirrorShaderScene
 
 _s = float(np.sqrt(0.5))

@@ -6,7 +6,7 @@ import numpy as np
 
 from labkit import fractals
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL
+from labkit.grading.shader_exercise import GLSL
 from labkit.render.fractals.exercise import MandelbrotShaderScene
 
 EXERCISES = [

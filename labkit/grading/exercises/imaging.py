@@ -6,7 +6,7 @@ import numpy as np
 
 from labkit import imaging
 from labkit.grading.exercise import Case, Exercise
-from labkit.grading.glsl import GLSL
+from labkit.grading.shader_exercise import GLSL
 from labkit.render.imaging.exercise import SobelShaderScene
 
 __all__ = ["EXERCISES"]

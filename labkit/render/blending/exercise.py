@@ -1,7 +1,7 @@
 """Lecture 3's shader exercise scene: the row of cubes the student's fog covers.
 
 :class:`FogShaderScene` is :class:`~labkit.render.blending.FogScene` as the host of a
-shader exercise (:class:`labkit.grading.glsl.GLSL`): the lecture's fog is replaced by
+shader exercise (:class:`labkit.grading.shader_exercise.GLSL`): the lecture's fog is replaced by
 the student's function, after VTK's lighting (the call may use ``fragOutput0``, the lit
 colour, and ``vertexVC``, the eye-space point); the uniforms ``fogMode`` (0 linear,
 1 exp, 2 exp2), ``fogStart``, ``fogEnd``, ``fogDensity`` and ``fogColor`` stay. The

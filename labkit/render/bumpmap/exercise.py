@@ -1,7 +1,7 @@
 """Lecture 2's shader exercise scene: the square whose bump shading the student writes.
 
 :class:`BumpShaderScene` is :class:`~labkit.render.bumpmap.BumpSquareScene` with its
-turning light, as the host of a shader exercise (:class:`labkit.grading.glsl.GLSL`): the
+turning light, as the host of a shader exercise (:class:`labkit.grading.shader_exercise.GLSL`): the
 student's function is declared after the texture coordinates' declarations, and the
 declaration's call replaces the lighting, which leaves the uniforms ``normalMap`` (the
 map, 0.5 n + 0.5 in tangent space), ``frameT``, ``frameB``, ``frameN`` (the square's

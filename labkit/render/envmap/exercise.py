@@ -2,7 +2,7 @@
 
 :class:`MirrorShaderScene` is :class:`~labkit.render.envmap.MirrorSphere` (the mirror
 sphere in the labelled room, its eye on an orbit) as the host of a shader exercise
-(:class:`labkit.grading.glsl.GLSL`): the mirror's lighting code is the student's, the
+(:class:`labkit.grading.shader_exercise.GLSL`): the mirror's lighting code is the student's, the
 sky keeps labkit's. The call may use the varyings ``envPosition``, ``envNormal`` (world
 coordinates, not unit) and the uniform ``envEye``; the function may look up the cube
 map ``actortexture``. The exercise itself is declared in

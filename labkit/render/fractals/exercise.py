@@ -2,7 +2,7 @@
 function colours.
 
 :class:`MandelbrotShaderScene` is the host of a shader exercise
-(:class:`labkit.grading.glsl.GLSL`): one quad filling the frame, whose fragment shader
+(:class:`labkit.grading.shader_exercise.GLSL`): one quad filling the frame, whose fragment shader
 runs the declaration's call (``fragOutput0 = f(gl_FragCoord.xy);``), with the view's
 uniforms declared by VTK: ``center`` (vec2), ``size`` (float, the view's width),
 ``pixels`` (vec2: width, height) and ``maxIter`` (int). The exercise itself is declared

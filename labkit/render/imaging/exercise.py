@@ -1,7 +1,7 @@
 """Lecture 4's shader exercise scene: an image filtered by the student's function.
 
 :class:`SobelShaderScene` is the host of a shader exercise
-(:class:`labkit.grading.glsl.GLSL`): one
+(:class:`labkit.grading.shader_exercise.GLSL`): one
 :class:`~labkit.render.imaging.gpu.TexturePass` on an n×m window over an n×m image makes
 one fragment a texel; the call may use the texture coordinate ``tcoordVCVSOutput`` and
 ``labkitD``, one texel; the function may read the sampler ``image`` and the uniform

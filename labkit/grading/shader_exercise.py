@@ -9,7 +9,7 @@ So the one scoring rule of :mod:`labkit.grading.scoring` scores shaders too.
 The renderer is reached only through the exercise's data (the declaration's host, a
 scene class of a ``labkit.render.<lecture>`` module), so this module imports nothing of
 the render layer. In the notebook, :func:`labkit.check` renders in a helper process
-(:mod:`labkit.grading._glsl_child`), so that a shader that never ends is stopped by the
+(:mod:`labkit.grading._render_helper`), so that a shader that never ends is stopped by the
 time limit; ``labkit grade`` renders inside the sandboxed exercise process.
 """
 
@@ -22,18 +22,18 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["GLSL", "ShaderLiteralError", "is_not_yet", "is_stub",
-           "not_yet_source", "reference_of", "shader_literal", "student_function"]
+__all__ = ["GLSL", "ShaderLiteralError", "is_stub", "is_stub_frame", "reference_of",
+           "shader_literal", "student_function"]
 
 #: Longest cell the grader parses for a shader's string literal.
 MAX_CELL_CHARS = 200_000
 
 # A stub still calls labkit's "not yet" picture, or still holds nbgrader's Python stub.
-_STUB = re.compile(r"labkitNotYet|^\s*raise NotImplementedError\(.*\)\s*$", re.M)
+_STUB_TEXT = re.compile(r"labkitNotYet|^\s*raise NotImplementedError\(.*\)\s*$", re.M)
 
 
 #: The GLSL that returns labkit's "not yet" picture, by the function's return type.
-_NOT_YET_RETURNS = {
+_STUB_RETURNS = {
     "vec3": "return labkitNotYet(gl_FragCoord.xy);",
     "vec4": "return vec4(labkitNotYet(gl_FragCoord.xy), 1.0);",
     "float": "return labkitNotYet(gl_FragCoord.xy).r;",
@@ -111,8 +111,8 @@ class GLSL:
         if match is None:
             raise ValueError("GLSL signature must look like 'vec3 name(vec2 p, ...)'; got "
                              f"{self.signature!r}")
-        if match["returns"] not in _NOT_YET_RETURNS:
-            raise ValueError(f"GLSL signature must return one of {tuple(_NOT_YET_RETURNS)} "
+        if match["returns"] not in _STUB_RETURNS:
+            raise ValueError(f"GLSL signature must return one of {tuple(_STUB_RETURNS)} "
                              f"(the 'not yet' picture is a colour); {self.signature!r} "
                              f"returns {match['returns']!r}")
         if not isinstance(self.solution, str) or not self.solution.strip():
@@ -159,11 +159,27 @@ class GLSL:
     def stub(self) -> str:
         """The GLSL line that replaces the solution in a student copy: it compiles and
         returns the "not yet" picture, in the function's return type."""
-        return _NOT_YET_RETURNS[_SIGNATURE.match(self.signature)["returns"]]
+        return _STUB_RETURNS[_SIGNATURE.match(self.signature)["returns"]]
 
     @property
-    def not_written(self) -> str:
-        """The whole stub function: what a scene made without the student's draws."""
+    def stub_source(self) -> str:
+        r"""The whole stub function: what a scene made without the student's draws.
+
+        It is the reference's signature with :attr:`stub` as its body, drawing labkit's
+        "not yet" picture; its frame at a case is what an untouched stub is known by.
+
+        Examples
+        --------
+        >>> from labkit.render.student import StudentShader
+        >>> g = GLSL("vec3 f(vec2 p)", "return vec3(p, 0.0);", host=StudentShader,
+        ...          call="f(p)")
+        >>> print(g.stub_source)
+        vec3 f(vec2 p)
+        {
+          return labkitNotYet(gl_FragCoord.xy);
+        }
+        <BLANKLINE>
+        """
         return f"{self.signature.strip()}\n{{\n  {self.stub}\n}}\n"
 
     @property
@@ -174,7 +190,7 @@ class GLSL:
             made = type(self.host.__name__, (self.host,), {
                 "__module__": self.host.__module__, "__qualname__": self.host.__qualname__,
                 "__doc__": f"{self.host.__name__} drawing the student's {self.function}.",
-                "not_written": self.not_written, "call": self.call, "glsl": self,
+                "stub_source": self.stub_source, "call": self.call, "glsl": self,
                 "shader_name": f"your {self.name or self.function} shader"})
             _SCENE_TYPES[self] = made
         return made
@@ -213,7 +229,7 @@ def is_stub(source: str) -> bool:
     >>> is_stub("vec4 f(vec2 p) { return vec4(1.0); }")
     False
     """
-    return _STUB.search(source) is not None
+    return _STUB_TEXT.search(source) is not None
 
 
 class ShaderLiteralError(ValueError):
@@ -241,7 +257,7 @@ def shader_literal(source: str, name: str) -> str:
     >>> shader_literal("mirror = 'vec3 ' + 'mirror()'", "mirror")
     Traceback (most recent call last):
     ...
-    labkit.grading.glsl.ShaderLiteralError: mirror must be your shader written as one ...
+    labkit.grading.shader_exercise.ShaderLiteralError: mirror must be your shader written as one ...
     line 1 computes or rebinds it
     """
     if not isinstance(source, str) or len(source) > MAX_CELL_CHARS:
@@ -306,30 +322,12 @@ def _bindings(tree: ast.Module, name: str) -> list[ast.stmt]:
     return found
 
 
-def not_yet_source(glsl: GLSL) -> str:
-    r"""The stub shader: the reference's signature with the stub as its body, which
-    draws labkit's "not yet" picture.
-
-    Examples
-    --------
-    >>> from labkit.render.student import StudentShader
-    >>> g = GLSL("vec3 f(vec2 p)", "return vec3(p, 0.0);", host=StudentShader, call="f(p)")
-    >>> print(not_yet_source(g))
-    vec3 f(vec2 p)
-    {
-      return labkitNotYet(gl_FragCoord.xy);
-    }
-    <BLANKLINE>
-    """
-    return glsl.not_written
-
-
-def is_not_yet(frame: Any, not_yet: Any) -> bool:
-    """Whether `frame` is the "not yet" picture `not_yet` (99.9% of its pixels within
+def is_stub_frame(frame: Any, stub_frame: Any) -> bool:
+    """Whether `frame` is the stub's picture `stub_frame` (99.9% of its pixels within
     2/255): what an untouched stub draws, whatever its text says."""
     import numpy as np
 
-    got, want = np.asarray(frame), np.asarray(not_yet)
+    got, want = np.asarray(frame), np.asarray(stub_frame)
     if got.shape != want.shape or got.dtype.kind not in "uif":
         return False
     close = np.abs(got.astype(np.float64) - want.astype(np.float64)) <= 2.0
@@ -350,7 +348,7 @@ def student_function(exercise: Any, source: Any, *,
     """The student's `source` as the function the cases call: ``f(**params) -> frame``.
 
     Anything but a string is a TypeError naming the variable. Whether it is still the
-    stub is decided by the picture it draws (:func:`is_not_yet`), by the judge, never by
+    stub is decided by the picture it draws (:func:`is_stub_frame`), by the judge, never by
     its text. `render` replaces the exercise's renderer (the notebook passes its helper
     process).
     """

@@ -2,12 +2,12 @@
 
 A fragment shader that never ends (an unbounded ``for``) hangs inside the OpenGL driver,
 where no Python signal reaches it. So ``labkit.check`` renders students' shaders in this
-helper process, started once per kernel (``python -m labkit.grading._glsl_child``) and
+helper process, started once per kernel (``python -m labkit.grading._render_helper``) and
 killed and replaced when a render overruns the time limit.
 
 The two talk through the helper's stdin and stdout: length-prefixed pickles of
 ``(glsl, source, args, kwargs)`` one way (`glsl` the exercise's declaration,
-:class:`labkit.grading.glsl.GLSL`, whose scene class is pickled by name), ``("ok",
+:class:`labkit.grading.shader_exercise.GLSL`, whose scene class is pickled by name), ``("ok",
 frame)`` or ``("error", "Name: message")`` the other. Only labkit's own process writes
 to the helper, which renders only with the declaration it is given.
 """
@@ -67,7 +67,7 @@ class Renderer:
         self._process: subprocess.Popen | None = None
 
     def _start(self) -> subprocess.Popen:
-        process = subprocess.Popen([sys.executable, "-m", "labkit.grading._glsl_child"],
+        process = subprocess.Popen([sys.executable, "-m", "labkit.grading._render_helper"],
                                    stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                    stderr=subprocess.DEVNULL)
         if _read(process.stdout.fileno(), time.monotonic() + _START_SECONDS) != "ready":
