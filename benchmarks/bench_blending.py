@@ -84,7 +84,7 @@ def rows(quick: bool = False) -> list[Row]:
         start = time.perf_counter()
         truth_runs = 3 if quick else 5
         for _ in range(truth_runs):
-            scene.reference()
+            scene.cpu_render()
         truth = (time.perf_counter() - start) / truth_runs
     out += [
         Row("03 translucency: update, sorted back to front", sorted_, target=UPDATE_TARGET,

@@ -4,7 +4,7 @@ For each bump-map scene, the first frame of a live view (window, shader compile,
 maps) and the median per-update time of a drag across its main slider, render plus JPEG,
 as a student sees it (``LiveView(threaded=False)`` so every move renders). The lecture
 demo's θ drag at 512² has the issue's target, 40 ms; its baseline is the same frame
-shaded in numpy (``BumpSquareScene.reference``), measured in the same run. Without
+shaded in numpy (``BumpSquareScene.cpu_render``), measured in the same run. Without
 ``--quick`` the notebook's nbmake time closes the table (target 30 s).
 
 Run ``python benchmarks/bench_bumpmap.py [--quick]``.
@@ -62,7 +62,7 @@ def rows(quick: bool = False) -> list[Row]:
     first_s, update_s, worst_s = _drag(scenes.BumpSquareScene(), "theta", thetas)
     with scenes.BumpSquareScene() as scene:
         scene.render()
-        numpy_s = median_time(lambda: scene.reference(theta=33.0), repeat=5)
+        numpy_s = median_time(lambda: scene.cpu_render(theta=33.0), repeat=5)
         angles = iter(np.random.default_rng(0).uniform(0, 360, 40))
         render_s = median_time(lambda: scene.render(theta=float(next(angles))), repeat=15)
     out.append(Row("bumpMap demo: live view first frame (512²)", first_s))

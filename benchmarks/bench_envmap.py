@@ -62,7 +62,7 @@ def rows(quick: bool = False) -> list[Row]:
 
     from labkit import envmap
     from labkit.render import envmap as scenes
-    from labkit.render.envmap.base import environment_faces
+    from labkit.render.envmap.common import environment_faces
 
     steps = 10 if quick else 30
     angles = [float(a) for a in np.linspace(-170, 170, steps)]

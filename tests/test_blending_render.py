@@ -30,7 +30,7 @@ def translucency():
 def test_two_quads_overlap_is_correct(translucency, method: str, blue_first: bool) -> None:
     image = translucency.render(method=method, geometry="two quads", blue_first=blue_first)
     np.testing.assert_allclose(image[96, 96], OVERLAP, atol=2)
-    truth = translucency.reference()
+    truth = translucency.cpu_render()
     np.testing.assert_allclose(truth[96, 96], OVERLAP, atol=2)
     assert _close(image, truth) > 0.99
     assert image.std() > 20   # not a blank frame: peeling with MSAA would render nothing
@@ -63,14 +63,14 @@ def test_cube_with_opaque_core_matches_ground_truth(translucency, method: str,
                                                      opaque_core: bool) -> None:
     image = translucency.render(method=method, geometry="cube", opaque_core=opaque_core,
                                 theta_x=30, theta_y=50, theta_z=20)
-    assert _close(image, translucency.reference()) > 0.99
+    assert _close(image, translucency.cpu_render()) > 0.99
 
 
 def test_depth_test_and_oit_are_wrong_on_the_cube(translucency) -> None:
     for method in ("depth test", "depth read-only", "VTK default (OIT)"):
         image = translucency.render(method=method, geometry="cube", opaque_core=True,
                                     theta_x=45, theta_y=45, theta_z=45)
-        assert _close(image, translucency.reference(), tol=8) < 0.9, method
+        assert _close(image, translucency.cpu_render(), tol=8) < 0.9, method
 
 
 def test_unknown_method_lists_the_methods(translucency) -> None:
@@ -99,15 +99,15 @@ def test_cubet_controls_are_the_lectures(cubet) -> None:
 
 def test_cubet_depth_on_matches_the_draw_order_pipeline(cubet, image_regression) -> None:
     image = cubet.render(depth_test=True, rotating=False, theta_x=45, theta_y=45, theta_z=45)
-    assert _close(image, cubet.reference(mode="depth test")) > 0.99
+    assert _close(image, cubet.cpu_render(mode="depth test")) > 0.99
     # The order-dependence artefact: far from the correct (sorted) picture.
-    assert 1 - _close(image, cubet.reference(mode="sorted"), tol=8) > 0.1
+    assert 1 - _close(image, cubet.cpu_render(mode="sorted"), tol=8) > 0.1
     image_regression("blend_cubet_depth_on", image)
 
 
 def test_cubet_depth_off_blends_every_face_in_draw_order(cubet) -> None:
     image = cubet.render(depth_test=False, rotating=False)
-    assert _close(image, cubet.reference(mode="no depth test")) > 0.99
+    assert _close(image, cubet.cpu_render(mode="no depth test")) > 0.99
     cubet.set(depth_test=True)
 
 
@@ -117,7 +117,7 @@ def test_cubet_rotates_two_degrees_a_frame(cubet) -> None:
     assert cubet.theta()[1] == pytest.approx(start[1] + 10)
     assert cubet.theta()[0] == start[0]
     image = cubet.render(rotating=False)
-    assert _close(image, cubet.reference(mode="depth test")) > 0.99
+    assert _close(image, cubet.cpu_render(mode="depth test")) > 0.99
 
 
 def test_cubet_as_the_page_shows_it_turns_the_orange_overlap_pale_yellow(cubet) -> None:
@@ -133,7 +133,7 @@ def test_cubet_as_the_page_shows_it_turns_the_orange_overlap_pale_yellow(cubet) 
         # (a few pixels on the cube's outline are covered in one rasteriser, not the other)
         assert clear.mean() > 0.3 and (page[clear] == 128).all(-1).mean() > 0.99, (
             "the opaque clear colour shows as it is")
-        assert _close(page, cubet.reference(mode="depth test")) > 0.99
+        assert _close(page, cubet.cpu_render(mode="depth test")) > 0.99
         assert set(np.round(np.unique(alpha), 4)) <= {1.0, 0.75, 0.625, 0.5625, 0.5312,
                                                        0.5156, 0.5078}
     finally:
@@ -145,7 +145,7 @@ def test_cubet_alpha_slider_sets_every_face(cubet, alpha: float) -> None:
     try:
         for depth_test, mode in ((True, "depth test"), (False, "no depth test")):
             image = cubet.render(rotating=False, alpha=alpha, depth_test=depth_test)
-            assert _close(image, cubet.reference(mode=mode)) > 0.99, (alpha, mode)
+            assert _close(image, cubet.cpu_render(mode=mode)) > 0.99, (alpha, mode)
     finally:
         cubet.set(alpha=0.5, depth_test=True)
 
@@ -175,7 +175,7 @@ def fog():
 def test_shader_fog_matches_numpy_fog_on_the_depth_buffer(fog, mode: str, settings: dict
                                                            ) -> None:
     image = fog.render(fog=True, mode=mode, **settings)
-    reference = fog.reference()
+    reference = fog.cpu_render()
     distance = fog.eye_distance()
     assert np.nanmin(distance) > 2 and np.nanmax(distance) > 30
     assert _close(image, reference, tol=2) > 0.995
@@ -251,7 +251,7 @@ def test_cubet_buttons_in_a_live_view() -> None:
         assert view.scene.params["depth_test"] is False
         without = view.frame()
         assert _close(with_depth, without, tol=8) < 0.95   # the picture changes
-        assert _close(without, view.scene.reference(mode="no depth test")) > 0.98
+        assert _close(without, view.scene.cpu_render(mode="no depth test")) > 0.98
     finally:
         view.close()
 
@@ -279,7 +279,7 @@ def test_antialias_comparison_moves_every_method_with_the_sliders() -> None:
         with AntialiasScene("none") as alone:
             single = alone.render(angle=40.0, width=1.0)
             exact = alone.coverage()
-        np.testing.assert_array_equal(view.reference(), exact)
+        np.testing.assert_array_equal(view.cpu_render(), exact)
         # the first panel (under its caption) is the one-sample frame itself
         top = turned.shape[0] // 2 - single.shape[0] - 3
         panel = turned[top:top + single.shape[0], :single.shape[1]]
@@ -324,7 +324,7 @@ def test_weighted_blended_oit_on_the_gpu_matches_its_numpy_twin(translucency, ge
                                                                 opaque_core: bool) -> None:
     image = translucency.render(method="weighted blended OIT", geometry=geometry,
                                 opaque_core=opaque_core, theta_x=45, theta_y=45, theta_z=45)
-    assert _close(image, translucency.reference(mode="weighted blended OIT"), tol=2) > 0.995
+    assert _close(image, translucency.cpu_render(mode="weighted blended OIT"), tol=2) > 0.995
     if geometry == "two quads":
         # blue (nearer, weight 0.5·3000·(1 − 0.467)³) and red (depth 0.533): the average
         # leans to blue but keeps more red than *over* does
@@ -337,7 +337,7 @@ def test_weighted_blended_oit_is_closer_than_vtks_average_but_not_exact(transluc
     for method in ("VTK default (OIT)", "weighted blended OIT", "depth peeling"):
         image = translucency.render(method=method, geometry="cube", opaque_core=True,
                                     theta_x=30, theta_y=50, theta_z=20)
-        errors[method] = np.abs(image.astype(int) - translucency.reference()).max(-1).mean()
+        errors[method] = np.abs(image.astype(int) - translucency.cpu_render()).max(-1).mean()
     assert errors["depth peeling"] < 1.0 < errors["weighted blended OIT"]
     assert errors["weighted blended OIT"] < 0.6 * errors["VTK default (OIT)"]
     translucency.set(method="sorted")

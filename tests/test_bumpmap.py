@@ -12,7 +12,7 @@ from labkit import bumpmap
 
 
 def test_import_is_numpy_only() -> None:
-    code = ("import sys, labkit.bumpmap, labkit.bumpmap.reference; "
+    code = ("import sys, labkit.bumpmap, labkit.bumpmap.square; "
             "bad = [m for m in ('vtk', 'vtkmodules', 'pyvista', 'ipywidgets') "
             "if m in sys.modules]; print(bad)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

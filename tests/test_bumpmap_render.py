@@ -1,4 +1,4 @@
-"""Lecture 2's renders: the GPU bump shader against the numpy reference, pixel probes,
+"""Lecture 2's renders: the GPU bump shader against its numpy twin, pixel probes,
 VTK's own normal texture, the orange, per-vertex against per-fragment lighting."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from labkit import bumpmap
-from labkit.bumpmap import reference as ref
+from labkit.bumpmap import square as ref
 from labkit.render import bumpmap as scenes
 
 pytestmark = pytest.mark.render
@@ -151,7 +151,7 @@ def test_gallery_figures(name: str, image_regression) -> None:
 
     image = figures()[name].make()
     assert image.dtype == np.uint8 and image.ndim == 3 and image.max() > image.min()
-    small = image[::2, ::2]  # half size keeps the reference PNGs small
+    small = image[::2, ::2]  # half size keeps the golden images small
     image_regression(f"bumpmap_{name[:-4]}", np.ascontiguousarray(small))
 
 
@@ -176,7 +176,7 @@ def test_live_view_play_and_slider() -> None:
         expected = ref.shade_square(ref.square_normal_map("forward"),
                                     ref.light_position(np.radians(20.0) + 1.0))
         assert _agreement(view.frame(), expected) >= 0.99
-        assert _agreement(scene.reference(), expected, 0) == 1.0
+        assert _agreement(scene.cpu_render(), expected, 0) == 1.0
     finally:
         view.close()
 
@@ -189,7 +189,7 @@ def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
     with BumpSquareScene() as scene:
         raised = scene.render(theta=60.0)
         coded = scene.render(as_coded=True)
-        twin = scene.reference()
+        twin = scene.cpu_render()
         assert (np.abs(coded.astype(int) - twin).max(-1) <= 8).mean() > 0.999
         scene.set(as_coded=False)
     sunken = bumpmap.encode_normals(
@@ -206,7 +206,7 @@ def test_bumpmap2_terrain_matches_numpy_at_the_lectures_eye_and_keeps_texels_as_
 
     with TerrainBumpScene() as scene:
         lecture = scene.render(theta=60.0)
-        assert _agreement(lecture, scene.reference(), 8) > 0.995
+        assert _agreement(lecture, scene.cpu_render(), 8) > 0.995
         assert {c.description for c in scene.controls()} >= {"θ +5°", "θ −5°", "φ +5°",
                                                               "φ −5°"}
         theta, phi = scene.params["eye_theta"], scene.params["eye_phi"]

@@ -68,7 +68,7 @@ def test_rotated_cube_gpu_agrees_with_cpu(reflection_map, theta, environment, as
     params = dict(theta_x=theta[0], theta_y=theta[1], theta_z=theta[2],
                   environment=environment, as_coded=as_coded, frame=0)
     gpu = reflection_map.render(**params)
-    cpu = reflection_map.reference(**params)
+    cpu = reflection_map.cpu_render(**params)
     reflection_map.set(theta_x=0, theta_y=0, theta_z=0, as_coded=False,
                        environment="six colours")
     assert agreement(gpu, cpu) >= 0.99
@@ -78,7 +78,7 @@ def test_rotated_cube_gpu_agrees_with_cpu(reflection_map, theta, environment, as
 def test_sphere_gpu_agrees_with_cpu(environment):
     with ReflectionMap2() as scene:
         params = dict(theta_x=20, theta_y=30, environment=environment)
-        assert agreement(scene.render(**params), scene.reference(**params)) >= 0.99
+        assert agreement(scene.render(**params), scene.cpu_render(**params)) >= 0.99
         # rotating a sphere leaves its reflection unchanged, unless the normals turn
         # the wrong way (the lecture's untransposed normal matrix)
         still = scene.render(theta_x=0, theta_y=0)
@@ -118,7 +118,7 @@ def test_live_view_buttons_drive_the_scene():
 def test_orbiting_eye_gpu_agrees_with_cpu(eye_space, theta, phi):
     with ReflectingCube(theta=theta, phi=phi, eye_space=eye_space,
                         environment="room") as scene:
-        assert agreement(scene.render(), scene.reference()) >= 0.99
+        assert agreement(scene.render(), scene.cpu_render()) >= 0.99
 
 
 def test_eye_space_differs_from_world_space_once_the_eye_moves():
@@ -162,29 +162,29 @@ def test_mirror_sphere_and_skybox_agree_on_orientation():
         image = scene.render()
         assert image[256, 256].tolist() == YELLOW      # the face behind the camera, +z
         assert image[5, 256].tolist() == MAGENTA       # the sky straight ahead, -z
-        assert agreement(image, scene.reference()) >= 0.99
+        assert agreement(image, scene.cpu_render()) >= 0.99
 
 
 @pytest.mark.parametrize(("azimuth", "elevation"), [(30, 15), (-100, 40), (170, -30)])
 def test_skybox_and_sphere_gpu_agree_with_cpu(azimuth, elevation):
     with MirrorSphere(azimuth=azimuth, elevation=elevation) as scene:
-        assert agreement(scene.render(), scene.reference()) >= 0.99
+        assert agreement(scene.render(), scene.cpu_render()) >= 0.99
 
 
 @pytest.mark.parametrize("eta", [1 / 1.52, 1 / 1.33])
 def test_refraction_gpu_agrees_with_cpu(eta):
     with RefractionSphere(eta=eta, fresnel=False) as scene:
-        assert agreement(scene.render(), scene.reference()) >= 0.99
+        assert agreement(scene.render(), scene.cpu_render()) >= 0.99
         # Fresnel adds reflection at the rim, dispersion splits the colours
-        assert agreement(scene.render(fresnel=True), scene.reference()) < 0.999
-        assert agreement(scene.render(fresnel=False, dispersion=0.04), scene.reference()) < 0.99
+        assert agreement(scene.render(fresnel=True), scene.cpu_render()) < 0.999
+        assert agreement(scene.render(fresnel=False, dispersion=0.04), scene.cpu_render()) < 0.99
 
 
 def test_concave_mirror_misses_its_self_reflection():
     with ConcaveMirror() as scene:
         gpu = scene.render()
-        assert agreement(gpu, scene.reference(bounces=1)) >= 0.99
-        assert agreement(gpu, scene.reference(bounces=3)) < 0.95
+        assert agreement(gpu, scene.cpu_render(bounces=1)) >= 0.99
+        assert agreement(gpu, scene.cpu_render(bounces=3)) < 0.95
 
 
 def test_nearby_room_parallax():
@@ -198,7 +198,7 @@ def test_nearby_room_parallax():
 def test_capture_of_a_static_room_is_the_room_map():
     from labkit.envmap.textures import room_faces
     from labkit.render.envmap import gpu as envmap_gl
-    from labkit.render.envmap.dynamic import capture_cube
+    from labkit.render.envmap.capture import capture_cube
     from labkit.render.plotter import make_plotter
     from labkit.render.textures import cube_texture
 

@@ -194,7 +194,7 @@ def test_mandelbrot_as_coded_draws_only_the_top_right_quarter() -> None:
     with MandelbrotScene() as scene:
         full = scene.render()
         coded = scene.render(as_coded=True)
-        reference = scene.reference()
+        reference = scene.cpu_render()
         again = scene.render(as_coded=False)
     height, width = full.shape[:2]
     quarter = np.s_[:height // 2, width // 2:]

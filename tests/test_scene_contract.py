@@ -8,7 +8,8 @@ import pytest
 from labkit.render.catalog import scene_classes
 from labkit.render.scene import Scene
 
-OLD_TWIN_NAMES = ("software", "cpu_reference", "ground_truth", "numpy_fog", "numpy_frame")
+OLD_TWIN_NAMES = ("reference", "software", "cpu_reference", "ground_truth", "numpy_fog",
+                  "numpy_frame")
 SCENES = scene_classes()
 #: Scenes whose size follows from what they draw: an image texel for texel, or panels.
 FIXED_SIZE = ("ImageOperatorScene", "PingPongScene", "AntialiasComparison")
@@ -54,7 +55,7 @@ def _played(cls: type[Scene], draw: bool, **params: object) -> np.ndarray:
             scene.set(frame=frame)
             if draw:
                 scene.render()
-        return scene.reference()
+        return scene.cpu_render()
 
 
 @pytest.mark.render
@@ -66,4 +67,4 @@ def test_played_frames_are_model_state_not_render_state(name: str, params: dict)
     drawn = _played(cls, True, **params)
     np.testing.assert_array_equal(never_drawn, drawn)
     with cls(size=(96, 96), **params) as still:
-        assert not np.array_equal(still.reference(), never_drawn)   # the frames did turn it
+        assert not np.array_equal(still.cpu_render(), never_drawn)   # the frames did turn it

@@ -145,19 +145,19 @@ def test_lecture_1s_kept_data_equal_what_the_lecture_makes(tmp_path, monkeypatch
     from labkit import envmap
     from labkit.envmap.textures import latlong_sky, room_faces
     from labkit.render import _cache
-    from labkit.render.envmap import base, beyond
+    from labkit.render.envmap import common, scenes
 
     monkeypatch.setenv("LABKIT_CACHE", str(tmp_path))
     monkeypatch.setattr(_cache, "_KEPT", {})
     if warm:
-        base.environment_faces("room"), base.sphere_geometry(), beyond._sky()
-        beyond._front_sphere_map()
+        common.environment_faces("room"), common.sphere_geometry(), scenes._sky()
+        scenes._front_sphere_map()
         assert len(list(tmp_path.glob("*.npz"))) == 4
         monkeypatch.setattr(_cache, "_KEPT", {})
-    pairs = [(base.environment_faces("room"), room_faces(128)),
-             (beyond._sky(), latlong_sky(256)),
-             (beyond._front_sphere_map(), beyond._sphere_map(room_faces(128), np.eye(4))),
-             *zip(base.sphere_geometry(), envmap.tetrahedron_sphere(5), strict=True)]
+    pairs = [(common.environment_faces("room"), room_faces(128)),
+             (scenes._sky(), latlong_sky(256)),
+             (scenes._front_sphere_map(), scenes._sphere_map(room_faces(128), np.eye(4))),
+             *zip(common.sphere_geometry(), envmap.tetrahedron_sphere(5), strict=True)]
     for kept, made in pairs:
         assert kept.dtype == made.dtype and np.array_equal(kept, made)
 

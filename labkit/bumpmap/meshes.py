@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from labkit._validation import as_finite_array, check_int, check_positive
-from labkit.bumpmap.reference import SQUARE_CORNERS
+from labkit.bumpmap.square import SQUARE_CORNERS
 
 __all__ = ["sphere_arrays", "square_arrays"]
 

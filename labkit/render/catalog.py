@@ -2,7 +2,10 @@
 
 The render core names no lecture: the gallery, the scene contract's tests and the live
 views' benchmark find the lectures' figures and scenes here, by importing every module
-of each lecture package under ``labkit.render``.
+of each lecture package under ``labkit.render``. Each package keeps the same roles
+(``labkit/render/README.md``): its gallery figures in ``figures.py``, its scenes in
+``scenes.py`` or a module per scene, what they share in ``common.py``, GL helpers in
+``gpu.py``, the shader exercises' scenes in ``exercise.py`` and the GLSL in ``shaders/``.
 """
 
 from __future__ import annotations

@@ -22,7 +22,7 @@ The contract every scene keeps:
   the state is the same whether or not the scene was ever drawn.
 * Where the camera moves with the parameters, one pure method computes it from them,
   and both :meth:`update` and the CPU twin call it.
-* A scene that has a CPU twin names it ``reference(**changes)``: like :meth:`render`,
+* A scene that has a CPU twin names it ``cpu_render(**changes)``: like :meth:`render`,
   it applies `changes` and returns the frame for the current parameters, computed in
   numpy (``(H, W, 3)`` uint8).
 """

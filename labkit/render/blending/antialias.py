@@ -129,7 +129,7 @@ class AntialiasComparison(Scene):
     the line, where the methods differ. One window draws every method in turn (its
     antialiasing switched between frames, which gives each method's own window's picture
     exactly): every window compiles its shaders anew, tens of milliseconds each in
-    software. :meth:`reference` is the exact-coverage picture.
+    software. :meth:`cpu_render` is the exact-coverage picture.
     """
 
     preview_scale = 1  # its frame is five scenes' frames side by side
@@ -156,7 +156,7 @@ class AntialiasComparison(Scene):
     def build(self, plotter: Any) -> None:  # pragma: no cover - draws in its own window
         raise NotImplementedError("AntialiasComparison renders through an AntialiasScene")
 
-    def reference(self, **changes: Any) -> np.ndarray:
+    def cpu_render(self, **changes: Any) -> np.ndarray:
         """The exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
         self.set(**changes)
         self._window.set(**self.params)
@@ -165,7 +165,7 @@ class AntialiasComparison(Scene):
     def render(self, **changes: Any) -> np.ndarray:
         self.set(**changes)
         self._last = {method: self._draw(method) for method in AA_METHODS}
-        return self._laid_out(self._last, self.reference())
+        return self._laid_out(self._last, self.cpu_render())
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
         """A frame a render: first the first method's new frame beside the others' last
@@ -182,7 +182,7 @@ class AntialiasComparison(Scene):
             if len(frames) == len(AA_METHODS):
                 yield self._laid_out(frames, estimate)
         self._last = frames
-        yield self._laid_out(frames, self.reference())
+        yield self._laid_out(frames, self.cpu_render())
 
     def _draw(self, method: str) -> np.ndarray:
         """`method`'s frame for the current parameters, in the one window."""

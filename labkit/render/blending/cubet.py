@@ -50,7 +50,7 @@ class CubetScene(Scene):
 
     With the depth test on, a face drawn early writes depth and hides the faces drawn
     after it that lie behind it: those are never blended, so the colours depend on the
-    draw order; :meth:`reference` computes what it shows, and ``reference(mode="sorted")``
+    draw order; :meth:`cpu_render` computes what it shows, and ``cpu_render(mode="sorted")``
     the correct picture.
     """
 
@@ -146,7 +146,7 @@ class CubetScene(Scene):
         """The six faces ``(6, 4, 3)`` in clip space at the current angles."""
         return to_ndc(CUBE_FACES, cubet_rotation(self.theta()))
 
-    def reference(self, *, mode: str | None = None, **changes: Any) -> np.ndarray:
+    def cpu_render(self, *, mode: str | None = None, **changes: Any) -> np.ndarray:
         """The frame computed in numpy ``(H, W, 3)`` uint8: by default what the render
         shows (the draw-order pipeline, ``"depth test"`` or ``"no depth test"`` as
         ``depth_test`` says); ``mode="sorted"`` gives the correct picture instead. As

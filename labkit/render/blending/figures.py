@@ -60,7 +60,7 @@ def translucency_comparison(geometry: str = "cube", size: int = 256, **params: o
 
     renders, errors, labels, mean = [], [], [], {}
     with TranslucencyScene(size=(size, size), geometry=geometry, **params) as scene:
-        truth = scene.reference()
+        truth = scene.cpu_render()
         for method in METHODS:
             image = scene.render(method=method)
             diff = np.abs(image.astype(int) - truth).max(-1)

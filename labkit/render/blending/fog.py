@@ -95,7 +95,7 @@ class FogScene(Scene):
         distance = 2.0 * far * near / ((far + near) - z_ndc * (far - near))
         return np.where(depth < 1.0, distance, np.nan)
 
-    def reference(self, **changes: Any) -> np.ndarray:
+    def cpu_render(self, **changes: Any) -> np.ndarray:
         """The frame fogged in numpy ``(H, W, 3)`` uint8: rendered without fog, then
         fogged with :func:`labkit.blending.apply_fog` from the depth buffer (whose eye
         distances :meth:`eye_distance` gives afterwards)."""

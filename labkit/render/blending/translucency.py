@@ -179,7 +179,7 @@ class TranslucencyScene(Scene):
         return render_weighted_blended(self.plotter, self.oit_effects, self._background(),
                                        context=type(self).__name__)
 
-    def reference(self, *, mode: str = "sorted", **changes: Any) -> np.ndarray:
+    def cpu_render(self, *, mode: str = "sorted", **changes: Any) -> np.ndarray:
         """The frame computed in numpy ``(H, W, 3)`` uint8. ``mode="sorted"``: the
         correct image, per-pixel sorted compositing, which the "sorted" and "depth
         peeling" methods must match; ``mode="weighted blended OIT"``: what that method

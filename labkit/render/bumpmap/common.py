@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from labkit.bumpmap.reference import (
+from labkit.bumpmap.square import (
     KD,
     RADIANS_PER_FRAME,
     SQUARE_FRAME,

@@ -7,7 +7,8 @@ declaration's call replaces the lighting, which leaves the uniforms ``normalMap`
 map, 0.5 n + 0.5 in tangent space), ``frameT``, ``frameB``, ``frameN`` (the square's
 frame) and ``diffuseProduct``, and the varying ``tcoordVCVSOutput`` and the model
 points ``lightPositionMC`` and ``bumpPositionMC`` for the call. The exercise itself (its
-signature, reference shader and views) is declared in ``labkit/grading/exercises/bumpmap.py``.
+signature, the shader that solves it, its views) is declared in
+``labkit/grading/exercises/bumpmap.py``.
 """
 
 from __future__ import annotations

@@ -13,7 +13,6 @@ from labkit.bumpmap.meshes import sphere_arrays
 from labkit.render.bumpmap.common import _TurningLight
 from labkit.render.controls import Control, Slider
 from labkit.render.effects import read_shader
-from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.textures import replace_texels, texture
 
@@ -144,20 +143,3 @@ class OrangeScene(_TurningLight):
             baked = _bake_orange(normals, _orange_light(np.radians(baked_at)), surface)
             replace_texels(self.baked_texture, baked, origin="lower")
             self._baked_at = (baked_at, step)
-
-
-@figure("bump_orange.png", lecture="02",
-        description="the orange: dimples as a normal map on a sphere, light at θ = 40°")
-def _bump_orange() -> np.ndarray:
-    with OrangeScene() as scene:
-        return scene.render(theta=40.0)[:, :512]
-
-
-@figure("bump_baked_vs_bump.png", lecture="02",
-        description="bump map (left) vs a photo of the peel taken at θ = 0 on a lit sphere "
-                    "(right), light moved to 90°")
-def _bump_baked_vs_bump() -> np.ndarray:
-    with OrangeScene() as scene:
-        frame = scene.render(theta=90.0, baked_at=0.0)
-    return side_by_side(np.hsplit(frame, 2), ["bump map, light at 90°",
-                                              "photo taken at θ = 0, lit sphere"])

@@ -8,7 +8,7 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit.bumpmap.meshes import square_arrays
-from labkit.bumpmap.reference import LECTURE_CAMERA, light_position
+from labkit.bumpmap.square import LECTURE_CAMERA, light_position
 from labkit.render.bumpmap.common import _square_effect, _TurningLight
 from labkit.render.controls import Control, Dropdown, Slider
 from labkit.render.plotter import place_camera

@@ -9,7 +9,7 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit.bumpmap.meshes import square_arrays
-from labkit.bumpmap.reference import (
+from labkit.bumpmap.square import (
     FOCAL_POINT,
     KD,
     LECTURE_CAMERA,
@@ -26,7 +26,6 @@ from labkit.render.bumpmap.common import (
     _TurningLight,
 )
 from labkit.render.controls import Control, Dropdown, Toggle
-from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.textures import texture
 
@@ -63,7 +62,7 @@ class BumpSquareScene(_TurningLight):
         self._shown = "forward"
         place_camera(plotter, **LECTURE_CAMERA)
 
-    def reference(self, **changes: Any) -> np.ndarray:
+    def cpu_render(self, **changes: Any) -> np.ndarray:
         """The frame for the current parameters computed in numpy (no GPU): what
         :meth:`render` must match."""
         self.set(**changes)
@@ -165,27 +164,3 @@ class NormalTextureScene(_TurningLight):
         self.effect.set_uniforms(lightPositionMC=light - _SIDE)
         self.vtk_light.position = tuple(light + _SIDE)
         self.vtk_light.focal_point = tuple(np.asarray(FOCAL_POINT) + _SIDE)
-
-
-@figure("bump_square.png", lecture="02",
-        description="bumpMap: the raised square on one polygon, light at θ = 60°")
-def _bump_square() -> np.ndarray:
-    with BumpSquareScene() as scene:
-        return scene.render(theta=60.0)
-
-
-@figure("bump_vertex_vs_fragment.png", lecture="02",
-        description="per-vertex (left, 16×16 cells) vs per-fragment (right) lighting")
-def _bump_vertex_vs_fragment() -> np.ndarray:
-    with VertexFragmentScene() as scene:
-        frame = scene.render(cells=16)
-    return side_by_side(np.hsplit(frame, 2), ["per vertex (Gouraud), 16×16 cells",
-                                              "per fragment (our bump shader)"])
-
-
-@figure("bump_normal_texture.png", lecture="02",
-        description="our GLSL bump shader (left) and VTK's normal texture (right)")
-def _bump_normal_texture() -> np.ndarray:
-    with NormalTextureScene() as scene:
-        frame = scene.render()
-    return side_by_side(np.hsplit(frame, 2), ["our GLSL bump shader", "VTK's normal texture"])

@@ -8,24 +8,23 @@ import numpy as np
 
 from labkit import bumpmap
 from labkit.bumpmap.meshes import square_arrays
-from labkit.bumpmap.reference import EYE, FOCAL_POINT, HALF_HEIGHT, UP, light_position
-from labkit.bumpmap.reference import shade_square as _shade_square
+from labkit.bumpmap.square import EYE, FOCAL_POINT, HALF_HEIGHT, UP, light_position
+from labkit.bumpmap.square import shade_square as _shade_square
 from labkit.bumpmap.terrain import terrain_normal_map
 from labkit.render.bumpmap.common import _square_effect, _TurningLight
 from labkit.render.controls import Button, Control, Slider
-from labkit.render.gallery import figure
 from labkit.render.plotter import place_camera
 from labkit.render.textures import texture
 
-__all__ = ["TERRAIN_AMBIENT", "TerrainBumpScene"]
+__all__ = ["EYE_PHI0", "EYE_THETA0", "TERRAIN_AMBIENT", "TerrainBumpScene"]
 
 #: bumpMap2's ambient term, added to the diffuse grey.
 TERRAIN_AMBIENT = 0.2
 _OFFSET = np.subtract(EYE, FOCAL_POINT)
 _RADIUS = float(np.linalg.norm(_OFFSET))
 #: The lecture's view, (2, 2, 2) looking at (0.5, 0, 0.5), as the orbit's angles.
-_THETA0 = float(np.degrees(np.arctan2(_OFFSET[0], _OFFSET[2])))
-_PHI0 = float(np.degrees(np.arcsin(_OFFSET[1] / _RADIUS)))
+EYE_THETA0 = float(np.degrees(np.arctan2(_OFFSET[0], _OFFSET[2])))
+EYE_PHI0 = float(np.degrees(np.arcsin(_OFFSET[1] / _RADIUS)))
 
 
 def _nudge(step: float) -> Any:
@@ -42,14 +41,14 @@ class TerrainBumpScene(_TurningLight):
     angle, degrees), ``frame`` (the play control), ``eye_theta`` (azimuth about the
     square's normal, from +z) and ``eye_phi`` (elevation above the square). Diffuse
     light does not depend on the eye, so every texel keeps its grey as the eye moves:
-    :meth:`reference` is the frame at the lecture's view.
+    :meth:`cpu_render` is the frame at the lecture's view.
     """
 
     def controls(self) -> list[Control]:
         return [*self._light_controls(theta=60.0),
-                Slider("eye_theta", -180.0, 180.0, round(_THETA0, 1), step=0.5,
+                Slider("eye_theta", -180.0, 180.0, round(EYE_THETA0, 1), step=0.5,
                        description="eye θ (°)"),
-                Slider("eye_phi", 5.0, 90.0, round(_PHI0, 1), step=0.5, description="eye φ (°)"),
+                Slider("eye_phi", 5.0, 90.0, round(EYE_PHI0, 1), step=0.5, description="eye φ (°)"),
                 Button("θ +5°", "eye_theta", _nudge(5.0)),
                 Button("θ −5°", "eye_theta", _nudge(-5.0)),
                 Button("φ +5°", "eye_phi", _nudge(5.0)),
@@ -78,7 +77,7 @@ class TerrainBumpScene(_TurningLight):
         place_camera(self.plotter, self.eye(), FOCAL_POINT, up, ortho=HALF_HEIGHT,
                      clipping=(0.01, far))
 
-    def reference(self, **changes: Any) -> np.ndarray:
+    def cpu_render(self, **changes: Any) -> np.ndarray:
         """The frame at the lecture's view (eye (2, 2, 2)) for the current light, in
         numpy: ``(H, W, 3)`` uint8."""
         self.set(**changes)
@@ -93,21 +92,8 @@ class TerrainBumpScene(_TurningLight):
         normals = bumpmap.decode_normals(terrain_normal_map())
         row, col = min(int(t * 256), 255), min(int(s * 256), 255)
         point = np.array([s, 0.0, 1.0 - t])
-        from labkit.bumpmap.reference import KD, SQUARE_FRAME
+        from labkit.bumpmap.square import KD, SQUARE_FRAME
 
         L = SQUARE_FRAME @ (light_position(angle) - point)
         grey = TERRAIN_AMBIENT + bumpmap.diffuse_tangent_space(normals[row, col], L, kd=KD)
         return int(np.round(255 * min(float(grey), 1.0)))
-
-
-@figure("bump_terrain.png", lecture="02",
-        description="bumpMap2: terrain heights on the one square, ambient 0.2, light at "
-                    "θ = 60°, from the lecture's eye and after θ +30°, φ +25°")
-def _bump_terrain() -> np.ndarray:
-    from labkit.render.gallery import side_by_side
-
-    with TerrainBumpScene() as scene:
-        lecture = scene.render()
-        moved = scene.render(eye_theta=_THETA0 + 30.0, eye_phi=_PHI0 + 25.0)
-    return side_by_side([lecture, moved], ["bumpMap2, the lecture's eye (2, 2, 2)",
-                                           "eye θ +30°, φ +25°"])

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from labkit import envmap
-from labkit.render.envmap.base import view_matrix
+from labkit.render.envmap.common import view_matrix
 from labkit.render.plotter import place_camera
 
 __all__ = ["capture_cube", "capture_faces", "face_cameras"]

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from labkit.render.envmap.beyond import MirrorSphere
+from labkit.render.envmap.scenes import MirrorSphere
 from labkit.render.student import StudentShader
 
 __all__ = ["MirrorShaderScene"]

@@ -13,7 +13,7 @@ __all__: list[str] = []
 @figure("envmap_reflection_frame0.png", lecture="01",
         description="reflectionMap at θ = 0: a solid yellow square 128 px wide on white")
 def reflection_frame0() -> np.ndarray:
-    from labkit.render.envmap.lecture import ReflectionMap
+    from labkit.render.envmap.scenes import ReflectionMap
 
     with ReflectionMap() as scene:
         return scene.render()
@@ -23,7 +23,7 @@ def reflection_frame0() -> np.ndarray:
         description="reflectionMap at θx = 30°: correct (front face centre cyan) and as "
                     "coded in the lecture (yellow)")
 def errata_30deg() -> np.ndarray:
-    from labkit.render.envmap.lecture import ReflectionMap
+    from labkit.render.envmap.scenes import ReflectionMap
 
     with ReflectionMap(theta_x=30) as scene:
         right = scene.render()
@@ -35,7 +35,7 @@ def errata_30deg() -> np.ndarray:
 @figure("envmap_sphere.png", lecture="01",
         description="a mirror sphere in the labelled room, with the skybox")
 def mirror_sphere() -> np.ndarray:
-    from labkit.render.envmap.beyond import MirrorSphere
+    from labkit.render.envmap.scenes import MirrorSphere
 
     with MirrorSphere() as scene:
         return scene.render()
@@ -44,7 +44,7 @@ def mirror_sphere() -> np.ndarray:
 @figure("envmap_refraction.png", lecture="01",
         description="a glass sphere (η = 1/1.52) with Schlick's Fresnel mix")
 def refraction() -> np.ndarray:
-    from labkit.render.envmap.beyond import RefractionSphere
+    from labkit.render.envmap.scenes import RefractionSphere
 
     with RefractionSphere() as scene:
         return scene.render()
@@ -53,7 +53,7 @@ def refraction() -> np.ndarray:
 @figure("envmap_dynamic_cubemap.png", lecture="01",
         description="static map (left) misses the balls; the dynamic cube map shows them")
 def dynamic_cubemap() -> np.ndarray:
-    from labkit.render.envmap.dynamic import DynamicCubeMap
+    from labkit.render.envmap.dynamic_cube_map import DynamicCubeMap
 
     with DynamicCubeMap() as scene:
         static = scene.render(dynamic=False)
@@ -65,7 +65,7 @@ def dynamic_cubemap() -> np.ndarray:
 @figure("envmap_cross.png", lecture="01",
         description="the dynamic cube map unfolded as a cross (+y above +z; -x +z +x -z)")
 def cross() -> np.ndarray:
-    from labkit.render.envmap.dynamic import DynamicCubeMap
+    from labkit.render.envmap.dynamic_cube_map import DynamicCubeMap
 
     with DynamicCubeMap() as scene:
         scene.render()
@@ -76,7 +76,7 @@ def cross() -> np.ndarray:
         description="a nearby room: environment at infinity (left) vs following R to the "
                     "wall (right)")
 def parallax() -> np.ndarray:
-    from labkit.render.envmap.beyond import NearbyRoom
+    from labkit.render.envmap.scenes import NearbyRoom
 
     with NearbyRoom() as scene:
         return side_by_side([scene.render(at_infinity=True), scene.render(at_infinity=False)],
@@ -87,10 +87,10 @@ def parallax() -> np.ndarray:
         description="a corner of three mirrors: environment mapped (GPU, left) vs traced "
                     "with three bounces (CPU, right)")
 def concave() -> np.ndarray:
-    from labkit.render.envmap.beyond import ConcaveMirror
+    from labkit.render.envmap.scenes import ConcaveMirror
 
     with ConcaveMirror() as scene:
-        return side_by_side([scene.render(), scene.reference(bounces=3)],
+        return side_by_side([scene.render(), scene.cpu_render(bounces=3)],
                             ["environment mapped (GPU, one bounce)",
                              "ray traced (CPU, three bounces)"])
 
@@ -98,7 +98,7 @@ def concave() -> np.ndarray:
 @figure("envmap_spheremap.png", lecture="01",
         description="OpenGL sphere map (left) and lat-long map (right) on the mirror sphere")
 def sphere_map() -> np.ndarray:
-    from labkit.render.envmap.beyond import SphereMapScene
+    from labkit.render.envmap.scenes import SphereMapScene
 
     with SphereMapScene() as scene:
         return side_by_side([scene.render(), scene.render(map="lat-long", elevation=15,

@@ -85,7 +85,7 @@ class MandelbrotScene(Scene):
         # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
         self.quad.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
 
-    def reference(self, **changes: Any) -> np.ndarray:
+    def cpu_render(self, **changes: Any) -> np.ndarray:
         """The float64 CPU picture of the current view, ``(H, W, 3)`` uint8, top row
         first: what ``method="numpy"`` shows."""
         self.set(**changes)
@@ -107,7 +107,7 @@ class MandelbrotScene(Scene):
     def render(self, **changes: Any) -> np.ndarray:
         self.set(**changes)
         if self.params["method"] == "numpy":
-            return self.reference()
+            return self.cpu_render()
         return super().render()
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
@@ -180,7 +180,7 @@ class JuliaScene(Scene):
         # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
         self.quad.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
 
-    def reference(self, **changes: Any) -> np.ndarray:
+    def cpu_render(self, **changes: Any) -> np.ndarray:
         """The frame computed in numpy, float64."""
         self.set(**changes)
         p = self.params

@@ -1,4 +1,4 @@
-"""The lecture's bump-map demo traced in numpy: the CPU reference the GPU render must match.
+"""The lecture's bump-map demo square traced in numpy: the CPU twin the GPU render must match.
 
 ``bumpMap.js`` draws one unit square in the y = 0 plane, seen from (2, 2, 2) looking at
 (0.5, 0, 0.5) through ``ortho(±0.75, ±0.75, ±5.5)``, shaded per fragment with

@@ -16,12 +16,10 @@ import numpy as np
 
 from labkit.render import textures
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
-from labkit.render.envmap.base import ENVIRONMENTS, MirrorScene, environment_faces
-from labkit.render.envmap.beyond import view_eye
-from labkit.render.envmap.capture import capture_cube, capture_faces, face_cameras
+from labkit.render.envmap.capture import capture_faces
+from labkit.render.envmap.common import ENVIRONMENTS, MirrorScene, environment_faces, view_eye
 
-# the capture's functions were this module's, and are still importable from it
-__all__ = ["DynamicCubeMap", "capture_cube", "capture_faces", "face_cameras"]
+__all__ = ["DynamicCubeMap"]
 
 _BALLS = (((1.0, 0.45, 0.1), 0.0, 0.4), ((0.1, 0.75, 0.2), 120.0, -0.3),
           ((0.2, 0.35, 1.0), 240.0, 0.6))  # colour, phase (°), height

@@ -1,4 +1,4 @@
-"""What lecture 1's scenes share: a mirror mesh, its cube map, the camera, the toggles."""
+"""What lecture 1's scenes share: the mirror scene, its cube maps, the cameras, the toggles."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
 __all__ = ["ENVIRONMENTS", "MirrorScene", "environment_faces", "lecture_toggles",
-           "orbit_eye", "sphere_geometry", "view_matrix"]
+           "orbit_eye", "sphere_geometry", "view_eye", "view_matrix"]
 
 #: The cube maps a scene can reflect.
 ENVIRONMENTS = ("six colours", "room")
@@ -60,6 +60,12 @@ def orbit_eye(radius: float, theta: float, phi: float) -> tuple[np.ndarray, np.n
         up = np.array([0.0, 0.0, -1.0 if eye[1] > 0 else 1.0])
     return eye, up
 
+def view_eye(radius: float, azimuth: float, elevation: float) -> np.ndarray:
+    """An eye at `radius` from the origin, `azimuth` degrees around +y from +z and
+    `elevation` degrees up."""
+    a, e = np.radians(azimuth), np.radians(elevation)
+    return radius * np.array([np.cos(e) * np.sin(a), np.sin(e), np.cos(e) * np.cos(a)])
+
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     # np.cross's products and differences, in its order, without its axis handling
@@ -104,7 +110,7 @@ class MirrorScene(Scene):
     of a scene whose camera stays put), `ortho` (half-height of a parallel view, or None
     for perspective with `view_angle`), `skybox`. A scene whose camera moves with its
     parameters overrides :meth:`camera`, which both the render and the CPU twin
-    (``reference()``, where there is one) read.
+    (``cpu_render()``, where there is one) read.
     """
 
     mesh = "cube"
@@ -223,7 +229,7 @@ class MirrorScene(Scene):
         self.mirror.set_model(model, normal.T if as_coded else normal)
         self._modelled = key
 
-    def mirror_reference(self, **options: Any) -> np.ndarray:
+    def mirror_cpu_render(self, **options: Any) -> np.ndarray:
         """:func:`labkit.envmap.software_reflection` of this scene's mirror, seen by
         :meth:`camera` at the current parameters; `options` go to it."""
         p = self.params
