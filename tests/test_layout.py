@@ -27,7 +27,7 @@ SHARED = {"labkit", "labkit._validation", "labkit._errors"}
 GUI = ("vtk", "vtkmodules", "pyvista", "ipywidgets", "IPython")
 #: The one import from a lecture package into the render layer: the contract
 #: ``labkit.fractals.mandelbrot(method="glsl")``, inside that branch of the function.
-LECTURE_TO_RENDER = {("labkit.fractals.core", "labkit.render.fractals.gpu")}
+LECTURE_TO_RENDER = {("labkit.fractals.escape_time", "labkit.render.fractals.gpu")}
 
 
 def _module_name(path: Path) -> str:
@@ -100,7 +100,7 @@ def test_the_graph_sees_the_tree() -> None:
     # The rules below mean something only if the graph holds the packages they name.
     for lecture in LECTURES:
         assert _is_package(f"labkit.{lecture}") and _is_package(f"labkit.render.{lecture}")
-    assert ("labkit.render.fractals.gpu", False) in _imports("labkit.fractals.core")
+    assert ("labkit.render.fractals.gpu", False) in _imports("labkit.fractals.escape_time")
     assert "labkit.envmap.core" in _edges()["labkit.envmap.maps"]
 
 

@@ -315,8 +315,7 @@ def test_a_cheap_exact_frame_is_shown_at_once_without_a_preview() -> None:
 
 def test_sampled_line_coverage_is_within_a_quarter_of_the_exact_one() -> None:
     from labkit.blending import line_coverage
-    from labkit.render.blending._sampling import sampled_coverage
-    from labkit.render.blending.antialias import AntialiasScene
+    from labkit.render.blending.antialias import AntialiasScene, sampled_coverage
 
     scene = AntialiasScene()
     for angle, width in ((14.0, 1.0), (37.5, 0.25), (60.0, 4.0)):

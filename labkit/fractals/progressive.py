@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from labkit._validation import check_int
-from labkit.fractals.core import _TILE, Escape, _step, grid
+from labkit.fractals.escape_time import _TILE, Escape, _step, grid
 
 __all__ = ["EscapeRun"]
 
@@ -79,7 +79,7 @@ class EscapeRun:
 
 
 class _Tile:
-    """One cache-sized tile of points, iterated as ``labkit.fractals.core`` does: the
+    """One cache-sized tile of points, iterated as ``labkit.fractals.escape_time`` does: the
     same in-place operations; escaped points parked at z = c = 0 until they are many."""
 
     def __init__(self, cr: NDArray, ci: NDArray, offset: int) -> None:

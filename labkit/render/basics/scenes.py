@@ -7,7 +7,6 @@ from typing import Any
 import numpy as np
 
 from labkit.render.controls import Button, Control, Play, Slider, Toggle
-from labkit.render.gallery import figure
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 
@@ -65,9 +64,3 @@ class LitScene(Scene):
         self.light.position = (4.0 * np.sin(theta), 3.0, 4.0 * np.cos(theta))
         self.light.focal_point = (0.0, 0.0, 0.0)
 
-
-@figure("getting_started_scene.png", lecture="00",
-        description="the 00 notebook's lit scene at its default sliders")
-def _getting_started_scene() -> np.ndarray:
-    with LitScene() as scene:
-        return scene.render()

@@ -1,12 +1,12 @@
 """Lecture 3's scenes: cubet, translucency methods, fog, antialiasing; the figures are in
 :mod:`~labkit.render.blending.figures`. The scenes are re-exported here."""
 
-from labkit.render.blending import antialias, cubet, fog, translucency, wboit
+from labkit.render.blending import antialias, cubet, fog, gpu, translucency
 from labkit.render.blending.antialias import *
 from labkit.render.blending.cubet import *
 from labkit.render.blending.fog import *
+from labkit.render.blending.gpu import *
 from labkit.render.blending.translucency import *
-from labkit.render.blending.wboit import *
 
 __all__ = [*cubet.__all__, *translucency.__all__, *fog.__all__, *antialias.__all__,
-           *wboit.__all__]
+           *gpu.__all__]

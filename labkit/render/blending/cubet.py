@@ -15,7 +15,7 @@ from labkit.blending.cube import (
     to_ndc,
     user_matrix,
 )
-from labkit.render.blending.cube import cube_mesh
+from labkit.render.blending.common import cube_mesh
 from labkit.render.controls import Button, Control, Dropdown, Play, Slider, Toggle
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene

@@ -4,7 +4,7 @@ The same geometry (cubet's cube, optionally with an opaque core, or two overlapp
 quads) drawn with the depth test as cubet does, with the depth mask read-only, sorted
 back to front, with depth peeling, with VTK's default order-independent transparency
 (a weighted average, order-independent but not correct) and with weighted blended OIT
-(McGuire & Bavoil 2013, :mod:`labkit.render.blending.wboit`), whose depth
+(McGuire & Bavoil 2013, :mod:`labkit.render.blending.gpu`), whose depth
 weights bring the average closer to the sorted answer.
 """
 
@@ -25,7 +25,7 @@ from labkit.blending.cube import (
     to_ndc,
     user_matrix,
 )
-from labkit.render.blending.cube import quads
+from labkit.render.blending.common import quads
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
@@ -172,7 +172,7 @@ class TranslucencyScene(Scene):
         self.set(**changes)
         if self.params["method"] != "weighted blended OIT":
             return super().render()
-        from labkit.render.blending.wboit import render_weighted_blended
+        from labkit.render.blending.gpu import render_weighted_blended
 
         self.open()
         self.update(**self.params)

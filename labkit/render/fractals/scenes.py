@@ -16,7 +16,6 @@ import numpy as np
 from labkit import fractals
 from labkit.render.controls import Control, Dropdown, Slider, Toggle
 from labkit.render.fractals.gpu import EscapeQuad
-from labkit.render.gallery import figure, side_by_side
 from labkit.render.plotter import place_camera
 from labkit.render.scene import Scene
 from labkit.render.textures import replace_texels, texture
@@ -34,8 +33,8 @@ def _cpu_frame(width: int, height: int, *, center: tuple[float, float], size: fl
     """The CPU (float64) picture of a view, top row first, ``(height, width, 3)`` uint8."""
     result = fractals.escape(width, height, center=center, size=size, max_iter=max_iter,
                              julia_c=julia_c)
-    return fractals.colorize(result.counts, result.magnitude2, colouring=colouring,
-                             max_iter=max_iter)[::-1]
+    return fractals.colourize(result.counts, result.magnitude2, colouring=colouring,
+                              max_iter=max_iter)[::-1]
 
 
 class MandelbrotScene(Scene):
@@ -126,8 +125,8 @@ class MandelbrotScene(Scene):
 
         def picture(run: fractals.EscapeRun) -> np.ndarray:
             so_far = run.result()
-            return self._as_coded(fractals.colorize(so_far.counts, so_far.magnitude2,
-                                                    **colour)[::-1])
+            return self._as_coded(fractals.colourize(so_far.counts, so_far.magnitude2,
+                                                     **colour)[::-1])
 
         coarse = fractals.EscapeRun(max(width // 8, 1), max(height // 8, 1), **view)
         while not coarse.done:
@@ -229,13 +228,14 @@ class PrecisionScene(Scene):
         if view == self._first_view:
             # every view opens here, and its float64 half costs most of a second: kept
             # on disk (labkit's cache) for the next kernel
-            import labkit.fractals.colour
-            import labkit.fractals.core
+            import labkit.fractals.colouring
+            import labkit.fractals.escape_time
             from labkit.render._cache import cached_array
 
             cpu = cached_array(f"PrecisionScene float64 half {self.panel}² {view}",
                                lambda: _cpu_frame(self.panel, self.panel, **view),
-                               code=(labkit.fractals.core, labkit.fractals.colour, _cpu_frame))
+                               code=(labkit.fractals.escape_time, labkit.fractals.colouring,
+                                     _cpu_frame))
         else:
             cpu = _cpu_frame(self.panel, self.panel, **view)
         return self._join(shader, cpu)
@@ -278,7 +278,7 @@ class PrecisionScene(Scene):
 
         def picture(run: fractals.EscapeRun) -> np.ndarray:
             so_far = run.result()
-            image = fractals.colorize(so_far.counts, so_far.magnitude2, **colour)[::-1]
+            image = fractals.colourize(so_far.counts, so_far.magnitude2, **colour)[::-1]
             return _blocks(image, n // run.shape[0], n)
 
         preview = fractals.EscapeRun(small, small, **view)
@@ -314,8 +314,8 @@ class PrecisionScene(Scene):
             yield self._due(gpu, cpu, since)
             since = self._since
         final = run.result()
-        yield self._join(gpu, fractals.colorize(final.counts, final.magnitude2,
-                                                **colour)[::-1])
+        yield self._join(gpu, fractals.colourize(final.counts, final.magnitude2,
+                                                 **colour)[::-1])
 
     def _due(self, gpu: np.ndarray, cpu: np.ndarray, since: float) -> np.ndarray | None:
         """The joined frame if :attr:`show_every_s` has passed since `since`, else None."""
@@ -440,34 +440,3 @@ class GasketScene(Scene):
             self._first_point[shape] = first.reshape(rows, columns)
         return self._first_point[shape]
 
-
-@figure("fractal_mandelbrot_lecture.png", lecture="05",
-        description="mandelbrot2 as in the lecture: size 8 around (-2, -1), its colouring")
-def _lecture_figure() -> np.ndarray:
-    with MandelbrotScene() as scene:
-        return scene.render()
-
-
-@figure("fractal_mandelbrot_zoom.png", lecture="05",
-        description="a zoom into the seahorse valley, smooth escape-time colouring")
-def _zoom_figure() -> np.ndarray:
-    with MandelbrotScene() as scene:
-        return scene.render(cx=-0.7453, cy=0.1127, size=0.01, max_iter=400,
-                            colouring="smooth")
-
-
-@figure("fractal_precision.png", lecture="05",
-        description="size 3e-6: float32 shader (left) turns to blocks, float64 numpy (right)")
-def _precision_figure() -> np.ndarray:
-    with PrecisionScene() as scene:
-        frame = scene.render()
-    panel = PrecisionScene.panel
-    return side_by_side([frame[:, :panel], frame[:, -panel:]],
-                        ["float32 shader", "float64 numpy"])
-
-
-@figure("fractal_gasket.png", lecture="05",
-        description="Sierpinski gasket: 5000 chaos-game points over depth-4 subdivision")
-def _gasket_figure() -> np.ndarray:
-    with GasketScene() as scene:
-        return scene.render(mode="both")

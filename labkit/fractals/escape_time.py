@@ -1,4 +1,4 @@
-"""Lecture 5: the Mandelbrot set three ways, Julia sets and the Sierpinski gasket (numpy only).
+"""Escape counts (lecture 5): the Mandelbrot set three ways and Julia sets, in numpy.
 
 The Mandelbrot iteration is ``z ← z² + c`` from ``z = 0``; a point escapes once
 ``|z|² > 4`` (``|z| > 2``), after which the sequence is known to diverge. Every function
@@ -12,7 +12,7 @@ the bottom of the picture; flip it with ``counts[::-1]`` to show it).
 
 ``method="glsl"`` runs the same iteration in a VTK fragment shader in float32; it is
 imported only when asked for, so ``import labkit.fractals`` needs nothing but numpy.
-The colourings live in :mod:`labkit.fractals.colour`, the gasket's chaos game,
+The colourings live in :mod:`labkit.fractals.colouring`, the gasket's chaos game,
 subdivision and box counting in :mod:`labkit.fractals.gasket`; both are re-exported
 here.
 """

@@ -10,15 +10,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from labkit._validation import as_finite_array, check_choice, check_int
 
-__all__ = ["COLOURINGS", "colorize"]
+__all__ = ["COLOURINGS", "colourize"]
 
-#: The colourings :func:`colorize` knows: the lecture's two, a smooth one, plain grey.
+#: The colourings :func:`colourize` knows: the lecture's two, a smooth one, plain grey.
 COLOURINGS = ("mandelbrot2", "mandelbrot1", "smooth", "grey")
 
 
-def colorize(counts: ArrayLike, magnitude2: ArrayLike | None = None, *,
-             colouring: str = "mandelbrot2", max_iter: int | None = None
-             ) -> NDArray[np.uint8]:
+def colourize(counts: ArrayLike, magnitude2: ArrayLike | None = None, *,
+              colouring: str = "mandelbrot2", max_iter: int | None = None
+              ) -> NDArray[np.uint8]:
     """Colour counts (and final ``|z|²``) as an RGB image, element by element.
 
     ``"mandelbrot2"`` (the lecture's shader): ``v = min(|z|², 1)``, ``r = v``,
@@ -44,9 +44,9 @@ def colorize(counts: ArrayLike, magnitude2: ArrayLike | None = None, *,
 
     Examples
     --------
-    >>> colorize([[0]], [[9.0]])             # escaped: v = 1 → (1, 1, 0.5)
+    >>> colourize([[0]], [[9.0]])             # escaped: v = 1 → (1, 1, 0.5)
     array([[[255, 255, 128]]], dtype=uint8)
-    >>> colorize([[3]], [[5.0]], colouring="grey", max_iter=6)
+    >>> colourize([[3]], [[5.0]], colouring="grey", max_iter=6)
     array([[[128, 128, 128]]], dtype=uint8)
     """
     check_choice("colouring", colouring, COLOURINGS)

@@ -1,13 +1,10 @@
-"""Compositing and blending (lecture 3): the frame buffer's arithmetic, in numpy.
+"""The frame buffer's blending arithmetic (lecture 3): blend factors, equations, *over*.
 
 Colours are RGBA floats in ``[0, 1]`` with shape ``(..., 4)``. :func:`blend` is
 ``gl.blendFunc`` / ``gl.blendFuncSeparate`` / ``gl.blendEquation``: every factor, every
 equation, the result clamped as a fixed-point frame buffer clamps it. :func:`over` is
 Porter and Duff's *over* for straight and premultiplied alpha, :func:`canvas_on_page`
-what a browser shows of a WebGL canvas, :func:`accumulate` the slide's "add n images
-divided by n" in 8 bits, :func:`fog_factor` OpenGL 2.1's fixed-function fog.
-Coverage antialiasing and a CPU ground truth for translucent polygons are in
-:func:`polygon_coverage`, :func:`coverage_union` and :func:`composite_polygons`.
+what a browser shows of a WebGL canvas.
 
 Examples
 --------
@@ -22,24 +19,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from labkit._validation import as_finite_array, check_choice, check_int, check_positive
+from labkit._validation import as_finite_array, check_choice
 
-__all__ = [
-    "EQUATIONS",
-    "FACTORS",
-    "FOG_MODES",
-    "accumulate",
-    "accumulation_error",
-    "apply_fog",
-    "blend",
-    "canvas_on_page",
-    "fog_factor",
-    "over",
-    "over_premultiplied",
-    "premultiply",
-    "quantize",
-    "unpremultiply",
-]
+__all__ = ["EQUATIONS", "FACTORS", "blend", "canvas_on_page", "over", "over_premultiplied",
+           "premultiply", "unpremultiply"]
 
 #: Every factor ``gl.blendFunc`` accepts, in the order of the GL specification's table.
 FACTORS = (
@@ -51,8 +34,6 @@ FACTORS = (
 )
 #: The equations of ``gl.blendEquation`` (MIN and MAX ignore the factors, as in GL).
 EQUATIONS = ("ADD", "SUBTRACT", "REVERSE_SUBTRACT", "MIN", "MAX")
-#: The fixed-function fog modes.
-FOG_MODES = ("linear", "exp", "exp2")
 
 
 def _rgba(name: str, value: ArrayLike) -> NDArray[np.float64]:
@@ -267,145 +248,3 @@ def canvas_on_page(canvas: ArrayLike, page: ArrayLike = (1.0, 1.0, 1.0), *,
         raise ValueError(f"page must be RGB colours of shape (..., 3); got shape {p.shape}")
     rgb = c[..., :3] if premultiplied else c[..., :3] * c[..., 3:]
     return np.clip(rgb + (1.0 - c[..., 3:]) * p, 0.0, 1.0)
-
-
-def quantize(x: ArrayLike, bits: int = 8) -> NDArray[np.float64]:
-    """Round values in [0, 1] to the nearest of the ``2**bits`` levels a buffer stores.
-
-    Examples
-    --------
-    >>> quantize([0.0, 0.3, 1.0]) * 255
-    array([  0.,  77., 255.])
-    """
-    levels = 2 ** check_int("bits", bits, minimum=1, maximum=24) - 1
-    return np.round(np.clip(as_finite_array("x", x), 0.0, 1.0) * levels) / levels
-
-
-def accumulate(images: ArrayLike, *, bits: int | None = 8) -> NDArray[np.float64]:
-    """Average n images the slide's way: divide each by n, add with ``blendFunc(ONE, ONE)``.
-
-    Every write to a `bits`-bit frame buffer rounds: each image divided by n is stored
-    rounded, and so is each sum. ``bits=None`` adds in floating point (the exact mean).
-
-    Parameters
-    ----------
-    images : (n, ...) array_like
-        n images of any shape, values in [0, 1].
-
-    Returns
-    -------
-    (...) ndarray
-        The accumulated average.
-
-    Examples
-    --------
-    Four images of value 1/255 average to 1/255, but each divided by 4 rounds to 0:
-
-    >>> float(accumulate(np.full((4, 1), 1 / 255))[0] * 255)
-    0.0
-    >>> round(float(accumulate(np.full((4, 1), 1 / 255), bits=None)[0] * 255), 6)
-    1.0
-    """
-    stack = as_finite_array("images", images)
-    if stack.ndim < 1 or stack.shape[0] < 1:
-        raise ValueError(f"images must have shape (n, ...) with n >= 1; got {stack.shape}")
-    if stack.size and (stack.min() < 0 or stack.max() > 1):
-        raise ValueError("images must lie in [0, 1]; got values from "
-                         f"{stack.min():g} to {stack.max():g}")
-    n = stack.shape[0]
-    store = (lambda v: np.clip(v, 0.0, 1.0)) if bits is None else (lambda v: quantize(v, bits))
-    total = np.zeros(stack.shape[1:])
-    for image in stack:
-        total = store(total + store(image / n))
-    return total
-
-
-def accumulation_error(n: int, *, size: int = 64, seed: int = 0) -> float:
-    """Mean error, in 8-bit levels, of :func:`accumulate` in 8 bits against floats.
-
-    The inputs are `n` random 8-bit images of ``size × size`` pixels.
-
-    Examples
-    --------
-    >>> accumulation_error(1)
-    0.0
-    >>> accumulation_error(64) > accumulation_error(4)
-    True
-    """
-    n = check_int("n", n, minimum=1)
-    size = check_int("size", size, minimum=1)
-    rng = np.random.default_rng(seed)
-    images = rng.integers(0, 256, size=(n, size, size)) / 255.0
-    exact = images.mean(axis=0)
-    return float(np.mean(np.abs(accumulate(images, bits=8) - exact)) * 255.0)
-
-
-def fog_factor(z: ArrayLike, mode: str = "linear", *, start: float = 0.0, end: float = 1.0,
-               density: float = 1.0) -> NDArray[np.float64]:
-    """OpenGL's fixed-function fog factor f (1: no fog, 0: all fog), clamped to [0, 1].
-
-    ``linear``: ``(end − z)/(end − start)``; ``exp``: ``e^(−density·z)``; ``exp2``:
-    ``e^(−(density·z)²)``, with z the distance from the eye.
-
-    Parameters
-    ----------
-    z : array_like
-        Eye distances (any shape).
-    mode : {"linear", "exp", "exp2"}, default: "linear"
-    start, end : float, default: 0, 1
-        Where linear fog begins and where it is complete (``end != start``).
-    density : float, default: 1
-        For the exponential modes, ``>= 0``.
-
-    Examples
-    --------
-    >>> fog_factor([0.0, 0.5, 1.0, 2.0])
-    array([1. , 0.5, 0. , 0. ])
-    >>> fog_factor(1.0, "exp2", density=1.0)
-    array(0.36787944)
-    """
-    d = as_finite_array("z", z)
-    check_choice("mode", mode, FOG_MODES)
-    if mode == "linear":
-        start, end = float(start), float(end)
-        if not (np.isfinite(start) and np.isfinite(end)) or end == start:
-            raise ValueError(f"start and end must be finite and differ for linear fog; got "
-                             f"start={start!r}, end={end!r}")
-        f = (end - d) / (end - start)
-    else:
-        k = check_positive("density", density, allow_zero=True)
-        f = np.exp(-k * d) if mode == "exp" else np.exp(-((k * d) ** 2))
-    return np.asarray(np.clip(f, 0.0, 1.0))
-
-
-def apply_fog(color: ArrayLike, z: ArrayLike, fog_color: ArrayLike = (0.5, 0.5, 0.5),
-              mode: str = "linear", *, start: float = 0.0, end: float = 1.0,
-              density: float = 1.0) -> NDArray[np.float64]:
-    """Fog a colour: ``C' = f·C + (1 − f)·C_fog``, f from :func:`fog_factor`.
-
-    Parameters
-    ----------
-    color : (..., 3) or (..., 4) array_like
-        Colours in [0, 1]; an alpha channel is left as it is (as OpenGL's fog does).
-    z : (...) array_like
-        Eye distances, broadcasting against ``color[..., 0]``.
-    fog_color : (3,) array_like, default: grey
-
-    Examples
-    --------
-    >>> apply_fog([1.0, 0.0, 0.0], 0.25, (0.0, 0.0, 1.0))
-    array([0.75, 0.  , 0.25])
-    """
-    c = as_finite_array("color", color)
-    if c.ndim == 0 or c.shape[-1] not in (3, 4):
-        raise ValueError(f"color must have shape (..., 3) or (..., 4); got {c.shape}")
-    if c.size and (c.min() < 0 or c.max() > 1):
-        raise ValueError(f"color must lie in [0, 1]; got values from {c.min():g} to "
-                         f"{c.max():g}")
-    fog = as_finite_array("fog_color", fog_color)
-    if fog.shape != (3,):
-        raise ValueError(f"fog_color must be one RGB colour of shape (3,); got {fog.shape}")
-    f = fog_factor(z, mode, start=start, end=end, density=density)[..., None]
-    out = c.copy()
-    out[..., :3] = f * c[..., :3] + (1.0 - f) * fog
-    return out
