@@ -24,7 +24,7 @@ from labkit.grading.judge import Outcome
 from labkit.grading.notebook import collect_hidden_cases
 from labkit.grading.scoring import HIDDEN_MESSAGES, case_outcome, score
 
-MASTERS = Path(__file__).with_name("golden") / "masters"
+MASTERS = Path(__file__).parents[1] / "golden" / "masters"
 TIMEOUT = 1.5
 SUBMISSIONS = SCORING_TABLE
 

@@ -30,7 +30,7 @@ from labkit.grading.notebook import (
     split_grade_id,
 )
 
-NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
+NOTEBOOKS = sorted((Path(__file__).parents[2] / "notebooks").glob("*.ipynb"))
 ANSWERS = runpy.run_path(str(Path(__file__).with_name("statement_answers.py")))["ANSWERS"]
 
 

@@ -23,7 +23,7 @@ from labkit.grading.autograde.grader import Bundle
 from labkit.grading.autograde.pool import Limits
 from labkit.grading.registry import CourseError, all_exercises, find_course, get_exercise
 
-SAMPLE = Path(__file__).parent / "data" / "sample_course"
+SAMPLE = Path(__file__).parents[1] / "data" / "sample_course"
 #: The course's points: its Python and shader exercises, and the changed shipped one.
 POINTS = {"sample.smoothstep": 2.0, "sample.stripes_glsl": 1.0, "basics.lambert": 4.0}
 LIMITS = Limits(timeout=60, memory_mb=1024)

@@ -22,10 +22,10 @@ from labkit.grading.notebook import (
     split_grade_id,
 )
 
-GOLDEN = Path(__file__).with_name("golden")
+GOLDEN = Path(__file__).parents[1] / "golden"
 MASTERS = GOLDEN / "masters"
 EXPECTED = GOLDEN / "expected"
-NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
+NOTEBOOKS = sorted((Path(__file__).parents[2] / "notebooks").glob("*.ipynb"))
 
 
 def test_golden_output(tmp_path: Path) -> None:
