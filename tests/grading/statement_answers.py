@@ -2,10 +2,10 @@
 
 Each answer follows what the exercise's markdown says (its formulas, the conventions it
 names, the inputs it says to reject) and nothing of the reference's code, so that
-``tests/test_statements.py`` can check that the statement is enough for full marks on
-the public and the hidden cases. Each value is the source of a solution cell: it stands
-alone after ``import numpy as np``, as the grader runs it; a shader answer assigns the
-GLSL string.
+``tests/grading/test_registry_statements.py`` can check that the statement is enough
+for full marks on the public and the hidden cases. Each value is the source of a
+solution cell: it stands alone after ``import numpy as np``, as the grader runs it; a
+shader answer assigns the GLSL string.
 """
 
 from __future__ import annotations

@@ -249,8 +249,8 @@ def test_real_masters(tmp_path: Path, path: Path) -> None:
         assert labkit.check(exercise["id"], namespace[function]).passed
         if exercise["hidden"]:
             cases = collect_hidden_cases(exercise["hidden"]["source"], exercise["id"], function)
-            report = labkit.check(exercise["id"], namespace[function], cases=cases, hidden=True)
-            assert report.passed, str(report)
+            feedback = labkit.check(exercise["id"], namespace[function], cases=cases, hidden=True)
+            assert feedback.passed, str(feedback)
         namespace = {"np": np}
         exec(cell_source(stubs[exercise["id"]]), namespace)
         assert labkit.check(exercise["id"], namespace[function]).status == "not attempted"

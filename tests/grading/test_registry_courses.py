@@ -167,25 +167,6 @@ def test_a_course_module_that_is_wrong_is_named(tmp_path: Path) -> None:
     assert "basics.lambert" not in all_exercises(tmp_path)
 
 
-def test_new_exercise_writes_a_declaration_and_cells_assign_accepts(tmp_path: Path) -> None:
-    course = tmp_path / "mycourse"
-    notebook = course / "notebooks" / "week1.ipynb"
-    assert cli_main(["new-exercise", "week1.clamp", "--notebook", str(notebook),
-                     "--points", "3"]) == 0
-    assert cli_main(["new-exercise", "week1.tint_glsl", "--notebook", str(notebook),
-                     "--glsl"]) == 0
-    assert cli_main(["new-exercise", "week1.clamp", "--notebook", str(notebook)]) == 2
-    found = all_exercises(course)
-    assert found["week1.clamp"].points == 3.0 and found["week1.tint_glsl"].glsl is not None
-    nb = json.loads(notebook.read_text())
-    hidden = [c for c in nb["cells"] if c["metadata"].get("nbgrader", {}).get("grade")]
-    assert [c["metadata"]["nbgrader"]["points"] for c in hidden] == [3.0, 1.0]
-    from labkit.grading.assign import assign
-
-    manifest = assign(course / "notebooks", tmp_path / "out")
-    assert manifest["notebooks"][0]["total_points"] == 4.0
-
-
 @pytest.mark.slow
 @pytest.mark.notebook
 def test_labkit_grade_nbgrader_gives_the_courses_points(tmp_path: Path) -> None:

@@ -4,7 +4,7 @@
   rejected input as the statement words it, and the statement says which exception in
   the same sentence;
 * one answer per exercise written from its statement alone
-  (``tests/statement_answers.py``) earns full marks on the public and hidden cases,
+  (``tests/grading/statement_answers.py``) earns full marks on the public and hidden cases,
   through ``labkit.check`` (the notebook's and nbgrader's route) and through
   ``labkit grade`` (the sandbox, which Gradescope runs too).
 """
@@ -126,8 +126,8 @@ def test_an_answer_from_the_statement_earns_full_marks(exercise_id: str) -> None
     """labkit.check with the hidden cases is the master's hidden-tests cell: nbgrader's
     grade and the notebook's check both come from it."""
     _, hidden = EXERCISES[exercise_id]
-    report = labkit.check(exercise_id, _answer(exercise_id), hidden=True, cases=hidden)
-    assert report.points == get_exercise(exercise_id).points, str(report)
+    feedback = labkit.check(exercise_id, _answer(exercise_id), hidden=True, cases=hidden)
+    assert feedback.points == get_exercise(exercise_id).points, str(feedback)
 
 
 @pytest.mark.slow

@@ -68,15 +68,15 @@ def _in_the_notebook(bundle: dict, name: str) -> labkit.grading.Feedback:
 def test_the_notebook_and_labkit_grade_agree(bundle: dict, name: str) -> None:
     _, status, points = SUBMISSIONS[name]
     row = bundle["rows"][name]
-    report = _in_the_notebook(bundle, name)
-    assert (row["status"], report.status) == (status, status), (row, str(report))
-    assert float(row["points"]) == pytest.approx(report.points, abs=1e-5)
+    feedback = _in_the_notebook(bundle, name)
+    assert (row["status"], feedback.status) == (status, status), (row, str(feedback))
+    assert float(row["points"]) == pytest.approx(feedback.points, abs=1e-5)
     if points is None:
-        assert 0 < report.points < 2
+        assert 0 < feedback.points < 2
     else:
-        assert report.points == points
-    assert row["message"] == report.message
-    assert repr(report) == repr(report.points)  # what nbgrader reads as partial credit
+        assert feedback.points == points
+    assert row["message"] == feedback.message
+    assert repr(feedback) == repr(feedback.points)  # what nbgrader reads as partial credit
 
 
 def test_a_hidden_case_never_shows_what_the_student_controls(bundle: dict) -> None:
@@ -85,11 +85,11 @@ def test_a_hidden_case_never_shows_what_the_student_controls(bundle: dict) -> No
             "feedback.html").read_text("utf-8")
     data = (bundle["root"] / "results" / "leaks_inputs_by_type_name" /
             "results.json").read_text("utf-8")
-    report = _in_the_notebook(bundle, "leaks_inputs_by_type_name")
-    for shown in (page, data, str(report), report._repr_html_()):
+    feedback = _in_the_notebook(bundle, "leaks_inputs_by_type_name")
+    for shown in (page, data, str(feedback), feedback._repr_html_()):
         assert "INPUT_[0.0, -0.6" not in shown and "[0.6, 0.0, 0.8]" not in shown
         assert "hidden case 2: error — raised an exception" in shown.replace("</b>", "")
-    assert "INPUT_[0.0, 0.0, 1.0]" in str(report)  # public cases may say it: they are public
+    assert "INPUT_[0.0, 0.0, 1.0]" in str(feedback)  # public cases may say it: they are public
 
 
 @pytest.mark.parametrize("message", [
@@ -139,8 +139,8 @@ def test_raising_on_every_input_earns_nothing_on_any_route() -> None:
     def cube_face_uv(R):
         raise ValueError("no")
 
-    report = labkit.check("envmap.cube_face_uv", cube_face_uv)
-    assert report.points == 0.0 and not any(o.passed for o in report.outcomes)
+    feedback = labkit.check("envmap.cube_face_uv", cube_face_uv)
+    assert feedback.points == 0.0 and not any(o.passed for o in feedback.outcomes)
     hidden = labkit.check("envmap.cube_face_uv", cube_face_uv, hidden=True,
                           cases=[Case(([0.0, 0.0, 0.0],), raises="ValueError")])
     assert hidden.points == 0.0

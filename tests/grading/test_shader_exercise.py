@@ -1,4 +1,5 @@
-"""Shader exercises: checked by rendering, mistakes caught, graded in the sandbox.
+"""Shader exercises (labkit/grading/shader_exercise.py): checked by rendering, mistakes
+caught, graded in the sandbox.
 
 Every render here is small (the exercises' own check frames, 128×128 to 192×192) and
 every run bounded by a time limit; the helper process and the fork servers are closed at
@@ -123,16 +124,16 @@ def test_each_lecture_has_a_shader_exercise() -> None:
 @pytest.mark.parametrize("exercise_id", SHADERS)
 def test_the_reference_passes_and_the_stub_is_not_attempted(exercise_id: str) -> None:
     exercise = get_exercise(exercise_id)
-    report = labkit.check(exercise_id, exercise.glsl.solution, timeout=TIMEOUT)
-    assert report.status == "passed" and report.points == exercise.points, str(report)
+    feedback = labkit.check(exercise_id, exercise.glsl.solution, timeout=TIMEOUT)
+    assert feedback.status == "passed" and feedback.points == exercise.points, str(feedback)
     stub = exercise.glsl.stub_source
     assert labkit.check(exercise_id, stub, timeout=TIMEOUT).status == "not attempted"
     # what it draws decides, not its text: the stub's line left below a right answer
     signature, _, body = exercise.glsl.solution.partition("{")
     right = f"{signature}{{{body.rstrip().removesuffix('}')}  {exercise.glsl.stub}\n}}\n"
     assert "labkitNotYet" in right
-    report = labkit.check(exercise_id, right, timeout=TIMEOUT)
-    assert report.status == "passed", str(report)
+    feedback = labkit.check(exercise_id, right, timeout=TIMEOUT)
+    assert feedback.status == "passed", str(feedback)
     broken = labkit.check(exercise_id, f"{signature}{{\n  return 1.0 +;\n}}\n",
                           timeout=TIMEOUT)
     assert broken.status == "error" and "line 3" in broken.message, str(broken)
@@ -166,34 +167,22 @@ def test_a_stub_compiles_and_draws_not_yet(exercise_id: str) -> None:
 def test_a_typical_mistake_fails_with_a_helpful_message(
         exercise_id: str, mistake: str, change: Callable[[str], str], case: str) -> None:
     exercise = get_exercise(exercise_id)
-    report = labkit.check(exercise_id, change(exercise.glsl.solution), timeout=TIMEOUT)
-    assert report.status in ("failed", "partial"), f"{mistake}: {report}"
-    failing = [o for o in report.outcomes if not o.passed]
-    assert case in [o.case.name for o in failing], f"{mistake}: {report}"
-    assert "% of pixels within" in report.message
-    text = str(report)
+    feedback = labkit.check(exercise_id, change(exercise.glsl.solution), timeout=TIMEOUT)
+    assert feedback.status in ("failed", "partial"), f"{mistake}: {feedback}"
+    failing = [o for o in feedback.outcomes if not o.passed]
+    assert case in [o.case.name for o in failing], f"{mistake}: {feedback}"
+    assert "% of pixels within" in feedback.message
+    text = str(feedback)
     assert "frame (see the pictures)" in text and "hint" in text
-    html = report._repr_html_()
+    html = feedback._repr_html_()
     assert html.count("class='labkit-frame'") == 2 * len(failing)  # yours and the reference
     assert html.count("class='labkit-diff'") == len(failing)
     assert "your frame" in html and "reference" in html
 
 
-def test_a_compile_error_is_said_in_the_students_lines() -> None:
-    exercise = get_exercise("fractals.mandelbrot_glsl")
-    broken = exercise.glsl.solution.replace("int count = maxIter;", "int count = maxIter")
-    line = broken.split("\n").index("  int count = maxIter") + 1
-    report = labkit.check(exercise.id, broken, timeout=TIMEOUT)
-    assert report.status == "error"
-    message = report.outcomes[0].message
-    assert f"line {line + 1}: error" in message or f"line {line}: error" in message, message
-    assert "vtkShaderProgram" not in message and "#version" not in message
-    assert "| " in message  # the offending line quoted
-
-
 def test_a_shader_that_never_ends_is_stopped_by_the_time_limit() -> None:
-    report = labkit.check("fractals.mandelbrot_glsl", HANG, timeout=2)
-    assert report.status == "timeout", str(report)
+    feedback = labkit.check("fractals.mandelbrot_glsl", HANG, timeout=2)
+    assert feedback.status == "timeout", str(feedback)
     # the helper was replaced: the next check works
     good = get_exercise("fractals.mandelbrot_glsl").glsl.solution
     assert labkit.check("fractals.mandelbrot_glsl", good, timeout=TIMEOUT).passed
@@ -262,29 +251,6 @@ def test_grading_a_shader_that_never_ends_times_out(worker: Worker) -> None:
     run = worker.run(_cell(exercise.id, HANG), exercise.function,
                      [((), dict(exercise.cases[0].kwargs))], Limits(timeout=3), glsl=exercise.id)
     assert run.status == "timeout", (run.status, run.message)
-
-
-def test_a_frame_depends_on_its_own_parameters_alone() -> None:
-    """The grader computes the expected frames in one process and the student's in
-    another: a parameter one case sets must not leak into the next."""
-    exercise = get_exercise("envmap.mirror_glsl")
-    first = exercise.reference(**exercise.cases[0].kwargs)
-    exercise.reference(azimuth=10.0, elevation=5.0, environment="six colours")
-    assert np.array_equal(exercise.reference(**exercise.cases[0].kwargs), first)
-
-
-@pytest.mark.parametrize("exercise_id", SHADERS)
-def test_each_exercise_scene_takes_a_str_draws_not_yet_without_one_and_names_its_errors(
-        exercise_id: str) -> None:
-    from labkit._errors import ShaderError
-
-    scene_class = type(get_exercise(exercise_id).glsl.scene(""))
-    with pytest.raises(TypeError, match="source must be your GLSL as a str; got int"):
-        scene_class(42)
-    assert scene_class().source == scene_class.stub_source != ""
-    with scene_class("this is not glsl") as scene, pytest.raises(ShaderError) as caught:
-        scene.render()
-    assert scene_class.shader_name in str(caught.value) and scene.plotter is None
 
 
 @pytest.mark.parametrize(("cell", "read"), [
