@@ -1,4 +1,4 @@
-"""Shared fixtures: image regression against reference PNGs, and rendering guards."""
+"""Shared fixtures: image regression against golden images, and rendering guards."""
 
 from __future__ import annotations
 
@@ -7,20 +7,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-IMAGES = Path(__file__).with_name("images")
+IMAGES = Path(__file__).parent / "golden" / "images"
 FAILED = Path(__file__).with_name("_failed_images")
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--regenerate-images", action="store_true", default=False,
-                     help="rewrite the reference PNGs under tests/images from this run")
+                     help="rewrite the golden images under tests/golden/images from this run")
 
 
 class ImageRegression:
-    """Compare a render with ``tests/images/<name>.png``.
+    """Compare a render with its golden image, ``tests/golden/images/<name>.png``.
 
     A pixel matches when every channel is within `tolerance` (0–255); the image passes
-    when at least `fraction` of its pixels match. On failure the render, the reference
+    when at least `fraction` of its pixels match. On failure the render, the golden image
     and a difference picture (red where off) go to ``tests/_failed_images/``.
     """
 
@@ -33,37 +33,37 @@ class ImageRegression:
 
         image = np.asarray(image)
         assert image.dtype == np.uint8 and image.ndim == 3, (image.dtype, image.shape)
-        reference_path = IMAGES / f"{name}.png"
+        golden_path = IMAGES / f"{name}.png"
         if self.regenerate:
             IMAGES.mkdir(exist_ok=True)
-            Image.fromarray(image).save(reference_path)
+            Image.fromarray(image).save(golden_path)
             return
-        if not reference_path.exists():
+        if not golden_path.exists():
             self._save_failure(name, image, None, None)
-            pytest.fail(f"no reference image {reference_path}; look at {FAILED / name}"
+            pytest.fail(f"no golden image {golden_path}; look at {FAILED / name}"
                         ".actual.png, and if it is right run pytest with "
-                        "--regenerate-images and commit the new reference")
-        reference = np.asarray(Image.open(reference_path).convert(
+                        "--regenerate-images and commit the new golden image")
+        golden = np.asarray(Image.open(golden_path).convert(
             "RGBA" if image.shape[2] == 4 else "RGB"))
-        if reference.shape != image.shape:
-            self._save_failure(name, image, reference, None)
-            pytest.fail(f"{name}: render is {image.shape}, reference {reference.shape}")
-        difference = np.abs(image.astype(int) - reference.astype(int)).max(axis=-1)
+        if golden.shape != image.shape:
+            self._save_failure(name, image, golden, None)
+            pytest.fail(f"{name}: render is {image.shape}, golden image {golden.shape}")
+        difference = np.abs(image.astype(int) - golden.astype(int)).max(axis=-1)
         matching = float((difference <= tolerance).mean())
         if matching < fraction:
-            self._save_failure(name, image, reference, difference > tolerance)
+            self._save_failure(name, image, golden, difference > tolerance)
             pytest.fail(f"{name}: {100 * matching:.2f}% of pixels within {tolerance}/255 of "
-                        f"the reference, need {100 * fraction:.1f}%; see {FAILED}")
+                        f"the golden image, need {100 * fraction:.1f}%; see {FAILED}")
 
     @staticmethod
-    def _save_failure(name: str, image: np.ndarray, reference: np.ndarray | None,
+    def _save_failure(name: str, image: np.ndarray, golden: np.ndarray | None,
                       off: np.ndarray | None) -> None:
         from PIL import Image
 
         FAILED.mkdir(exist_ok=True)
         Image.fromarray(image).save(FAILED / f"{name}.actual.png")
-        if reference is not None:
-            Image.fromarray(reference).save(FAILED / f"{name}.expected.png")
+        if golden is not None:
+            Image.fromarray(golden).save(FAILED / f"{name}.expected.png")
         if off is not None:
             picture = np.zeros((*off.shape, 3), np.uint8)
             picture[off] = (255, 0, 0)

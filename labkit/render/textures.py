@@ -3,7 +3,7 @@
 Every texture here clamps at its edges (unless asked to repeat) with
 ``SetWrap(vtkTexture.ClampToEdge)``. A new ``vtkTexture`` repeats, and ``EdgeClampOn()``
 alone leaves it repeating: coordinates past an edge, and linear look-ups at it, then read
-the opposite edge (``tests/test_textures.py`` shows both by pixels). Mipmaps are off, so
+the opposite edge (``tests/render/test_textures.py`` shows both by pixels). Mipmaps are off, so
 a look-up reads the texels given and no others.
 
 Rows: ``gl.texImage2D`` receives row 0 as t = 0, the *bottom* of the image, while a

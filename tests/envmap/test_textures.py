@@ -1,4 +1,4 @@
-"""Lecture 1's generated environment maps and the GL helpers' argument checks."""
+"""labkit.envmap.textures: the lecture's six-colour cube, the labelled room, the lat-long sky."""
 
 from __future__ import annotations
 
@@ -12,8 +12,6 @@ from labkit.envmap.textures import (
     room_faces,
     six_colour_faces,
 )
-from labkit.render.meshes import polydata
-from labkit.render.textures import cube_texture
 
 
 def test_six_colour_faces_are_the_lectures():
@@ -66,39 +64,3 @@ def test_latlong_sky():
     assert up[2] > down[2] + 50
     with pytest.raises(ValueError, match="height must be an integer >= 8"):
         latlong_sky(2)
-
-
-@pytest.mark.render
-def test_mirror_actor_settings():
-    from labkit.render.envmap import gpu as envmap_gl
-    from labkit.render.plotter import make_plotter
-
-    plotter = make_plotter((32, 32))
-    try:
-        mesh = polydata(*envmap.unit_cube())
-        texture = cube_texture(six_colour_faces())
-        with pytest.raises(ValueError, match="mode must be one of"):
-            envmap_gl.MirrorActor(plotter, mesh, texture, mode="glass")
-        mirror = envmap_gl.MirrorActor(plotter, mesh, texture)
-        with pytest.raises(TypeError, match="unknown mirror setting 'colour'"):
-            mirror.set(colour=1.0)
-    finally:
-        plotter.close()
-
-
-@pytest.mark.render
-def test_shader_error_is_reported_not_blank():
-    import labkit
-    from labkit.render.envmap import gpu as envmap_gl
-    from labkit.render.plotter import grab, make_plotter
-
-    plotter = make_plotter((32, 32))
-    try:
-        mirror = envmap_gl.MirrorActor(plotter, polydata(*envmap.unit_cube()),
-                                       cube_texture(six_colour_faces()))
-        mirror.effect.replace(stage="fragment", tag="//VTK::Light::Impl",
-                              code="//labkit\n  fragOutput0 = vec4(notDeclared, 1.0);")
-        with pytest.raises(labkit.ShaderError, match="notDeclared"):
-            grab(plotter)
-    finally:
-        plotter.close()

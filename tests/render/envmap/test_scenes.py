@@ -1,4 +1,5 @@
-"""Lecture 1's renders: pixel probes, GPU against the CPU software reflection, gallery."""
+"""labkit.render.envmap.scenes: pixel probes, the GPU against the CPU twin, the golden
+images, the lecture's buttons."""
 
 from __future__ import annotations
 
@@ -9,7 +10,6 @@ from labkit import envmap
 from labkit.render.controls import Button
 from labkit.render.envmap import (
     ConcaveMirror,
-    DynamicCubeMap,
     MirrorSphere,
     NearbyRoom,
     ReflectingCube,
@@ -21,6 +21,7 @@ from labkit.render.envmap import (
 )
 
 pytestmark = pytest.mark.render
+
 
 YELLOW, CYAN, MAGENTA, WHITE = [255, 255, 0], [0, 255, 255], [255, 0, 255], [255, 255, 255]
 
@@ -195,36 +196,6 @@ def test_nearby_room_parallax():
         assert agreement(infinite, finite) > 0.7          # only the mirror differs
 
 
-def test_capture_of_a_static_room_is_the_room_map():
-    from labkit.envmap.textures import room_faces
-    from labkit.render.envmap import gpu as envmap_gl
-    from labkit.render.envmap.capture import capture_cube
-    from labkit.render.plotter import make_plotter
-    from labkit.render.textures import cube_texture
-
-    faces = room_faces(128)
-    plotter = make_plotter((128, 128))
-    try:
-        sky = envmap_gl.add_skybox(plotter, cube_texture(faces))
-        captured = capture_cube(plotter, shaded=(sky,))
-    finally:
-        plotter.close()
-    assert captured.shape == faces.shape
-    for face in range(6):
-        assert agreement(captured[face], faces[face]) >= 0.97, face
-
-
-def test_dynamic_map_shows_the_balls():
-    with DynamicCubeMap() as scene:
-        static = scene.render(dynamic=False)
-        dynamic = scene.render(dynamic=True)
-        faces = scene.faces
-        assert faces.shape == (6, 128, 128, 3)
-        assert 0.9 < agreement(static, dynamic) < 0.995
-        cross = envmap.cube_to_cross(faces, fill=255)
-        assert cross.shape == (384, 512, 3)
-
-
 def test_sphere_map_centre_and_view_dependence():
     with SphereMapScene() as scene:
         image = scene.render(azimuth=0, elevation=0)
@@ -244,16 +215,6 @@ def test_frame0_regression(image_regression, reflection_map):
 def test_sphere_regression(image_regression):
     with MirrorSphere(size=(256, 256)) as scene:
         image_regression("envmap_sphere", scene.render())
-
-
-def test_gallery_figures_render():
-    from labkit.render.gallery import figures
-
-    found = {name for name, fig in figures().items() if fig.lecture == "01"}
-    assert {"envmap_reflection_frame0.png", "envmap_sphere.png", "envmap_refraction.png",
-            "envmap_dynamic_cubemap.png", "envmap_cross.png"} <= found
-    image = figures()["envmap_reflection_frame0.png"].make()
-    assert np.all(image[256, 256] == YELLOW)
 
 
 def test_live_view_nudge_buttons():

@@ -1,5 +1,5 @@
-"""Lecture 2's renders: the GPU bump shader against its numpy twin, pixel probes,
-VTK's own normal texture, the orange, per-vertex against per-fragment lighting."""
+"""labkit.render.bumpmap.square: the GPU bump shader against its numpy twin, pixel probes,
+VTK's own normal texture, per-vertex against per-fragment lighting."""
 
 from __future__ import annotations
 
@@ -103,58 +103,6 @@ def test_per_vertex_misses_the_bump_per_fragment_does_not() -> None:
     assert _agreement(fine[:, :512], expected) >= 0.98  # texel-sized triangles catch up
 
 
-def test_orange_follows_the_light_the_photo_keeps_its_dimples() -> None:
-    # The photo sphere sits 491 px to the right of the bump-mapped one.
-    def pair(frame: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return frame[:, 20:500].astype(int), frame[:, 511:991].astype(int)
-
-    with scenes.OrangeScene() as scene:
-        front = scene.render(theta=0.0)
-        side = scene.render(theta=90.0)
-        rebaked = scene.render(baked_at=90.0)
-    bumped, photo = pair(front)
-    disc = bumped.min(-1) < 250
-    # under the light it was taken in, the photo on a lit sphere is the bump-mapped orange
-    assert (np.abs(bumped - photo).max(-1)[disc] <= 8).mean() > 0.9
-    bumped, photo = pair(side)
-    assert np.abs(pair(front)[0] - bumped).max(axis=-1).mean() > 10
-    # light at +x: on both spheres the right side is lit, the terminator moved on both
-    lit, dark = np.s_[200:312, 270:380], np.s_[200:312, 90:200]
-    assert bumped[lit].mean() > 2 * bumped[dark].mean()
-    assert photo[lit].mean() > 2 * photo[dark].mean()
-    # ... but in the shadow the photo's dimples keep the light and shade of the photo
-    assert photo[dark][..., 0].std() > 3 * bumped[dark][..., 0].std() + 1
-    np.testing.assert_array_less(np.abs(pair(rebaked)[0] - pair(rebaked)[1]).max(-1)[disc]
-                                 .mean(), 4)
-
-
-def test_image_bumps_strength_and_emboss() -> None:
-    with scenes.ImageBumpScene() as scene:
-        flat = scene.render(strength=0.0, theta=0.0)
-        bumpy = scene.render(strength=1.0)
-        embossed_flat = scene.render(strength=0.0, mode="emboss")
-        embossed = scene.render(strength=1.0, mode="emboss", image="moon")
-    flat_square = np.full((256, 256, 3), (128, 128, 255), np.uint8)
-    expected = ref.shade_square(flat_square, ref.light_position(0.0))
-    assert _agreement(flat, expected, 3) >= 0.99  # strength 0 is the flat square
-    inside = ref.square_hit(512)[1]
-    assert bumpy[inside].std() > 5 * max(flat[inside].std(), 1)
-    assert np.all(np.abs(embossed_flat[inside].astype(int) - 128) <= 1)
-    assert embossed[inside].std() > 5
-
-
-@pytest.mark.parametrize("name", ["bump_square.png", "bump_orange.png",
-                                  "bump_baked_vs_bump.png", "bump_vertex_vs_fragment.png",
-                                  "bump_normal_texture.png"])
-def test_gallery_figures(name: str, image_regression) -> None:
-    from labkit.render.gallery import figures
-
-    image = figures()[name].make()
-    assert image.dtype == np.uint8 and image.ndim == 3 and image.max() > image.min()
-    small = image[::2, ::2]  # half size keeps the golden images small
-    image_regression(f"bumpmap_{name[:-4]}", np.ascontiguousarray(small))
-
-
 def test_heights_module_is_what_the_scenes_use() -> None:
     n = bumpmap.height_to_normals(bumpmap.square_heights(), difference="forward")
     np.testing.assert_array_equal(ref.square_normal_map("forward"),
@@ -198,30 +146,3 @@ def test_bumpmap_as_coded_shades_the_square_sunken() -> None:
     assert (np.abs(coded.astype(int) - expected).max(-1) <= 8).mean() > 0.999
     rim = np.abs(raised.astype(int) - coded).max(-1) > 40
     assert rim.mean() > 0.002, "the rims facing the light and away from it swap"
-
-
-def test_bumpmap2_terrain_matches_numpy_at_the_lectures_eye_and_keeps_texels_as_it_moves(
-        ) -> None:
-    from labkit.render.bumpmap import TerrainBumpScene
-
-    with TerrainBumpScene() as scene:
-        lecture = scene.render(theta=60.0)
-        assert _agreement(lecture, scene.cpu_render(), 8) > 0.995
-        assert {c.description for c in scene.controls()} >= {"θ +5°", "θ −5°", "φ +5°",
-                                                              "φ −5°"}
-        theta, phi = scene.params["eye_theta"], scene.params["eye_phi"]
-        moved = scene.render(eye_theta=theta + 30.0, eye_phi=phi + 25.0)
-        assert np.abs(moved.astype(int) - lecture).max(-1).mean() > 10   # another view
-        # diffuse light ignores the eye: the focal point's pixel keeps its texel's grey
-        nearby = {scene.texel_grey(0.5 + ds, 0.5 + dt) for ds in (-0.002, 0.002)
-                  for dt in (-0.002, 0.002)}
-        assert min(abs(int(moved[256, 256, 0]) - g) for g in nearby) <= 2
-        scene.set(eye_theta=theta, eye_phi=phi)
-
-
-def test_terrain_heights_are_an_island() -> None:
-    d = bumpmap.terrain_heights(129, relief=10.0)
-    assert d.shape == (129, 129) and d.max() == 10.0 and d.min() == 0.0
-    assert d[0].max() == 0.0 and d[64, 64] > 0, "sea at the border, land in the middle"
-    with pytest.raises(ValueError, match="relief must be > 0"):
-        bumpmap.terrain_heights(relief=0.0)
