@@ -1,5 +1,5 @@
 # conda users: conda env create -f environment.yml && conda activate labkit
-# The same packages and lower bounds as pyproject.toml (tests/test_environment.py checks it).
+# The same packages and lower bounds as pyproject.toml (tests/project/test_environment.py checks it).
 # VTK comes as conda-forge's OSMesa build, which renders headless with no system GL at all.
 name: labkit
 channels:

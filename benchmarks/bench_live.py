@@ -11,8 +11,10 @@ JPEG, what a student sees first; the full refinement to the exact frame and the 
 step between two passes (how long a newer event can wait) are rows too, for scenes that
 draw in passes. The baseline is an empty frame of the same size (clear, read-back,
 JPEG), timed turn about with the scene's own frame, so the load of the machine
-weighs on both alike. Targets (issue 17): update ≤ 2.5 × the empty frame, first frame
-≤ 300 ms. The load average is printed with the table.
+weighs on both alike. Targets: update ≤ 2.5 × the empty frame, first frame ≤ 300 ms.
+A row times how long 40 slider events of a drag take to be taken while every frame
+costs 60 ms (≤ 0.6 s: the events do not wait for the frames), against the same drag
+over frames that cost nothing. The load average is printed with the table.
 
 A previewed scene's first pass is a frame at 1/2 or 1/3 of the resolution (see
 :meth:`labkit.render.Scene.preview_factor`), encoded at that size: what a live view sends
@@ -45,6 +47,8 @@ __all__ = ["rows", "scenes"]
 
 UPDATE_RATIO = 2.5
 FIRST_TARGET_S = 0.300
+#: A drag of 40 events 5 ms apart is taken within this, however slow the frames.
+EVENTS_TARGET_S = 0.6
 
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
@@ -196,9 +200,56 @@ def _scene_rows(label: str, make: Callable[[], object], steps: int, quick: bool,
     return out
 
 
+def _drag_while_drawing(frame_s: float, events: int = 40, pause_s: float = 0.005) -> float:
+    """Seconds a threaded live view takes to be handed `events` slider moves, one every
+    `pause_s`, while its scene spends `frame_s` on each frame: the events must not wait
+    for the frames (each records the newest value; the worker draws them merged)."""
+    from labkit.render.controls import Slider
+    from labkit.render.scene import Scene
+    from labkit.widgets import LiveView
+
+    class Grey(Scene):
+        size = (64, 64)
+        lighting = None
+
+        def controls(self):
+            return [Slider("level", 0, 255, 0, step=1)]
+
+        def build(self, plotter):
+            import pyvista as pv
+
+            self.actor = plotter.add_mesh(pv.Plane(i_size=4, j_size=4), color="white",
+                                          lighting=False)
+
+        def update(self, *, level, **_):
+            time.sleep(frame_s)
+            self.actor.prop.color = (level / 255,) * 3
+
+    view = LiveView(Grey(), threaded=True)
+    try:
+        start = time.perf_counter()
+        for level in range(1, events + 1):
+            view.set(level=level)
+            time.sleep(pause_s)
+        taken = time.perf_counter() - start
+        view.frame()
+    finally:
+        view.close()
+    return taken
+
+
+def event_rows() -> list[Row]:
+    """A 200 ms drag (40 events) over 60 ms frames against the same drag over free ones."""
+    free = statistics.median(_drag_while_drawing(0.0) for _ in range(3))
+    slow = statistics.median(_drag_while_drawing(0.060) for _ in range(3))
+    return [Row("40 slider events during 60 ms frames: taken in", slow,
+                target=EVENTS_TARGET_S, baseline=free, baseline_name="free frames")]
+
+
 def rows(quick: bool = False, every: bool = False, only: str = "") -> list[Row]:
     """Every scene's rows (``only``: the scenes whose label contains it)."""
     out = [Row("VTK start-up (import, first window; once per kernel)", vtk_startup())]
+    out += event_rows()
     chosen = [(label, make) for label, make in scenes() if only in label]
     for label, make in chosen[:2] if quick else chosen:
         out += _scene_rows(label, make, 6 if quick else 8, quick, every)

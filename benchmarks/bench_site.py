@@ -1,9 +1,9 @@
 """What the course website costs CI: building it, and opening every page in Chromium.
 
 One build of the site by ``docs/build.py`` into a temporary folder, as ``bash .ci/site``
-and ``tests/test_site.py`` do it; its rows come from the build's own log: executing the
+and ``tests/docs/test_site.py`` do it; its rows come from the build's own log: executing the
 six student copies, rendering the gallery, ``sphinx-build``, and the whole. Then
-``tests/test_site.py`` on that site (``LABKIT_SITE``): the browser's share. The whole
+``tests/docs/test_site.py`` on that site (``LABKIT_SITE``): the browser's share. The whole
 build is measured against executing the lectures in the same build, the part nbmake
 pays too. The targets come from CI's budget: the whole run must stay under 20 minutes
 and took about 14 before the site, so the build may take 4 minutes and build and
@@ -74,7 +74,7 @@ def rows(quick: bool = False) -> list[Row]:
         start = time.perf_counter()
         checked = subprocess.run(
             [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-             str(REPO / "tests" / "test_site.py")], cwd=REPO, capture_output=True,
+             str(REPO / "tests" / "docs" / "test_site.py")], cwd=REPO, capture_output=True,
             text=True, timeout=1800, env=dict(os.environ, LABKIT_SITE=str(site)))
         browser_wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -89,7 +89,7 @@ def rows(quick: bool = False) -> list[Row]:
         Row("site: sphinx-build (pages, API, search index)", sphinx),
         Row("site: docs/build.py, whole, 1 run", float(whole), target=BUILD_TARGET_S,
             baseline=lectures, baseline_name="executing"),
-        Row(f"site: tests/test_site.py on the built site ({verdict}), 1 run", browser_wall),
+        Row(f"site: tests/docs/test_site.py on the built site ({verdict}), 1 run", browser_wall),
         Row("site: CI's cost, build + browser checks", build_wall + browser_wall,
             target=CI_TARGET_S),
         Row("site: their CPU time, every process (user + sys)", cpu),

@@ -1,4 +1,4 @@
-"""show() and difference(): pictures that read without a kernel; LiveView's still frame."""
+"""show() and difference(): pictures that read without a kernel."""
 
 from __future__ import annotations
 
@@ -89,22 +89,3 @@ def test_picture_saves_a_png(tmp_path) -> None:
     path = show(np.ones((3, 3))).save(tmp_path / "p.png")
     assert (np.asarray(Image.open(path)) == 255).all()
     assert isinstance(show(np.ones((3, 3))), Picture)
-
-
-@pytest.mark.render
-def test_a_live_view_carries_its_frame_as_a_still_beside_the_widget() -> None:
-    from labkit.render.basics import LitScene
-    from labkit.widgets import LiveView
-
-    view = LiveView(LitScene(), threaded=False)
-    try:
-        bundle = view._repr_mimebundle_()
-        data = bundle[0] if isinstance(bundle, tuple) else bundle
-        assert "application/vnd.jupyter.widget-view+json" in data
-        still = _decoded(data, "image/jpeg")
-        assert still.shape == view.frame().shape
-        # JPEG at quality 85: close to the frame, not equal
-        assert np.abs(still.astype(int) - view.frame()).mean() < 3
-        assert not data["text/plain"].startswith("VBox")
-    finally:
-        view.close()

@@ -22,12 +22,13 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).with_name("browser")))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 import e2e_servers as servers
 from e2e_lab import LabPage
 from e2e_views import live_view, slider_changes_picture
 
 from labkit.grading.notebook import exercise_grade_id
+from labkit.lectures import NOTEBOOKS as LECTURE_NOTEBOOKS
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
@@ -133,20 +134,16 @@ def drive_notebook(lab: servers.Server, browser, name: str, *, slider: str, to: 
         page.close()
 
 
-def _lecture(name: str) -> pytest.MarkDecorator:
-    """Skip (at collection, before any server starts) while the notebook is absent."""
-    return pytest.mark.skipif(not (NOTEBOOKS / name).exists(),
-                              reason=f"notebooks/{name} is not in the repository yet")
-
-
 def _need(name: str, student: tuple[Path, str]) -> None:
+    """Fail, naming what is missing, unless the master and its student copy exist."""
+    assert (NOTEBOOKS / name).exists(), f"notebooks/{name} is missing (labkit/lectures.py " \
+        "lists it)"
     assert (student[0] / name).exists(), f"{student[1]} wrote no student copy of {name}"
 
 
-@_lecture("00_getting_started.ipynb")
 def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
     """00: the lit scene's rotation slider re-renders; a halved Lambert term fails."""
-    name = "00_getting_started.ipynb"
+    name = f"{LECTURE_NOTEBOOKS['basics']}.ipynb"
     _need(name, student)
     timings = drive_notebook(
         lab, browser, name, slider="rotation (°)", to=0.8, exercise="basics.lambert",
@@ -157,12 +154,11 @@ def test_getting_started_in_jupyterlab(lab, browser, student, record_property):
     print(json.dumps(timings))
 
 
-@_lecture("05_fractals.ipynb")
 def test_fractals_in_jupyterlab(lab, browser, student, record_property):
     """05: the first Mandelbrot view's Size slider re-renders; an escape count that is
     never a count (-1) fails every case (0 would be right for points that escape at once,
     a partial answer)."""
-    name = "05_fractals.ipynb"
+    name = f"{LECTURE_NOTEBOOKS['fractals']}.ipynb"
     _need(name, student)
     timings = drive_notebook(
         lab, browser, name, slider="Size", to=0.8, exercise="fractals.escape_count",

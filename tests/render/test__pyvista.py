@@ -1,4 +1,5 @@
-"""A fresh kernel's start: what labkit imports, and when (issue 17, part 2).
+"""labkit.render._pyvista: a fresh kernel imports no VTK, PyVista or pyplot before a
+frame needs them, and the quick VTK library lookup.
 
 Each check runs in a fresh Python process of its own, since what a process has imported
 is the thing checked. The speed itself is measured in ``benchmarks/bench_kernel.py``.
@@ -10,7 +11,6 @@ import subprocess
 import sys
 import textwrap
 
-import numpy as np
 import pytest
 
 from labkit.render._pyvista import DeferredModule
@@ -97,89 +97,6 @@ def test_a_deferred_module_imports_the_real_one_on_first_use() -> None:
     import json
 
     assert stand_in.dumps is json.dumps and stand_in.__name__ == "json"
-
-
-# -- what lecture 1's scenes start from, made once and kept ---------------------------
-def test_kept_arrays_come_back_exactly_from_memory_and_from_disk(tmp_path, monkeypatch) -> None:
-    from labkit.render import _cache
-
-    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path))
-    monkeypatch.setattr(_cache, "_KEPT", {})
-    calls = []
-
-    def make() -> tuple[np.ndarray, np.ndarray]:
-        calls.append(1)
-        rng = np.random.default_rng(5)
-        return rng.random((5, 7)), rng.integers(0, 255, (3, 4, 3), dtype=np.uint8)
-
-    first = _cache.kept_arrays("test: kept pair", make, code=(make,))
-    first[0][:] = -1  # a caller's write changes neither memory nor disk
-    again = _cache.kept_arrays("test: kept pair", make, code=(make,))
-    monkeypatch.setattr(_cache, "_KEPT", {})  # as a new process: from disk
-    stored = _cache.kept_arrays("test: kept pair", make, code=(make,))
-    assert len(calls) == 1 and [p.suffix for p in tmp_path.iterdir()] == [".npz"]
-    for got in (again, stored):
-        for a, b in zip(got, make(), strict=True):
-            assert a.dtype == b.dtype and np.array_equal(a, b)
-
-
-def test_kept_arrays_with_the_cache_off_keep_them_in_memory_only(tmp_path, monkeypatch) -> None:
-    from labkit.render import _cache
-
-    monkeypatch.setenv("LABKIT_CACHE", "off")
-    monkeypatch.setenv("HOME", str(tmp_path))
-    monkeypatch.setattr(_cache, "_KEPT", {})
-    calls = []
-
-    def make() -> tuple[np.ndarray]:
-        calls.append(1)
-        return (np.arange(3),)
-
-    assert np.array_equal(_cache.kept_arrays("test: off", make)[0], np.arange(3))
-    assert np.array_equal(_cache.kept_arrays("test: off", make)[0], np.arange(3))
-    assert len(calls) == 1 and not any(tmp_path.rglob("*.np?"))
-
-
-@pytest.mark.parametrize("warm", [False, True], ids=["made", "read back"])
-def test_lecture_1s_kept_data_equal_what_the_lecture_makes(tmp_path, monkeypatch, warm) -> None:
-    from labkit import envmap
-    from labkit.envmap.textures import latlong_sky, room_faces
-    from labkit.render import _cache
-    from labkit.render.envmap import common, scenes
-
-    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path))
-    monkeypatch.setattr(_cache, "_KEPT", {})
-    if warm:
-        common.environment_faces("room"), common.sphere_geometry(), scenes._sky()
-        scenes._front_sphere_map()
-        assert len(list(tmp_path.glob("*.npz"))) == 4
-        monkeypatch.setattr(_cache, "_KEPT", {})
-    pairs = [(common.environment_faces("room"), room_faces(128)),
-             (scenes._sky(), latlong_sky(256)),
-             (scenes._front_sphere_map(), scenes._sphere_map(room_faces(128), np.eye(4))),
-             *zip(common.sphere_geometry(), envmap.tetrahedron_sphere(5), strict=True)]
-    for kept, made in pairs:
-        assert kept.dtype == made.dtype and np.array_equal(kept, made)
-
-
-@pytest.mark.parametrize("warm", [False, True], ids=["made", "read back"])
-def test_the_kept_orange_maps_equal_what_the_lecture_makes(tmp_path, monkeypatch, warm) -> None:
-    from labkit import bumpmap
-    from labkit.render import _cache
-    from labkit.render.bumpmap import orange
-
-    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path))
-    monkeypatch.setattr(_cache, "_KEPT", {})
-    strength = orange._ORANGE_STRENGTH
-    if warm:
-        orange._orange_maps.__wrapped__(strength)
-        assert len(list(tmp_path.glob("*.npz"))) == 1
-        monkeypatch.setattr(_cache, "_KEPT", {})
-    normals, encoded = orange._orange_maps.__wrapped__(strength)
-    heights = bumpmap.orange_heights((256, 512), count=900, radius=0.055, seed=2)
-    made = bumpmap.sphere_normal_map(heights, strength=strength)
-    assert normals.dtype == made.dtype and np.array_equal(normals, made)
-    assert np.array_equal(encoded, bumpmap.encode_normals(made))
 
 
 def test_the_quick_vtk_lookup_finds_the_libraries_vtk_would() -> None:

@@ -21,8 +21,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
-ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+from labkit.lectures import NOTEBOOKS as LECTURE_NOTEBOOKS
+
+ROOT = Path(__file__).resolve().parents[2]
+# labkit/lectures.py is the one list: a notebook missing from notebooks/ fails its tests.
+NOTEBOOKS = sorted(ROOT / "notebooks" / f"{name}.ipynb" for name in LECTURE_NOTEBOOKS.values())
 WIDGET = "application/vnd.jupyter.widget-view+json"
 STILLS = ("image/png", "image/jpeg")
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-DEPLOY = Path(__file__).parents[1] / "deploy" / "jupyterhub"
+DEPLOY = Path(__file__).resolve().parents[2] / "deploy" / "jupyterhub"
 
 
 def _hook(course: Path, home: Path) -> subprocess.CompletedProcess:

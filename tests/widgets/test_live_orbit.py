@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).with_name("browser")))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 import e2e_servers as servers
 from e2e_lab import LabPage
 from e2e_views import (

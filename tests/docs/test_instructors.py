@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-GUIDE = Path(__file__).resolve().parents[1] / "docs" / "instructors.md"
+GUIDE = Path(__file__).resolve().parents[2] / "docs" / "instructors.md"
 _BLOCK = re.compile(r"^```(?P<kind>\w+)\n(?P<body>.*?)^```$", re.M | re.S)
 
 pytestmark = [pytest.mark.slow, pytest.mark.notebook, pytest.mark.render]
@@ -41,7 +41,7 @@ def test_the_guide_has_commands_for_every_route() -> None:
     for route in ("labkit new-exercise", "labkit assign", "nbconvert --to notebook --execute",
                   "labkit grade dist", "--gradescope", "labkit grade --nbgrader"):
         assert any(route in c for c in commands), route
-    assert "tests/test_instructors_guide.py" in GUIDE.read_text(encoding="utf-8")
+    assert "tests/docs/test_instructors.py" in GUIDE.read_text(encoding="utf-8")
 
 
 def test_every_command_of_the_guide_runs(tmp_path: Path) -> None:

@@ -1,12 +1,15 @@
-"""The live view: frames, controls, coalescing, errors, memory."""
+"""The live view: frames, controls, coalescing, errors, memory, its still frame."""
 
 from __future__ import annotations
 
+import base64
+import io
 import threading
 import time
 
 import numpy as np
 import pytest
+from PIL import Image
 
 import labkit
 from labkit.render.basics import LitScene
@@ -226,16 +229,67 @@ class Slow(Counting):
         super().update(**params)
 
 
-def test_events_are_taken_while_a_frame_is_drawn_and_merged_into_the_next() -> None:
+def test_events_during_slow_frames_are_merged_into_the_next() -> None:
+    # How long the events take to be taken is a row of benchmarks/bench_live.py.
     view = LiveView(Slow(), threaded=True)
     try:
-        start = time.perf_counter()
         for level in range(1, 41):  # a 200 ms drag, 40 events
             view.set(level=level)
             time.sleep(0.005)
-        taking = time.perf_counter() - start
-        assert taking < 0.6, f"the events waited for renders: {taking:.2f} s for 40"
         assert tuple(view.frame()[32, 32]) == (40, 40, 40)
         assert view.renders <= 8, f"{view.renders} renders of 60 ms for a 200 ms drag"
+    finally:
+        view.close()
+
+
+class Gated(Counting):
+    """Each frame after the first waits until the test opens the gate."""
+
+    def __init__(self, **params):
+        super().__init__(**params)
+        self.gate = threading.Event()
+        self.drawing = threading.Event()
+
+    def update(self, **params):
+        if getattr(self, "updates", 0):
+            self.drawing.set()
+            self.gate.wait(30)
+        super().update(**params)
+
+
+def test_events_are_taken_while_a_frame_is_drawn() -> None:
+    # A control's event only records the newest value: with a frame being drawn (held
+    # in the scene's update), 39 more events are all taken, and the next frame shows
+    # the last of them. A bound on the join keeps a regression from hanging the run.
+    scene = Gated()
+    view = LiveView(scene, threaded=True)
+    try:
+        view.set(level=1)
+        assert scene.drawing.wait(30), "the worker never started the frame"
+        sender = threading.Thread(target=lambda: [view.set(level=v) for v in range(2, 41)])
+        sender.start()
+        sender.join(30)
+        taken = not sender.is_alive()
+        scene.gate.set()
+        sender.join()
+        assert taken, "set() waited for the frame being drawn"
+        assert tuple(view.frame()[32, 32]) == (40, 40, 40)
+    finally:
+        scene.gate.set()
+        view.close()
+
+
+def test_a_live_view_carries_its_frame_as_a_still_beside_the_widget() -> None:
+    view = LiveView(LitScene(), threaded=False)
+    try:
+        bundle = view._repr_mimebundle_()
+        data = bundle[0] if isinstance(bundle, tuple) else bundle
+        assert "application/vnd.jupyter.widget-view+json" in data
+        jpeg = io.BytesIO(base64.b64decode(data["image/jpeg"]))
+        still = np.asarray(Image.open(jpeg).convert("RGB"))
+        assert still.shape == view.frame().shape
+        # JPEG at quality 85: close to the frame, not equal
+        assert np.abs(still.astype(int) - view.frame()).mean() < 3
+        assert not data["text/plain"].startswith("VBox")
     finally:
         view.close()

@@ -17,9 +17,11 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).with_name("browser")))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 import e2e_servers as servers
 from e2e_views import live_view, slider_changes_picture
+
+from labkit.lectures import NOTEBOOKS as LECTURE_NOTEBOOKS
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
@@ -103,11 +105,11 @@ def student(chromium_path: str, tmp_path_factory: pytest.TempPathFactory
     return servers.student_copies(NOTEBOOKS, tmp_path_factory.mktemp("assign"))
 
 
-@pytest.mark.skipif(not (NOTEBOOKS / "01_environment_maps.ipynb").exists(),
-                    reason="notebooks/01_environment_maps.ipynb is not in the repository yet")
 def test_environment_maps_in_voila(browser, student, tmp_path, record_property):
     """01 as an app: the first live view's first slider re-renders the picture."""
-    name = "01_environment_maps.ipynb"
+    name = f"{LECTURE_NOTEBOOKS['envmap']}.ipynb"
+    assert (NOTEBOOKS / name).exists(), f"notebooks/{name} is missing (labkit/lectures.py " \
+        "lists it)"
     notebook = student[0] / name
     assert notebook.exists(), f"{student[1]} wrote no student copy of {name}"
     timings = drive_app(notebook, browser, tmp_path / "voila", slider=None, to=0.7,

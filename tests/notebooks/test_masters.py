@@ -10,9 +10,11 @@ import pytest
 
 from labkit.grading import all_exercises
 from labkit.grading.notebook import split_grade_id
+from labkit.lectures import NOTEBOOKS as LECTURE_NOTEBOOKS
 
-ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+ROOT = Path(__file__).resolve().parents[2]
+# labkit/lectures.py is the one list: a notebook missing from notebooks/ fails its tests.
+NOTEBOOKS = sorted(ROOT / "notebooks" / f"{name}.ipynb" for name in LECTURE_NOTEBOOKS.values())
 
 
 def _tracked(path: Path) -> bool:
@@ -23,6 +25,11 @@ def _tracked(path: Path) -> bool:
 
 def test_there_are_notebooks() -> None:
     assert any(p.name == "00_getting_started.ipynb" for p in NOTEBOOKS)
+    missing = [p.name for p in NOTEBOOKS if not p.exists()]
+    assert not missing, f"notebooks/ lacks {missing}, which labkit/lectures.py lists"
+    unlisted = sorted({p.name for p in (ROOT / "notebooks").glob("*.ipynb")}
+                      - {p.name for p in NOTEBOOKS})
+    assert not unlisted, f"notebooks/ holds {unlisted}, which labkit/lectures.py does not list"
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)

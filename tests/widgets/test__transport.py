@@ -1,7 +1,7 @@
 """The live view's transport in the kernel: forwarded slider moves, the fallback picture.
 
 The front end's half (forwarding moves, pacing them by the frames that come back) runs
-in a real browser in ``tests/test_browser_drag.py``; here the kernel's half is driven
+in a real browser in ``tests/widgets/test__transport_drag.py``; here the kernel's half is driven
 with the messages that front end sends.
 """
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 # conda-forge's names where they differ from PyPI's
 CONDA_NAME = {"vtk": "vtk-base", "matplotlib": "matplotlib-base"}
 

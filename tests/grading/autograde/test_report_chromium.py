@@ -14,7 +14,7 @@ from urllib.request import url2pathname
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).with_name("browser")))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "browser"))
 import e2e_servers as servers
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]

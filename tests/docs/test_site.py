@@ -34,7 +34,7 @@ from urllib.parse import unquote, urldefrag, urlparse
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).with_name("browser")))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "browser"))
 import e2e_servers as servers
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow]
