@@ -1,8 +1,8 @@
 """Lecture 3's views at 512²: first frames and the cost of one update.
 
 Each update changes a parameter the notebook's sliders change (an angle, a method, a fog
-setting) and renders with read-back, i.e. ``scene.render(...)``. Targets from issue 5:
-a depth-peeling frame ≤ 250 ms, every other update ≤ 40 ms median at 512².
+setting) and renders with read-back, i.e. ``scene.render(...)``. Targets: a
+depth-peeling frame ≤ 250 ms, every other update ≤ 40 ms median at 512².
 Baselines, measured in the same run, turn about with the figure they explain:
 
 * cubet's update against the same scene with the depth test off (a plain translucent

@@ -8,7 +8,7 @@ the row counts the distinct pictures that arrived while the mouse was down (targ
 picture, with the readout it settled on. The view's own transport (slider moves
 forwarded as they happen, paced by the frames that come back) is measured turn about
 with ``transport="ipywidgets"`` (ipywidgets' own slider messages, one in flight at a
-time: the transport before issue 17) in the same server, and the row gives the load
+time: the transport the fast one replaced) in the same server, and the row gives the load
 average over the drags: on this shared 2-core machine the frame rate follows the CPU
 left to the kernel and the browser, so judge the ratio to the baseline.
 
@@ -18,7 +18,7 @@ is dragged to several positions and each time the wait from the handle's move to
 picture's pixels changing is timed. A row gives the median and, as "4/5", how many
 moves changed pixels. That is the kernel's update plus the widget round trip and the
 image decode. The baseline is the same measurement on a two-cell notebook holding
-labkit's 00 scene. The target is issue 9's: within 2 s. Skipped in ``--quick`` (a
+labkit's 00 scene. The target: within 2 s. Skipped in ``--quick`` (a
 browser session costs tens of seconds a notebook).
 
 Run ``python benchmarks/bench_browser.py`` (``--drag``: the JupyterLab drags only, ~1 min).

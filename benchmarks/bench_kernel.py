@@ -6,7 +6,7 @@
   first cell to the second's reply, the JPEG on the widget by then. Its baseline is a
   bare ipykernel's start (launch to ready), measured in the same round. The kernel's CPU
   seconds for the two cells are a row of their own: on a shared machine they move less
-  with the load than the wall time does. Target (issue 17): ≤ 2 s.
+  with the load than the wall time does. Target: ≤ 2 s.
 * Where the time goes, in a fresh Python process (baseline ``python -c pass``): labkit's
   imports, VTK and PyVista's plotting (imported without matplotlib's pyplot, see
   ``labkit/render/_pyvista.py``), and the view's first frame (window, shaders, JPEG);
