@@ -6,7 +6,9 @@ Baseline: a bare plotter with one cube, made and rendered the same way.
 Per update: ``LiveView.set(rotation=...)`` with rendering in the caller's thread, which
 is render + read-back + JPEG + handing the bytes to the widget, i.e. what a slider move
 costs in the kernel. Baseline: ``scene.render`` alone (no encoding, no widget).
-Targets as the lecture views' (issues 3–7): first frame < 1 s, update ≤ 40 ms median.
+Targets as the lecture views': first frame < 1 s, update ≤ 40 ms median.
+Encoding: a live view's 512² frame as JPEG (quality 85, the default) against PNG (the
+other format of ``labkit.widgets._encode``); JPEG is the default while it is the faster.
 
 Run ``python benchmarks/bench_foundation.py [--quick]``.
 """
@@ -57,6 +59,7 @@ def rows(quick: bool = False) -> list[Row]:
     from labkit.render import make_plotter  # noqa: F401
     from labkit.render.basics import LitScene
     from labkit.widgets import LiveView
+    from labkit.widgets._encode import encode
 
     imports = time.perf_counter() - start
     repeat = 3 if quick else 7
@@ -80,6 +83,9 @@ def rows(quick: bool = False) -> list[Row]:
                 [lambda: view.set(rotation=next(angles)),
                  lambda: scene.render(rotation=next(angles))], updates)
         assert view.renders >= updates, "LiveView.set did not render each update"
+        frame = view.frame()
+        jpeg, png = paired_medians([lambda: encode(frame), lambda: encode(frame, format="png")],
+                                   repeat * 3)
     finally:
         view.close()
     return [
@@ -90,6 +96,8 @@ def rows(quick: bool = False) -> list[Row]:
             target=FIRST_FRAME_TARGET, baseline=bare, baseline_name="bare cube"),
         Row(f"00 view: slider update incl. JPEG (median of {updates})", update,
             target=UPDATE_TARGET, baseline=render_only, baseline_name="render only"),
+        Row("00 view: encode a 512² frame as JPEG (q 85)", jpeg, target=png, baseline=png,
+            baseline_name="PNG"),
     ]
 
 

@@ -6,7 +6,7 @@ __all__ = ["AssignError", "RenderError", "ShaderError"]
 
 
 class RenderError(RuntimeError):
-    """This machine cannot render: no usable OpenGL (OSMesa, EGL or X) was found.
+    """Signal that this machine cannot render: no usable OpenGL (OSMesa, EGL or X).
 
     The message names the missing library and how to install it.
     """

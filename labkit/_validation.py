@@ -43,7 +43,7 @@ def as_finite_array(name: str, value: ArrayLike, *, ndim: int | Iterable[int] | 
     ValueError: d must contain only finite values; got 1 NaN or infinite entries
     """
     try:
-        array = np.asarray(value, dtype=dtype)
+        array: NDArray = np.asarray(value, dtype=dtype)
     except (TypeError, ValueError) as exc:
         raise TypeError(f"{name} must be an array of numbers; got {_describe(value)}") from exc
     if ndim is not None:

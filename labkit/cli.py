@@ -1,7 +1,7 @@
-"""The ``labkit`` command: doctor, gallery, assign, new-exercise, grade, report, gradebook,
-feedback.
+"""The ``labkit`` command, dispatching to one module per subcommand.
 
-Each subcommand imports what it needs only when it runs, so ``labkit --help`` is instant.
+The subcommands are doctor, gallery, assign, new-exercise, grade, report, gradebook and
+feedback. Each imports what it needs only when it runs, so ``labkit --help`` is instant.
 """
 
 from __future__ import annotations

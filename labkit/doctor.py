@@ -76,6 +76,11 @@ def probe(image_path: str | None = None, *, timeout: float = 120.0) -> dict:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``labkit doctor``: list the GL libraries found, then render a test image.
+
+    Returns 0 when the test image rendered as expected, 1 (after printing the fix) when
+    no backend is usable or the test render failed.
+    """
     parser = argparse.ArgumentParser(prog="labkit doctor", description=__doc__.splitlines()[0])
     parser.add_argument("--image", metavar="PNG", help="also save the test image here")
     args = parser.parse_args(argv)

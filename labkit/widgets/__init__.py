@@ -1,5 +1,9 @@
-"""ipywidgets apps: the live render view of each lecture's scenes, and pictures side by
-side (:func:`show`, :func:`difference`) that read without a kernel."""
+"""Show labkit's scenes and images in a notebook.
+
+:class:`LiveView` is the live render view of a lecture's scene, re-rendered as its
+controls move; :func:`show` and :func:`difference` lay images side by side as a plain
+PNG, which reads without a kernel.
+"""
 
 from __future__ import annotations
 

@@ -1,34 +1,29 @@
-"""How a live view's frames and slider moves travel between the kernel and the browser.
+"""Carry a live view's frames and slider moves between the kernel and the browser.
 
-Where the frames went, measured in JupyterLab on this 2-core machine during a 2 s drag
-of the 00 scene at 30 mouse moves a second (the load average 5–9): every value that
-reached the kernel was drawn and shown, but only ~10 values a second reached it, ~15
-with no rendering at all. ipywidgets lets a widget have one state message in flight:
-a slider's next value waits until the kernel has answered the last one and its
-"idle" has come back, a 60–100 ms round trip here. A 512² frame is 12 kB of JPEG at
-quality 85 (8.5 kB at 50, 2–3 ms to encode either way), and Chromium's own CPU for a
-drag is much the same with no frames at all, so neither the frame's size nor the
-image's decode is what limits it: quality stays 85.
+ipywidgets lets a widget have one state message in flight: a slider's next value waits
+until the kernel has answered the last one and its "idle" has come back, so during a
+drag the kernel hears a value once per round trip, however fast it draws. Where
+`anywidget <https://anywidget.dev>`_ is installed (its front end ships in its wheel, so
+JupyterLab, Notebook 7 and Voilà load it offline), the picture is therefore a small
+widget of labkit's own, ``LiveImage`` (:func:`live_image_class`). Its front end forwards
+the moves of the view's sliders (and its Play) as custom messages, which ipywidgets does
+not throttle, paced by the frames that come back:
 
-So where `anywidget <https://anywidget.dev>`_ is installed (its front end ships in its
-wheel: JupyterLab, Notebook 7 and Voilà load it offline), the picture is a small widget
-of labkit's own, ``LiveImage`` (:func:`live_image_class`). Its front end forwards the
-moves of the view's sliders (and its Play) as custom messages, which ipywidgets does
-not throttle, paced by the frames that come back: each frame carries the number of
-moves the kernel had received (a move that changed nothing is answered by a message of
-its own), at most three moves are on their way unanswered, and meanwhile only the newest
-value of each slider is kept, to go when the next answer comes (or after 500 ms of
-silence). Three, not two: with two, a move's round trip (90 ms and more on a loaded
-machine) capped a drag at 0.75-0.77 frames a mouse move, 18.6-21.2 frames/s; with three
-0.80-0.96, 20.7-22.1 frames/s and the last frame 93-135 ms after the release (four runs
-each, load 2-4). The kernel renders the newest values it has (see
-:class:`~labkit.widgets.LiveView`), so a drag shows as many frames as the kernel can
-draw, each of a value just moved to, and nothing queues up on either side. The
-slider's own state message still follows, so the kernel's widget ends on the final
-value either way; the view ignores a value it already has. Only the page's own moves
-are forwarded: a value that came from the kernel (a drag on the picture turning a
-slider, a move made in another tab showing the view) is not sent back, where it
-would arrive after newer ones and turn the view back.
+- each frame carries the number of moves the kernel had received, and a move that
+  changed nothing is answered by a message of its own;
+- at most three moves are on their way unanswered (one round trip on a loaded machine
+  must not cap the drag at one frame per round trip), and meanwhile only the newest
+  value of each slider is kept, to go when the next answer comes or after 500 ms of
+  silence (a busy or restarted kernel);
+- only the page's own moves are forwarded: a value that came from the kernel (a drag on
+  the picture turning a slider, a move made in another tab showing the view) would
+  arrive after newer ones and turn the view back.
+
+The kernel renders the newest values it has (see :class:`~labkit.widgets.LiveView`), so
+a drag shows as many frames as the kernel can draw, each of a value just moved to, and
+nothing queues up on either side. The slider's own state message still follows, so the
+kernel's widget ends on the final value either way; the view ignores a value it already
+has. ``benchmarks/bench_browser.py`` measures a drag's frames with either transport.
 
 Without anywidget (or with ``transport="ipywidgets"``) the view falls back on an
 ``ipywidgets.Image`` and ipywidgets' own slider messages. Either way the frame is an
@@ -139,8 +134,11 @@ export default { initialize, render };
 
 @functools.cache
 def live_image_class() -> type | None:
-    """The :class:`LiveImage` widget class, or None without anywidget (imported on the
-    first live view: anywidget and psygnal cost ~50-100 ms to import)."""
+    """Return the ``LiveImage`` widget class, or None where anywidget is not installed.
+
+    The class is made on the first call, not at import: importing anywidget (and its
+    psygnal) is left to the first live view, so ``import labkit.widgets`` stays cheap.
+    """
     try:
         import anywidget
         import traitlets
@@ -148,8 +146,12 @@ def live_image_class() -> type | None:
         return None
 
     class LiveImage(anywidget.AnyWidget):
-        """The live view's picture: a frame's bytes, its format and size, and the
-        sliders whose moves the front end forwards (``{name: widget model id}``)."""
+        """Hold a live view's picture and forward its sliders' moves from the page.
+
+        Its traits are a frame's bytes, its format and size, the sliders whose moves
+        the front end forwards (``{name: widget model id}``) and the number of moves
+        the kernel had received when it sent the frame.
+        """
 
         _esm = _ESM
         value = traitlets.Bytes(b"").tag(sync=True)
@@ -163,9 +165,17 @@ def live_image_class() -> type | None:
 
 
 def make_image(format: str, width: int, height: int, *, fast: bool = True) -> Any:
-    """The picture widget of a live view: a :class:`LiveImage` where anywidget is
-    installed and `fast`, else an ``ipywidgets.Image``; both hold the frame in
-    ``.value``.
+    """Make the picture widget of a live view.
+
+    Parameters
+    ----------
+    format : {"jpeg", "png"}
+        The encoding of the frames it will hold.
+    width, height : int
+        Its size on the page, in CSS pixels.
+    fast : bool, default: True
+        Make a ``LiveImage`` where anywidget is installed; with False (or without
+        anywidget) an ``ipywidgets.Image``. Both hold the frame in ``.value``.
 
     Examples
     --------
@@ -183,8 +193,14 @@ def make_image(format: str, width: int, height: int, *, fast: bool = True) -> An
 
 
 def same_value(a: Any, b: Any) -> bool:
-    """Whether a control's new value is the one it has (True is not 1 here).
+    """Tell whether a control's new value is the one it has.
 
+    A slider's own message repeats a value the forwarded move already brought; that must
+    not render again. ``True`` and ``1`` are different values here (a checkbox is not a
+    slider), and values that cannot be compared (arrays) are never the same.
+
+    Examples
+    --------
     >>> same_value(90, 90.0), same_value(True, 1), same_value("a", None)
     (True, False, False)
     """
@@ -197,9 +213,14 @@ def same_value(a: Any, b: Any) -> bool:
 
 
 def slider_value(widget: Any, value: Any) -> Any:
-    """A forwarded slider move as the widget would hold it: clamped to its range, an
-    int for an int slider; None if it is not a number.
+    """Convert a forwarded slider move to the value `widget` would hold.
 
+    The page's message is not trusted to be in range or of the right type: the value is
+    clamped to the slider's range (a log slider's in its own units) and rounded for an
+    integer slider or Play; anything that is not a finite number gives None.
+
+    Examples
+    --------
     >>> import ipywidgets as w
     >>> slider_value(w.IntSlider(min=0, max=10), 12.4), slider_value(w.FloatSlider(), "x")
     (10, None)

@@ -60,16 +60,33 @@ def _make_widget(control: Any) -> Any:
     raise TypeError(f"unknown control {control!r}")
 
 
+def _close(passes: Iterator[Any]) -> None:
+    """End a scene's passes early, so that the scene tidies up now.
+
+    A generator's ``finally`` then runs at once, not whenever the garbage collector finds
+    it. :meth:`labkit.render.Scene.passes` promises an iterator; a generator has
+    ``close``.
+    """
+    close = getattr(passes, "close", None)
+    if close is not None:
+        close()
+
+
 class LiveView:
     """Show `scene` with its controls; every change re-renders it.
 
     Parameters
     ----------
     scene : labkit.render.Scene
+        The scene to show; the view owns it from now on and closes it with itself.
     threaded : bool, default: True
         Render in a worker thread, coalescing rapid changes. ``False`` renders inside
         each change (useful in tests that count renders).
     format : {"jpeg", "png"}, default: "jpeg"
+        How frames travel to the browser: JPEG is smaller and faster to encode, PNG
+        exact.
+    quality : int, default: 85
+        JPEG's quality.
     orbit : bool, default: True
         Drag on the image to orbit the camera (needs the optional ``ipyevents``).
     transport : {"fast", "ipywidgets"}, default: "fast"
@@ -168,9 +185,12 @@ class LiveView:
         return True
 
     def _message(self, _widget: Any, content: Any, _buffers: Any) -> None:
-        """A slider move forwarded by the picture's front end. The next frame answers
-        it (it carries the count of moves received); a move that changes nothing is
-        answered at once."""
+        """Take a slider move forwarded by the picture's front end.
+
+        The next frame answers it (it carries the count of moves received); a move that
+        changes nothing, or is not understood, is answered at once, so the page's count
+        of unanswered moves never sticks.
+        """
         if not isinstance(content, dict) or "control" not in content:
             return
         with self._state:
@@ -219,8 +239,11 @@ class LiveView:
         return event
 
     def orbit(self, dx: float, dy: float) -> None:
-        """A mouse drag of (dx, dy) pixels: the scene turns its camera or its sliders
-        (see :meth:`labkit.render.Scene.orbit`)."""
+        """Apply a mouse drag of (dx, dy) pixels on the picture.
+
+        The scene turns its camera, or moves the sliders it aims its camera by (see
+        :meth:`labkit.render.Scene.orbit`); either way the next frame shows it.
+        """
         with self._render:
             self._apply_pending()
             changes = self.scene.orbit(dx, dy)
@@ -289,15 +312,18 @@ class LiveView:
         rested = self._rested(version)
         with self._render:
             if not rested or self._closed:
-                passes.close()  # an abandoned refinement tidies up the scene now
+                _close(passes)  # an abandoned refinement tidies up the scene now
                 return
             self._draw(passes, version, start, progressive=True, pause=False)
 
     def _draw(self, passes: Iterator[np.ndarray | None], version: int, start: float, *,
               progressive: bool, pause: bool) -> bool:
-        """Show what `passes` yields. Returns True when it stopped, as `pause` asks, after
-        the first frame with the rest of the passes still to come; False when they ended,
-        failed (the error goes under the image) or a newer event superseded them."""
+        """Show what `passes` yields.
+
+        Returns True when it stopped, as `pause` asks, after the first frame with the
+        rest of the passes still to come; False when they ended, failed (the error goes
+        under the image) or a newer event superseded them.
+        """
         try:
             for frame in passes:
                 if frame is not None:
@@ -308,10 +334,10 @@ class LiveView:
                         if pause:
                             return True
                 if progressive and self._superseded(version):
-                    passes.close()
+                    _close(passes)
                     return False
         except Exception as exc:  # shown under the image; frame() re-raises it
-            passes.close()
+            _close(passes)
             self._error = exc
             self._shown = version
             self._refined = True
@@ -371,10 +397,11 @@ class LiveView:
                 self._changed(name, value)
 
     def frame(self) -> np.ndarray:
-        """The image for the current parameters, ``(H, W, 3)`` uint8 (renders if behind).
+        """Return the image for the current parameters, ``(H, W, 3)`` uint8.
 
-        Raises the error of the last render, if it failed (a shader that does not
-        compile, say).
+        Renders the exact frame first if the one on screen is behind the controls or not
+        yet refined. Raises the error of the last render, if it failed (a shader that
+        does not compile, say), so a test or a notebook cell sees it.
         """
         with self._render:
             with self._state:
@@ -400,13 +427,16 @@ class LiveView:
             widget.close()
 
     def still(self) -> bytes:
-        """The frame on screen, encoded as the view sends it (JPEG or PNG bytes)."""
+        """Return the frame on screen, encoded as the view sends it (JPEG or PNG bytes)."""
         return self.image.value
 
     def _repr_mimebundle_(self, **kwargs: Any) -> Any:
-        # The widget, and beside it the frame on screen as a plain image: a page with
-        # no kernel and no widget state (GitHub, nbviewer, nbconvert's HTML) shows that
-        # instead of "VBox(...)". It is the frame at the time the view is displayed.
+        """Return the widget, and beside it the frame on screen as a plain image.
+
+        A page with no kernel and no widget state (GitHub, nbviewer, nbconvert's HTML)
+        shows the image instead of "VBox(...)"; it is the frame at the time the view is
+        displayed.
+        """
         bundle = self.widget._repr_mimebundle_(**kwargs)
         data, metadata = bundle if isinstance(bundle, tuple) else (bundle, {})
         data = dict(data or {})

@@ -26,8 +26,11 @@ from labkit._validation import check_int, check_positive
 __all__ = ["Picture", "difference", "show"]
 
 def _as_rgb(name: str, image: ArrayLike) -> NDArray[np.uint8]:
-    """One panel as ``(H, W, 3)`` uint8: grey is repeated, alpha dropped, floats in [0, 1]
-    scaled to 0..255 (values outside are clipped)."""
+    """Convert one panel to ``(H, W, 3)`` uint8, naming `name` in any error.
+
+    Grey is repeated, alpha dropped, booleans become 0 or 255, floats in [0, 1] are
+    scaled to 0..255 (values outside are clipped).
+    """
     array = np.asarray(image)
     if array.dtype == bool:
         array = array.astype(np.uint8) * 255
@@ -62,7 +65,8 @@ def _scaled(image: NDArray[np.uint8], height: int) -> NDArray[np.uint8]:
     width = max(1, round(image.shape[1] * height / image.shape[0]))
     # Enlarging keeps texels as blocks (a 2×2 texture should look like one); shrinking
     # averages.
-    method = Image.NEAREST if height > image.shape[0] else Image.LANCZOS
+    method = (Image.Resampling.NEAREST if height > image.shape[0]
+              else Image.Resampling.LANCZOS)
     return np.asarray(Image.fromarray(image).resize((width, height), method))
 
 
@@ -78,14 +82,16 @@ class Picture:
         self.captions = list(captions)
 
     def __array__(self, dtype: Any = None, copy: Any = None) -> NDArray:
+        """Return the pixels, so that numpy functions take a picture as an image."""
         return self.pixels if dtype is None else self.pixels.astype(dtype)
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """The pixels' shape, ``(H, W, 3)``."""
         return self.pixels.shape
 
     def png(self) -> bytes:
-        """The picture encoded as PNG."""
+        """Encode the picture as PNG (optimised: a notebook keeps it in its file)."""
         from PIL import Image
 
         buffer = io.BytesIO()
@@ -103,6 +109,7 @@ class Picture:
                 "text/plain": repr(self)}
 
     def __repr__(self) -> str:
+        """Name the picture's size and captions, as a notebook shows it without images."""
         height, width = self.pixels.shape[:2]
         named = f": {' | '.join(self.captions)}" if any(self.captions) else ""
         return f"<Picture {width}×{height}{named}>"
@@ -110,7 +117,7 @@ class Picture:
 
 def show(*images: ArrayLike, captions: Sequence[str] | None = None, y_up: bool = False,
          height: int | None = None, gap: int = 8, font_size: int = 14) -> Picture:
-    """Images side by side, each under its caption, as a :class:`Picture`.
+    """Lay images side by side, each under its caption, as a :class:`Picture`.
 
     Parameters
     ----------
@@ -125,6 +132,8 @@ def show(*images: ArrayLike, captions: Sequence[str] | None = None, y_up: bool =
         by default panels keep their size and shorter ones are padded with white.
     gap : int, default: 8
         White pixels between panels.
+    font_size : int, default: 14
+        The captions' size in pixels.
 
     Examples
     --------
@@ -164,14 +173,25 @@ def show(*images: ArrayLike, captions: Sequence[str] | None = None, y_up: bool =
 
 def difference(a: ArrayLike, b: ArrayLike, *, tolerance: int = 8
                ) -> tuple[NDArray[np.uint8], float]:
-    """Where two images differ: red where any channel differs by more than `tolerance`
-    (out of 255), light grey elsewhere; and the fraction of pixels that agree.
+    """Mark where two images differ, and the fraction of pixels that agree.
+
+    The picture is red where any channel differs by more than `tolerance` (out of 255)
+    and light grey elsewhere, so a student sees at once where an answer is off.
 
     Parameters
     ----------
     a, b : (H, W) or (H, W, 3|4) arrays of one shape
         uint8, or floats in [0, 1].
     tolerance : int, default: 8
+        The largest difference in a channel (0..255) that still agrees: JPEG and
+        rounding leave a few levels either way.
+
+    Returns
+    -------
+    picture : (H, W, 3) uint8 array
+        Red where the images differ, light grey where they agree.
+    agree : float
+        The fraction of pixels that agree, in [0, 1].
 
     Examples
     --------
