@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -84,3 +86,59 @@ def graded_class(tmp_path_factory: pytest.TempPathFactory) -> dict:
     import grading_class
 
     return grading_class.grade_class(tmp_path_factory.mktemp("class"))
+
+
+@pytest.fixture(scope="session")
+def layers() -> type:
+    """A scene class whose passes are known greys: ``layers(level=…)`` draws level, level+1,
+    … level+3, 30 ms apiece, then its final frame level+4 (``started`` counts the passes
+    begun)."""
+    import time
+
+    from labkit.render.controls import Slider
+    from labkit.render.scene import Scene
+
+    class Layers(Scene):
+        """Passes of a fixed grey each (level, level+1, …, level+4), 30 ms apiece."""
+
+        size = (32, 32)
+        lighting = None
+
+        def controls(self):
+            return [Slider("level", 0, 200, 0, step=1)]
+
+        def build(self, plotter):
+            pass
+
+        def render(self, **changes):
+            self.set(**changes)
+            return np.full((32, 32, 3), self.params["level"] + 4, np.uint8)
+
+        def passes(self, **changes):
+            self.set(**changes)
+            self.started = getattr(self, "started", 0) + 1
+            for k in range(4):
+                time.sleep(0.03)
+                yield np.full((32, 32, 3), self.params["level"] + k, np.uint8)
+            yield self.render()
+
+    return Layers
+
+
+@pytest.fixture
+def run_passes() -> Callable[..., tuple[list[np.ndarray], list[float]]]:
+    """``run_passes(scene, **params)``: the frames ``scene.passes(**params)`` draws (its
+    None steps left out) and the time of every step."""
+    import time
+
+    def run(scene: Any, **params: Any) -> tuple[list[np.ndarray], list[float]]:
+        frames, steps = [], []
+        start = time.perf_counter()
+        for frame in scene.passes(**params):
+            steps.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            if frame is not None:
+                frames.append(frame)
+        return frames, steps
+
+    return run

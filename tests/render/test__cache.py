@@ -1,7 +1,8 @@
 """labkit.render._cache: what lecture 1's and 2's scenes start from, made once and kept.
 
 Kept arrays come back exactly as made, from memory and from disk (``LABKIT_CACHE``), and
-the lectures' kept data equal what the lecture's own functions make.
+the lectures' kept data equal what the lecture's own functions make; single arrays kept
+on disk come back exactly, and no cache only means computing again.
 """
 
 from __future__ import annotations
@@ -90,3 +91,50 @@ def test_the_kept_orange_maps_equal_what_the_lecture_makes(tmp_path, monkeypatch
     made = bumpmap.sphere_normal_map(heights, strength=strength)
     assert normals.dtype == made.dtype and np.array_equal(normals, made)
     assert np.array_equal(encoded, bumpmap.encode_normals(made))
+
+
+def test_the_disk_cache_gives_back_the_array_exactly(tmp_path, monkeypatch) -> None:
+    from labkit.render._cache import cached_array
+
+    monkeypatch.setenv("LABKIT_CACHE", str(tmp_path / "cache"))
+    made = []
+
+    def make():
+        made.append(1)
+        return np.random.default_rng(4).random((5, 7))
+
+    first = cached_array("test: random 5×7", make, code=(make,))
+    again = cached_array("test: random 5×7", make, code=(make,))
+    assert np.array_equal(first, again) and again.dtype == first.dtype and len(made) == 1
+    cached_array("test: another recipe", make)
+    assert len(made) == 2 and len(list((tmp_path / "cache").glob("*.npy"))) == 2
+    assert not list((tmp_path / "cache").glob("*.tmp")), "a temporary file was left"
+    monkeypatch.setenv("LABKIT_CACHE", "off")
+    cached_array("test: random 5×7", make)
+    assert len(made) == 3
+
+
+def test_an_unwritable_cache_only_means_computing_again(tmp_path, monkeypatch) -> None:
+    from labkit.render._cache import cached_array
+
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    monkeypatch.setenv("LABKIT_CACHE", str(blocker / "cache"))
+    assert np.array_equal(cached_array("test: x", lambda: np.arange(4)), np.arange(4))
+
+
+def test_no_home_folder_only_means_computing_again(monkeypatch) -> None:
+    from labkit.render import _cache
+
+    def nowhere() -> object:
+        raise RuntimeError("Could not determine home directory.")
+
+    for name in ("LABKIT_CACHE", "XDG_CACHE_HOME"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(_cache.Path, "home", staticmethod(nowhere))
+    assert _cache.cache_folder() is None
+    made = []
+    for _ in range(2):
+        assert np.array_equal(_cache.cached_array("test: y", lambda: made.append(1) or
+                                                  np.arange(3)), np.arange(3))
+    assert len(made) == 2
