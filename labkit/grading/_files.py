@@ -17,9 +17,12 @@ __all__ = ["Refused", "read_regular"]
 
 
 class Refused(Exception):
-    """Why a file was not read: `reason` is one of ``"missing"``, ``"link"``,
-    ``"unreadable"`` (`detail` says why), ``"not regular"``, ``"too large"`` (its
-    `size`) or ``"grew"`` (it passed the cap while it was read)."""
+    """Say why a file was not read.
+
+    `reason` is one of ``"missing"``, ``"link"``, ``"unreadable"`` (`detail` says why),
+    ``"not regular"``, ``"too large"`` (its `size`) or ``"grew"`` (it passed the cap
+    while it was read).
+    """
 
     def __init__(self, reason: str, detail: str = "", size: int = 0) -> None:
         super().__init__(reason, detail)
@@ -27,7 +30,7 @@ class Refused(Exception):
 
 
 def read_regular(path: str | Path, cap: int) -> bytes:
-    """The bytes of the regular file `path`, at most `cap` of them.
+    """Read the regular file `path`, `cap` bytes at most.
 
     Raises
     ------

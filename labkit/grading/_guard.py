@@ -76,9 +76,10 @@ def _is_trapped(function: types.FunctionType) -> bool:
 
 
 def reference_copy(exercise_id: str) -> types.FunctionType:
-    """A copy of the exercise's reference the guard does not refuse: for a test that
-    checks the reference against its own cases (``labkit.check(id, reference)`` is, by
-    design, "uses labkit's reference").
+    """Copy the exercise's reference so that the guard does not refuse the copy.
+
+    It is for a test that checks the reference against its own cases:
+    ``labkit.check(id, reference)`` is, by design, "uses labkit's reference".
 
     Examples
     --------
@@ -97,8 +98,10 @@ def reference_copy(exercise_id: str) -> types.FunctionType:
 
 @contextmanager
 def guarded(exercise_id: str) -> Iterator[list[int]]:
-    """Within the block, on every thread, the exercise's reference raises
-    :class:`UsesReferenceError`; the yielded list counts the calls it refused."""
+    """Make the exercise's reference raise :class:`UsesReferenceError` within the block.
+
+    The refusal holds on every thread; the yielded list counts the calls refused.
+    """
     functions = _functions(exercise_id)
     calls: list[int] = []
     saved = []

@@ -37,8 +37,10 @@ _NOT_A_USE = frozenset({"<module>", "__getattr__", "__dir__"})
 
 
 def cell_source(func: Any) -> str:
-    """The text of the cell (or file) that defined `func`, as Python's line cache holds
-    it (IPython keeps every cell there); empty when unknown."""
+    """Return the text of the cell (or file) that defined `func`; empty when unknown.
+
+    It is read from Python's line cache, where IPython keeps every cell.
+    """
     code = getattr(func, "__code__", None)
     filename = getattr(code, "co_filename", None)
     if not filename:
@@ -60,7 +62,7 @@ def _names_used(code: Any) -> set[str]:
 
 
 def uses_beyond_blocks(func: Any, blocks: Sequence[str]) -> list[str]:
-    """The labkit names `func` uses beyond `blocks`, as its code spells them.
+    """List the labkit names `func` uses beyond `blocks`, as its code spells them.
 
     For a function defined in a notebook cell, the whole cell is read: the grader runs
     the whole cell. For one defined in a file, its own source and the globals it uses.

@@ -81,10 +81,10 @@ class Renderer:
 
     def render(self, glsl: Any, source: str, args: tuple, kwargs: dict, *,
                deadline: float) -> Any:
-        """``glsl.render(source, *args, **kwargs)`` in the helper, by `deadline`
-        (monotonic), `glsl` being a shader exercise's declaration.
+        """Run ``glsl.render(source, *args, **kwargs)`` in the helper by `deadline`.
 
-        Past the deadline (or on any interruption) the helper is killed and
+        `glsl` is a shader exercise's declaration; `deadline` a :func:`time.monotonic`
+        time. Past the deadline (or on any interruption) the helper is killed and
         :class:`RenderTimeout` raised; the next call starts a fresh one.
         """
         self.start()
@@ -114,7 +114,7 @@ _shared: Renderer | None = None
 
 
 def shared_renderer() -> Renderer:
-    """The kernel's one helper (made on first use)."""
+    """Return the kernel's one helper (made on first use)."""
     global _shared
     if _shared is None:
         _shared = Renderer()

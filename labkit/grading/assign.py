@@ -42,8 +42,11 @@ __all__ = ["MANIFEST_FORMAT", "assign", "assign_notebook", "main"]
 MANIFEST_FORMAT = "labkit-autograder/1"
 
 def course_of(masters: Sequence[Path]) -> Path | None:
-    """The course folder of these master notebooks: the one found from the first one's
-    folder (see :func:`labkit.grading.registry.find_course`), or None."""
+    """Return the course folder of these master notebooks, or None.
+
+    It is the one found from the first one's folder (see
+    :func:`labkit.grading.registry.find_course`).
+    """
     from labkit.grading.registry import find_course
 
     return find_course(masters[0].parent) if masters else None
@@ -51,8 +54,9 @@ def course_of(masters: Sequence[Path]) -> Path | None:
 
 def assign_notebook(path: str | Path, *, known: Mapping[str, Exercise] | None = None,
                     warn: Any = None, course: Any = "auto") -> tuple[Any, dict[str, Any]]:
-    """Turn one master notebook into its student copy and its manifest entry: the
-    stages of :mod:`labkit.grading.assign_stages`, cell by cell.
+    """Turn one master notebook into its student copy and its manifest entry.
+
+    The stages of :mod:`labkit.grading.assign_stages` run cell by cell.
 
     Parameters
     ----------
@@ -198,8 +202,10 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``labkit assign SOURCE... OUT``: one bundle per master (:mod:`labkit.grading.bundles`);
-    returns the exit status."""
+    """Run ``labkit assign SOURCE... OUT`` and return its exit status.
+
+    It writes one bundle per master (:mod:`labkit.grading.bundles`).
+    """
     parser = argparse.ArgumentParser(
         prog="labkit assign",
         description="Write, per master notebook (one assignment each), the student copy "

@@ -89,12 +89,14 @@ class Assignment:
     cell_ids: dict[str, int] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        """Start the student copy as a deep copy of the master's cells (unless given)."""
         if not self.copy:
             import nbformat
 
             self.copy = [nbformat.from_dict(json.loads(json.dumps(c))) for c in self.cells]
 
     def where(self, index: int) -> str:
+        """Name cell `index` as errors name it: the notebook, the cell's number and id."""
         return _where(self.notebook, index, self.cells[index])
 
 
@@ -163,8 +165,10 @@ def _solution_cell(notebook: str, index: int, cell: dict[str, Any],
 
 
 def _check_signature(where: str, source: str, exercise: Exercise) -> None:
-    """A shader solution cell's literal is the declared function: it begins with the
-    declaration's signature (what the host scene calls)."""
+    """Check that a shader solution cell's literal is the declared function.
+
+    It must begin with the declaration's signature, which the host scene calls.
+    """
     from labkit.grading.shader_exercise import ShaderLiteralError, shader_literal
 
     try:
@@ -181,7 +185,7 @@ def _check_signature(where: str, source: str, exercise: Exercise) -> None:
 
 def _require_markers(where: str, source: str, begin: str, end: str, kind: str,
                      needs: str) -> None:
-    """`source`'s `begin` ... `end` regions are balanced, and there is one at least."""
+    """Check that `source` has balanced `begin` ... `end` regions, one at least."""
     try:
         regions = marker_regions(source, begin, end)
     except ValueError as exc:
@@ -191,8 +195,11 @@ def _require_markers(where: str, source: str, begin: str, end: str, kind: str,
 
 
 def _limits(notebook: str, index: int, cell: Mapping[str, Any]) -> dict[str, float]:
-    """A solution cell's own grading limits: ``metadata.labkit.timeout`` (seconds) and
-    ``metadata.labkit.memory_mb``, for an exercise that needs more than the default."""
+    """Read a solution cell's own grading limits.
+
+    They are ``metadata.labkit.timeout`` (seconds) and ``metadata.labkit.memory_mb``,
+    for an exercise that needs more than the default.
+    """
     metadata = cell.get("metadata", {}).get("labkit", {})
     if not isinstance(metadata, Mapping):
         raise AssignError(f"{_where(notebook, index, cell)}: metadata.labkit must be an "
@@ -245,7 +252,7 @@ def _declared_in(exercise_id: str, course: Any) -> str:
 
 
 def check_grade_ids(work: Assignment, index: int) -> None:
-    """The cell's grade_id is in nbgrader's alphabet and no earlier cell's."""
+    """Check that the cell's grade_id is in nbgrader's alphabet and no earlier cell's."""
     name = grade_id(work.cells[index])
     if name is None:
         return
@@ -261,7 +268,7 @@ def check_grade_ids(work: Assignment, index: int) -> None:
 
 
 def check_cell_ids(work: Assignment, index: int) -> None:
-    """The cell's id is no earlier cell's (nbformat would renumber one silently)."""
+    """Check that the cell's id is no earlier cell's (nbformat would renumber it)."""
     cell_id = work.cells[index].get("id")
     if not cell_id:
         return
@@ -278,8 +285,10 @@ def check_markers(work: Assignment, index: int) -> None:
 
 
 def drop_hidden_tests(work: Assignment, index: int) -> None:
-    """A hidden-tests cell: into its exercise's manifest entry (whose solution cell comes
-    before it), its points checked, out of the copy."""
+    """Move a hidden-tests cell into its exercise's manifest entry, out of the copy.
+
+    The exercise's solution cell comes before it; its points are checked.
+    """
     cell = work.cells[index]
     if cell_role(cell) != "hidden":
         return
@@ -303,7 +312,7 @@ def clear_outputs(work: Assignment, index: int) -> None:
 
 
 def write_stubs(work: Assignment, index: int) -> None:
-    """A solution cell: its exercise in the manifest, its copy stubbed and undeletable."""
+    """Enter a solution cell's exercise in the manifest; stub it and lock its deletion."""
     cell = work.cells[index]
     if cell_role(cell) != "solution" or work.copy[index] is None:
         return
@@ -323,7 +332,7 @@ def write_stubs(work: Assignment, index: int) -> None:
 
 
 def lock_cells(work: Assignment, index: int) -> None:
-    """A check or locked cell: its sha256 in the manifest, read-only in the copy."""
+    """Enter a check or locked cell's sha256 in the manifest; make it read-only."""
     cell = work.cells[index]
     role = cell_role(cell)
     if role not in ("check", "locked") or work.copy[index] is None:
@@ -338,7 +347,7 @@ def lock_cells(work: Assignment, index: int) -> None:
 
 
 def note_missing_hidden(work: Assignment) -> None:
-    """A warning for each exercise with no hidden-tests cell (once every cell is done)."""
+    """Warn of each exercise with no hidden-tests cell (once every cell is done)."""
     for exercise_id, entry in work.exercises.items():
         if entry["hidden"] is None:
             work.warnings.append(f"{work.notebook}: exercise {exercise_id!r} has no "
@@ -352,8 +361,10 @@ STAGES: tuple[Callable[[Assignment, int], None], ...] = (
 
 
 def run_stages(work: Assignment) -> Assignment:
-    """Every cell through :data:`STAGES`, in the notebook's order, then
-    :func:`note_missing_hidden`."""
+    """Pass every cell through :data:`STAGES`, then :func:`note_missing_hidden`.
+
+    The cells go in the notebook's order.
+    """
     for index in range(len(work.cells)):
         for stage in STAGES:
             stage(work, index)

@@ -1,4 +1,4 @@
-"""Building blocks: the only part of labkit a solution may use while it is graded.
+r"""Building blocks: the only part of labkit a solution may use while it is graded.
 
 Every exercise's reference ships in labkit, so a graded solution must not reach labkit
 at all, except for the functions its exercise declares as building blocks
@@ -20,7 +20,7 @@ Examples
 >>> names_beyond_blocks("from labkit.envmap import reflect, cube_face_uv",
 ...                     ("labkit.envmap.cube_face_uv",))
 ['labkit.envmap.reflect']
->>> names_beyond_blocks("import numpy as np\\ndef f(x):\\n    return np.abs(x)", ())
+>>> names_beyond_blocks("import numpy as np\ndef f(x):\n    return np.abs(x)", ())
 []
 """
 
@@ -44,7 +44,9 @@ class BlockError(ImportError):
 
 
 def resolve(block: str) -> Callable[..., Any]:
-    """The function the building block `block` (``"labkit.envmap.cube_face_uv"``) names.
+    """Find the function the building block `block` names.
+
+    `block` is a dotted path such as ``"labkit.envmap.cube_face_uv"``.
 
     Raises
     ------
@@ -75,7 +77,7 @@ def _dotted(node: ast.AST) -> str | None:
 
 def names_beyond_blocks(source: str, blocks: Sequence[str],
                         bound: dict[str, str] | None = None) -> list[str]:
-    """The labkit names `source` uses that are not among `blocks`, as it spells them.
+    """List the labkit names `source` uses that are not among `blocks`, as spelt there.
 
     It reads imports (``import labkit.x``, ``from labkit.x import y``) and attribute
     chains on a name bound to labkit (``labkit.envmap.reflect``). A name that imports a
@@ -127,7 +129,7 @@ def names_beyond_blocks(source: str, blocks: Sequence[str],
 # -- the child's stand-in labkit --------------------------------------------------------
 
 def _exception(text: Any) -> BaseException:
-    """The exception a block raised in the grader, rebuilt from ``"Name: message"``."""
+    """Rebuild the exception a block raised in the grader from ``"Name: message"``."""
     text = str(text)
     name, _, message = text.partition(": ")
     kind = getattr(builtins, name, None)

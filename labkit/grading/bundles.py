@@ -77,9 +77,11 @@ def check_ignored(target: str | Path) -> None:
 def assign_each(masters: Sequence[Path], out: str | Path, *,
                 assign: Callable[..., dict[str, Any]], warn: Any = None,
                 gradescope: bool = False, copied: str = "flag") -> list[dict[str, Any]]:
-    """Write one bundle per master notebook of `masters` into `out` (see the module's
-    docstring), each with `assign` (:func:`labkit.grading.assign.assign`, which calls
-    this: passed in, so neither module imports the other).
+    """Write one bundle per master notebook of `masters` into `out`.
+
+    Each is made with `assign` (:func:`labkit.grading.assign.assign`, which calls this:
+    passed in, so neither module imports the other); the module's docstring says what a
+    bundle holds.
 
     Every master is checked (`assign` into a scratch folder), and every bundle's folder
     checked against git, before the first is written. Returns per assignment

@@ -47,8 +47,11 @@ class _OutOfTime(BaseException):
 
 @contextlib.contextmanager
 def _deadline(seconds: float) -> Iterator[None]:
-    """Interrupt the calls after `seconds` (SIGALRM; only where that works: the main
-    thread of a Unix process, as in a Jupyter kernel)."""
+    """Interrupt the calls after `seconds`.
+
+    It uses SIGALRM, so only where that works: the main thread of a Unix process, as in
+    a Jupyter kernel; elsewhere the block runs unbounded.
+    """
     usable = hasattr(signal, "setitimer") and threading.current_thread() is \
         threading.main_thread()
     if not usable:
@@ -130,8 +133,10 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
 
 
 def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[..., Any]:
-    """The student's GLSL `source` as a function rendering in the helper process, all
-    its renders together within `timeout` s from the first."""
+    """Bind the student's GLSL `source` to a function that renders in the helper process.
+
+    All its renders together must end within `timeout` seconds of the first.
+    """
     renderer = shared_renderer()
     renderer.start()
     started: list[float] = []
@@ -146,8 +151,10 @@ def _in_helper(exercise: Exercise, source: Any, timeout: float) -> Callable[...,
 
 
 def _stub_frame_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case], Any]:
-    """The stub's frame at a case, rendered in the helper process (the "not yet"
-    picture a first answer is compared with)."""
+    """Make the function that renders the stub's frame at a case in the helper process.
+
+    A first answer equal to that frame is the untouched stub.
+    """
     def frame(case: Case) -> Any:
         return shared_renderer().render(exercise.glsl, exercise.glsl.stub_source,
                                         tuple(case.args), dict(case.kwargs),
@@ -241,7 +248,7 @@ def solution_or_reference(exercise_id: str, func: Callable[..., Any]) -> Callabl
 
 
 def shader_scene(exercise_id: str, source: str) -> Any:
-    """The lecture's live scene running the student's shader once it passes.
+    """Return the lecture's live scene, running the student's shader once it passes.
 
     The public cases are checked first (in the helper process, with the time limit): a
     shader that passes drives the scene, so the sliders run the student's own code; an

@@ -51,6 +51,7 @@ class Case:
     hidden: bool = False
 
     def label(self, index: int) -> str:
+        """Name the case in feedback: its `name`, or ``case N`` for case `index`."""
         return self.name or f"case {index + 1}"
 
 
@@ -109,8 +110,9 @@ class Exercise:
     blocks: tuple[str, ...] = ()
 
     def changed(self, *, extra_cases: tuple[Case, ...] = (), **fields: Any) -> Exercise:
-        """This exercise with `fields` changed and `extra_cases` added to its cases: how
-        a course changes a shipped exercise.
+        """Return a copy with `fields` changed and `extra_cases` added to its cases.
+
+        This is how a course changes a shipped exercise.
 
         Examples
         --------
@@ -132,6 +134,7 @@ class Exercise:
         return dataclasses.replace(self, cases=cases, **fields)
 
     def __post_init__(self) -> None:
+        """Check the declaration, naming the field and what it got; bind a shader's reference."""
         module, dot, function = self.id.partition(".")
         if not dot or not module.isidentifier() or not function.isidentifier():
             raise ValueError(f"Exercise id must look like '<module>.<function>'; got {self.id!r}")
@@ -169,8 +172,10 @@ class Exercise:
 
     @property
     def module(self) -> str:
+        """The lecture module the exercise belongs to (``envmap`` of ``envmap.reflect``)."""
         return self.id.partition(".")[0]
 
     @property
     def function(self) -> str:
+        """The function the student writes (``reflect`` of ``envmap.reflect``)."""
         return self.id.partition(".")[2]

@@ -19,7 +19,7 @@ _COLOURS = {"passed": "#1b7f3b", "failed": "#b3261e", "error": "#b3261e",
 
 
 def _tidy(value: object) -> object:
-    """numpy scalars as plain numbers, so inputs read ``0.707``, not ``np.float64(0.707)``."""
+    """Turn numpy scalars into plain numbers, so inputs read ``0.707``, not ``np.float64``."""
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, (list, tuple)):
@@ -28,7 +28,7 @@ def _tidy(value: object) -> object:
 
 
 def _is_frame(value: object) -> bool:
-    """A rendered frame (H, W, 3) uint8: shown as a picture, not as numbers."""
+    """Tell a rendered frame ((H, W, 3) uint8), shown as a picture, not as numbers."""
     return isinstance(value, np.ndarray) and value.dtype == np.uint8 and value.ndim == 3 \
         and value.shape[-1] in (3, 4)
 
@@ -72,8 +72,9 @@ def _side_by_side(outcome: Outcome) -> str:
 
 @dataclass
 class Feedback:
-    """What ``check`` found: one :class:`Outcome` per case run, and the exercise's score
-    (status, points, message) from :func:`labkit.grading.scoring.score`.
+    """What ``check`` found: one :class:`Outcome` per case run, and the exercise's score.
+
+    The score (status, points, message) is :func:`labkit.grading.scoring.score`'s.
 
     Feedback on hidden tests (``grade_cell=True``) is what an nbgrader grade cell shows:
     its plain-text form is its points, which nbgrader reads as partial credit, and its
@@ -91,6 +92,7 @@ class Feedback:
 
     @property
     def passed(self) -> bool:
+        """Whether every case passed."""
         return self.status == "passed"
 
     def _inputs(self, outcome: Outcome) -> str:
@@ -100,11 +102,13 @@ class Feedback:
         return ", ".join(parts)
 
     def summary(self) -> str:
+        """Say the exercise, status, points and message in one line."""
         text = (f"{self.exercise_id}: {self.status} — {self.points:.3g}/{self.max_points:g} "
                 "points")
         return f"{text}; {self.message}" if self.message else text
 
     def __str__(self) -> str:
+        """Show the summary and each case, with input, expected, got and hint if failed."""
         lines = [self.summary()]
         if self.note:
             lines.append(self.note)
@@ -123,6 +127,7 @@ class Feedback:
         return "\n".join(lines)
 
     def __repr__(self) -> str:
+        """Show the points alone in a grade cell (nbgrader's partial credit), else text."""
         return repr(float(self.points)) if self.grade_cell else str(self)
 
     def _repr_html_(self) -> str:

@@ -20,8 +20,10 @@ __all__ = ["Outcome", "call_case", "compare_with_expected", "expected_answer", "
 
 
 def raised_name(exc: BaseException) -> str:
-    """How a raised exception is named in an error text: its class, then the classes it
-    derives from below :class:`Exception` (``"LinAlgError (subclass of ValueError)"``).
+    """Name a raised exception as an error text names it: its class, then its ancestors.
+
+    The ancestors are the classes it derives from below :class:`Exception`
+    (``"LinAlgError (subclass of ValueError)"``).
 
     The error text is all that comes back from where the student's code ran (the
     notebook's kernel or the grader's sandbox), so it carries the ancestry that lets a
@@ -45,8 +47,10 @@ _RAISED = re.compile(r"\s*([^\s():,]+)(?: \(subclass of ([^()]*)\))?\s*")
 
 
 def _raised_classes(error: str) -> tuple[str, ...]:
-    """The class names an error text says were raised: the class first, then its
-    ancestors; empty when the text names no exception (e.g. an answer not sent)."""
+    """Read the class names an error text says were raised: the class, then its ancestors.
+
+    The tuple is empty when the text names no exception (e.g. an answer not sent).
+    """
     found = _RAISED.fullmatch(error.partition(":")[0])
     if found is None:
         return ()
@@ -55,15 +59,17 @@ def _raised_classes(error: str) -> tuple[str, ...]:
 
 
 def _shown(error: str) -> str:
-    """The error text as a student reads it: the class's ancestry, there for judging, left
-    out (``"LinAlgError: Singular matrix"``)."""
+    """Return the error text as a student reads it (``"LinAlgError: Singular matrix"``).
+
+    The class's ancestry, there for judging, is left out.
+    """
     head, colon, rest = error.partition(":")
     found = _RAISED.fullmatch(head)
     return f"{found.group(1)}{colon}{rest}" if found else error
 
 
 def _raises_as_required(case: Case, raised: tuple[str, ...]) -> bool:
-    """A case expecting class E passes when E or any subclass of it was raised."""
+    """Tell whether E or a subclass of it was raised, for a case expecting class E."""
     return bool(raised) and (case.raises in raised
                              or case.raises in ("Exception", "BaseException"))
 
@@ -123,6 +129,7 @@ class Outcome:
 
     @property
     def passed(self) -> bool:
+        """Whether the case passed."""
         return self.status == "passed"
 
 
@@ -235,15 +242,17 @@ def compare_with_expected(exercise: Exercise, case: Case, index: int, *, got: An
 
 
 def call_case(func: Any, case: Case) -> Any:
-    """Call `func` on deep copies of the case's inputs, so a function that mutates its
-    arguments cannot change the case for the next caller."""
+    """Call `func` on deep copies of the case's inputs.
+
+    So a function that mutates its arguments cannot change the case for the next caller.
+    """
     import copy
 
     return func(*copy.deepcopy(case.args), **copy.deepcopy(dict(case.kwargs)))
 
 
 def expected_answer(exercise: Exercise, case: Case) -> Any:
-    """The reference's answer to a case, as plain data (None for a ``raises`` case)."""
+    """Compute the reference's answer to a case, as plain data (None for ``raises``)."""
     if case.raises is not None:
         return None
     return plain(call_case(exercise.reference, case))

@@ -79,8 +79,11 @@ class NotebookFormatError(ValueError):
 
 
 def _json_problem(text: str, exc: json.JSONDecodeError) -> str:
-    """What is wrong with a notebook's JSON, whole, with what to do about it: a file that
-    stops before its last ``}`` was cut off (an upload or a copy that did not finish)."""
+    """Say what is wrong with a notebook's JSON, whole, and what to do about it.
+
+    A file that stops before its last ``}`` was cut off (an upload or a copy that did
+    not finish).
+    """
     where = f"line {exc.lineno}, column {exc.colno}"
     what = exc.msg[:-len(" starting at")] if exc.msg.endswith(" starting at") else exc.msg
     end = text.count("\n", 0, len(text.rstrip())) + 1
@@ -156,33 +159,34 @@ def read_notebook_json(path: str | Path, *, max_bytes: int = MAX_NOTEBOOK_BYTES
 
 
 def cell_source(cell: Mapping[str, Any]) -> str:
-    """A cell's source as one string (nbformat allows a list of lines).
+    r"""Return a cell's source as one string (nbformat allows a list of lines).
 
     Examples
     --------
-    >>> cell_source({"source": ["a = 1\\n", "b = 2"]})
-    'a = 1\\nb = 2'
+    >>> cell_source({"source": ["a = 1\n", "b = 2"]})
+    'a = 1\nb = 2'
     """
     source = cell.get("source", "")
     return source if isinstance(source, str) else "".join(source)
 
 
 def nbgrader_meta(cell: Mapping[str, Any]) -> dict[str, Any]:
-    """The cell's ``metadata.nbgrader`` dictionary (empty when absent or malformed)."""
+    """Return the cell's ``metadata.nbgrader`` dictionary (empty when absent or malformed)."""
     metadata = cell.get("metadata")
     meta = metadata.get("nbgrader") if isinstance(metadata, Mapping) else None
     return dict(meta) if isinstance(meta, Mapping) else {}
 
 
 def grade_id(cell: Mapping[str, Any]) -> str | None:
-    """The cell's nbgrader ``grade_id``, or None."""
+    """Return the cell's nbgrader ``grade_id``, or None."""
     value = nbgrader_meta(cell).get("grade_id")
     return value if isinstance(value, str) and value else None
 
 
 def exercise_grade_id(exercise_id: str, part: str = "") -> str:
-    """The grade_id of an exercise's cell: `part` is ``""`` (solution), ``"check"`` or
-    ``"hidden"``.
+    """Return the grade_id of an exercise's cell.
+
+    `part` is ``""`` (the solution), ``"check"`` or ``"hidden"``.
 
     Examples
     --------
@@ -194,9 +198,10 @@ def exercise_grade_id(exercise_id: str, part: str = "") -> str:
 
 
 def split_grade_id(name: str) -> tuple[str | None, str]:
-    """``(exercise id, part)`` of a grade_id shaped like an exercise cell's (see
-    :func:`exercise_grade_id`); ``(None, "")`` for others. Whether that exercise exists
-    is the caller's to check.
+    """Split a grade_id shaped like an exercise cell's into ``(exercise id, part)``.
+
+    See :func:`exercise_grade_id`; other grade_ids give ``(None, "")``. Whether that
+    exercise exists is the caller's to check.
 
     Examples
     --------
@@ -243,14 +248,14 @@ def cell_role(cell: Mapping[str, Any]) -> str:
 
 
 def cell_checksum(source: str) -> str:
-    """sha256 of a cell's source, ignoring line endings and trailing whitespace.
+    r"""Hash a cell's source (sha256), ignoring line endings and trailing whitespace.
 
     Jupyter may add or drop a final newline or trailing spaces when it saves; those are
     not edits.
 
     Examples
     --------
-    >>> cell_checksum("x = 1  \\r\\n") == cell_checksum("x = 1")
+    >>> cell_checksum("x = 1  \r\n") == cell_checksum("x = 1")
     True
     >>> cell_checksum("x = 1") == cell_checksum("x = 2")
     False
@@ -266,7 +271,7 @@ def _is_marker(line: str, marker: str) -> bool:
 
 
 def marker_regions(source: str, begin: str, end: str) -> list[tuple[int, int]]:
-    """The (begin line, end line) pairs of `begin` ... `end` marker regions, 0-based.
+    r"""Find the (begin line, end line) pairs of `begin` ... `end` regions, 0-based.
 
     Raises
     ------
@@ -276,7 +281,7 @@ def marker_regions(source: str, begin: str, end: str) -> list[tuple[int, int]]:
 
     Examples
     --------
-    >>> marker_regions("def f():\\n    ### BEGIN SOLUTION\\n    return 1\\n"
+    >>> marker_regions("def f():\n    ### BEGIN SOLUTION\n    return 1\n"
     ...                "    ### END SOLUTION", BEGIN_SOLUTION, END_SOLUTION)
     [(1, 3)]
     >>> marker_regions("### END SOLUTION", BEGIN_SOLUTION, END_SOLUTION)
@@ -303,7 +308,7 @@ def marker_regions(source: str, begin: str, end: str) -> list[tuple[int, int]]:
 
 
 def has_marker(source: str, *markers: str) -> str | None:
-    """The first of `markers` that appears as a line of `source`, or None."""
+    """Return the first of `markers` that appears as a line of `source`, or None."""
     for line in source.split("\n"):
         for marker in markers:
             if _is_marker(line, marker):
@@ -312,7 +317,7 @@ def has_marker(source: str, *markers: str) -> str | None:
 
 
 def stub_solution(source: str, function: str, *, glsl_stub: str | None = None) -> str:
-    """Replace every solution region (markers included) with a stub that raises.
+    r"""Replace every solution region (markers included) with a stub that raises.
 
     The stub is indented like the ``### BEGIN SOLUTION`` line it replaces. For a shader
     exercise (the region lies inside a GLSL string) `glsl_stub` is the stub instead: GLSL
@@ -320,8 +325,8 @@ def stub_solution(source: str, function: str, *, glsl_stub: str | None = None) -
 
     Examples
     --------
-    >>> print(stub_solution("def f(x):\\n    '''Twice x.'''\\n    ### BEGIN SOLUTION\\n"
-    ...                     "    return 2 * x\\n    ### END SOLUTION", "f"))
+    >>> print(stub_solution("def f(x):\n    '''Twice x.'''\n    ### BEGIN SOLUTION\n"
+    ...                     "    return 2 * x\n    ### END SOLUTION", "f"))
     def f(x):
         '''Twice x.'''
         # YOUR CODE HERE
@@ -347,16 +352,18 @@ def stub_solution(source: str, function: str, *, glsl_stub: str | None = None) -
 
 
 def defines_function(source: str, function: str) -> bool:
-    """Whether `source` has a top-level ``def function(``, or ``function = ...`` (a shader
-    exercise's GLSL string), found by text, not executed.
+    r"""Tell whether `source` defines `function` at its top level, read as text.
+
+    That is a ``def function(``, or ``function = ...`` (a shader exercise's GLSL
+    string); the source is never executed.
 
     Examples
     --------
-    >>> defines_function("import numpy\\ndef reflect(I, N):\\n    pass", "reflect")
+    >>> defines_function("import numpy\ndef reflect(I, N):\n    pass", "reflect")
     True
     >>> defines_function("def reflect2(I, N): pass", "reflect")
     False
-    >>> defines_function("mandelbrot_glsl = '''\\nvec4 mandelbrot(vec2 p)'''", "mandelbrot_glsl")
+    >>> defines_function("mandelbrot_glsl = '''\nvec4 mandelbrot(vec2 p)'''", "mandelbrot_glsl")
     True
     """
     name = re.escape(function)
@@ -385,7 +392,7 @@ class _Placeholder:
 
 
 def collect_hidden_cases(source: str, exercise_id: str, function: str) -> tuple[Case, ...]:
-    """Evaluate a hidden-tests cell (trusted, the instructor's) and return its cases.
+    r"""Evaluate a hidden-tests cell (trusted, the instructor's) and return its cases.
 
     The cell runs with ``np`` and a stand-in ``labkit`` whose ``check`` records the
     cases instead of running them. Every case comes back with ``hidden=True``.
@@ -398,8 +405,8 @@ def collect_hidden_cases(source: str, exercise_id: str, function: str) -> tuple[
     Examples
     --------
     >>> cases = collect_hidden_cases(
-    ...     'labkit.check("basics.lambert", lambert, hidden=True, cases=[\\n'
-    ...     '    labkit.Case(([1.0, 0, 0], [0, 1.0, 0])),\\n])', "basics.lambert", "lambert")
+    ...     'labkit.check("basics.lambert", lambert, hidden=True, cases=[\n'
+    ...     '    labkit.Case(([1.0, 0, 0], [0, 1.0, 0])),\n])', "basics.lambert", "lambert")
     >>> len(cases), cases[0].hidden
     (1, True)
     """

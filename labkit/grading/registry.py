@@ -59,7 +59,7 @@ def _load(module: str) -> dict[str, Exercise]:
 
 
 def shipped() -> dict[str, Exercise]:
-    """labkit's own exercises, by id (what a course may change)."""
+    """Return labkit's own exercises, by id (what a course may change)."""
     import labkit.grading.exercises as package
 
     found: dict[str, Exercise] = {}
@@ -77,9 +77,11 @@ def _holds_exercises(folder: Path) -> Path | None:
 
 
 def find_course(start: str | Path | None = None) -> Path | None:
-    """The course folder for work in `start` (default: the working folder): `start` or
-    one of the two folders above it that holds ``exercises.py`` or an ``exercises/``
-    package; ``LABKIT_COURSE`` decides when `start` is not given."""
+    """Find the course folder for work in `start` (default: the working folder).
+
+    It is `start` or one of the two folders above it that holds ``exercises.py`` or an
+    ``exercises/`` package; ``LABKIT_COURSE`` decides when `start` is not given.
+    """
     if start is None:
         named = os.environ.get(COURSE_ENV)
         if named is not None:
@@ -96,8 +98,10 @@ def find_course(start: str | Path | None = None) -> Path | None:
 
 
 def course_files(course: str | Path) -> dict[str, bytes]:
-    """The course's exercises module as files, by path relative to `course`
-    (``exercises.py``, or every ``.py`` of ``exercises/``): what a bundle carries."""
+    """Read the course's exercises module as files, by path relative to `course`.
+
+    That is ``exercises.py``, or every ``.py`` of ``exercises/``: what a bundle carries.
+    """
     course = Path(course)
     module = _holds_exercises(course)
     if module is None:
@@ -149,8 +153,8 @@ def _declared(source: str, value: Any) -> list[Exercise]:
     return list(listed)
 
 
-#: The entry points' exercises, found once for each sys.path (the scan of installed
-#: distributions costs tens of milliseconds, and labkit.check looks exercises up per case).
+#: The entry points' exercises, found once for each sys.path: scanning the installed
+#: distributions is slow next to a case, and labkit.check looks exercises up per case.
 _ENTRY_POINTS: dict[tuple[str, ...], list[tuple[str, Any]]] = {}
 
 
@@ -184,8 +188,10 @@ def _course_exercises(course: Path) -> tuple[list[Exercise], list[str], str]:
 
 
 def declared_in(exercise_id: str, course: Any = AUTO) -> str:
-    """Where the exercise `exercise_id` is declared: the course's file, an entry point,
-    or labkit's own module (for messages that tell an instructor what to edit)."""
+    """Say where the exercise `exercise_id` is declared, for messages to an instructor.
+
+    It is the course's file, an entry point, or labkit's own module: what to edit.
+    """
     course = find_course() if course is AUTO else course
     if course:
         declared, _, where = _course_exercises(Path(course))

@@ -68,7 +68,7 @@ EXERCISES = []
 
 
 def declaration(exercise_id: str, *, glsl: bool = False, points: float = 1.0) -> str:
-    """The declaration `new_exercise` appends to the exercises module."""
+    """Write the declaration `new_exercise` appends to the exercises module."""
     function = exercise_id.partition(".")[2]
     glsl_function = function.removesuffix("_glsl") or function
     text = (_GLSL_DECLARATION if glsl else _PYTHON_DECLARATION).format(
@@ -93,7 +93,7 @@ def _cell(source: str, *, grade_id: str, solution: bool, grade: bool, locked: bo
 def exercise_cells(exercise_id: str, *, points: float, glsl: bool = False,
                    solution: str | None = None, hidden: str | None = None
                    ) -> list[dict[str, Any]]:
-    """The solution, check and hidden-tests cells of `exercise_id` (nbformat 4 dicts).
+    """Make the solution, check and hidden-tests cells of `exercise_id` (nbformat 4).
 
     `solution` is the code between the solution markers, `hidden` the hidden cases
     (``labkit.Case(...)`` lines); both default to placeholders to fill in.
@@ -141,8 +141,9 @@ def _markdown(text: str) -> dict[str, Any]:
 
 def new_exercise(exercise_id: str, notebook: str | Path, *, course: str | Path | None = None,
                  glsl: bool = False, points: float = 1.0) -> tuple[Path, Path]:
-    """Append `exercise_id`'s declaration to the course's exercises module and its cells
-    to `notebook`; return the two files.
+    """Append `exercise_id`'s declaration and cells to the course's files; return them.
+
+    The declaration goes to the course's exercises module, the cells to `notebook`.
 
     Raises
     ------

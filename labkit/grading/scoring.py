@@ -88,8 +88,11 @@ _HIDDEN_FAILURE = (("expected shape", "wrong shape"), ("expected a tuple", "wron
 
 @dataclass(frozen=True)
 class Score:
-    """An exercise's verdict: one of ``passed, partial, failed, error, not attempted`` or
-    a :data:`RUN_FAILURES` status, its points and the one-line message of grades.csv."""
+    """An exercise's verdict: its status, its points and the one-line message of grades.csv.
+
+    The status is one of ``passed, partial, failed, error, not attempted`` or a
+    :data:`RUN_FAILURES` status.
+    """
 
     status: str
     points: float
@@ -97,8 +100,9 @@ class Score:
 
 
 def error_text(exc: BaseException, filename: str | None = None) -> str:
-    """``"Name: message (line L of your cell, in f)"``, as every route reports a call
-    that raised; the line is the last one in `filename` (the student's cell). The name
+    """Say what a call raised as every route does: ``"Name: message (line L of your cell, in f)"``.
+
+    The line is the last one in `filename` (the student's cell). The name
     carries the exception's ancestry (:func:`~labkit.grading.judge.raised_name`), so a
     case expecting ``ValueError`` accepts ``LinAlgError`` wherever the call ran.
 
@@ -130,7 +134,7 @@ def hidden_case(case: Case, number: int) -> Case:
 
 
 def _hide(outcome: Outcome) -> Outcome:
-    """The same verdict in the hidden vocabulary, with no input, answer or picture."""
+    """Say the same verdict in the hidden vocabulary, with no input, answer or picture."""
     if outcome.status == "passed":
         message = "passed"
     elif outcome.status == "error":
@@ -174,9 +178,10 @@ def case_outcome(exercise: Exercise, case: Case, index: int, kind: str, value: A
 
 
 def settle(outcomes: Sequence[Outcome]) -> list[Outcome]:
-    """`outcomes` with each passed "must raise" case failed when no case that expects a
-    value passed: refusing bad input is not an answer by itself. Both routes show the
-    outcomes settled, so the cases listed agree with the points.
+    """Fail each passed "must raise" case of `outcomes` when no case expecting a value passed.
+
+    Refusing bad input is not an answer by itself. Both routes show the outcomes
+    settled, so the cases listed agree with the points.
 
     Examples
     --------
@@ -226,7 +231,7 @@ def score(cases: Sequence[Case], outcomes: Sequence[Outcome], max_points: float)
 
 
 def hidden_run_failure(status: str) -> str:
-    """The message of a run that ended during a hidden case, from its status alone.
+    """Say how a run that ended during a hidden case ended, from its status alone.
 
     Examples
     --------
@@ -237,7 +242,7 @@ def hidden_run_failure(status: str) -> str:
 
 
 def run_failed(status: str, function: str, message: str) -> Score:
-    """A run that ended before its answers could be judged: 0 points.
+    """Score a run that ended before its answers could be judged: 0 points.
 
     Examples
     --------

@@ -107,6 +107,7 @@ class GLSL:
     name: str = ""
 
     def __post_init__(self) -> None:
+        """Check every field, naming it, the rule and what it got; complete `solution`."""
         match = _SIGNATURE.match(self.signature) if isinstance(self.signature, str) else None
         if match is None:
             raise ValueError("GLSL signature must look like 'vec3 name(vec2 p, ...)'; got "
@@ -157,8 +158,11 @@ class GLSL:
 
     @property
     def stub(self) -> str:
-        """The GLSL line that replaces the solution in a student copy: it compiles and
-        returns the "not yet" picture, in the function's return type."""
+        """The GLSL line that replaces the solution in a student copy.
+
+        It compiles and returns the stub's "not yet" picture, in the function's return
+        type.
+        """
         return _STUB_RETURNS[_SIGNATURE.match(self.signature)["returns"]]
 
     @property
@@ -196,12 +200,12 @@ class GLSL:
         return made
 
     def scene(self, source: str) -> Any:
-        """The live scene running `source` (``labkit.shader_scene``'s view)."""
+        """Make the live scene running `source` (``labkit.shader_scene``'s view)."""
         size = self.live_size or (2 * self.size[0], 2 * self.size[1])
         return self.scene_type(source, stub=self.stub, size=size)
 
     def render(self, source: str, *args: Any, **params: Any) -> Any:
-        """`source`'s frame at `params` over the scene's defaults: ``(H, W, 3)`` uint8.
+        """Render `source` at `params` over the scene's defaults: ``(H, W, 3)`` uint8.
 
         Raises ``labkit.ShaderError`` in the student's lines when it does not compile.
         The scene of each source is kept (compiled once); four are kept at most.
@@ -218,13 +222,13 @@ def _indent(body: str) -> str:
 
 
 def is_stub(source: str) -> bool:
-    """Whether `source` is an untouched stub (labkit's, or nbgrader's Python line).
+    r"""Whether `source` is an untouched stub (labkit's, or nbgrader's Python line).
 
     Examples
     --------
-    >>> is_stub("vec4 f(vec2 p) {\\n  return vec4(labkitNotYet(p), 1.0);\\n}")
+    >>> is_stub("vec4 f(vec2 p) {\n  return vec4(labkitNotYet(p), 1.0);\n}")
     True
-    >>> is_stub("vec4 f(vec2 p) {\\n  # YOUR CODE HERE\\n  raise NotImplementedError()\\n}")
+    >>> is_stub("vec4 f(vec2 p) {\n  # YOUR CODE HERE\n  raise NotImplementedError()\n}")
     True
     >>> is_stub("vec4 f(vec2 p) { return vec4(1.0); }")
     False
@@ -237,7 +241,7 @@ class ShaderLiteralError(ValueError):
 
 
 def shader_literal(source: str, name: str) -> str:
-    r"""The GLSL of a shader cell: the string literal assigned to `name` at its top level.
+    r"""Read a shader cell's GLSL: the string literal assigned to `name` at its top level.
 
     The grader reads the shader from the cell's syntax tree and never runs the cell, so
     the answer must be a literal (``name = '...'`` with triple quotes; adjacent literals
@@ -288,9 +292,12 @@ def shader_literal(source: str, name: str) -> str:
 
 
 def _bindings(tree: ast.Module, name: str) -> list[ast.stmt]:
-    """The statements of the cell's own scope that bind `name`, in order: assignments,
-    definitions, imports, loop and ``with`` targets, wherever they sit (inside an ``if``
-    too), but not inside a function or a class, which have scopes of their own."""
+    """List the statements of the cell's own scope that bind `name`, in order.
+
+    They are assignments, definitions, imports, loop and ``with`` targets, wherever they
+    sit (inside an ``if`` too), but not inside a function or a class, which have scopes
+    of their own.
+    """
     found: list[ast.stmt] = []
 
     def binds(node: ast.AST) -> bool:
@@ -323,8 +330,11 @@ def _bindings(tree: ast.Module, name: str) -> list[ast.stmt]:
 
 
 def is_stub_frame(frame: Any, stub_frame: Any) -> bool:
-    """Whether `frame` is the stub's picture `stub_frame` (99.9% of its pixels within
-    2/255): what an untouched stub draws, whatever its text says."""
+    """Tell whether `frame` is the stub's picture `stub_frame`.
+
+    It is when 99.9% of its pixels are within 2/255 of it: what an untouched stub draws,
+    whatever its text says.
+    """
     import numpy as np
 
     got, want = np.asarray(frame), np.asarray(stub_frame)
@@ -339,13 +349,13 @@ def _reference(glsl: GLSL, *args: Any, **params: Any) -> Any:
 
 
 def reference_of(glsl: GLSL) -> Callable[..., Any]:
-    """The reference of a shader exercise: `glsl`'s renderer with its reference shader."""
+    """Make a shader exercise's reference: `glsl`'s renderer with its reference shader."""
     return functools.partial(_reference, glsl)
 
 
 def student_function(exercise: Any, source: Any, *,
                      render: Callable[..., Any] | None = None) -> Callable[..., Any]:
-    """The student's `source` as the function the cases call: ``f(**params) -> frame``.
+    """Bind the student's `source` to the function the cases call: ``f(**params) -> frame``.
 
     Anything but a string is a TypeError naming the variable. Whether it is still the
     stub is decided by the picture it draws (:func:`is_stub_frame`), by the judge, never by

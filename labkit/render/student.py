@@ -56,13 +56,15 @@ _NUMBERED = re.compile(r"^(\d+): ?(.*)$", re.M)
 
 
 def student_code(source: str, stub: str) -> str:
-    """The student's `source` ready to paste into a shader: markers commented out,
-    nbgrader's Python stub replaced by the GLSL `stub`, :data:`START` in front.
+    r"""Ready the student's `source` to paste into a shader.
+
+    The solution markers are commented out, nbgrader's Python stub replaced by the GLSL
+    `stub`, and :data:`START` put in front.
 
     Examples
     --------
-    >>> print(student_code("float f()\\n{\\n  ### BEGIN SOLUTION\\n  return 1.0;\\n"
-    ...                    "  ### END SOLUTION\\n}", stub="return 0.0;").splitlines()[3])
+    >>> print(student_code("float f()\n{\n  ### BEGIN SOLUTION\n  return 1.0;\n"
+    ...                    "  ### END SOLUTION\n}", stub="return 0.0;").splitlines()[3])
       // BEGIN SOLUTION
     """
     text = source.replace("\r\n", "\n")
@@ -117,14 +119,15 @@ class StudentShader:
         super().__init__(size=size, **params)  # type: ignore[call-arg]
 
     def student_declarations(self) -> str:
-        """labkit's "not yet" picture and the student's code, ready for the shader."""
+        """Declare the stub's picture (:data:`STUB_PICTURE`) and the student's code."""
         return STUB_PICTURE + student_code(self.source, self.stub)
 
     def student_effect(self) -> Any:
-        """The :class:`~labkit.render.effects.GLSLEffect` the student's code goes into."""
+        """Return the :class:`~labkit.render.effects.GLSLEffect` the student's code goes into."""
         return self.effect  # type: ignore[attr-defined]
 
     def build(self, plotter: Any) -> None:
+        """Build the lecture's scene, then put the student's code and call in its shader."""
         super().build(plotter)  # type: ignore[misc]
         effect = self.student_effect()
         if self.clear == "all":
@@ -137,20 +140,22 @@ class StudentShader:
 
     @classmethod
     def frame(cls, source: str, *, stub: str, size: tuple[int, int], params: dict) -> Any:
-        """`source`'s frame at `params` over the scene's defaults (a shader exercise's
-        check): the scene of each source is kept (compiled once), four at most."""
+        """Render `source` at `params` over the scene's defaults (a shader exercise's check).
+
+        The scene of each source is kept (compiled once), four at most.
+        """
         return render_source(_DRAWN, lambda: cls(source, stub=stub, size=size), source,
                              params, key=(cls, source, stub, size))
 
     def render(self, **changes: Any) -> Any:
+        """Render the scene; a compile error is raised in the student's own lines."""
         try:
             return super().render(**changes)  # type: ignore[misc]
         except ShaderError as exc:
             raise self.student_error(exc) from None
 
     def student_error(self, error: ShaderError) -> ShaderError:
-        """Close the scene (its program did not build) and return `error` in the
-        student's lines."""
+        """Close the scene (its program did not build); return `error` in the student's lines."""
         self.close()  # type: ignore[attr-defined]
         return in_student_lines(error, self.source, name=self.shader_name)
 
@@ -204,9 +209,10 @@ def prepare_rendering() -> None:
 
 def render_source(scenes: dict, make: Any, source: str, params: dict, *,
                   key: Any = None) -> Any:
-    """Render `source` with the scene ``make()`` built for it, at `params` over the
-    scene's defaults, so that a frame depends on its own parameters alone (not on the
-    calls before it, whichever process makes them).
+    """Render `source` with the scene ``make()`` built for it, at `params` over its defaults.
+
+    So a frame depends on its own parameters alone, not on the calls before it,
+    whichever process makes them.
 
     `scenes` keeps the scene of each source (or `key`: compiled once; four at most); a
     scene whose shader does not compile is dropped.

@@ -25,8 +25,8 @@ from labkit.lectures import LECTURES
 pytestmark = pytest.mark.render
 
 SHADERS = sorted(i for i, e in all_exercises().items() if e.glsl is not None)
-#: The time limit of the checks below, which test outcomes, not speed: a student's 10 s
-#: default was reached by the fog exercise's reference at a load of 7-9 on 2 cores.
+#: The time limit of the checks below, which test outcomes, not speed: on a loaded
+#: machine the fog exercise's reference can take longer than a student's 10 s default.
 TIMEOUT = 60
 
 

@@ -1,5 +1,8 @@
-"""The exercises of ``02_bump_maps``: normals from heights, Blinn's perturbed normal, and
-the bump shader's diffuse term."""
+"""The exercises of ``02_bump_maps``.
+
+Normals from heights, Blinn's perturbed normal, the light in tangent space, and the bump
+shader's diffuse term.
+"""
 
 from __future__ import annotations
 

@@ -1,5 +1,8 @@
-"""The exercises of ``01_environment_maps``: reflect, cube-map face selection and
-look-up, the normal matrix, refract, sphere-map coordinates."""
+"""The exercises of ``01_environment_maps``.
+
+Reflect, cube-map face selection and look-up, the normal matrix, refract, sphere-map
+coordinates, and the mirror's shader.
+"""
 
 from __future__ import annotations
 
