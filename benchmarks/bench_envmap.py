@@ -18,6 +18,7 @@ import statistics
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -55,6 +56,24 @@ def _notebook_seconds() -> float:
     subprocess.run([sys.executable, "-m", "pytest", "--nbmake", "-q", "-p", "no:cacheprovider",
                     str(NOTEBOOK)], check=True, capture_output=True)
     return time.perf_counter() - start
+
+
+def _view_matrix_row() -> Row:
+    """A drag's camera move: the scenes' ``view_matrix`` against ``envmap.look_at``.
+
+    Both give the same matrix; the scenes' skips the argument checks and numpy's general
+    cross product because a live view places the camera on every frame of a drag.
+    """
+    from labkit import envmap
+    from labkit.render.envmap.common import view_matrix
+
+    eye, target, up = np.array([1.0, 2.0, 3.0]), np.zeros(3), np.array([0.0, 1.0, 0.0])
+
+    def thousand(func: Callable[..., np.ndarray]) -> Callable[[], object]:
+        return lambda: [func(eye, target, up) for _ in range(1000)]
+
+    return Row("view_matrix, 1000 camera moves", median_time(thousand(view_matrix)),
+               baseline=median_time(thousand(envmap.look_at)), baseline_name="envmap.look_at")
 
 
 def rows(quick: bool = False) -> list[Row]:
@@ -97,6 +116,7 @@ def rows(quick: bool = False) -> list[Row]:
         out.append(Row(f"{label}: update at 512² incl. JPEG", update_s,
                        target=UPDATE_TARGET_S, baseline=baseline,
                        baseline_name="numpy" if baseline is not None else ""))
+    out.append(_view_matrix_row())
     if not quick and NOTEBOOK.exists():
         out.append(Row("01_environment_maps under nbmake", _notebook_seconds(),
                        target=NOTEBOOK_TARGET_S))

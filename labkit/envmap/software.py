@@ -343,7 +343,8 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
 def _next_hit(origin: NDArray, direction: NDArray, world: NDArray, normals: NDArray,
               triangles: NDArray) -> tuple[NDArray, NDArray, NDArray]:
     """Follow rays to the nearest triangle (Möller–Trumbore, every ray against every
-    triangle). Returns the hit points, interpolated unit normals and which rays hit."""
+    triangle). Returns the hit points, interpolated unit normals and which rays hit.
+    """
     a, b, c = (world[triangles[:, k]] for k in range(3))
     e1, e2 = b - a, c - a
     start = origin + 1e-6 * direction

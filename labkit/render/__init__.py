@@ -25,7 +25,8 @@ _WHERE = {
 
 def window_class() -> str:
     """The VTK window class labkit renders with here (e.g. ``vtkOSOpenGLRenderWindow``);
-    raises :class:`labkit.RenderError` with the fix when nothing can render."""
+    raises :class:`labkit.RenderError` with the fix when nothing can render.
+    """
     from labkit.render._backend import choose_backend
 
     return choose_backend().window_class

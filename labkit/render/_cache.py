@@ -30,7 +30,8 @@ _KEPT: dict[str, tuple[np.ndarray, ...]] = {}
 def cache_folder() -> Path | None:
     """Where cached arrays live, or None when ``LABKIT_CACHE=off`` or when there is no
     home folder to put it in (no ``HOME`` and no passwd entry, as in the grader's
-    sandbox on a minimal system): then every array is computed."""
+    sandbox on a minimal system): then every array is computed.
+    """
     setting = os.environ.get("LABKIT_CACHE", "").strip()
     if setting.lower() == "off":
         return None
@@ -116,7 +117,8 @@ def _path(recipe: str, code: tuple[Any, ...], suffix: str = ".npy") -> Path | No
 
 def _write(path: Path, save: Callable[[Any], None]) -> None:
     """Write `path` atomically with `save(file)`; a cache that cannot be written is no
-    error (a read-only home computes again next time)."""
+    error (a read-only home computes again next time).
+    """
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         handle, temporary = tempfile.mkstemp(dir=path.parent, suffix=".tmp")

@@ -35,7 +35,8 @@ _AGG = "matplotlib.backends.backend_agg"
 
 class DeferredModule(types.ModuleType):
     """Stands for the module `name`: the first attribute asked of it imports the real
-    module, and every attribute comes from there."""
+    module, and every attribute comes from there.
+    """
 
     def __getattr__(self, attribute: str) -> Any:
         if attribute.startswith("__"):  # the import system asking (``__path__``): no use
@@ -48,7 +49,8 @@ class DeferredModule(types.ModuleType):
 
 def _figure_canvas_agg(*args: Any, **kwargs: Any) -> Any:
     """``matplotlib.backends.backend_agg.FigureCanvasAgg(*args, **kwargs)``, imported
-    when first called (PyVista's ``ChartMPL`` calls it)."""
+    when first called (PyVista's ``ChartMPL`` calls it).
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     return FigureCanvasAgg(*args, **kwargs)
@@ -56,7 +58,8 @@ def _figure_canvas_agg(*args: Any, **kwargs: Any) -> Any:
 
 def quick_vtk_lookup() -> None:
     """Make VTK's import hook look for ``<module><extension suffix>`` in its package
-    before it lists the package's folder (it still does, when that file is not there)."""
+    before it lists the package's folder (it still does, when that file is not there).
+    """
     import vtkmodules
 
     original = getattr(vtkmodules, "find_lib_path", None)

@@ -20,7 +20,8 @@ __all__ = ["lecture_modules", "scene_classes"]
 
 def lecture_modules() -> list[ModuleType]:
     """Every module of the lecture packages under ``labkit.render``, imported, in the
-    order :func:`pkgutil.walk_packages` finds them."""
+    order :func:`pkgutil.walk_packages` finds them.
+    """
     import labkit.render as package
 
     found = []
@@ -35,7 +36,8 @@ def lecture_modules() -> list[ModuleType]:
 
 def scene_classes() -> list[type]:
     """Every public :class:`~labkit.render.scene.Scene` subclass of the lectures, sorted
-    by class name (a class re-exported by a package counts once)."""
+    by class name (a class re-exported by a package counts once).
+    """
     from labkit.render.scene import Scene
 
     found = {}

@@ -19,7 +19,8 @@ __all__ = ["download", "float_framebuffer_pass"]
 
 def float_framebuffer_pass() -> Any:
     """A ``vtkFramebufferPass`` rendering the usual steps into a Float32 colour texture;
-    set it with ``renderer.SetPass`` and read it with :func:`download`."""
+    set it with ``renderer.SetPass`` and read it with :func:`download`.
+    """
     from vtkmodules.vtkRenderingOpenGL2 import (
         vtkFramebufferPass,
         vtkRenderStepsPass,

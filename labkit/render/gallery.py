@@ -50,7 +50,8 @@ def figure(filename: str, *, lecture: str, description: str = ""
 
 def figures() -> dict[str, Figure]:
     """All registered figures, importing every module of the lecture packages under
-    ``labkit.render``."""
+    ``labkit.render``.
+    """
     from labkit.render.catalog import lecture_modules
 
     lecture_modules()  # importing them registers their figures
@@ -97,7 +98,8 @@ def render_gallery(outdir: str | Path, *, only: list[str] | None = None,
 @lru_cache(maxsize=4)
 def caption_font(size: int) -> object:
     """DejaVu Sans at `size` pixels for captions: Pillow's built-in bitmap font has no
-    Greek (an α came out as a box); matplotlib, a dependency, ships this one."""
+    Greek (an α came out as a box); matplotlib, a dependency, ships this one.
+    """
     from matplotlib import font_manager
     from PIL import ImageFont
 
@@ -162,7 +164,8 @@ def labelled_row(images: Sequence[np.ndarray], labels: Sequence[str], *, gap: in
 
 def stack_rows(rows: Sequence[np.ndarray], gap: int = 6) -> np.ndarray:
     """Rows of pictures ``(H, W, 3)`` uint8 one above the other, padded white to the
-    widest."""
+    widest.
+    """
     width = max(r.shape[1] for r in rows)
     padded = [np.pad(r, ((0, gap), (0, width - r.shape[1]), (0, 0)), constant_values=255)
               for r in rows]

@@ -167,7 +167,8 @@ def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str =
 
 def _read_back(plotter: Any, channels: int, region: tuple[int, int]) -> np.ndarray:
     """The back buffer's lower-left `region` as ``(height, width, channels)`` uint8, bottom
-    row first, in a buffer the plotter keeps for the next read."""
+    row first, in a buffer the plotter keeps for the next read.
+    """
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 

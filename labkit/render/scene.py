@@ -25,6 +25,11 @@ The contract every scene keeps:
 * A scene that has a CPU twin names it ``cpu_render(**changes)``: like :meth:`render`,
   it applies `changes` and returns the frame for the current parameters, computed in
   numpy (``(H, W, 3)`` uint8).
+* :meth:`update` names the parameters it reads as keyword-only arguments and takes the
+  rest as ``**_`` (the base's ``(*args, **params)`` lets a type checker accept that).
+  A scene that extends another scene's update takes ``**params``, hands them to
+  ``super().update(**params)`` and reads its own from them, since an override that
+  requires a name its base does not is not a valid override.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Iterator
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -40,6 +45,8 @@ from labkit._validation import check_int
 from labkit.render.controls import Button, Control, Slider
 
 __all__ = ["Scene"]
+
+_SceneT = TypeVar("_SceneT", bound="Scene")
 
 
 def _check_size(size: Any) -> tuple[int, int]:
@@ -86,9 +93,9 @@ class Scene:
     #: 2 ≤ k ≤ `preview_scale`, that brings that time under it (see
     #: :meth:`preview_factor`). 1: never. `preview_over_s` is the limit of a frame of
     #: 512² pixels or more; a smaller frame's is in proportion to its pixels, down to a
-    #: quarter, since what a live view can afford shrinks with the frame too (an empty
-    #: 256² frame costs less than half of a 512² one). A shader that reads
-    #: ``gl_FragCoord`` gets the size it is drawn at through :meth:`drawn_size`.
+    #: quarter, since a smaller frame costs a live view less to show, while its fixed
+    #: costs stay. A shader that reads ``gl_FragCoord`` gets the size it is drawn at
+    #: through :meth:`drawn_size`.
     preview_scale: int = 3
     preview_over_s: float = 0.006
 
@@ -110,7 +117,7 @@ class Scene:
 
     # -- to override ---------------------------------------------------------------
     def controls(self) -> list[Control]:
-        """The controls a live view shows; their values are the scene's parameters."""
+        """Return the controls a live view shows; their values are the scene's parameters."""
         return []
 
     def build(self, plotter: Any) -> None:
@@ -129,9 +136,12 @@ class Scene:
         """
 
     def advance(self, before: dict[str, Any]) -> None:
-        """Change the model state that follows from how the parameters went from
-        `before` to :attr:`params` (a played frame turning the model); :meth:`set` calls
-        it after every change. Scenes without such state leave it alone."""
+        """Change the model state that follows from the parameters' last change.
+
+        `before` holds the parameters before it, :attr:`params` after (a played frame
+        turning the model, say); :meth:`set` calls it after every change. Scenes
+        without such state leave it alone.
+        """
 
     # -- provided --------------------------------------------------------------------
     def set(self, **changes: Any) -> None:
@@ -152,7 +162,7 @@ class Scene:
         return value
 
     def orbit(self, dx: float, dy: float) -> dict[str, Any] | None:
-        """A mouse drag of (dx, dy) pixels: half a degree a pixel.
+        """Turn the view for a mouse drag of (dx, dy) pixels: half a degree a pixel.
 
         With `orbit_params` it returns the changed parameters (clipped to their
         sliders' ranges) for the view to set, so the sliders follow the drag;
@@ -206,8 +216,11 @@ class Scene:
         return frame
 
     def draw(self, *, scale: int = 1) -> np.ndarray:
-        """Update the open scene from its parameters and grab the frame; with `scale`
-        > 1 drawn at 1/`scale` of the resolution, ``(H // scale, W // scale, 3)``."""
+        """Update the open scene from its parameters and grab the frame.
+
+        With `scale` > 1 the frame is drawn at 1/`scale` of the resolution, in the
+        window's lower-left part, and is ``(H // scale, W // scale, 3)``.
+        """
         from labkit.render.plotter import grab
 
         plotter = self.plotter
@@ -230,12 +243,14 @@ class Scene:
             self.drawn_size(self.size)
 
     def drawn_size(self, size: tuple[int, int]) -> None:
-        """Called with the size (width, height) of the part of the window the next
-        frame is drawn into, and with :attr:`size` after it. Scenes whose shaders read
-        ``gl_FragCoord`` pass it on to them; others need nothing."""
+        """Take the size (width, height) of the part of the window the next frame fills.
+
+        :meth:`draw` calls it before a preview and with :attr:`size` after it. Scenes
+        whose shaders read ``gl_FragCoord`` pass it on to them; others need nothing.
+        """
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """The frame for the parameters, a little at a time, for a live view.
+        """Yield the frame for the parameters a little at a time, for a live view.
 
         Yields frames of rising quality, and ``None`` after a step of work with no new
         frame to show, so a live view can look for newer events between steps and drop
@@ -255,18 +270,21 @@ class Scene:
 
     @property
     def refines(self) -> bool:
-        """Whether :meth:`passes` yields more than the exact frame now (a preview, since
-        the last exact frame was slow, or a scene's own passes): a live view then waits
-        for the controls to rest before it draws past the first."""
+        """Whether :meth:`passes` yields more than the exact frame now.
+
+        True for a preview (the last exact frame was slow) or a scene's own passes: a
+        live view then waits for the controls to rest before it draws past the first.
+        """
         if type(self).passes is not Scene.passes:
             return True
         return (self.preview_scale > 1 and self.plotter is not None
                 and self._exact_s > self.preview_over())
 
     def preview_over(self) -> float:
-        """The time (seconds) over which an exact frame of this scene's size is slow
-        enough for a preview: `preview_over_s` at 512² pixels or more, in proportion
-        to the pixels below, at least a quarter of it.
+        """Return the time (seconds) over which an exact frame calls for a preview.
+
+        It is `preview_over_s` for a frame of 512² pixels or more, in proportion to the
+        pixels below, and at least a quarter of it.
 
         Examples
         --------
@@ -277,11 +295,14 @@ class Scene:
         return self.preview_over_s * min(1.0, max(0.25, width * height / 512 ** 2))
 
     def preview(self, **changes: Any) -> np.ndarray:
-        """:meth:`render`'s frame drawn at 1/:attr:`preview_scale` of the resolution,
-        ``(H // k, W // k, 3)`` uint8 (a live view shows it at its full size, and sends a
+        """Return :meth:`render`'s frame drawn at a fraction of the resolution.
+
+        The frame is ``(H // k, W // k, 3)`` uint8, k from :meth:`preview_factor`, at
+        most :attr:`preview_scale` (a live view shows it at its full size, and sends a
         quarter of the bytes). A scene whose own :meth:`render` calls the base one keeps
         what it does to the frame; one whose :meth:`render` does not gives its exact
-        frame (:attr:`preview_was_exact`)."""
+        frame (:attr:`preview_was_exact`).
+        """
         self._scale = k = self.preview_factor()
         start = time.perf_counter()
         try:
@@ -294,11 +315,12 @@ class Scene:
         return frame
 
     def preview_factor(self) -> int:
-        """The k of the next :meth:`preview` (drawn at 1/k of the resolution): the
-        fragments' work falls as k², so the least k ≥ 2 with the last exact frame's time
-        / k² under :meth:`preview_over`, at most :attr:`preview_scale`; one coarser
-        when the last preview, at that k or coarser, still took longer than that, and
-        the last one's k while it took more than half of it.
+        """Return the k of the next :meth:`preview`, drawn at 1/k of the resolution.
+
+        The fragments' work falls as k², so k is the least k ≥ 2 with the last exact
+        frame's time / k² under :meth:`preview_over`, at most :attr:`preview_scale`; one
+        coarser when the last preview, at that k or coarser, still took longer than
+        that, and the last one's k while it took more than half of it.
 
         Examples
         --------
@@ -321,14 +343,16 @@ class Scene:
         return int(min(self.preview_scale, max(2, need)))
 
     def close(self) -> None:
-        """Close the plotter and free its memory (about 20 MB a window)."""
+        """Close the plotter and free its window's memory; :meth:`open` makes a new one."""
         if self.plotter is not None:
             self.plotter.close()
             self.plotter = None
 
-    def __enter__(self) -> Scene:
+    def __enter__(self: _SceneT) -> _SceneT:
+        """Return the scene itself, for ``with Scene() as scene``."""
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Close the plotter (:meth:`close`), whether or not the block raised."""
         self.close()
 

@@ -1,5 +1,6 @@
 """What the bump-map scenes share: the lecture's camera and shader set-up, and the
-turning light every scene has."""
+turning light every scene has.
+"""
 
 from __future__ import annotations
 

@@ -38,7 +38,8 @@ def grey_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
 def triangle_mesh(arrays: dict[str, np.ndarray]) -> Any:
     """A ``pyvista.PolyData`` of triangles from the quads of
     :func:`labkit.bumpmap.square_arrays` or :func:`labkit.bumpmap.sphere_arrays`, with
-    their normals and tangents active (the normal-texture path reads both)."""
+    their normals and tangents active (the normal-texture path reads both).
+    """
     mesh = polydata(**arrays).triangulate()
     data = mesh.GetPointData()  # triangulate keeps the arrays; make them active again
     data.SetNormals(data.GetArray("Normals"))

@@ -1,5 +1,6 @@
 """The slides' orange: a dimple normal map against the same dimples' shading baked into a
-colour texture."""
+colour texture.
+"""
 
 from __future__ import annotations
 
@@ -73,7 +74,8 @@ def _bake_orange(normals: np.ndarray, light: np.ndarray,
 
 def _orange_surface(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each texel's point on the sphere, its dimpled normal in world space and the
-    smooth sphere's unit normal (no light yet)."""
+    smooth sphere's unit normal (no light yet).
+    """
     height, width = normals.shape[:2]
     u = 2 * np.pi * (np.arange(width) + 0.5) / width
     v = np.pi * ((np.arange(height) + 0.5) / height - 0.5)

@@ -69,7 +69,8 @@ class ImageBumpScene(_TurningLight):
 
 def _image_maps(name: str, height_scale: float) -> tuple[np.ndarray, np.ndarray]:
     """The encoded normal map and the heights of image `name`, kept in the process and
-    on disk after the first time (a switch of image then costs its textures only)."""
+    on disk after the first time (a switch of image then costs its textures only).
+    """
     import labkit.bumpmap.core
     from labkit.render._cache import kept_arrays
 
@@ -85,7 +86,8 @@ def _image_maps(name: str, height_scale: float) -> tuple[np.ndarray, np.ndarray]
 
 def _image_heights(name: str) -> Any:
     """:func:`labkit.bumpmap.image_heights` at 256², from labkit's cache after the first
-    time (importing scikit-image's filters and blurring costs seconds)."""
+    time (importing scikit-image's filters and blurring costs seconds).
+    """
     from importlib.metadata import version
 
     from labkit.bumpmap.core import image_heights

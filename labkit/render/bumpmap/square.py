@@ -1,5 +1,6 @@
 """The lecture's square: the ``bumpMap`` demo, per-vertex against per-fragment lighting, and
-our shader beside VTK's own normal texture."""
+our shader beside VTK's own normal texture.
+"""
 
 from __future__ import annotations
 
@@ -64,7 +65,8 @@ class BumpSquareScene(_TurningLight):
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
         """The frame for the current parameters computed in numpy (no GPU): what
-        :meth:`render` must match."""
+        :meth:`render` must match.
+        """
         self.set(**changes)
         p = self.params
         return shade_square(self.normal_map(p["difference"], p["as_coded"]),

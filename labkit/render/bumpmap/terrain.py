@@ -79,7 +79,8 @@ class TerrainBumpScene(_TurningLight):
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
         """The frame at the lecture's view (eye (2, 2, 2)) for the current light, in
-        numpy: ``(H, W, 3)`` uint8."""
+        numpy: ``(H, W, 3)`` uint8.
+        """
         self.set(**changes)
         angle = self._angle(**self.params)
         return _shade_square(terrain_normal_map(), light_position(angle), size=self.size[1],
@@ -87,7 +88,8 @@ class TerrainBumpScene(_TurningLight):
 
     def texel_grey(self, s: float, t: float) -> int:
         """The grey (0..255) of the texel at texture coordinates (s, t) for the current
-        light: what every view shows there, the eye's position notwithstanding."""
+        light: what every view shows there, the eye's position notwithstanding.
+        """
         angle = self._angle(**self.params)
         normals = bumpmap.decode_normals(terrain_normal_map())
         row, col = min(int(t * 256), 255), min(int(s * 256), 255)

@@ -1,7 +1,8 @@
-"""Lecture 1's scenes: the lecture's four demos, and beyond them a skybox, refraction,
-sphere and lat-long maps, a dynamic cube map and the limits of environment mapping.
+"""Lecture 1's scenes: environment maps on the GPU.
 
-Every scene renders with our own GLSL (``reflect`` and a cube-map look-up, in
+The lecture's four demos, and beyond them a skybox, refraction, sphere and lat-long
+maps, a dynamic cube map and the limits of environment mapping. Every scene renders
+with our own GLSL (``reflect`` and a cube-map look-up, in
 :mod:`~labkit.render.envmap.gpu` and ``shaders/``), never VTK's image-based lighting;
 each has a CPU twin, ``scene.cpu_render()``, computed by
 :func:`labkit.envmap.software_reflection`. The scenes are re-exported here:

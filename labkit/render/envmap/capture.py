@@ -55,9 +55,11 @@ def capture_cube(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
 def capture_faces(plotter: Any, centre: Any = (0.0, 0.0, 0.0), *,
                   shaded: tuple[Any, ...] = (), size: int | None = None
                   ) -> Iterator[np.ndarray]:
-    """:func:`capture_cube`'s faces one at a time (+x … −z), each ``(n, n, 3)`` uint8,
-    for a live view that looks for newer events between them. The renderer's viewport
-    is restored when the last is drawn or the iterator is closed."""
+    """Yield :func:`capture_cube`'s faces one at a time (+x … −z), ``(n, n, 3)`` uint8.
+
+    A live view looks for newer events between them. The renderer's viewport is
+    restored when the last is drawn or the iterator is closed.
+    """
     from labkit.render.plotter import grab
 
     width, height = plotter.window_size

@@ -21,8 +21,10 @@ ENVIRONMENTS = ("six colours", "room")
 
 
 def environment_faces(name: str) -> np.ndarray:
-    """``(6, n, n, 3)`` uint8 faces of a named environment (the room's drawn once, then
-    kept on disk: :mod:`labkit.render._cache`)."""
+    """Return the ``(6, n, n, 3)`` uint8 faces of the environment named `name`.
+
+    The room's faces are drawn once, then kept on disk (:mod:`labkit.render._cache`).
+    """
     from labkit.envmap import textures as made
 
     if name == "six colours":
@@ -39,8 +41,11 @@ def environment_faces(name: str) -> np.ndarray:
 
 
 def sphere_geometry(subdivisions: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``envmap.tetrahedron_sphere(5)``: the lecture's mirror sphere (vertices, triangles,
-    normals), made once and kept on disk; a preview's sphere has fewer `subdivisions`."""
+    """Return the lecture's mirror sphere, ``envmap.tetrahedron_sphere(subdivisions)``.
+
+    The (vertices, triangles, normals) are made once and kept on disk; the exact frame's
+    sphere has 5 subdivisions, a preview's fewer.
+    """
     from labkit.envmap import software
     from labkit.render._cache import kept_arrays
 
@@ -51,8 +56,10 @@ def sphere_geometry(subdivisions: int = 5) -> tuple[np.ndarray, np.ndarray, np.n
 
 
 def orbit_eye(radius: float, theta: float, phi: float) -> tuple[np.ndarray, np.ndarray]:
-    """The lecture's orbiting eye ``r(sin θ cos φ, sin θ sin φ, cos θ)`` (degrees) and an
-    up vector that is never parallel to the view."""
+    """Return the lecture's orbiting eye and an up vector never parallel to the view.
+
+    The eye is ``r(sin θ cos φ, sin θ sin φ, cos θ)``, `theta` and `phi` in degrees.
+    """
     t, p = np.radians(theta), np.radians(phi)
     eye = radius * np.array([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)])
     up = np.array([0.0, 1.0, 0.0])
@@ -60,9 +67,12 @@ def orbit_eye(radius: float, theta: float, phi: float) -> tuple[np.ndarray, np.n
         up = np.array([0.0, 0.0, -1.0 if eye[1] > 0 else 1.0])
     return eye, up
 
+
 def view_eye(radius: float, azimuth: float, elevation: float) -> np.ndarray:
-    """An eye at `radius` from the origin, `azimuth` degrees around +y from +z and
-    `elevation` degrees up."""
+    """Return an eye at `radius` from the origin, turned about +y and raised.
+
+    `azimuth` is in degrees around +y from +z, `elevation` in degrees up.
+    """
     a, e = np.radians(azimuth), np.radians(elevation)
     return radius * np.array([np.cos(e) * np.sin(a), np.sin(e), np.cos(e) * np.cos(a)])
 
@@ -74,10 +84,12 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
-    """:func:`labkit.envmap.look_at` of three float64 3-vectors, the same numbers in a
-    tenth of the time (no checks of its arguments, numpy's general cross product not
-    called): a live view's camera moves every frame of a drag. A camera look_at
-    refuses goes to it for its error.
+    """Return :func:`labkit.envmap.look_at` of three float64 3-vectors, computed faster.
+
+    The same numbers, without checking the arguments or calling numpy's general cross
+    product: a live view's camera moves on every frame of a drag (the benchmark
+    ``bench_envmap.py`` compares the two). A camera look_at refuses goes to it for its
+    error.
 
     Examples
     --------
@@ -99,6 +111,7 @@ def view_matrix(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarr
 
 
 def lecture_toggles() -> list[Control]:
+    """Return the lecture's two toggles: eye-space reflection and Angel's normal matrix."""
     return [Toggle("eye_space", False, "eye space as in the lecture"),
             Toggle("as_coded", False, "as in Angel's example code")]
 
@@ -122,27 +135,33 @@ class MirrorScene(Scene):
     skybox = False
     mirror_mode = "reflect"  # or "refract", "phong": compiled into the mirror's shader
     lighting = "light kit"  # the shaders read normalMC, which exists only with lights
-    #: The subdivisions of the sphere a preview draws (the exact frame's has 5: 4096
-    #: triangles, which cost llvmpipe as much as a 1/3-size frame's pixels; 1024 still
-    #: look round at that size).
+    #: The subdivisions of the sphere a preview draws (the exact frame's has 5, 4096
+    #: triangles, each with a set-up cost in llvmpipe whatever its pixels; 1024 still
+    #: look round at a preview's size).
     preview_subdivisions = 4
     #: The mirror is a closed surface seen from outside: its far side is culled.
     closed = True
+    _looked: tuple[tuple[bytes, bytes, bytes, bool], int] | None = None
+    _modelled: tuple[bytes, bool] | None = None
+    sky: Any = None
 
     def controls(self) -> list[Control]:
+        """Return the lecture's toggles and the environment's menu."""
         return [*lecture_toggles(),
                 Dropdown("environment", ENVIRONMENTS, "six colours", "environment")]
 
     # -- building ------------------------------------------------------------------
     def geometry(self, *, coarse: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The mirror's (vertices, triangles, normals) in model coordinates; with
-        `coarse`, the surface a preview draws (the sphere with fewer triangles)."""
+        """Return the mirror's (vertices, triangles, normals) in model coordinates.
+
+        With `coarse`, the surface a preview draws (the sphere with fewer triangles).
+        """
         if self.mesh == "cube":
             return envmap.unit_cube()
         return sphere_geometry(self.preview_subdivisions if coarse else 5)
 
     def mirror_meshes(self) -> dict[str, Any]:
-        """The mirror's mesh, and as `coarse` a preview's where it has fewer triangles."""
+        """Return the mirror's mesh, and as `coarse` a preview's where it has fewer triangles."""
         fine, coarse = self.geometry(), self.geometry(coarse=True)
         meshes = {"mesh": polydata(*fine)}
         if len(coarse[1]) < len(fine[1]):
@@ -150,6 +169,7 @@ class MirrorScene(Scene):
         return meshes
 
     def build(self, plotter: Any) -> None:
+        """Add the mirror (and the skybox, and a subclass's extras) with every cube map."""
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
@@ -167,23 +187,29 @@ class MirrorScene(Scene):
         self.look(*self.camera(**self.params))
 
     def extra_build(self, plotter: Any) -> None:
-        """More actors (subclasses)."""
+        """Add a subclass's further actors, after the mirror and the sky."""
 
-    def camera(self, **params: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(eye, target, up)`` for `params`: a pure function of them. This one is the
-        class's fixed camera."""
+    def camera(self, *args: Any, **params: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return ``(eye, target, up)`` for the parameters, a pure function of them.
+
+        This one is the class's fixed camera. Like :meth:`Scene.update` it is called with
+        keywords only, and a subclass names the parameters it reads as keyword-only
+        arguments (``camera(self, *, azimuth, **_)``).
+        """
         return (np.array(self.eye, float), np.array(self.target, float),
                 np.array(self.up, float))
 
     def look(self, eye: Any, target: Any = (0.0, 0.0, 0.0), up: Any = (0.0, 1.0, 0.0), *,
              eye_space: bool = False) -> np.ndarray:
-        """Place the camera and tell the shaders; returns the viewing matrix. (Nothing
-        to do when the camera is where the last call put it: a control that leaves the
-        camera alone costs no camera work.)"""
+        """Place the camera, tell the shaders, and return the viewing matrix.
+
+        Nothing is done when the camera is where the last call put it: a control that
+        leaves the camera alone costs no camera work.
+        """
         camera = self._plotter.renderer.GetActiveCamera()
         eye, target, up = (np.asarray(a, dtype=float).reshape(3) for a in (eye, target, up))
         key = (eye.tobytes(), target.tobytes(), up.tobytes(), eye_space)
-        if getattr(self, "_looked", None) != (key, camera.GetMTime()):
+        if self._looked != (key, camera.GetMTime()):
             view = view_matrix(eye, target, up)
             place_camera(self._plotter, eye, target, up, ortho=self.ortho,
                          view_angle=self.view_angle,
@@ -197,12 +223,11 @@ class MirrorScene(Scene):
         return self.view_matrix
 
     def shaded(self) -> list[Any]:
-        """Every MirrorActor whose shader needs the eye (mirror, skybox, extras)."""
+        """Return every MirrorActor whose shader needs the eye (mirror, skybox, extras)."""
         return [a for a in (self.sky, self.mirror) if a is not None]
 
     def draw(self, *, scale: int = 1) -> np.ndarray:
-        """:meth:`Scene.draw`, a preview (`scale` > 1) with the coarse meshes
-        (:meth:`use_coarse`)."""
+        """Draw as :meth:`Scene.draw` does, a preview (`scale` > 1) with coarse meshes."""
         self.use_coarse(scale > 1)
         return super().draw(scale=scale)
 
@@ -213,6 +238,7 @@ class MirrorScene(Scene):
 
     # -- updating ------------------------------------------------------------------
     def set_environment(self, name: str) -> None:
+        """Reflect the environment named `name` (one of :data:`ENVIRONMENTS`)."""
         if name not in self._textures:
             raise ValueError(f"environment must be one of {ENVIRONMENTS}; got {name!r}")
         if name != self._environment:
@@ -223,15 +249,18 @@ class MirrorScene(Scene):
     def set_model(self, model: np.ndarray, *, as_coded: bool) -> None:
         """Turn the mirror; "as coded" hands the shader the untransposed normal matrix."""
         key = (np.asarray(model, dtype=float).tobytes(), as_coded)
-        if key == getattr(self, "_modelled", None):
+        if key == self._modelled:
             return
         normal = np.linalg.inv(model).T
         self.mirror.set_model(model, normal.T if as_coded else normal)
         self._modelled = key
 
     def mirror_cpu_render(self, **options: Any) -> np.ndarray:
-        """:func:`labkit.envmap.software_reflection` of this scene's mirror, seen by
-        :meth:`camera` at the current parameters; `options` go to it."""
+        """Return :func:`labkit.envmap.software_reflection` of this scene's mirror.
+
+        The mirror is seen by :meth:`camera` at the current parameters; `options` go to
+        :func:`~labkit.envmap.software_reflection`.
+        """
         p = self.params
         eye, target, up = self.camera(**p)
         options.setdefault("space", "eye" if p.get("eye_space") else "world")

@@ -53,6 +53,7 @@ class DynamicCubeMap(MirrorScene):
         super().__init__(**params)
 
     def controls(self) -> list[Control]:
+        """Return the balls' orbit, the dynamic toggle, the face size, eye and room."""
         return [
             Slider("orbit", 0, 360, 100, step=1, description="balls' orbit (°)"),
             Toggle("dynamic", True, "dynamic cube map (six cameras each frame)"),
@@ -63,9 +64,12 @@ class DynamicCubeMap(MirrorScene):
         ]
 
     def _add_balls(self, plotter: Any) -> list[Any]:
-        """The three balls, their far sides culled (in software a ball's triangles cost
-        as much as its pixels): one made by PyVista, the others sharing its mapper with
-        a copy of its look in their colours (each ``add_mesh`` costs 5-15 ms)."""
+        """Add the three balls, their far sides culled, and return their actors.
+
+        In software a ball's triangles cost as much as its pixels, hence the culling.
+        One ball is made by PyVista; the others share its mapper, with a copy of its
+        look in their colours, since an ``add_mesh`` costs far more than a plain actor.
+        """
         import pyvista as pv
         from vtkmodules.vtkRenderingCore import vtkActor, vtkProperty
 
@@ -77,7 +81,7 @@ class DynamicCubeMap(MirrorScene):
             ball.SetMapper(first.GetMapper())
             look = vtkProperty()
             look.DeepCopy(first.GetProperty())
-            look.SetColor(pv.Color(colour).float_rgb)
+            look.SetColor(*pv.Color(colour).float_rgb)
             ball.SetProperty(look)
             plotter.renderer.AddActor(ball)
             balls.append(ball)
@@ -85,8 +89,11 @@ class DynamicCubeMap(MirrorScene):
 
     @staticmethod
     def _coarse_balls(plotter: Any, balls: list[Any]) -> list[Any]:
-        """A preview's balls: a quarter of the triangles, each sharing its ball's look
-        (its vtkProperty), hidden until :meth:`use_coarse`."""
+        """Add and return a preview's balls, hidden until :meth:`use_coarse`.
+
+        They have a quarter of the triangles, each sharing its ball's look (its
+        vtkProperty).
+        """
         from vtkmodules.vtkFiltersSources import vtkSphereSource
         from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
@@ -119,6 +126,7 @@ class DynamicCubeMap(MirrorScene):
                                    light_type="scene light", intensity=0.5))
 
     def extra_build(self, plotter: Any) -> None:
+        """Add the lights and the balls, fine and coarse; nothing is captured yet."""
         from labkit.render.plotter import make_plotter
 
         self._light(plotter)
@@ -129,15 +137,17 @@ class DynamicCubeMap(MirrorScene):
         self.faces: np.ndarray | None = None
         # the six faces last captured, and for which (orbit, environment, map_size)
         self._captured_faces: np.ndarray | None = None
-        self._captured_for: tuple | None = None
+        self._captured_for: tuple[float, str, int] | None = None
 
     def _capture_faces(self, size: int, environment: str, positions: list[np.ndarray]
                        ) -> Iterator[np.ndarray]:
-        """The six faces seen from the mirror's centre, ``(size, size, 3)`` each: drawn
-        in this window's lower-left corner with the mirror hidden (the same pixels as a
-        window of their own, without its start-up), or in a window of their own where
-        this one is smaller than `size`. The mirror is shown again when the last is
-        drawn or the iterator is closed."""
+        """Yield the six faces seen from the mirror's centre, ``(size, size, 3)`` each.
+
+        They are drawn in this window's lower-left corner with the mirror hidden (the
+        same pixels as a window of their own, without its start-up), or in a window of
+        their own where this one is smaller than `size`. The mirror is shown again when
+        the last is drawn or the iterator is closed.
+        """
         width, height = self.size
         if size <= min(width, height):
             self.use_coarse(False)
@@ -175,6 +185,7 @@ class DynamicCubeMap(MirrorScene):
 
     @staticmethod
     def ball_positions(orbit: float) -> list[np.ndarray]:
+        """Return the three balls' centres once they have turned `orbit` degrees."""
         out = []
         for _, phase, height in _BALLS:
             a = np.radians(orbit + phase)
@@ -183,11 +194,12 @@ class DynamicCubeMap(MirrorScene):
 
     def camera(self, *, azimuth: float, elevation: float, **_: Any
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the eye at `radius`, turned and raised, looking at the mirror."""
         return view_eye(self.radius, azimuth, elevation), np.zeros(3), np.array(self.up)
 
     def update(self, *, orbit: float, dynamic: bool, map_size: int, environment: str,
                **params: Any) -> None:
-
+        """Place the balls, capture the cube map when what the mirror sees changed."""
         self.set_environment(environment)
         positions = self.ball_positions(orbit)
         for ball, position in zip(self.balls + self.coarse_balls, positions * 2, strict=True):
@@ -207,6 +219,7 @@ class DynamicCubeMap(MirrorScene):
         self.look(*self.camera(**params))
 
     def use_coarse(self, coarse: bool) -> None:
+        """Switch the mirror's and the balls' meshes to a preview's or the exact frame's."""
         super().use_coarse(coarse)
         if coarse != self._coarse:
             self._coarse = coarse
@@ -215,11 +228,14 @@ class DynamicCubeMap(MirrorScene):
                 rough.SetVisibility(coarse)
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """When what the mirror sees changed (the balls moved, another room or map size,
-        the dynamic map turned on): first the frame with the mirror still showing the
-        last capture (the static map before the first), at half resolution
-        (:meth:`preview`), then the six captures, a step each (``None``), and the exact
-        frame; otherwise the preview and the exact frame."""
+        """Yield a preview, the six captures a step each, then the exact frame.
+
+        When what the mirror sees changed (the balls moved, another room or map size,
+        the dynamic map turned on), the preview (:meth:`preview`) shows the mirror
+        still with the last capture (the static map before the first), each capture
+        is a step (``None``), and the exact frame follows; otherwise the preview and
+        the exact frame, as :meth:`Scene.passes` gives them.
+        """
         self.set(**changes)
         p = self.params
         key = (float(p["orbit"]), p["environment"], int(p["map_size"]))
@@ -239,6 +255,7 @@ class DynamicCubeMap(MirrorScene):
             yield from super().passes()
 
     def close(self) -> None:
+        """Close the capture windows too."""
         for plotter, _, _ in self._captures.values():
             plotter.close()
         self._captures = {}

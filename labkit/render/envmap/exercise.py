@@ -20,12 +20,12 @@ __all__ = ["MirrorShaderScene"]
 
 
 class MirrorShaderScene(StudentShader, MirrorSphere):
-    """:class:`~labkit.render.envmap.MirrorSphere` whose mirror runs the student's
-    function."""
+    """:class:`~labkit.render.envmap.MirrorSphere` whose mirror runs the student's function."""
 
     size = (192, 192)
     student_at = "//VTK::TCoord::Dec"
     uniforms = ("actortexture", "envViewRotation")
 
     def student_effect(self) -> Any:
+        """Return the mirror's effect, the one the student's code replaces."""
         return self.mirror.effect

@@ -69,6 +69,7 @@ def cross() -> np.ndarray:
 
     with DynamicCubeMap() as scene:
         scene.render()
+        assert scene.faces is not None  # a render sets the faces it mapped
         return envmap.cube_to_cross(scene.faces, fill=255)
 
 

@@ -28,7 +28,8 @@ _VERTEX = [dict(stage="vertex", tag="//VTK::Normal::Dec", code="envmap_world_dec
 
 
 def winding(mesh: Any) -> int:
-    """How `mesh`'s triangles are wound seen from the side their point normals face:
+    """Return how `mesh`'s triangles are wound, seen from the side their normals face.
+
     1 counter-clockwise (OpenGL's front faces), -1 clockwise (``tetrahedron_sphere``'s),
     0 mixed or not triangles.
 
@@ -118,6 +119,7 @@ class MirrorActor:
             envShininess=20.0, envMapKind=0, envSky=0, envTint=(1.0, 1.0, 1.0))
 
     def set_texture(self, texture: Any) -> None:
+        """Look up `texture` (a cube map, or a 2-D map for ``envmap_map2d.frag``)."""
         self.actor.SetTexture(texture)
 
     def set_model(self, model: ArrayLike, normal_matrix: ArrayLike | None = None) -> None:
@@ -136,10 +138,13 @@ class MirrorActor:
                                  envNormalMatrix=np.asarray(normal_matrix, dtype=float))
 
     def set_view(self, eye: ArrayLike, view: np.ndarray, *, eye_space: bool = False) -> None:
-        """Tell the shader where the eye is and the viewing rotation; with `eye_space`
-        the map is looked up with R in eye coordinates, as the lecture's code does."""
+        """Tell the shader where the eye is and the viewing rotation.
+
+        With `eye_space` the map is looked up with R in eye coordinates, as the
+        lecture's code does.
+        """
         rotation = np.asarray(view, dtype=float)[:3, :3]
-        self._set_changed(envEye=tuple(float(v) for v in eye),
+        self._set_changed(envEye=tuple(float(v) for v in np.asarray(eye, dtype=float)),
                           envView=rotation if eye_space else np.eye(3),
                           envViewRotation=rotation)
 
@@ -162,7 +167,8 @@ class MirrorActor:
             self.effect.set_uniforms(**changed)
 
     def set(self, **uniforms: Any) -> None:
-        """Set fragment uniforms by their names without the ``env`` prefix:
+        """Set fragment uniforms by their names without the ``env`` prefix.
+
         ``eta=1/1.52``, ``fresnel=True``, ``dispersion=0.02``,
         ``room_half=0`` (environment at infinity), ``light``, ``ambient``, ...;
         for ``envmap_map2d.frag``: ``map_kind`` (0 sphere map, 1 lat-long), ``sky``.
@@ -188,7 +194,7 @@ class MirrorActor:
 
 @functools.lru_cache(maxsize=8)
 def _sky_sphere(radius: float, resolution: int) -> Any:
-    """A skybox's sphere, made once (its actors only read it)."""
+    """Return a skybox's sphere, made once (its actors only read it)."""
     import pyvista as pv
 
     return pv.Sphere(radius=radius, theta_resolution=resolution, phi_resolution=resolution)
@@ -196,7 +202,7 @@ def _sky_sphere(radius: float, resolution: int) -> Any:
 
 def add_skybox(plotter: Any, texture: Any, *, radius: float = 50.0,
                fragment: str = "envmap_skybox.frag", room: bool = False) -> MirrorActor:
-    """A sphere of `radius` around the origin showing the cube map along each view ray.
+    """Add a sphere of `radius` around the origin showing the cube map along each view ray.
 
     The eye must stay inside it; call ``skybox.set_view(eye, view)`` with the camera.
     ``fragment="envmap_map2d.frag"`` (with ``set(map_kind=1, sky=1)``) shows a lat-long

@@ -33,13 +33,15 @@ __all__ = ["ConcaveMirror", "MirrorSphere", "NearbyRoom", "ReflectingCube", "Ref
 
 
 def _nudge(step: float) -> Any:
-    """The lecture's ±5° buttons: each press moves its slider by `step` degrees."""
+    """Return the action of one of the lecture's ±5° buttons: add `step` degrees."""
     return lambda value: value + step
 
 
 class ReflectionMap(MirrorScene):
-    """``reflectionMap``: a cube (corners ±0.5, flat normals) turning in the six-colour
-    room, 512², white clear, ``ortho(-2, 2, -2, 2, -10, 10)``, eye (0, 0, 1).
+    """``reflectionMap``: a cube turning in the six-colour room.
+
+    The demo's cube has corners ±0.5 and flat normals, drawn at 512² on a white clear
+    colour through ``ortho(-2, 2, -2, 2, -10, 10)`` from the eye (0, 0, 1).
 
     Parameters: ``theta_x``, ``theta_y``, ``theta_z`` (degrees, added to the spin),
     ``axis`` and ``rotating`` (the Rotate X/Y/Z and Toggle Rotation buttons: while
@@ -51,6 +53,7 @@ class ReflectionMap(MirrorScene):
     eye = (0.0, 0.0, 1.0)
 
     def controls(self) -> list[Control]:
+        """Return the three angles, the spin's axis and play control, and the buttons."""
         return [
             Slider("theta_x", -180, 180, 0, step=1, description="θx (°)"),
             Slider("theta_y", -180, 180, 0, step=1, description="θy (°)"),
@@ -69,6 +72,7 @@ class ReflectionMap(MirrorScene):
         super().__init__(**params)
 
     def advance(self, before: dict[str, Any]) -> None:
+        """Spin the chosen axis 2° for every frame played while rotating."""
         p = self.params
         played = int(p["frame"]) - int(before["frame"])
         if p["rotating"] and played > 0:
@@ -76,27 +80,30 @@ class ReflectionMap(MirrorScene):
 
     def angles(self, *, theta_x: float, theta_y: float, theta_z: float, **_: Any
                ) -> np.ndarray:
-        """θ = the sliders + the spin the played frames added."""
+        """Return θ (degrees): the sliders plus the spin the played frames added."""
         return np.array([theta_x, theta_y, theta_z], dtype=float) + self._spin
 
     def update(self, *, eye_space: bool, as_coded: bool, environment: str,
                **params: Any) -> None:
+        """Turn the cube by :meth:`angles` in the chosen environment."""
         self.set_environment(environment)
         self.set_model(envmap.rotation_xyz(self.angles(**params)), as_coded=as_coded)
         self.look(*self.camera(**params), eye_space=eye_space)
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame computed on the CPU with :func:`labkit.envmap.software_reflection`."""
+        """Return the frame computed on the CPU by :func:`labkit.envmap.software_reflection`."""
         self.set(**changes)
         model = envmap.rotation_xyz(self.angles(**self.params))
         return self.mirror_cpu_render(model=model, normal_matrix=model.T
-                                     if self.params["as_coded"] else None)
+                                      if self.params["as_coded"] else None)
 
 
 class ReflectionMap2(ReflectionMap):
-    """``reflectionMap2``: the same on a sphere (a tetrahedron subdivided 5 times), eye
-    (0, 0, 2). A turning sphere looks the same — unless the normals are turned the
-    wrong way ("as coded")."""
+    """``reflectionMap2``: the same on a sphere, seen from (0, 0, 2).
+
+    The sphere is a tetrahedron subdivided 5 times. A turning sphere looks the same,
+    unless the normals are turned the wrong way ("as coded").
+    """
 
     mesh = "sphere"
     eye = (0.0, 0.0, 2.0)
@@ -115,6 +122,7 @@ class ReflectingCube(MirrorScene):
     orbit_params = ("theta", "phi")  # a drag on the picture moves the eye, as θ/φ do
 
     def controls(self) -> list[Control]:
+        """Return the eye's two angles, the material's controls, toggles and ±5° buttons."""
         return [
             Slider("theta", -180, 180, 30, step=1, description="θ (°)"),
             Slider("phi", -180, 180, 30, step=1, description="φ (°)"),
@@ -127,22 +135,24 @@ class ReflectingCube(MirrorScene):
         ]
 
     def surface_controls(self) -> list[Control]:
-        """Controls of the mirror's material (none: a perfect mirror)."""
+        """Return the controls of the mirror's material (none: a perfect mirror)."""
         return []
 
     def camera(self, *, theta: float, phi: float, **_: Any
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the orbiting eye at θ, φ looking at the origin, and its up vector."""
         eye, up = orbit_eye(self.radius, theta, phi)
         return eye, np.zeros(3), up
 
     def update(self, *, eye_space: bool, as_coded: bool, environment: str,
                **params: Any) -> None:
+        """Move the eye to θ, φ in the chosen environment; the cube stays put."""
         self.set_environment(environment)
         self.set_model(np.eye(3), as_coded=as_coded)
         self.look(*self.camera(**params), eye_space=eye_space)
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame computed on the CPU with :func:`labkit.envmap.software_reflection`."""
+        """Return the frame computed on the CPU by :func:`labkit.envmap.software_reflection`."""
         self.set(**changes)
         return self.mirror_cpu_render()
 
@@ -158,15 +168,18 @@ class ReflectingSphere(ReflectingCube):
     mirror_mode = "phong"
 
     def surface_controls(self) -> list[Control]:
+        """Return the Blinn–Phong shininess slider."""
         return [Slider("shininess", 1, 200, 20, step=1, description="shininess")]
 
-    def update(self, *, shininess: float, **params: Any) -> None:
+    def update(self, **params: Any) -> None:
+        """Update as :class:`ReflectingCube` does, then the light and the shininess."""
         super().update(**params)
         # The light direction is given in eye coordinates; the shader works in world ones.
         light = self.view_matrix[:3, :3].T @ np.array([1.0, 1.0, 1.0])
-        self.mirror.set(light=tuple(light), shininess=float(shininess))
+        self.mirror.set(light=tuple(light), shininess=float(params["shininess"]))
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
+        """Refuse: Blinn–Phong times the map has no CPU twin."""
         raise NotImplementedError("the Blinn–Phong sphere has no CPU twin; "
                                   "ReflectingCube's cpu_render() is the pure mirror")
 
@@ -193,29 +206,33 @@ class MirrorSphere(MirrorScene):
     orbit_params = ("azimuth", "elevation")  # a drag on the picture moves the eye
 
     def controls(self) -> list[Control]:
+        """Return the eye's azimuth and elevation, the toggles, the environment's menu."""
         return [*_orbit_controls(), *lecture_toggles(),
                 Dropdown("environment", ENVIRONMENTS, "room", "environment")]
 
     def camera(self, *, azimuth: float, elevation: float, **_: Any
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the eye at `radius`, turned and raised, looking at the sphere."""
         return view_eye(self.radius, azimuth, elevation), np.zeros(3), np.array(self.up)
 
     def update(self, *, eye_space: bool = False, as_coded: bool = False,
                environment: str = "room", **params: Any) -> None:
+        """Move the eye in the chosen environment (subclasses without the toggles too)."""
         self.set_environment(environment)
         self.set_model(np.eye(3), as_coded=as_coded)
         self.look(*self.camera(**params), eye_space=eye_space)
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame computed on the CPU with :func:`labkit.envmap.software_reflection`."""
+        """Return the frame computed on the CPU by :func:`labkit.envmap.software_reflection`."""
         self.set(**changes)
         return self.mirror_cpu_render(background="skybox")
 
 
 class RefractionSphere(MirrorSphere):
-    """A glass (or water) sphere: the refracted ray looks up the map, mixed with the
-    reflection by Schlick's Fresnel term; dispersion refracts red, green and blue with
-    slightly different η.
+    """A glass (or water) sphere: the refracted ray looks up the map.
+
+    The refraction is mixed with the reflection by Schlick's Fresnel term; dispersion
+    refracts red, green and blue with slightly different η.
 
     Parameters: ``eta`` (n₁/n₂: air into glass 1/1.52, into water 1/1.33), ``fresnel``,
     ``dispersion`` (relative spread of η over the channels), ``azimuth``, ``elevation``.
@@ -224,6 +241,7 @@ class RefractionSphere(MirrorSphere):
     mirror_mode = "refract"
 
     def controls(self) -> list[Control]:
+        """Return η, the Fresnel toggle, the dispersion, the eye and the environment."""
         return [
             Slider("eta", 0.5, 1.0, round(1 / 1.52, 3), step=0.001,
                    description="η = n₁/n₂ (glass 0.658, water 0.752)"),
@@ -232,12 +250,14 @@ class RefractionSphere(MirrorSphere):
             *_orbit_controls(), Dropdown("environment", ENVIRONMENTS, "room", "environment"),
         ]
 
-    def update(self, *, eta: float, fresnel: bool, dispersion: float, **params: Any) -> None:
+    def update(self, **params: Any) -> None:
+        """Update as :class:`MirrorSphere` does, then η, the Fresnel mix and dispersion."""
         super().update(**params)
-        self.mirror.set(eta=float(eta), fresnel=bool(fresnel), dispersion=float(dispersion))
+        self.mirror.set(eta=float(params["eta"]), fresnel=bool(params["fresnel"]),
+                        dispersion=float(params["dispersion"]))
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The CPU twin without the Fresnel mix and dispersion: the refracted ray."""
+        """Return the CPU twin without the Fresnel mix and dispersion: the refracted ray."""
         self.set(**changes)
         eta = float(self.params["eta"])
 
@@ -252,13 +272,13 @@ class RefractionSphere(MirrorSphere):
 
 
 def _sphere_map(room: np.ndarray, view: np.ndarray) -> np.ndarray:
-    """The sphere map of the room's faces for `view`, ``(256, 256, 3)`` uint8."""
+    """Return the sphere map of the room's faces for `view`, ``(256, 256, 3)`` uint8."""
     image = envmap.cube_to_sphere_map(room, 256, view=view, fill=255)
     return np.clip(np.rint(image), 0, 255).astype(np.uint8)
 
 
 def _front_sphere_map() -> np.ndarray:
-    """:func:`_sphere_map` of the room for the view from +z, made once, kept on disk."""
+    """Return :func:`_sphere_map` of the room for the view from +z, kept on disk."""
     import PIL
 
     from labkit.envmap import core, maps
@@ -272,7 +292,7 @@ def _front_sphere_map() -> np.ndarray:
 
 
 def _sky() -> np.ndarray:
-    """``latlong_sky(256)``, made once and kept on disk."""
+    """Return ``latlong_sky(256)``, made once and kept on disk."""
     from labkit.envmap import maps
     from labkit.envmap import textures as made
     from labkit.render._cache import kept_arrays
@@ -291,11 +311,13 @@ class SphereMapScene(MirrorSphere):
     """
 
     def controls(self) -> list[Control]:
+        """Return the eye's angles, the map's menu and the remake-for-this-view toggle."""
         return [*_orbit_controls(0.0, 0.0),
                 Dropdown("map", ("sphere map", "lat-long"), "sphere map", "map"),
                 Toggle("view_for_map", False, "remake the sphere map for this view")]
 
     def build(self, plotter: Any) -> None:
+        """Add the cube-map and lat-long skies and the mirror with its 2-D map."""
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
@@ -314,7 +336,7 @@ class SphereMapScene(MirrorSphere):
         self.look(*self.camera(**self.params))
 
     def _sphere_texture(self, view: np.ndarray) -> Any:
-
+        """Return the sphere map's texture for `view`, keeping the last one made."""
         key = tuple(np.round(view[:3, :3], 6).ravel())
         if key not in self._sphere_textures:
             if np.array_equal(view[:3, :3], np.eye(3)):
@@ -326,21 +348,25 @@ class SphereMapScene(MirrorSphere):
         return self._sphere_textures[key]
 
     def shaded(self) -> list[Any]:
+        """Return both skies and the mirror: each shader needs the eye."""
         return [a for a in (self.sky, getattr(self, "lat_sky", None), self.mirror)
                 if a is not None]
 
-    def update(self, *, map: str, view_for_map: bool, **params: Any) -> None:
+    def update(self, **params: Any) -> None:
+        """Move the eye and show the chosen map, remade for this view if asked."""
         view = self.look(*self.camera(**params))
-        latlong = map == "lat-long"
+        latlong = params["map"] == "lat-long"
         self.sky.actor.visibility = not latlong
         self.lat_sky.actor.visibility = latlong
         self.mirror.set(map_kind=int(latlong))
         if latlong:
             self.mirror.set_texture(self._latlong)
         else:
-            self.mirror.set_texture(self._sphere_texture(view if view_for_map else np.eye(4)))
+            self.mirror.set_texture(self._sphere_texture(view if params["view_for_map"]
+                                                         else np.eye(4)))
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
+        """Refuse: the sphere map's render is compared with its numpy map instead."""
         raise NotImplementedError("the sphere-map scene has no CPU twin; compare "
                                   "envmap.cube_to_sphere_map with the render instead")
 
@@ -364,14 +390,17 @@ class NearbyRoom(MirrorScene):
     eye = (0.0, 0.2, 1.8)
 
     def controls(self) -> list[Control]:
+        """Return the at-infinity toggle and the look-around slider."""
         return [Toggle("at_infinity", True, "environment at infinity (the lecture's map)"),
                 Slider("azimuth", -40, 40, 0, step=1, description="look around (°)")]
 
     def geometry(self, *, coarse: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the mirror sphere, scaled and moved off-centre in the room."""
         v, f, n = super().geometry(coarse=coarse)
         return v * self.sphere_radius + np.array(self.centre), f, n
 
     def build(self, plotter: Any) -> None:
+        """Add the room as a box around the eye and the mirror looking it up."""
         from labkit.render.envmap import gpu
 
         self._plotter = plotter
@@ -385,7 +414,7 @@ class NearbyRoom(MirrorScene):
 
     def camera(self, *, azimuth: float, **_: Any
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The eye stays put and turns `azimuth` degrees about +y from the sphere."""
+        """Return the eye, which stays put, turned `azimuth` degrees about +y."""
         a = np.radians(azimuth)
         eye = np.array(self.eye)
         offset = np.array(self.centre) - eye
@@ -394,15 +423,21 @@ class NearbyRoom(MirrorScene):
         return eye, eye + turned, np.array(self.up)
 
     def update(self, *, at_infinity: bool, **params: Any) -> None:
+        """Look the reflection up at infinity or at the room's walls, and turn the eye."""
         self.mirror.set(room_half=0.0 if at_infinity else self.room_half)
         self.look(*self.camera(**params))
         self._plotter.camera.clipping_range = (0.05, 20.0)
 
 
 def corner_reflector(size: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Three square mirrors meeting at the origin (the inside corner of a box), normals
-    into the open octant: a concave mirror. Returns (vertices, triangles, normals)."""
-    vertices, normals, triangles = [], [], []
+    """Return three square mirrors meeting at the origin: a concave mirror.
+
+    The mirrors are the inside corner of a box, their normals into the open octant.
+    Returns (vertices, triangles, normals).
+    """
+    vertices: list[np.ndarray] = []
+    normals: list[np.ndarray] = []
+    triangles: list[tuple[int, int, int]] = []
     for axis in range(3):
         u, v = (axis + 1) % 3, (axis + 2) % 3
         base = len(vertices)
@@ -418,9 +453,11 @@ def corner_reflector(size: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 
 class ConcaveMirror(MirrorScene):
-    """A corner of three mirrors: environment mapping shows each mirror reflecting the
-    room once, never the other two mirrors (no self-reflection). The CPU twin with
-    ``bounces=3`` shows what the corner really reflects: the wall behind the viewer.
+    """A corner of three mirrors, which environment mapping cannot show reflecting itself.
+
+    Each mirror reflects the room once, never the other two mirrors (no
+    self-reflection). The CPU twin with ``bounces=3`` shows what the corner really
+    reflects: the wall behind the viewer.
     """
 
     ortho = None
@@ -432,20 +469,27 @@ class ConcaveMirror(MirrorScene):
     closed = False  # seen from inside the corner
 
     def controls(self) -> list[Control]:
+        """Return the environment's menu."""
         return [Dropdown("environment", ENVIRONMENTS, "room", "environment")]
 
     def geometry(self, *, coarse: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return :func:`corner_reflector`, the same for a preview."""
         return corner_reflector()
 
     def extra_build(self, plotter: Any) -> None:
+        """Tint the mirrors so they stand out from the room."""
         self.mirror.set(tint=self.tint)
 
     def update(self, *, environment: str, **_: Any) -> None:
+        """Reflect the chosen environment from the fixed eye."""
         self.set_environment(environment)
         self.look(*self.camera(**self.params))
 
     def cpu_render(self, *, bounces: int = 1, **changes: Any) -> np.ndarray:
-        """The frame computed on the CPU; ``bounces=3`` follows each ray from mirror to
-        mirror, as environment mapping cannot."""
+        """Return the frame computed on the CPU, following up to `bounces` reflections.
+
+        ``bounces=3`` follows each ray from mirror to mirror, as environment mapping
+        cannot.
+        """
         self.set(**changes)
         return self.mirror_cpu_render(background="skybox", bounces=bounces, tint=self.tint)
