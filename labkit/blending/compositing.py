@@ -37,7 +37,7 @@ EQUATIONS = ("ADD", "SUBTRACT", "REVERSE_SUBTRACT", "MIN", "MAX")
 
 
 def _rgba(name: str, value: ArrayLike) -> NDArray[np.float64]:
-    """An RGBA array ``(..., 4)`` in [0, 1], or an error naming `name`."""
+    """Return `value` as RGBA ``(..., 4)`` in [0, 1], or raise an error naming `name`."""
     array = as_finite_array(name, value)
     if array.ndim == 0 or array.shape[-1] != 4:
         raise ValueError(f"{name} must be RGBA colours of shape (..., 4); got shape "
@@ -49,7 +49,7 @@ def _rgba(name: str, value: ArrayLike) -> NDArray[np.float64]:
 
 
 def _factor(name: str, src: NDArray, dst: NDArray, constant: NDArray) -> NDArray[np.float64]:
-    """The four-component factor called `name` (already validated)."""
+    """Return the four-component factor called `name` (already validated)."""
     one = np.ones_like(src)
     if name == "SRC_ALPHA_SATURATE":
         f = np.minimum(src[..., 3:], 1.0 - dst[..., 3:])
@@ -221,7 +221,7 @@ def over(src: ArrayLike, dst: ArrayLike, *, premultiplied: bool = False
 
 def canvas_on_page(canvas: ArrayLike, page: ArrayLike = (1.0, 1.0, 1.0), *,
                    premultiplied: bool = True) -> NDArray[np.float64]:
-    """What the browser shows of a WebGL canvas pixel over the page behind it.
+    """Show a WebGL canvas pixel over the page behind it, as the browser does.
 
     WebGL's default context has ``premultipliedAlpha: true``: the page compositor takes
     the canvas RGB as already multiplied by α and shows ``rgb + (1 − α)·page``. With

@@ -65,7 +65,7 @@ def to_ndc(faces: NDArray, rotation: NDArray, scale: float = 1.0) -> NDArray[np.
 
 
 def user_matrix(rotation: NDArray, scale: float = 1.0) -> NDArray[np.float64]:
-    """The 4×4 actor matrix that draws model coordinates where cubet draws them."""
+    """Return the 4×4 actor matrix that draws model coordinates where cubet draws them."""
     m = np.eye(4)
     m[:3, :3] = FLIP_Z @ rotation * scale
     return m

@@ -30,7 +30,7 @@ def _shape(shape: Sequence[int]) -> tuple[int, int]:
 
 
 def _convex_ccw(name: str, vertices: ArrayLike) -> NDArray[np.float64]:
-    """A convex polygon ``(K, 2)``, returned counter-clockwise in a y-up sense."""
+    """Check a convex polygon ``(K, 2)`` and return it counter-clockwise in a y-up sense."""
     v = as_finite_array(name, vertices, ndim=2)
     if v.shape[0] < 3 or v.shape[1] != 2:
         raise ValueError(f"{name} must have shape (K, 2) with K >= 3; got {v.shape}")
@@ -43,17 +43,22 @@ def _convex_ccw(name: str, vertices: ArrayLike) -> NDArray[np.float64]:
 
 
 def _next_vertices(points: NDArray, count: NDArray) -> tuple[NDArray, NDArray]:
-    """Which rows of each ``points[n]`` are its polygon's (the first ``count[n]``), and
-    each row's next vertex along the polygon."""
+    """Mark each polygon's rows of `points` and give each row's next vertex.
+
+    Polygon n holds the first ``count[n]`` rows of ``points[n]``; the next vertex of its
+    last row is its first.
+    """
     slots = np.arange(points.shape[1])
     after = np.where(slots + 1 < count[:, None], slots + 1, 0)
     return slots < count[:, None], np.take_along_axis(points, after[..., None], axis=1)
 
 
 def _clip_areas(poly: NDArray, x0: NDArray, y0: NDArray) -> NDArray[np.float64]:
-    """Area of convex `poly` (counter-clockwise) inside each unit square at
-    ``(x0[n], y0[n])``: Sutherland–Hodgman against the squares' four sides, every square
-    at once (square n's clipped polygon is the first ``count[n]`` rows of ``points[n]``).
+    """Return the area of convex `poly` inside each unit square at ``(x0[n], y0[n])``.
+
+    `poly` is counter-clockwise. Sutherland–Hodgman clips it against the squares' four
+    sides, every square at once (square n's clipped polygon is the first ``count[n]`` rows
+    of ``points[n]``).
     """
     if len(x0) == 0:
         return np.zeros(0)
@@ -86,7 +91,7 @@ def _clip_areas(poly: NDArray, x0: NDArray, y0: NDArray) -> NDArray[np.float64]:
 
 
 def polygon_coverage(vertices: ArrayLike, shape: Sequence[int]) -> NDArray[np.float64]:
-    """The exact fraction of each pixel covered by a convex polygon.
+    """Return the exact fraction of each pixel covered by a convex polygon.
 
     This is the α of coverage antialiasing: a pixel gets that fraction of the polygon's
     colour.
@@ -191,7 +196,7 @@ def _polygons3(polygons: Sequence[ArrayLike]) -> list[NDArray[np.float64]]:
 
 
 def back_to_front(polygons: Sequence[ArrayLike]) -> NDArray[np.int64]:
-    """The drawing order that paints far polygons first: indices by decreasing mean z.
+    """Return the drawing order that paints far polygons first: by decreasing mean z.
 
     In OpenGL's normalised device coordinates the eye looks along +z, so a larger z is
     farther. Polygons at equal depth keep their order (a stable sort).

@@ -113,7 +113,7 @@ def _escape_python_point(cx: float, cy: float, max_iter: int,
 
 def grid(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: float = 3.0,
          dtype: str = "float64") -> tuple[NDArray, NDArray]:
-    """The sample points of a ``width × height`` image, as 1-D x (columns) and y (rows).
+    """Return the sample points of a ``width × height`` image: 1-D x (columns), y (rows).
 
     Examples
     --------
@@ -144,7 +144,7 @@ def _check_view(width: int, height: int, center: ArrayLike, size: float
 def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: float = 3.0,
            max_iter: int = 100, dtype: str = "float64", julia_c: ArrayLike | None = None,
            rows: slice = slice(None), columns: slice = slice(None)) -> Escape:
-    """Counts and final ``|z|²`` over the grid, vectorised with numpy.
+    """Return the escape counts and final ``|z|²`` over the grid, vectorised with numpy.
 
     Points are iterated in cache-sized tiles, and a tile drops the points that have
     escaped, so the work follows the points still alive.
@@ -214,8 +214,10 @@ def escape(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size: fl
 
 def _step(zr: NDArray, zi: NDArray, cr: NDArray, ci: NDArray, zr2: NDArray, zi2: NDArray,
           m: NDArray) -> NDArray[np.bool_]:
-    """One iteration z ← z² + c in place (`zr2`, `zi2` scratch space), `m` ← |z|²;
-    returns where |z|² > 4."""
+    """Iterate z ← z² + c once in place, `m` ← |z|², and return where |z|² > 4.
+
+    `zr2` and `zi2` are scratch space.
+    """
     np.multiply(zr, zr, out=zr2)
     np.multiply(zi, zi, out=zi2)
     zi *= zr
@@ -267,7 +269,7 @@ def _escape_tile(cr: NDArray, ci: NDArray, max_iter: int, zr0: NDArray | None,
 
 def _escape_python(width: int, height: int, center: ArrayLike, size: float,
                    max_iter: int) -> Escape:
-    """The lecture's loop: one pixel at a time, plain Python floats."""
+    """Run the lecture's loop: one pixel at a time, plain Python floats."""
     width, height, (cx, cy), size = _check_view(width, height, center, size)
     counts = np.empty((height, width), dtype=np.int64)
     magnitude2 = np.empty((height, width), dtype=np.float64)
@@ -335,7 +337,7 @@ def mandelbrot(width: int, height: int, *, center: ArrayLike = (-0.5, 0.0), size
 
 def mandelbrot_numpy(width: int, height: int, center: ArrayLike = (-0.5, 0.0),
                      size: float = 3.0, max_iter: int = 100) -> NDArray[np.int64]:
-    """The vectorised counts (the reference of the ``fractals.mandelbrot_numpy`` exercise).
+    """Return the vectorised counts (the ``fractals.mandelbrot_numpy`` exercise's reference).
 
     Examples
     --------

@@ -73,8 +73,9 @@ def chaos_game_step(points: ArrayLike, vertices: ArrayLike, choices: ArrayLike
 
 def chaos_game(n: int = 5000, *, vertices: ArrayLike = GASKET_TRIANGLE,
                start: ArrayLike = GASKET_START, seed: int | None = 0) -> NDArray[np.float64]:
-    """The lecture's gasket by the chaos game: `n` points, each halfway from the last
-    to a random corner.
+    """Draw the lecture's gasket by the chaos game: `n` points, each halfway to a corner.
+
+    Each point lies halfway from the last one to a randomly chosen corner.
 
     Parameters
     ----------
@@ -106,8 +107,9 @@ def chaos_game(n: int = 5000, *, vertices: ArrayLike = GASKET_TRIANGLE,
 
 def chaos_game_path(start: ArrayLike, vertices: ArrayLike, choices: ArrayLike
                     ) -> NDArray[np.float64]:
-    """The chaos game for given corners: point k is halfway from point k − 1 (the first
-    from `start`) to corner ``choices[k]``.
+    """Play the chaos game with given corners.
+
+    Point k is halfway from point k − 1 (the first from `start`) to corner ``choices[k]``.
 
     Parameters
     ----------
@@ -149,8 +151,9 @@ def chaos_game_path(start: ArrayLike, vertices: ArrayLike, choices: ArrayLike
 
 def gasket_triangles(depth: int, vertices: ArrayLike = GASKET_TRIANGLE
                      ) -> NDArray[np.float64]:
-    """The triangles left after `depth` rounds of subdivision (keep the three corner
-    triangles, drop the middle one).
+    """Return the triangles left after `depth` rounds of subdivision.
+
+    Each round keeps a triangle's three corner triangles and drops the middle one.
 
     Returns
     -------

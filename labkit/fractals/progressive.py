@@ -69,8 +69,10 @@ class EscapeRun:
             self._tiles = []
 
     def result(self) -> Escape:
-        """Counts and ``|z|²`` so far, ``(height, width)`` each; points still live count
-        as inside (``max_iter``) with their current ``|z|²``."""
+        """Return the counts and ``|z|²`` so far, ``(height, width)`` each.
+
+        Points still live count as inside (``max_iter``), with their current ``|z|²``.
+        """
         magnitude2 = self.magnitude2.copy()
         for tile in self._tiles:
             tile.finish(magnitude2)
@@ -79,8 +81,11 @@ class EscapeRun:
 
 
 class _Tile:
-    """One cache-sized tile of points, iterated as ``labkit.fractals.escape_time`` does: the
-    same in-place operations; escaped points parked at z = c = 0 until they are many."""
+    """Hold one cache-sized tile of points, iterated as ``labkit.fractals.escape_time`` does.
+
+    The same in-place operations; escaped points are parked at z = c = 0 until they are
+    many.
+    """
 
     def __init__(self, cr: NDArray, ci: NDArray, offset: int) -> None:
         self.cr, self.ci = cr.copy(), ci.copy()

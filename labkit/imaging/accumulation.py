@@ -15,7 +15,7 @@ __all__ = ["accumulate", "jitter_offsets"]
 
 def accumulate(frames: Sequence[ArrayLike] | ArrayLike,
                weights: ArrayLike | None = None) -> NDArray[np.float64]:
-    """The accumulation buffer in floating point: the (weighted) mean of `frames`.
+    """Average `frames` as a floating-point accumulation buffer does (weighted or not).
 
     Parameters
     ----------
@@ -42,7 +42,7 @@ def accumulate(frames: Sequence[ArrayLike] | ArrayLike,
         raise ValueError("frames must be a non-empty sequence of images; got "
                          f"{type(frames).__name__}")
     # The equal mean of 8-bit renders (what a scene accumulates) adds them as integers:
-    # converting each to float first cost more than the renders' read-back.
+    # converting each to float first would cost more than reading the renders back.
     rendered = weights is None and all(
         isinstance(f, np.ndarray) and f.dtype == np.uint8 and f.ndim in (2, 3) for f in frames)
     if rendered:
@@ -74,8 +74,10 @@ def accumulate(frames: Sequence[ArrayLike] | ArrayLike,
 
 
 def jitter_offsets(samples: int, *, seed: int = 0) -> NDArray[np.float64]:
-    """Sub-pixel offsets for jittered antialiasing: one random point in each cell of a
-    ⌈√n⌉ × ⌈√n⌉ grid over the pixel (stratified), in pixels, each in [−½, ½).
+    """Return sub-pixel offsets for jittered antialiasing, stratified over the pixel.
+
+    One random point in each cell of a ⌈√n⌉ × ⌈√n⌉ grid over the pixel, in pixels, each
+    in [−½, ½).
 
     Returns
     -------

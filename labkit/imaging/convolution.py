@@ -54,8 +54,9 @@ def convolve_by_shifts(img: ArrayLike, kernel: ArrayLike) -> NDArray[np.float64]
 
 
 def convolve(img: ArrayLike, kernel: ArrayLike) -> NDArray[np.float64]:
-    """The same filter computed directly: each output pixel is the dot product of the
-    kernel with the window around it (edge repeated). Equals :func:`convolve_by_shifts`.
+    """Filter directly: each output pixel is the kernel's dot product with its window.
+
+    The edge is repeated, as in :func:`convolve_by_shifts`, which this equals.
 
     Examples
     --------

@@ -51,7 +51,7 @@ def as_image(name: str, img: ArrayLike) -> NDArray[np.float64]:
 
 
 def _check_image_shape(name: str, shape: tuple[int, ...]) -> None:
-    """A 2-D or 3-D image's shape: 1 to 4 channels, at least one pixel."""
+    """Check a 2-D or 3-D image's shape: 1 to 4 channels, at least one pixel."""
     if len(shape) == 3 and not 1 <= shape[2] <= 4:
         raise ValueError(f"{name} must have 1 to 4 channels (H, W, C); got shape {shape}")
     if min(shape[:2]) < 1:
@@ -59,8 +59,10 @@ def _check_image_shape(name: str, shape: tuple[int, ...]) -> None:
 
 
 def shift(img: ArrayLike, dx: int, dy: int) -> NDArray[np.float64]:
-    """The image seen `dx` pixels to the right and `dy` pixels down: ``out[r, c] =
-    img[r + dy, c + dx]``, repeating the edge outside (a clamped texture look-up).
+    """Return the image seen `dx` pixels to the right and `dy` pixels down.
+
+    ``out[r, c] = img[r + dy, c + dx]``, repeating the edge outside (a clamped texture
+    look-up).
 
     Examples
     --------

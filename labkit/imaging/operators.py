@@ -35,8 +35,9 @@ def _opaque(out: NDArray[np.float64]) -> NDArray[np.float64]:
 
 def enhance(img: ArrayLike, *, d: int = 1, gain: float = 10.0, clip: bool = True
             ) -> NDArray[np.float64]:
-    """The lecture's image enhancer: ``gain·|f(x+d,y) − f(x−d,y)| + gain·|f(x,y+d) −
-    f(x,y−d)|``.
+    """Apply the lecture's image enhancer.
+
+    ``gain·|f(x+d,y) − f(x−d,y)| + gain·|f(x,y+d) − f(x,y−d)|``.
 
     Parameters
     ----------
@@ -66,7 +67,7 @@ def enhance(img: ArrayLike, *, d: int = 1, gain: float = 10.0, clip: bool = True
 
 
 def sobel_kernels(weights: str = "standard") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The x and y Sobel kernels as 3×3 arrays (row 0 on top, x to the right, y down).
+    """Return the x and y Sobel kernels as 3×3 arrays (row 0 on top, x right, y down).
 
     ``"standard"`` has centre weight 2 (1-2-1), ``"lecture"`` the slide's weight 3 (1-3-1).
 
@@ -116,7 +117,7 @@ def sobel(img: ArrayLike, *, weights: str = "standard") -> NDArray[np.float64]:
 
 
 def pseudo_color(img: ArrayLike) -> NDArray[np.float64]:
-    """The lecture's pseudo-colour map: r unchanged, g → 2g below ½ else 2 − 2g, b → 1 − b.
+    """Map colours as the lecture does: r kept, g → 2g below ½ else 2 − 2g, b → 1 − b.
 
     Parameters
     ----------
@@ -153,7 +154,7 @@ def pseudo_color(img: ArrayLike) -> NDArray[np.float64]:
 
 
 def neighbour_average(img: ArrayLike, iterations: int = 1) -> NDArray[np.float32]:
-    """The ping-pong demo: replace each texel by the mean of its 4 neighbours, repeatedly.
+    """Replace each texel by the mean of its 4 neighbours, repeatedly (the ping-pong demo).
 
     Computed in float32 in the order a fragment shader adds, ``0.25·(((r + l) + u) +
     d)``, so a float render-to-texture iteration matches it bit for bit.

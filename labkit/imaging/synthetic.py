@@ -11,7 +11,7 @@ __all__ = ["sinc_hat", "synthetic_terrain"]
 
 
 def sinc_hat(size: int = 256) -> NDArray[np.float64]:
-    """The lecture's 2-D sinc "hat": ``(1 + sin r / r) / 2`` with x, y = π(8i/size − 4).
+    """Make the lecture's 2-D sinc "hat": ``(1 + sin r / r) / 2``, x, y = π(8i/size − 4).
 
     Returns
     -------
@@ -32,7 +32,7 @@ def sinc_hat(size: int = 256) -> NDArray[np.float64]:
 
 def synthetic_terrain(size: int = 256, *, seed: int = 7, roughness: float = 2.2
                       ) -> NDArray[np.float64]:
-    """A hill-shaded fractal island: the stand-in for the lecture's aerial Honolulu image.
+    """Make a hill-shaded fractal island: the lecture's aerial Honolulu image's stand-in.
 
     Spectral synthesis (random phases, amplitude ∝ 1/f^roughness) gives the heights; sea
     below 0 is flat and dark, land is lit from the north-west, so the picture has the

@@ -26,10 +26,12 @@ class LitScene(Scene):
         super().__init__(**params)
 
     def advance(self, before: dict[str, Any]) -> None:
+        """Turn the objects 2° for every frame played while spinning."""
         if self.params["spinning"]:
             self._spin += 2.0 * max(0, int(self.params["frame"]) - int(before["frame"]))
 
     def controls(self) -> list[Control]:
+        """Offer the rotation and light sliders, the spin toggle, its button and a play control."""
         return [
             Slider("rotation", 0, 360, 30, step=1, description="rotation (°)"),
             Slider("light_angle", -180, 180, 45, step=1, description="light angle (°)"),
@@ -39,6 +41,7 @@ class LitScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the light, the cube and the sphere, each about its own centre, and the camera."""
         import pyvista as pv
 
         plotter.remove_all_lights()
@@ -57,6 +60,7 @@ class LitScene(Scene):
         place_camera(plotter, (0.0, 2.0, 5.5), view_angle=35.0)
 
     def update(self, *, rotation: float, light_angle: float, **_: Any) -> None:
+        """Turn both objects and move the light around the scene."""
         angle = rotation + self._spin
         self.cube.orientation = (0.0, angle, 0.0)
         self.sphere.orientation = (0.0, angle, 0.0)

@@ -1,5 +1,7 @@
-"""Lecture 3's scenes: cubet, translucency methods, fog, antialiasing; the figures are in
-:mod:`~labkit.render.blending.figures`. The scenes are re-exported here."""
+"""Lecture 3's scenes, re-exported: cubet, translucency methods, fog, antialiasing.
+
+The figures are in :mod:`~labkit.render.blending.figures`.
+"""
 
 from labkit.render.blending import antialias, cubet, fog, gpu, translucency
 from labkit.render.blending.antialias import *

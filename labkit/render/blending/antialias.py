@@ -51,16 +51,19 @@ class AntialiasScene(Scene):
         super().__init__(**params)
 
     def controls(self) -> list[Control]:
+        """Offer the line's angle and width."""
         return [Slider("angle", 0.0, 60.0, 14.0, step=0.5, description="line angle (°)"),
                 Slider("width", 0.25, 4.0, 1.0, step=0.25, description="line width (px)")]
 
     # Geometry in pixel coordinates: x to the right, y down, pixel (i, j) = [j, j+1]×[i, i+1].
     def line_ends(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return the line's two ends in pixel coordinates (x right, y down)."""
         t = np.radians(self.params["angle"])
         start = np.array([12.0, 20.0])
         return start, start + 136.0 * np.array([np.cos(t), np.sin(t)])
 
     def triangle(self) -> np.ndarray:
+        """Return the triangle's corners in pixel coordinates (x right, y down)."""
         return _TRIANGLE.copy()
 
     def _line_polygon(self) -> np.ndarray:
@@ -74,6 +77,7 @@ class AntialiasScene(Scene):
         return np.column_stack([xy[:, 0], height - xy[:, 1], np.zeros(len(xy))])
 
     def build(self, plotter: Any) -> None:
+        """Add the line and the triangle as black, unlit actors, and a camera one pixel a unit."""
         import pyvista as pv
         from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
@@ -91,13 +95,16 @@ class AntialiasScene(Scene):
                      ortho=height / 2, clipping=(1.0, 20.0))
 
     def update(self, **_: Any) -> None:
+        """Move the line's quad to the current angle and width."""
         self.line.points[:] = self._world(self._line_polygon())
         self.line.Modified()
 
     def coverage(self, *, samples: int | None = None) -> np.ndarray:
-        """The ideal antialiased picture ``(H, W, 3)`` uint8 from exact pixel coverage
-        (with `samples`: the line's coverage estimated from `samples` × `samples`
-        points a pixel instead, for a live view's first pass)."""
+        """Return the ideal antialiased picture ``(H, W, 3)`` uint8 from exact pixel coverage.
+
+        With `samples`, the line's coverage is estimated from `samples` × `samples` points
+        a pixel instead, for a live view's first pass.
+        """
         shape = self.size[::-1]
         a, b = self.line_ends()
         line = line_coverage(a, b, shape, width=self.params["width"]) if samples is None \
@@ -109,8 +116,11 @@ class AntialiasScene(Scene):
 
 @lru_cache(maxsize=4)
 def _triangle_coverage(shape: tuple[int, int]) -> np.ndarray:
-    """The triangle's exact coverage: it never moves, so it is computed once a size and
-    kept on disk (50 ms a first frame)."""
+    """Return the triangle's exact coverage, computed once a size and kept on disk.
+
+    The triangle never moves, and computing its coverage would cost a first frame most of
+    its time.
+    """
     from labkit.blending import raster
     from labkit.render._cache import cached_array
 
@@ -121,14 +131,15 @@ def _triangle_coverage(shape: tuple[int, int]) -> np.ndarray:
 
 
 class AntialiasComparison(Scene):
-    """Every antialiasing method beside the exact coverage, live: the line's ``angle``
-    and ``width`` sliders move all five pictures at once.
+    """Every antialiasing method beside the exact coverage, live.
+
+    The line's ``angle`` and ``width`` sliders move all five pictures at once.
 
     The top row shows each whole frame; the bottom row zooms `zoom`× into the middle of
     the line, where the methods differ. One window draws every method in turn (its
     antialiasing switched between frames, which gives each method's own window's picture
-    exactly): every window compiles its shaders anew, tens of milliseconds each in
-    software. :meth:`cpu_render` is the exact-coverage picture.
+    exactly): every new window would compile its shaders anew, slow in software
+    rendering. :meth:`cpu_render` is the exact-coverage picture.
     """
 
     preview_scale = 1  # its frame is five scenes' frames side by side
@@ -150,27 +161,32 @@ class AntialiasComparison(Scene):
         super().__init__(size=laid_out, **params)
 
     def controls(self) -> list[Control]:
+        """Offer the antialias scene's sliders, which move every method's picture."""
         return AntialiasScene().controls()
 
     def build(self, plotter: Any) -> None:  # pragma: no cover - draws in its own window
+        """Refuse: the comparison draws through its own AntialiasScene window."""
         raise NotImplementedError("AntialiasComparison renders through an AntialiasScene")
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
+        """Return the exact-coverage picture ``(H, W, 3)`` uint8 for the current parameters."""
         self.set(**changes)
         self._window.set(**self.params)
         return self._window.coverage()
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Draw every method in the one window and lay them out beside the exact coverage."""
         self.set(**changes)
         self._last = {method: self._draw(method) for method in AA_METHODS}
         return self._laid_out(self._last, self.cpu_render())
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """A frame a render: first the first method's new frame beside the others' last
-        ones and the line's coverage estimated from 4 × 4 points a pixel, then each other
-        method's new frame in turn, then the exact coverage: the last frame is
-        :meth:`render`'s exactly."""
+        """Draw a frame a render; the last frame is :meth:`render`'s exactly.
+
+        First the first method's new frame beside the others' last ones and the line's
+        coverage estimated from 4 × 4 points a pixel, then each other method's new frame
+        in turn, then the exact coverage.
+        """
         self.set(**changes)
         frames = dict(self._last)
         estimate = None
@@ -201,8 +217,10 @@ class AntialiasComparison(Scene):
         return window.render(**self.params)
 
     def _laid_out(self, frames: dict[str, np.ndarray], exact: np.ndarray) -> np.ndarray:
-        """The methods' frames and `exact` in their captioned panels, each one's crop
-        around the line's middle below it."""
+        """Lay the methods' frames and `exact` out in their captioned panels.
+
+        Below each panel is its crop around the line's middle, zoomed.
+        """
         frames = {**frames, "exact coverage": exact}
         a, b = self._window.line_ends()
         centre = np.round((a + b) / 2).astype(int)
@@ -220,15 +238,17 @@ class AntialiasComparison(Scene):
         return canvas
 
     def close(self) -> None:
+        """Close the one window every method draws in."""
         self._window.close()
         self._ssaa = None
 
 
 def sampled_coverage(corners: np.ndarray, shape: tuple[int, int], n: int) -> np.ndarray:
-    """The fraction of `n` × `n` points a pixel inside the convex polygon `corners`
-    (pixel coordinates, either winding), ``(H, W)``: within 1/n of the exact coverage
-    where an edge crosses a pixel (a row of n points falls one side or the other),
-    exact elsewhere. Only the pixels an edge crosses are sampled: a pixel whose four
+    """Estimate a convex polygon's coverage from `n` × `n` points a pixel, ``(H, W)``.
+
+    `corners` are in pixel coordinates, either winding. The estimate is within 1/n of the
+    exact coverage where an edge crosses a pixel (a row of n points falls one side or the
+    other), exact elsewhere. Only the pixels an edge crosses are sampled: a pixel whose four
     corners are inside is inside, one with its corners beyond an edge outside.
 
     Examples
@@ -263,10 +283,12 @@ def sampled_coverage(corners: np.ndarray, shape: tuple[int, int], n: int) -> np.
 
 @lru_cache(maxsize=2)
 def _canvas(labels: tuple[str, ...], zoom: int) -> np.ndarray:
-    """The comparison's frame with its captions and its panels white, as
-    :func:`~labkit.render.gallery.labelled_row` and ``stack_rows`` lay them out: made
-    once a process and kept on disk (drawing a caption loads matplotlib's font, 30 ms
-    and more of a first frame)."""
+    """Return the comparison's frame with its captions and its panels white.
+
+    Laid out as :func:`~labkit.render.gallery.labelled_row` and ``stack_rows`` do, made
+    once a process and kept on disk: drawing a caption loads matplotlib's font, which a
+    first frame should not wait for.
+    """
     import PIL
 
     from labkit.render import gallery

@@ -1,4 +1,4 @@
-"""The lecture's cube for VTK: its quads as a mesh.
+"""What lecture 3's scenes share: polygons, and the lecture's cube, as VTK meshes.
 
 The arrays (faces, colours, rotation) and the camera that makes VTK draw in OpenGL's clip
 space (``NDC_CAMERA``) are :mod:`labkit.blending.cube`'s; see there why the scenes flip z.
@@ -18,8 +18,10 @@ __all__ = ["cube_mesh", "quads"]
 
 
 def quads(faces: ArrayLike, colors: ArrayLike) -> Any:
-    """A ``pyvista.PolyData`` of the polygons `faces` ``(P, K, 3)`` (in draw order) with
-    cell colours ``rgb`` from the RGBA floats `colors` ``(P, 4)``."""
+    """Make a ``pyvista.PolyData`` of the polygons `faces` ``(P, K, 3)``, in draw order.
+
+    Its cell colours ``rgb`` come from the RGBA floats `colors` ``(P, 4)``.
+    """
     faces = np.asarray(faces, dtype=float)
     count, k = faces.shape[:2]
     rgb = np.round(np.asarray(colors)[:, :3] * 255).astype(np.uint8)
@@ -28,5 +30,5 @@ def quads(faces: ArrayLike, colors: ArrayLike) -> Any:
 
 
 def cube_mesh() -> Any:
-    """The lecture's cube as a mesh of six quads in draw order."""
+    """Make the lecture's cube as a mesh of six quads in draw order."""
     return quads(CUBE_FACES, CUBE_COLORS)

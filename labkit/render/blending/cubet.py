@@ -62,12 +62,14 @@ class CubetScene(Scene):
         super().__init__(**params)
 
     def advance(self, before: dict[str, Any]) -> None:
+        """Turn the chosen axis 2° for every frame played while rotating."""
         p = self.params
         played = int(p["frame"]) - int(before["frame"])
         if p["rotating"] and played > 0:
             self._spin[_AXES.index(p["axis"])] += 2.0 * played
 
     def controls(self) -> list[Control]:
+        """Offer the lecture's start angles, axis, toggles, α, view, play control and buttons."""
         return [
             Slider("theta_x", 0, 360, 45, step=1, description="θx start (°)"),
             Slider("theta_y", 0, 360, 45, step=1, description="θy start (°)"),
@@ -86,6 +88,7 @@ class CubetScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the cube twice: depth-tested and blended as cubet does, and blended in draw order."""
         from labkit.render.effects import GLSLEffect
 
         mesh = cube_mesh()
@@ -104,11 +107,12 @@ class CubetScene(Scene):
         place_camera(plotter, **NDC_CAMERA)
 
     def theta(self) -> tuple[float, float, float]:
-        """The current angles: the starting ones plus what the played frames added."""
+        """Return the current angles: the starting ones plus what the played frames added."""
         p, spin = self.params, self._spin
         return (p["theta_x"] + spin[0], p["theta_y"] + spin[1], p["theta_z"] + spin[2])
 
     def update(self, *, depth_test: bool, alpha: float, **_: Any) -> None:
+        """Rotate both actors, show the one the depth-test toggle picks, and set α."""
         matrix = user_matrix(cubet_rotation(self.theta()))
         for actor in (self.tested, self.untested):
             actor.user_matrix = matrix
@@ -120,6 +124,7 @@ class CubetScene(Scene):
         self.untested.prop.opacity = min(float(alpha), 0.999)
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Return the frame as the frame buffer holds it, or as the page shows the canvas."""
         frame = super().render(**changes)
         if self.params["view"] == CUBET_VIEWS[0]:
             return frame
@@ -128,14 +133,16 @@ class CubetScene(Scene):
         return np.round(page * 255).astype(np.uint8)
 
     def colors(self) -> np.ndarray:
-        """The faces' RGBA ``(6, 4)`` in draw order, with the current α."""
+        """Return the faces' RGBA ``(6, 4)`` in draw order, with the current α."""
         colors = CUBE_COLORS.copy()
         colors[:, 3] = self.params["alpha"]
         return colors
 
     def canvas_alpha(self, shape: tuple[int, int] | None = None) -> np.ndarray:
-        """The canvas α ``(H, W)`` that cubet's blending leaves, from the numpy replay
-        (`shape` (H, W): at another resolution than the scene's)."""
+        """Return the canvas α ``(H, W)`` that cubet's blending leaves, replayed in numpy.
+
+        `shape` (H, W) asks for another resolution than the scene's.
+        """
         mode = "depth test" if self.params["depth_test"] else "no depth test"
         canvas = composite_polygons(self.faces_ndc(), self.colors(),
                                     self.size[::-1] if shape is None else tuple(shape),
@@ -143,14 +150,17 @@ class CubetScene(Scene):
         return canvas[..., 3]
 
     def faces_ndc(self) -> np.ndarray:
-        """The six faces ``(6, 4, 3)`` in clip space at the current angles."""
+        """Return the six faces ``(6, 4, 3)`` in clip space at the current angles."""
         return to_ndc(CUBE_FACES, cubet_rotation(self.theta()))
 
     def cpu_render(self, *, mode: str | None = None, **changes: Any) -> np.ndarray:
-        """The frame computed in numpy ``(H, W, 3)`` uint8: by default what the render
-        shows (the draw-order pipeline, ``"depth test"`` or ``"no depth test"`` as
-        ``depth_test`` says); ``mode="sorted"`` gives the correct picture instead. As
-        the frame buffer holds it or as the page shows it, following ``view``."""
+        """Compute the frame in numpy, ``(H, W, 3)`` uint8.
+
+        By default it is what the render shows (the draw-order pipeline, ``"depth test"``
+        or ``"no depth test"`` as ``depth_test`` says); ``mode="sorted"`` gives the correct
+        picture instead. As the frame buffer holds it or as the page shows it, following
+        ``view``.
+        """
         self.set(**changes)
         if mode is None:
             mode = "depth test" if self.params["depth_test"] else "no depth test"

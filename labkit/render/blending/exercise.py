@@ -26,5 +26,6 @@ class FogShaderScene(StudentShader, FogScene):
     uniforms = ("fogMode", "fogStart", "fogEnd", "fogDensity", "fogColor")
 
     def build(self, plotter: Any) -> None:
+        """Build the fog scene with the student's function and give it the fog colour."""
         super().build(plotter)
         self.effect.set_uniforms(fogColor=FOG_COLOR)

@@ -11,8 +11,11 @@ __all__ = ["aa_comparison", "factor_grid", "translucency_comparison"]
 
 
 def _grid_swatches(cell: int) -> tuple[np.ndarray, np.ndarray]:
-    """The source (an orange disc, α 0.7, transparent black outside) and destination (a
-    blue-to-yellow ramp, opaque on top, α 0.3 below) of every grid cell."""
+    """Return the source and destination swatches every grid cell blends.
+
+    The source is an orange disc (α 0.7, transparent black outside), the destination a
+    blue-to-yellow ramp, opaque on top and α 0.3 below.
+    """
     v, u = np.mgrid[0:cell, 0:cell] / (cell - 1)
     dst = np.stack([u, 0.35 + 0.5 * u, 1 - u, np.where(v < 0.5, 1.0, 0.3)], -1)
     inside = (u - 0.5) ** 2 + (v - 0.5) ** 2 < 0.33 ** 2
@@ -53,9 +56,11 @@ def factor_grid(cell: int = 40, gap: int = 4) -> np.ndarray:
 
 def translucency_comparison(geometry: str = "cube", size: int = 256, **params: object
                             ) -> tuple[np.ndarray, dict[str, float]]:
-    """Every method of :class:`TranslucencyScene` beside the numpy ground truth, with a
-    row of error images (``|render − truth|`` ×4); returns the figure and each method's mean
-    error in 8-bit levels."""
+    """Show every method of :class:`TranslucencyScene` beside the numpy ground truth.
+
+    Below is a row of error images (``|render − truth|`` ×4). Returns the figure and each
+    method's mean error in 8-bit levels.
+    """
     from labkit.render.blending.translucency import METHODS, TranslucencyScene
 
     renders, errors, labels, mean = [], [], [], {}
@@ -75,8 +80,10 @@ def translucency_comparison(geometry: str = "cube", size: int = 256, **params: o
 
 
 def aa_comparison(zoom: int = 6) -> np.ndarray:
-    """Zoomed crops of the line and the triangle's edge for each antialiasing method and
-    for exact coverage."""
+    """Show zoomed crops of the line and the triangle's edge for each antialiasing method.
+
+    The last crop is the exact coverage.
+    """
     from labkit.render.blending.antialias import AA_METHODS, AntialiasScene
 
     images = {}

@@ -32,6 +32,7 @@ class FogScene(Scene):
     lighting = "three lights"   # cheaper per fragment than the light kit's five lights
 
     def controls(self) -> list[Control]:
+        """Offer the fog toggle, its mode and its start, end and density."""
         return [
             Toggle("fog", True, description="fog"),
             Dropdown("mode", FOG_MODES, "linear", description="mode"),
@@ -41,6 +42,7 @@ class FogScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the row of cubes and the floor, fogged by the lecture's shader, and the camera."""
         import pyvista as pv
 
         from labkit.render.effects import GLSLEffect
@@ -66,6 +68,7 @@ class FogScene(Scene):
 
     def update(self, *, fog: bool, mode: str, start: float, end: float, density: float,
                **_: Any) -> None:
+        """Check the mode and the linear range, then set the fog's uniforms."""
         if mode not in FOG_MODES:
             raise ValueError(f"mode must be one of {', '.join(map(repr, FOG_MODES))}; got "
                              f"{mode!r}")
@@ -76,8 +79,10 @@ class FogScene(Scene):
                                  fogEnabled=int(bool(fog)))
 
     def eye_distance(self) -> np.ndarray:
-        """Eye-plane distance ``(H, W)`` of each pixel from the depth buffer of the last
-        frame; NaN where only background shows."""
+        """Return each pixel's eye-plane distance ``(H, W)`` from the last frame's depth.
+
+        NaN where only background shows.
+        """
         from vtkmodules.util.numpy_support import vtk_to_numpy
         from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
@@ -96,9 +101,12 @@ class FogScene(Scene):
         return np.where(depth < 1.0, distance, np.nan)
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame fogged in numpy ``(H, W, 3)`` uint8: rendered without fog, then
-        fogged with :func:`labkit.blending.apply_fog` from the depth buffer (whose eye
-        distances :meth:`eye_distance` gives afterwards)."""
+        """Fog the frame in numpy, ``(H, W, 3)`` uint8.
+
+        The frame is rendered without fog, then fogged with
+        :func:`labkit.blending.apply_fog` from the depth buffer (whose eye distances
+        :meth:`eye_distance` gives afterwards).
+        """
         self.set(**changes)
         p = dict(self.params)
         plain = self.render(fog=False).astype(float) / 255

@@ -68,6 +68,7 @@ class TranslucencyScene(Scene):
     lighting = None
 
     def controls(self) -> list[Control]:
+        """Offer the method, the geometry, the draw-order and core toggles, and the angles."""
         return [
             Dropdown("method", tuple(METHODS), "sorted", description="method"),
             Dropdown("geometry", ("cube", "two quads"), "cube", description="geometry"),
@@ -80,6 +81,7 @@ class TranslucencyScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the opaque core and, for each geometry, a tested, a blended and an OIT actor."""
         from labkit.render.effects import GLSLEffect
 
         # The opaque core first: VTK draws opaque actors in the order they were added,
@@ -117,6 +119,7 @@ class TranslucencyScene(Scene):
 
     # -- geometry in clip space -------------------------------------------------------
     def rotation(self) -> np.ndarray:
+        """Return the geometry's rotation: the cube's at the current angles, else none."""
         p = self.params
         if p["geometry"] != "cube":
             return np.eye(3)
@@ -140,6 +143,7 @@ class TranslucencyScene(Scene):
 
     def update(self, *, method: str, geometry: str, blue_first: bool, opaque_core: bool,
                **_: Any) -> None:
+        """Switch VTK's translucency method, reorder the faces as it needs, show its actors."""
         if method not in METHODS:
             known = ", ".join(repr(m) for m in METHODS)
             raise ValueError(f"method must be one of {known}; got {method!r}")
@@ -169,6 +173,7 @@ class TranslucencyScene(Scene):
         self.core.user_matrix = matrix
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Render by the chosen method; weighted blended OIT through its own GPU passes."""
         self.set(**changes)
         if self.params["method"] != "weighted blended OIT":
             return super().render()
@@ -180,10 +185,12 @@ class TranslucencyScene(Scene):
                                        context=type(self).__name__)
 
     def cpu_render(self, *, mode: str = "sorted", **changes: Any) -> np.ndarray:
-        """The frame computed in numpy ``(H, W, 3)`` uint8. ``mode="sorted"``: the
-        correct image, per-pixel sorted compositing, which the "sorted" and "depth
-        peeling" methods must match; ``mode="weighted blended OIT"``: what that method
-        gives, the same arithmetic as its GPU passes."""
+        """Compute the frame in numpy, ``(H, W, 3)`` uint8.
+
+        ``mode="sorted"``: the correct image, per-pixel sorted compositing, which the
+        "sorted" and "depth peeling" methods must match; ``mode="weighted blended OIT"``:
+        what that method gives, the same arithmetic as its GPU passes.
+        """
         check_choice("mode", mode, ("sorted", "weighted blended OIT"))
         self.set(**changes)
         faces, colors = self.polygons()

@@ -1,5 +1,4 @@
-"""Lecture 5's shader exercise scene: the quad whose every fragment the student's
-function colours.
+"""Lecture 5's shader exercise scene: a quad whose every fragment the student's function colours.
 
 :class:`MandelbrotShaderScene` is the host of a shader exercise
 (:class:`labkit.grading.shader_exercise.GLSL`): one quad filling the frame, whose fragment shader
@@ -37,6 +36,7 @@ class MandelbrotShaderScene(StudentShader, Scene):
     background = "black"
 
     def controls(self) -> list[Control]:
+        """Offer the view's sliders, as the Mandelbrot explorer has them."""
         return [
             Slider("cx", -2.0, 2.0, -0.5, step=0.01, description="Center X"),
             Slider("cy", -1.0, 1.0, 0.0, step=0.01, description="Center Y"),
@@ -45,6 +45,7 @@ class MandelbrotShaderScene(StudentShader, Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the frame-filling quad whose fragment shader makes the declaration's call."""
         import pyvista as pv
 
         from labkit.render.effects import GLSLEffect
@@ -57,11 +58,12 @@ class MandelbrotShaderScene(StudentShader, Scene):
             dict(stage="fragment", tag="//VTK::Light::Impl", code=self.call.rstrip() + "\n")])
 
     def update(self, *, cx: float, cy: float, size: float, max_iter: int, **_: Any) -> None:
+        """Pass the view to the shader's uniforms."""
         width, height = self.size
         self.effect.set_uniforms(center=(float(cx), float(cy)), size=float(size),
                                  pixels=(float(width), float(height)), maxIter=int(max_iter))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
-        # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
+        """Tell the shader, which maps gl_FragCoord by them, the pixels it is drawn on."""
         self.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
 

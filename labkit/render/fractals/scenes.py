@@ -30,7 +30,7 @@ DEEP_CENTER = (-0.743643887037151, 0.131825904205330)
 
 def _cpu_frame(width: int, height: int, *, center: tuple[float, float], size: float,
                max_iter: int, colouring: str, julia_c: Any = None) -> np.ndarray:
-    """The CPU (float64) picture of a view, top row first, ``(height, width, 3)`` uint8."""
+    """Compute a view on the CPU in float64: ``(height, width, 3)`` uint8, top row first."""
     result = fractals.escape(width, height, center=center, size=size, max_iter=max_iter,
                              julia_c=julia_c)
     return fractals.colourize(result.counts, result.magnitude2, colouring=colouring,
@@ -56,6 +56,7 @@ class MandelbrotScene(Scene):
     background = "black"
 
     def controls(self) -> list[Control]:
+        """Offer the lecture's view sliders, the colouring, the method and the as-coded quad."""
         return [
             Slider("cx", -2.0, 2.0, LECTURE_VIEW["cx"], step=0.01, description="Center X"),
             Slider("cy", -1.0, 1.0, LECTURE_VIEW["cy"], step=0.01, description="Center Y"),
@@ -69,10 +70,12 @@ class MandelbrotScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the quad whose fragment shader iterates each pixel."""
         self.quad = EscapeQuad(plotter)
 
     def update(self, *, cx: float, cy: float, size: float, max_iter: int, colouring: str,
                as_coded: bool, **_: Any) -> None:
+        """Set the view's uniforms; place the quad as the lecture's code does, or fill it all."""
         self.quad.set_view(center=(cx, cy), size=size, max_iter=int(max_iter), mode=colouring)
         # The quad is 8 × 8 around the origin and the window spans [−1, 1]²: scaled to
         # 1 × 1 and moved to (½, ½) it covers clip coordinates [0, 1]², the lecture's quad.
@@ -81,12 +84,14 @@ class MandelbrotScene(Scene):
         self.plotter.set_background("white" if as_coded else self.background)
 
     def drawn_size(self, size: tuple[int, int]) -> None:
-        # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
+        """Tell the shader, which maps gl_FragCoord by them, the pixels it is drawn on."""
         self.quad.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The float64 CPU picture of the current view, ``(H, W, 3)`` uint8, top row
-        first: what ``method="numpy"`` shows."""
+        """Compute the current view in float64 on the CPU, what ``method="numpy"`` shows.
+
+        Returns ``(H, W, 3)`` uint8, top row first.
+        """
         self.set(**changes)
         p = self.params
         width, height = self.size
@@ -104,16 +109,20 @@ class MandelbrotScene(Scene):
         return frame
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Return the shader's frame, or the float64 CPU picture with ``method="numpy"``."""
         self.set(**changes)
         if self.params["method"] == "numpy":
             return self.cpu_render()
         return super().render()
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """With ``method="numpy"`` (float64 on the CPU, far over a live view's budget):
-        the view from every 8th point first, then the whole grid a few iterations at a
-        time, the picture so far now and then; the last frame is :meth:`render`'s
-        exactly. The shader draws the base way (a preview, then the exact frame)."""
+        """Draw the view coarse first, then refine; the last frame is :meth:`render`'s.
+
+        With ``method="numpy"`` (float64 on the CPU, far over a live view's budget): the
+        view from every 8th point first, then the whole grid a few iterations at a time,
+        the picture so far now and then. The shader draws the base way (a preview, then
+        the exact frame).
+        """
         self.set(**changes)
         if self.params["method"] != "numpy":
             yield from super().passes()
@@ -159,6 +168,7 @@ class JuliaScene(Scene):
     preview_scale = 4
 
     def controls(self) -> list[Control]:
+        """Offer c's two parts, the view's size, the iterations and the colouring."""
         return [
             Slider("c_re", -1.5, 0.5, -0.8, step=0.005, description="c (real)"),
             Slider("c_im", -1.0, 1.0, 0.156, step=0.005, description="c (imaginary)"),
@@ -168,19 +178,21 @@ class JuliaScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the quad whose fragment shader iterates each pixel."""
         self.quad = EscapeQuad(plotter)
 
     def update(self, *, c_re: float, c_im: float, size: float, max_iter: int,
                colouring: str, **_: Any) -> None:
+        """Set the view and c as the shader's uniforms."""
         self.quad.set_view(center=(0.0, 0.0), size=size, max_iter=int(max_iter),
                            mode=colouring, julia_c=(c_re, c_im))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
-        # the shader maps gl_FragCoord by the pixels it is drawn on (a preview's fewer)
+        """Tell the shader, which maps gl_FragCoord by them, the pixels it is drawn on."""
         self.quad.effect.set_uniforms(pixels=(float(size[0]), float(size[1])))
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame computed in numpy, float64."""
+        """Compute the frame in numpy, float64."""
         self.set(**changes)
         p = self.params
         return _cpu_frame(*self.size, center=(0.0, 0.0), size=p["size"],
@@ -204,6 +216,7 @@ class PrecisionScene(Scene):
     background = "black"
 
     def controls(self) -> list[Control]:
+        """Offer the zoom's size, the iterations and the colouring."""
         return [
             Slider("size", 1e-7, 1e-1, 3e-6, step=0.05, description="Size", log=True),
             Slider("max_iter", 100, 2000, 800, step=50, description="max iterations"),
@@ -211,22 +224,25 @@ class PrecisionScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the shader's quad in a window of the left panel's size."""
         plotter.window_size = [self.panel, self.panel]  # the shader's half only
         self.quad = EscapeQuad(plotter)
         # wide enough to cover a viewport of one row: passes() draws bands of rows
         self.quad.actor.SetScale(2.0 * self.panel, 1.0, 1.0)
 
     def update(self, *, size: float, max_iter: int, colouring: str, **_: Any) -> None:
+        """Set the deep zoom's view as the shader's uniforms."""
         self.quad.set_view(center=DEEP_CENTER, size=size, max_iter=int(max_iter),
                            mode=colouring)
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Return the shader's panel beside the float64 one; the first view's is kept on disk."""
         shader = super().render(**changes)
         p = self.params
         view = dict(center=DEEP_CENTER, size=p["size"], max_iter=int(p["max_iter"]),
                     colouring=p["colouring"])
         if view == self._first_view:
-            # every view opens here, and its float64 half costs most of a second: kept
+            # every view opens here, and its float64 half is slow to compute: kept
             # on disk (labkit's cache) for the next kernel
             import labkit.fractals.colouring
             import labkit.fractals.escape_time
@@ -251,11 +267,13 @@ class PrecisionScene(Scene):
         return np.ascontiguousarray(np.hstack([shader, divider, cpu]))
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """Both halves coarse at once (the shader on an n/8 × n/8 corner of the window,
+        """Draw both halves coarse, then refine each; the last frame is :meth:`render`'s.
+
+        Both halves come coarse at once (the shader on an n/8 × n/8 corner of the window,
         numpy on every 8th point for what is left of :attr:`step_s`), then the shader's
         half in bands of rows and the float64 half a few iterations at a time, each step
-        about :attr:`step_s` of work, shown as they come in; the last frame is
-        :meth:`render`'s exactly."""
+        about :attr:`step_s` of work, shown as they come in.
+        """
         from labkit.render.plotter import grab
 
         self.set(**changes)
@@ -318,7 +336,7 @@ class PrecisionScene(Scene):
                                                  **colour)[::-1])
 
     def _due(self, gpu: np.ndarray, cpu: np.ndarray, since: float) -> np.ndarray | None:
-        """The joined frame if :attr:`show_every_s` has passed since `since`, else None."""
+        """Return the joined frame if :attr:`show_every_s` has passed since `since`, else None."""
         now = time.perf_counter()
         self._since = since
         if now - since < self.show_every_s:
@@ -346,7 +364,7 @@ def _advance_for(run: fractals.EscapeRun, seconds: float) -> None:
 
 
 def _next_step(step: int, took: float, budget: float, most: int) -> int:
-    """The next step's size, so that it takes about `budget` seconds."""
+    """Size the next step so that it takes about `budget` seconds."""
     return int(np.clip(step * budget / max(took, 1e-4), 1, most))
 
 
@@ -367,6 +385,7 @@ class GasketScene(Scene):
     max_points = 50_000
 
     def controls(self) -> list[Control]:
+        """Offer what to show, how many chaos-game points and the subdivision depth."""
         return [
             Dropdown("mode", ("chaos game", "subdivision", "both"), "chaos game",
                      description="show"),
@@ -375,6 +394,7 @@ class GasketScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add every depth's triangles, the chaos game's points and a quad for previews."""
         import pyvista as pv
 
         self._pv = pv
@@ -394,7 +414,7 @@ class GasketScene(Scene):
         self.cloud = pv.PolyData(self.all_points[:1].copy())
         self.dots = plotter.add_mesh(self.cloud, color=_DOTS, point_size=2.0,
                                      lighting=False, render_points_as_spheres=False)
-        # A preview's points: llvmpipe spends about a microsecond a point primitive, so
+        # A preview's points: llvmpipe sets up every point primitive on its own, so
         # a drawn-small frame shows them as texels of a quad that fills the view instead
         # (each texel one of the preview's pixels, lit where a chosen point falls).
         width, height = self.size
@@ -408,6 +428,7 @@ class GasketScene(Scene):
         place_camera(plotter, (0.0, 0.0, 5.0), ortho=_GASKET_VIEW, clipping=(1.0, 10.0))
 
     def update(self, *, mode: str, points: int, depth: int, **_: Any) -> None:
+        """Show the chosen points (as texels in a preview) and the chosen depth's triangles."""
         show_points = mode in ("chaos game", "both") and int(points) > 0
         as_texels = show_points and self.drawing_scale > 1
         self.dots.SetVisibility(show_points and not as_texels)
@@ -426,8 +447,11 @@ class GasketScene(Scene):
         self.triangles.mapper.SetInputData(self.meshes[int(depth)])
 
     def _first_points(self, shape: tuple[int, int]) -> np.ndarray:
-        """For each texel of a `shape` (rows, columns) grid over the view, bottom row
-        first, the index of the first chaos-game point in it (max_points where none)."""
+        """Index the first chaos-game point in each texel of a grid over the view.
+
+        The grid is `shape` (rows, columns), bottom row first; a texel no point falls in
+        holds ``max_points``.
+        """
         if shape not in self._first_point:
             rows, columns = shape
             xy = self.all_points[:, :2]

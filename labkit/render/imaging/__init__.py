@@ -1,6 +1,7 @@
-"""Lecture 4's scenes: image operators, ping-pong passes and the accumulation buffer;
-the GPU passes they use are in :mod:`~labkit.render.imaging.gpu`. The scenes are
-re-exported here."""
+"""Lecture 4's scenes, re-exported: image operators, ping-pong, the accumulation buffer.
+
+The GPU passes they use are in :mod:`~labkit.render.imaging.gpu`.
+"""
 
 from labkit.render.imaging import scenes
 from labkit.render.imaging.scenes import *

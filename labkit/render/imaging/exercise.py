@@ -34,8 +34,10 @@ IMAGES = {"terrain": lambda n: imaging.synthetic_terrain(n, seed=7),
 
 @lru_cache(maxsize=8)
 def _picture(name: str, width: int, height: int) -> np.ndarray:
-    """The image `name` cut to the frame (made n × n): made once a process, since the
-    terrain's noise costs more than a frame."""
+    """Return the image `name` cut to the frame (made n × n), once a process.
+
+    Kept because the terrain's noise costs more than a frame.
+    """
     picture = IMAGES[name](max(width, height))[:height, :width]
     picture.flags.writeable = False
     return picture
@@ -62,10 +64,12 @@ class SobelShaderScene(StudentShader, Scene):
         super().__init__(*args, **kwargs)
 
     def controls(self) -> list[Control]:
+        """Offer the image to filter and the gain."""
         return [Dropdown("image", tuple(IMAGES), "terrain", description="image"),
                 Slider("gain", 0.05, 4.0, 1.0, step=0.05, description="gain")]
 
     def open(self) -> Any:
+        """Make the texture pass that runs the student's call once a texel; return its plotter."""
         if self._pass is None:
             width, height = self.size
             self._pass = TexturePass(width, height, _TEXEL + self.call.rstrip() + "\n",
@@ -78,6 +82,7 @@ class SobelShaderScene(StudentShader, Scene):
         return self.plotter
 
     def update(self, *, image: str, gain: float, **_: Any) -> None:
+        """Bind the chosen image's texture (one upload an image) and set the gain."""
         if image != self._image:
             width, height = self.size
             if image not in self._textures:  # one texture an image, in this window
@@ -87,9 +92,11 @@ class SobelShaderScene(StudentShader, Scene):
         self._pass.set_uniforms(gain=float(gain))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
+        """Frame the quad one texel a pixel for the viewport drawn next."""
         self._pass.frame_viewport(size)
 
     def close(self) -> None:
+        """Close the pass's window and forget its textures."""
         if self._pass is not None:
             self._pass.close()
             self._pass, self._image, self.plotter = None, None, None

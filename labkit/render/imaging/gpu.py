@@ -1,5 +1,6 @@
-"""Lecture 4 on the GPU: a full-screen quad whose fragments are texels, float textures,
-float frame buffers, ping-pong render-to-texture, and VTK's own image filters.
+"""Lecture 4 on the GPU: fragments that are texels, float textures and frame buffers.
+
+Also ping-pong render-to-texture and VTK's own image filters.
 
 The lecture's trick: draw a rectangle covering an n×m window with an n×m texture, so
 each fragment is exactly one texel and the fragment shader becomes an image operator.
@@ -100,7 +101,7 @@ def _rgba(values: ArrayLike) -> NDArray[np.float32]:
 
 
 def float_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
-    """A ``vtkTexture`` holding `values` as 32-bit floats (RGBA32F), clamped at the edges.
+    """Make a ``vtkTexture`` holding `values` as 32-bit floats (RGBA32F), edges clamped.
 
     Parameters
     ----------
@@ -132,9 +133,10 @@ def _frame_quad(plotter: Any, width: int, height: int) -> Any:
 
 
 def frame_texels(plotter: Any, height: int, every: int = 1) -> None:
-    """Place the camera of a :class:`TexturePass`-like quad (one world unit a texel, the
-    window `height` texels high) so that each pixel of the viewport shows one texel,
-    or, with `every` = k > 1, so that a viewport of 1/k of the window's height shows
+    """Place the camera so that each pixel of the viewport shows one texel of the quad.
+
+    The quad is :class:`TexturePass`-like (one world unit a texel, the window `height`
+    texels high). With `every` = k > 1, a viewport of 1/k of the window's height shows
     every k-th texel exactly: its pixels' centres on the centres of texels k·i + k // 2
     (counted from the lower left), so one fragment reads one texel and its neighbours
     as the full frame's does at those texels. That is a preview's frame
@@ -149,7 +151,7 @@ def frame_texels(plotter: Any, height: int, every: int = 1) -> None:
 
 
 class TexturePass:
-    """One fragment pass over an n×m texture on an n×m window.
+    r"""One fragment pass over an n×m texture on an n×m window.
 
     Parameters
     ----------
@@ -172,7 +174,7 @@ class TexturePass:
 
     Examples
     --------
-    >>> with TexturePass(4, 2, "fragOutput0 = texture(image, tcoordVCVSOutput);\\n",
+    >>> with TexturePass(4, 2, "fragOutput0 = texture(image, tcoordVCVSOutput);\n",
     ...                  {"image": np.eye(2, 4)}) as p:
     ...     p.run_float()[..., 0]
     array([[1., 0., 0., 0.],
@@ -227,9 +229,12 @@ class TexturePass:
             self._replace_snippet()
 
     def frame_viewport(self, size: tuple[int, int]) -> None:
-        """Frame the quad for a viewport of `size` (width, height): the window's, one
-        texel a pixel, or a preview's 1/k of it, every k-th texel (:func:`frame_texels`).
-        A scene drawn by a pass calls it from its :meth:`~labkit.render.Scene.drawn_size`."""
+        """Frame the quad for a viewport of `size` (width, height).
+
+        The window's size shows one texel a pixel, a preview's 1/k of it every k-th texel
+        (:func:`frame_texels`). A scene drawn by a pass calls it from its
+        :meth:`~labkit.render.Scene.drawn_size`.
+        """
         frame_texels(self.plotter, self.height, every=round(self.height / size[1]))
 
     def _blending_off(self, *_: Any) -> None:
@@ -245,6 +250,7 @@ class TexturePass:
         self.effect.set_texture(name, texture)
 
     def set_uniforms(self, **values: Any) -> None:
+        """Set the snippet's uniforms (VTK declares them)."""
         self.effect.set_uniforms(**values)
 
     def _render(self) -> None:
@@ -267,9 +273,10 @@ class TexturePass:
         return grab(self.plotter, context="TexturePass")
 
     def run_float(self, **uniforms: Any) -> NDArray[np.float32]:
-        """Render into a float frame buffer and read it back exactly: ``(H, W, 4)``
-        float32, top row first."""
+        """Render into a float frame buffer and read it back exactly.
 
+        Returns ``(H, W, 4)`` float32, top row first.
+        """
         if uniforms:
             self.set_uniforms(**uniforms)
         if self._float_pass is None:
@@ -279,15 +286,18 @@ class TexturePass:
         return download(self._float_pass.GetColorTexture(), self.plotter)
 
     def close(self) -> None:
+        """Close the pass's window."""
         if self.plotter is not None:
             self.plotter.renderer.SetPass(None)
             self.plotter.close()
             self.plotter = None
 
     def __enter__(self) -> TexturePass:
+        """Use the pass in a ``with`` block, which closes it."""
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Close the pass."""
         self.close()
 
 
@@ -353,6 +363,7 @@ class MatrixAdder:
         return texels
 
     def add(self, A: ArrayLike, B: ArrayLike) -> NDArray[np.float32]:
+        """Return ``float32(A) + float32(B)``, added by one fragment pass, read back exactly."""
         self.gpu.set_texture("matA", self._layout("A", A))
         self.gpu.set_texture("matB", self._layout("B", B))
         texels = self.gpu.run_float()
@@ -361,12 +372,15 @@ class MatrixAdder:
         return texels[..., 0].copy()
 
     def close(self) -> None:
+        """Close the adder's pass."""
         self.gpu.close()
 
     def __enter__(self) -> MatrixAdder:
+        """Use the adder in a ``with`` block, which closes it."""
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Close the adder."""
         self.close()
 
 
@@ -380,8 +394,10 @@ _PINGPONG_DECLARATIONS = ("uniform sampler2D source;\nuniform int copy_only;\n"
 
 def _r32f_texture(window: Any, width: int, height: int,
                   values: NDArray[np.float32] | None = None) -> Any:
-    """A ``GL_R32F`` texture of the window's context, nearest look-ups clamped at the
-    edges; `values` (``(height, width)``, row 0 at the bottom) or uninitialised."""
+    """Make a ``GL_R32F`` texture in the window's context, nearest look-ups, edges clamped.
+
+    It holds `values` (``(height, width)``, row 0 at the bottom), or is left uninitialised.
+    """
     from vtkmodules.vtkCommonCore import VTK_FLOAT
     from vtkmodules.vtkRenderingOpenGL2 import vtkTextureObject
 
@@ -491,8 +507,10 @@ class PingPong:
         self.advance(iterations)
 
     def advance(self, count: int) -> None:
-        """Run `count` more passes from the current texture: ``run(a)`` then
-        ``advance(b)`` leaves exactly the texture ``run(a + b)`` does."""
+        """Run `count` more passes from the current texture.
+
+        ``run(a)`` then ``advance(b)`` leaves exactly the texture ``run(a + b)`` does.
+        """
         count = check_int("count", count, minimum=0)
         for k in range(self.iterations, self.iterations + count):
             self._pass(k % 2, self.start if k == 0 else self.textures[(k - 1) % 2])
@@ -526,7 +544,7 @@ class PingPong:
         self.window.WaitForCompletion()
 
     def result(self) -> NDArray[np.float32]:
-        """The current texture, exactly, ``(H, W)`` float32, top row first."""
+        """Read the current texture back exactly: ``(H, W)`` float32, top row first."""
         from vtkmodules.vtkCommonCore import VTK_FLOAT
 
         if self._last < 0:
@@ -540,12 +558,15 @@ class PingPong:
         return buffer[::-1].copy()
 
     def frame(self) -> NDArray[np.uint8]:
-        """The current texture as an 8-bit frame buffer shows it (clamped to [0, 1],
-        rounded to k/255), ``(H, W, 3)`` uint8, top row first."""
+        """Return the current texture as an 8-bit frame buffer shows it.
+
+        Clamped to [0, 1] and rounded to k/255: ``(H, W, 3)`` uint8, top row first.
+        """
         grey = np.rint(255 * np.clip(self.result(), 0.0, 1.0)).astype(np.uint8)
         return np.repeat(grey[..., None], 3, axis=2)
 
     def close(self) -> None:
+        """Free the textures, frame buffers and quad, and close the window."""
         if self.plotter is not None:
             self.window.MakeCurrent()
             for resource in (*self.framebuffers, *self.textures, self.start):
@@ -555,14 +576,17 @@ class PingPong:
             self.plotter = None
 
     def __enter__(self) -> PingPong:
+        """Use the ping-pong in a ``with`` block, which closes it."""
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Close the ping-pong."""
         self.close()
 
 def vtk_sobel(img: ArrayLike) -> NDArray[np.float64]:
-    """Gradient magnitude by VTK's own image filters, ``vtkImageSobel2D`` then
-    ``vtkImageMagnitude``, ``(H, W)`` float64.
+    """Return the gradient magnitude by VTK's own image filters, ``(H, W)`` float64.
+
+    The filters are ``vtkImageSobel2D`` then ``vtkImageMagnitude``.
 
     ``vtkImageSobel2D`` weights the 1-2-1 kernel by 1/8 (a derivative per unit spacing),
     so this is :func:`labkit.imaging.sobel` divided by 8 — up to the border, where VTK

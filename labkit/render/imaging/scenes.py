@@ -1,5 +1,7 @@
-"""The scenes of lecture 4: image operators as fragment passes, ping-pong iteration, and
-multirendering effects accumulated in floating point from real renders."""
+"""Lecture 4's scenes: image operators as fragment passes, ping-pong, accumulated renders.
+
+The accumulation scene's multirendering effects average real renders in floating point.
+"""
 
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ __all__ = ["AccumulationScene", "ImageOperatorScene", "PingPongScene"]
 
 
 def _image_size(image: np.ndarray, size: Any) -> tuple[int, int]:
-    """A scene drawn texel for texel: its size is its image's."""
+    """Return the size of a scene drawn texel for texel: its image's, or an error."""
     shape = (image.shape[1], image.shape[0])
     if size is not None and tuple(size) != shape:
         raise ValueError(f"size must be the image's (width, height) {shape}; got {size!r}")
@@ -45,6 +47,7 @@ class ImageOperatorScene(Scene):
         super().__init__(size=_image_size(self.image, params.pop("size", None)), **params)
 
     def controls(self) -> list[Control]:
+        """Offer the operator, its gain, the Sobel weights and the texel spacing d."""
         return [
             Dropdown("operator", ("original", "enhance", "sobel", "pseudo-colour"), "enhance",
                      description="operator"),
@@ -55,6 +58,7 @@ class ImageOperatorScene(Scene):
         ]
 
     def open(self) -> Any:
+        """Make the texture pass, whose own plotter brings the quad, camera and float texture."""
         # the quad, its camera and its float texture come from TexturePass's own plotter
         from labkit.render.imaging.gpu import TexturePass
 
@@ -66,6 +70,7 @@ class ImageOperatorScene(Scene):
 
     def update(self, *, operator: str, gain: float, sobel_weights: str, spacing: float,
                **_: Any) -> None:
+        """Pick the operator (a constant, one program each) and set its uniforms."""
         from labkit.render.imaging.gpu import OPERATORS
 
         self.gpu.set_constants(op=OPERATORS[operator])
@@ -73,17 +78,22 @@ class ImageOperatorScene(Scene):
                               spacing=float(spacing))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
+        """Frame the quad one texel a pixel for the viewport drawn next."""
         self.gpu.frame_viewport(size)
 
     def close(self) -> None:
+        """Close the texture pass's window."""
         if self.plotter is not None:
             self.gpu.close()
             self.plotter = None
 
 
 class PingPongScene(Scene):
-    """The render-to-texture demo: each pass averages the 4 neighbours of every texel,
-    reading the float texture the previous pass wrote. ``iterations`` is the slider."""
+    """Show the render-to-texture demo: each pass averages every texel's 4 neighbours.
+
+    Each pass reads the float texture the previous pass wrote. ``iterations`` is the
+    slider.
+    """
 
     preview_scale = 1  # passes() goes on from the ping-pong texture instead
     lighting = None
@@ -98,9 +108,11 @@ class PingPongScene(Scene):
         super().__init__(size=_image_size(self.image, params.pop("size", None)), **params)
 
     def controls(self) -> list[Control]:
+        """Offer the number of passes."""
         return [Slider("iterations", 0, 200, 10, step=1, description="iterations")]
 
     def open(self) -> Any:
+        """Make the ping-pong, whose window lends its OpenGL context; return that plotter."""
         from labkit.render.imaging.gpu import PingPong
 
         if self.plotter is None:
@@ -109,6 +121,7 @@ class PingPongScene(Scene):
         return self.plotter
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Run the passes from the start and show the float result stretched to 8 bits."""
         self.set(**changes)
         self.open()
         self.pingpong.run(int(self.params["iterations"]))
@@ -118,7 +131,7 @@ class PingPongScene(Scene):
         # the float result stretched to the window's 8 bits, so spreading stays visible
         values = self.pingpong.result()
         top = max(float(values.max()), 1e-6)
-        # 255 · clip(values / top, 0, 1), rounded, in place (a first pass's budget is 4 ms)
+        # 255 · clip(values / top, 0, 1), rounded, in place (a first pass has little time)
         np.divide(values, top, out=values)
         np.clip(values, 0, 1, out=values)
         np.rint(np.multiply(values, 255, out=values), out=values)
@@ -127,9 +140,11 @@ class PingPongScene(Scene):
         return frame
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """Go on from the texture on screen when the slider moved up (start over when it
-        moved down), a few passes at a time, showing the texture as it spreads; the last
-        frame is :meth:`render`'s exactly."""
+        """Draw the passes a few at a time; the last frame is :meth:`render`'s exactly.
+
+        Go on from the texture on screen when the slider moved up (start over when it
+        moved down), showing the texture as it spreads.
+        """
         self.set(**changes)
         self.open()
         target = int(self.params["iterations"])
@@ -151,10 +166,11 @@ class PingPongScene(Scene):
         yield self._picture()
 
     def result(self) -> np.ndarray:
-        """The exact float32 texture after the last render."""
+        """Return the exact float32 texture after the last render."""
         return self.pingpong.result()
 
     def close(self) -> None:
+        """Free the ping-pong's textures and close its window."""
         if self.plotter is not None:
             self.pingpong.close()
             self.plotter = None
@@ -180,6 +196,7 @@ class AccumulationScene(Scene):
     background = (0.93, 0.95, 1.0)
 
     def controls(self) -> list[Control]:
+        """Offer the effect, the number of renders and each effect's setting."""
         return [
             Dropdown("effect", ("antialias", "depth of field", "motion blur"), "antialias",
                      description="effect"),
@@ -190,12 +207,13 @@ class AccumulationScene(Scene):
         ]
 
     def build(self, plotter: Any) -> None:
+        """Add the checkered ground, four boxes, the ball (and a coarser one), the camera."""
         import pyvista as pv
 
         # The ground: one quad, x in [-10, 10], z in [-12, 4], with a checker of unit
         # squares as a 20 × 16 texture read texel by texel. Its pixels are those of a
-        # 20 × 16 grid of cells coloured by scalars, which cost llvmpipe two more
-        # milliseconds a frame (640 triangles, most of them far off screen).
+        # 20 × 16 grid of cells coloured by scalars, whose 640 triangles (most of them
+        # far off screen) llvmpipe would set up every frame.
         ground = pv.Plane(center=(0, -0.5, -4), direction=(0, 1, 0), i_size=16, j_size=20)
         # the plane's texture coordinates: s = (4 − z) / 16, t = (10 − x) / 20
         rows, cols = np.mgrid[0:20, 0:16]
@@ -222,7 +240,7 @@ class AccumulationScene(Scene):
         self.ball.position = (-1.2 + 2.4 * t, 0.6, 1.0)
 
     def _preview(self, k: int) -> np.ndarray:
-        """The unmoved scene at 1/k of the resolution, the coarser ball in place."""
+        """Draw the unmoved scene at 1/k of the resolution, the coarser ball in place."""
         self._preview_ball.position = self.ball.position
         self.ball.VisibilityOff()
         self._preview_ball.VisibilityOn()
@@ -252,7 +270,7 @@ class AccumulationScene(Scene):
             2.0 * offset[1] / height - eye[1] / half_h)
 
     def frames(self, **changes: Any) -> list[np.ndarray]:
-        """The individual renders that :meth:`render` averages, each ``(H, W, 3)`` uint8."""
+        """Return the renders that :meth:`render` averages, each ``(H, W, 3)`` uint8."""
         self.set(**changes)
         self.open()
         p = self.params
@@ -295,12 +313,15 @@ class AccumulationScene(Scene):
                 yield grab(self.plotter)
 
     def render(self, **changes: Any) -> np.ndarray:
+        """Average the effect's renders in floating point and round once to 8 bits."""
         return np.rint(255 * imaging.accumulate(self.frames(**changes))).astype(np.uint8)
 
     def passes(self, **changes: Any) -> Iterator[np.ndarray | None]:
-        """A preview (:meth:`preview_factor`), then one render at a time, the running mean
-        shown as it settles; the last frame is :meth:`render`'s exactly (the same
-        renders, averaged the same way)."""
+        """Draw a preview, then one render at a time; the last frame is :meth:`render`'s.
+
+        The preview's resolution follows :meth:`preview_factor`; the running mean is shown
+        as it settles, and the last frame averages the same renders the same way.
+        """
         first = self.plotter is not None
         self.set(**changes)
         self.open()

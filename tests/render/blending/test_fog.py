@@ -25,10 +25,10 @@ def fog():
 def test_shader_fog_matches_numpy_fog_on_the_depth_buffer(pixels_close, fog, mode: str,
                                                            settings: dict) -> None:
     image = fog.render(fog=True, mode=mode, **settings)
-    reference = fog.cpu_render()
+    numpy_fog = fog.cpu_render()
     distance = fog.eye_distance()
     assert np.nanmin(distance) > 2 and np.nanmax(distance) > 30
-    assert pixels_close(image, reference, tol=2) > 0.995
+    assert pixels_close(image, numpy_fog, tol=2) > 0.995
     plain = fog.render(fog=False)
     assert 1 - pixels_close(image, plain, tol=8) > 0.3   # the fog does show
 

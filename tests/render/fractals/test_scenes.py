@@ -107,7 +107,7 @@ def test_mandelbrot_as_coded_draws_only_the_top_right_quarter() -> None:
     with MandelbrotScene() as scene:
         full = scene.render()
         coded = scene.render(as_coded=True)
-        reference = scene.cpu_render()
+        cpu = scene.cpu_render()
         again = scene.render(as_coded=False)
     height, width = full.shape[:2]
     quarter = np.s_[:height // 2, width // 2:]
@@ -115,5 +115,5 @@ def test_mandelbrot_as_coded_draws_only_the_top_right_quarter() -> None:
     outside = np.ones((height, width), bool)
     outside[quarter] = False
     assert (coded[outside] == 255).all(), "the rest keeps the white clear colour"
-    assert (np.abs(coded.astype(int) - reference).max(-1) <= 2).mean() > 0.999
+    assert (np.abs(coded.astype(int) - cpu).max(-1) <= 2).mean() > 0.999
     np.testing.assert_array_equal(again, full)

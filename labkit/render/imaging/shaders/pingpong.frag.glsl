@@ -1,5 +1,5 @@
   // Ping-pong iteration: each texel becomes the mean of its four neighbours, read from
-  // the texture the previous pass rendered into. Added in the order numpy's reference
+  // the texture the previous pass rendered into. Added in the order its numpy twin
   // (labkit.imaging.neighbour_average) adds, so float results agree bit for bit.
   // Uniforms: source (sampler2D), copy_only (1: pass the start texture through).
   vec2 tc = tcoordVCVSOutput;
