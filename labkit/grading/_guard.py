@@ -92,7 +92,8 @@ def reference_copy(exercise_id: str) -> types.FunctionType:
                               function.__defaults__, function.__closure__)
     copy.__kwdefaults__ = function.__kwdefaults__
     copy.__doc__ = function.__doc__
-    copy._labkit_reference_copy = True  # type: ignore[attr-defined]  # not a solution
+    # a marker on the function object (typeshed knows no such attribute): not a solution
+    copy._labkit_reference_copy = True  # type: ignore[attr-defined]
     return copy
 
 

@@ -22,7 +22,7 @@ import struct
 import subprocess
 import sys
 import time
-from typing import Any, BinaryIO
+from typing import IO, Any
 
 __all__ = ["RenderTimeout", "Renderer", "shared_renderer"]
 
@@ -34,7 +34,7 @@ class RenderTimeout(BaseException):
     """The helper did not answer within the time limit (it was killed)."""
 
 
-def _write(stream: BinaryIO, value: Any) -> None:
+def _write(stream: IO[bytes], value: Any) -> None:
     data = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
     stream.write(_HEADER.pack(len(data)) + data)
     stream.flush()
@@ -60,24 +60,35 @@ def _read(fd: int, deadline: float | None) -> Any:
     return pickle.loads(_read_exactly(fd, length, deadline))
 
 
+def _pipes(process: subprocess.Popen[bytes]) -> tuple[IO[bytes], IO[bytes]]:
+    """Return the helper's stdin and stdout, the pipes it was started with."""
+    if process.stdin is None or process.stdout is None:
+        raise RuntimeError("the render helper was started without its pipes")
+    return process.stdin, process.stdout
+
+
 class Renderer:
     """The helper process, started on first use."""
 
     def __init__(self) -> None:
-        self._process: subprocess.Popen | None = None
+        self._process: subprocess.Popen[bytes] | None = None
 
-    def _start(self) -> subprocess.Popen:
+    def _start(self) -> subprocess.Popen[bytes]:
         process = subprocess.Popen([sys.executable, "-m", "labkit.grading._render_helper"],
                                    stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                    stderr=subprocess.DEVNULL)
-        if _read(process.stdout.fileno(), time.monotonic() + _START_SECONDS) != "ready":
+        if _read(_pipes(process)[1].fileno(), time.monotonic() + _START_SECONDS) != "ready":
             raise RuntimeError("the render helper did not start")
         return process
 
-    def start(self) -> None:
-        """Start the helper now, if it is not running (its start-up is no one's time)."""
+    def start(self) -> subprocess.Popen[bytes]:
+        """Start the helper now if it is not running, and return its process.
+
+        Starting it before the first check keeps its start-up out of the student's time.
+        """
         if self._process is None or self._process.poll() is not None:
             self._process = self._start()
+        return self._process
 
     def render(self, glsl: Any, source: str, args: tuple, kwargs: dict, *,
                deadline: float) -> Any:
@@ -87,10 +98,10 @@ class Renderer:
         time. Past the deadline (or on any interruption) the helper is killed and
         :class:`RenderTimeout` raised; the next call starts a fresh one.
         """
-        self.start()
+        stdin, stdout = _pipes(self.start())
         try:
-            _write(self._process.stdin, (glsl, source, tuple(args), dict(kwargs)))
-            kind, value = _read(self._process.stdout.fileno(), deadline)
+            _write(stdin, (glsl, source, tuple(args), dict(kwargs)))
+            kind, value = _read(stdout.fileno(), deadline)
         except (EOFError, OSError):
             self.close()
             raise RuntimeError("the render helper crashed while drawing your shader") from None
@@ -102,11 +113,13 @@ class Renderer:
         return value
 
     def close(self) -> None:
+        """Kill the helper and close its pipes; the next render starts a fresh one."""
         if self._process is not None:
             self._process.kill()
             self._process.wait()
             for stream in (self._process.stdin, self._process.stdout):
-                stream.close()
+                if stream is not None:
+                    stream.close()
             self._process = None
 
 

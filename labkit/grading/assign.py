@@ -173,7 +173,8 @@ def assign(sources: str | Path | Sequence[str | Path], out: str | Path, *,
         raise AssignError(str(exc)) from None
     results = [assign_notebook(path, known=known, warn=warn, course=course)
                for path in masters]
-    manifest = {"format": MANIFEST_FORMAT, "notebooks": [entry for _, entry in results]}
+    manifest: dict[str, Any] = {"format": MANIFEST_FORMAT,
+                                "notebooks": [entry for _, entry in results]}
     if carried:
         manifest["course"] = {name: hashlib.sha256(data).hexdigest()
                               for name, data in carried.items()}

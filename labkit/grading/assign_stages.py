@@ -221,7 +221,7 @@ def _hidden_cell(notebook: str, index: int, cell: Mapping[str, Any],
     """Validate a hidden-tests cell; return its exercise id and its number of cases."""
     where = _where(notebook, index, cell)
     exercise_id, _ = split_grade_id(grade_id(cell) or "")
-    if exercise_id not in exercises:
+    if exercise_id is None or exercise_id not in exercises:
         raise AssignError(f"{where}: hidden tests for {exercise_id!r}, but no solution cell "
                           f"of that exercise comes before it in this notebook")
     if exercises[exercise_id]["hidden"] is not None:

@@ -121,7 +121,7 @@ def names_beyond_blocks(source: str, blocks: Sequence[str],
             if dotted and head in bound:
                 use(bound[head] + dotted[len(head):])
         for child in ast.iter_child_nodes(node):
-            child._parent = node  # type: ignore[attr-defined]
+            child._parent = node  # type: ignore[attr-defined]  # typeshed: no extra attrs on ast nodes
     return [name for name in found
             if not any(other != name and other.startswith(name + ".") for other in found)]
 
@@ -185,7 +185,7 @@ def install_stand_in(blocks: Iterable[str], call: Callable[[str, tuple, dict], A
             def missing(name: str, _path: str = path) -> Any:
                 raise AttributeError(f"{_path}.{name} {refusal}")
 
-            made.__getattr__ = missing  # type: ignore[attr-defined]
+            made.__getattr__ = missing  # type: ignore[method-assign]  # PEP 562 module hook
             modules[path] = made
             parent, dot, leaf = path.rpartition(".")
             if dot:

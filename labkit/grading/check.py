@@ -9,7 +9,7 @@ import threading
 import time
 import warnings
 from collections.abc import Callable, Iterable, Iterator
-from typing import Any
+from typing import Any, cast
 
 from labkit.grading._guard import guarded
 from labkit.grading._reach import uses_beyond_blocks, watch
@@ -84,10 +84,12 @@ def _run(exercise: Exercise, func: Callable[..., Any], cases: tuple[Case, ...],
     # labkit's own copies of a reference (the tests') are not a student's solution
     watched = exercise.glsl is None and not getattr(func, "_labkit_reference_copy", False)
     beyond = uses_beyond_blocks(func, exercise.blocks) if watched else []
-    watching = watch(exercise.blocks, call_case) if watched else contextlib.nullcontext([])
+    watching: contextlib.AbstractContextManager[list[str]] = (
+        watch(exercise.blocks, call_case) if watched else contextlib.nullcontext([]))
     # nbgrader gives a grade cell 0 points for any output on stderr (numpy's warnings
     # too), which labkit grade never sees: a grade cell keeps the student's stderr apart.
-    quieted = contextlib.redirect_stderr(sys.stdout) if quiet else contextlib.nullcontext()
+    quieted: contextlib.AbstractContextManager[Any] = (
+        contextlib.redirect_stderr(sys.stdout) if quiet else contextlib.nullcontext())
     try:
         with quieted, warnings.catch_warnings(), _deadline(timeout), watching as met:
             if quiet:
@@ -163,7 +165,7 @@ def _stub_frame_in_helper(exercise: Exercise, timeout: float) -> Callable[[Case]
     return frame
 
 
-def check(exercise_id: str, func: Callable[..., Any], *, cases: Iterable[Case] | None = None,
+def check(exercise_id: str, func: Callable[..., Any] | str, *, cases: Iterable[Case] | None = None,
           hidden: bool = False, timeout: float = DEFAULT_TIMEOUT) -> Feedback:
     """Run the exercise's public cases (or `cases`) on `func`: the feedback.
 
@@ -234,16 +236,18 @@ def solution_or_reference(exercise_id: str, func: Callable[..., Any]) -> Callabl
     1.0
     """
     exercise = get_exercise(exercise_id)
+    # Exercise.__post_init__ sets every exercise's reference (a shader's from its GLSL)
+    reference = cast(Callable[..., Any], exercise.reference)
     case = exercise.cases[0]
     try:
         call_case(func, case)
     except NotImplementedError:
         print(f"labkit: {exercise_id} is not written yet, so this cell uses labkit's reference.")
-        return exercise.reference
+        return reference
     except Exception as exc:
         print(f"labkit: your {exercise.function} raised {type(exc).__name__}: {exc}; this cell "
               "uses labkit's reference until it works.")
-        return exercise.reference
+        return reference
     return func
 
 

@@ -6,6 +6,7 @@ import base64
 import html
 import io
 from dataclasses import dataclass, field
+from typing import TypeGuard
 
 import numpy as np
 
@@ -27,7 +28,7 @@ def _tidy(value: object) -> object:
     return value
 
 
-def _is_frame(value: object) -> bool:
+def _is_frame(value: object) -> TypeGuard[np.ndarray]:
     """Tell a rendered frame ((H, W, 3) uint8), shown as a picture, not as numbers."""
     return isinstance(value, np.ndarray) and value.dtype == np.uint8 and value.ndim == 3 \
         and value.shape[-1] in (3, 4)

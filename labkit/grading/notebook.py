@@ -371,16 +371,22 @@ def defines_function(source: str, function: str) -> bool:
     return re.search(pattern, source, flags=re.MULTILINE) is not None
 
 
+#: :class:`Case` under a second name for the collector's annotations: inside the
+#: collector, ``Case`` is the class attribute the cell's ``labkit.Case(...)`` reads.
+_CaseClass = Case
+
+
 class _CaseCollector:
     """Stands in for ``labkit`` while a hidden-tests cell is evaluated: records cases."""
 
     Case = Case
 
     def __init__(self) -> None:
-        self.calls: list[tuple[str, tuple[Case, ...]]] = []
+        self.calls: list[tuple[str, tuple[_CaseClass, ...]]] = []
 
-    def check(self, exercise_id: str, func: Any = None, *, cases: Sequence[Case] | None = None,
-              hidden: bool = False, timeout: float | None = None) -> None:
+    def check(self, exercise_id: str, func: Any = None, *,
+              cases: Sequence[_CaseClass] | None = None, hidden: bool = False,
+              timeout: float | None = None) -> None:
         self.calls.append((exercise_id, tuple(cases or ())))
 
 

@@ -125,6 +125,9 @@ def _import_course(course: Path) -> Any:
     package = module.name == "__init__.py"
     spec = importlib.util.spec_from_file_location(
         name, module, submodule_search_locations=[str(module.parent)] if package else None)
+    if spec is None or spec.loader is None:
+        raise CourseError(f"course folder {course}: {module.name} cannot be loaded as a "
+                          "Python module")
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
     try:

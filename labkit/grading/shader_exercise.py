@@ -154,7 +154,7 @@ class GLSL:
     @property
     def function(self) -> str:
         """The GLSL function's name (``bumpShade``)."""
-        return _SIGNATURE.match(self.signature)["name"]
+        return _signature_parts(self.signature)["name"]
 
     @property
     def stub(self) -> str:
@@ -163,7 +163,7 @@ class GLSL:
         It compiles and returns the stub's "not yet" picture, in the function's return
         type.
         """
-        return _STUB_RETURNS[_SIGNATURE.match(self.signature)["returns"]]
+        return _STUB_RETURNS[_signature_parts(self.signature)["returns"]]
 
     @property
     def stub_source(self) -> str:
@@ -187,7 +187,7 @@ class GLSL:
         return f"{self.signature.strip()}\n{{\n  {self.stub}\n}}\n"
 
     @property
-    def scene_type(self) -> type:
+    def scene_type(self) -> type[Any]:
         """The host scene class made to draw this function (made once per declaration)."""
         made = _SCENE_TYPES.get(self)
         if made is None:
@@ -213,6 +213,15 @@ class GLSL:
         if args:
             raise TypeError(f"a shader's views are keyword parameters; got {args!r}")
         return self.scene_type.frame(source, stub=self.stub, size=self.size, params=params)
+
+
+def _signature_parts(signature: str) -> re.Match[str]:
+    """Match a signature :class:`GLSL` has checked: its return type, name and parameters."""
+    match = _SIGNATURE.match(signature)
+    if match is None:  # GLSL.__post_init__ refuses such a signature
+        raise ValueError(f"GLSL signature must look like 'vec3 name(vec2 p, ...)'; got "
+                         f"{signature!r}")
+    return match
 
 
 def _indent(body: str) -> str:
@@ -281,14 +290,13 @@ def shader_literal(source: str, name: str) -> str:
         raise ShaderLiteralError(f"the cell does not assign {name} (write {name} = "
                                  '"""...""" with your shader)')
     last = bindings[-1]  # what the cell leaves in the name, once it has run
-    literal = last in tree.body and isinstance(last, (ast.Assign, ast.AnnAssign)) and \
-        isinstance(last.value, ast.Constant) and isinstance(last.value.value, str)
-    if not literal:
-        raise ShaderLiteralError(
-            f'{name} must be your shader written as one string literal ({name} = '
-            f'"""...""" at the top of the cell), since the grader reads it without '
-            f"running the cell; line {last.lineno} computes or rebinds it")
-    return last.value.value  # type: ignore[attr-defined]
+    if last in tree.body and isinstance(last, (ast.Assign, ast.AnnAssign)) and \
+            isinstance(last.value, ast.Constant) and isinstance(last.value.value, str):
+        return last.value.value
+    raise ShaderLiteralError(
+        f'{name} must be your shader written as one string literal ({name} = '
+        f'"""...""" at the top of the cell), since the grader reads it without '
+        f"running the cell; line {last.lineno} computes or rebinds it")
 
 
 def _bindings(tree: ast.Module, name: str) -> list[ast.stmt]:

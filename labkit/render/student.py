@@ -18,9 +18,14 @@ from __future__ import annotations
 
 import os
 import re
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from labkit._errors import ShaderError
+
+if TYPE_CHECKING:  # a mixin: the scene it is mixed into comes after it in the MRO
+    from labkit.render.scene import Scene as _Scene
+else:
+    _Scene = object
 
 __all__ = [
     "START",
@@ -78,7 +83,7 @@ _NO_SOURCE: Any = object()  # a scene made without the student's source
 _DRAWN: dict[Any, Any] = {}  # the scenes StudentShader.frame keeps
 
 
-class StudentShader:
+class StudentShader(_Scene):
     """A lecture's scene as the place a student's GLSL function is drawn (mixed in first).
 
     A shader exercise's declaration (:class:`labkit.grading.shader_exercise.GLSL`) names its host,
@@ -108,6 +113,9 @@ class StudentShader:
     call_at: str = "//VTK::Light::Impl"
     clear: str = "call"
     uniforms: tuple[str, ...] = ()
+    if TYPE_CHECKING:
+        #: The host's GLSL effect, made by its lecture scene (see :meth:`student_effect`).
+        effect: Any
 
     def __init__(self, source: str = _NO_SOURCE, *, stub: str = "",
                  size: tuple[int, int] | None = None, **params: Any) -> None:
@@ -116,7 +124,7 @@ class StudentShader:
         if not isinstance(source, str):
             raise TypeError(f"source must be your GLSL as a str; got {type(source).__name__}")
         self.source, self.stub = source, stub
-        super().__init__(size=size, **params)  # type: ignore[call-arg]
+        super().__init__(size=size, **params)
 
     def student_declarations(self) -> str:
         """Declare the stub's picture (:data:`STUB_PICTURE`) and the student's code."""
@@ -124,11 +132,11 @@ class StudentShader:
 
     def student_effect(self) -> Any:
         """Return the :class:`~labkit.render.effects.GLSLEffect` the student's code goes into."""
-        return self.effect  # type: ignore[attr-defined]
+        return self.effect
 
     def build(self, plotter: Any) -> None:
         """Build the lecture's scene, then put the student's code and call in its shader."""
-        super().build(plotter)  # type: ignore[misc]
+        super().build(plotter)
         effect = self.student_effect()
         if self.clear == "all":
             effect.shader_property.ClearAllFragmentShaderReplacements()
@@ -150,13 +158,13 @@ class StudentShader:
     def render(self, **changes: Any) -> Any:
         """Render the scene; a compile error is raised in the student's own lines."""
         try:
-            return super().render(**changes)  # type: ignore[misc]
+            return super().render(**changes)
         except ShaderError as exc:
             raise self.student_error(exc) from None
 
     def student_error(self, error: ShaderError) -> ShaderError:
         """Close the scene (its program did not build); return `error` in the student's lines."""
-        self.close()  # type: ignore[attr-defined]
+        self.close()
         return in_student_lines(error, self.source, name=self.shader_name)
 
 
