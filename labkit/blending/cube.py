@@ -10,6 +10,8 @@ what the WebGL canvas would.
 
 from __future__ import annotations
 
+from typing import TypedDict
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -30,11 +32,21 @@ CUBE_COLORS = np.array([[1, 0, 0, 0.5], [1, 1, 0, 0.5], [0, 1, 0, 0.5], [0, 1, 1
                         [0, 0, 1, 0.5], [1, 0, 1, 0.5]])
 CUBE_FACES.flags.writeable = False
 CUBE_COLORS.flags.writeable = False
+
+
+class _CameraPlacement(TypedDict):
+    """The keyword arguments of ``place_camera`` that frame clip space."""
+
+    eye: tuple[float, float, float]
+    ortho: float
+    clipping: tuple[float, float]
+
+
 #: From clip space (smaller z nearer) to VTK's world (larger z nearer the camera).
 FLIP_Z = np.diag([1.0, 1.0, -1.0])
 #: A parallel camera looking down −z whose window is exactly [−1, 1]², as
 #: :func:`labkit.render.plotter.place_camera` takes it.
-NDC_CAMERA = {"eye": (0.0, 0.0, 5.0), "ortho": 1.0, "clipping": (2.0, 8.0)}
+NDC_CAMERA: _CameraPlacement = {"eye": (0.0, 0.0, 5.0), "ortho": 1.0, "clipping": (2.0, 8.0)}
 
 
 def cubet_rotation(theta: tuple[float, float, float]) -> NDArray[np.float64]:

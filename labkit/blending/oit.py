@@ -43,7 +43,7 @@ def oit_weight(depth: ArrayLike, alpha: ArrayLike) -> NDArray[np.float64]:
     return a * np.clip(3.0e3 * (1.0 - d) ** 3, 1.0e-2, 3.0e3)
 
 
-def weighted_blended_oit(polygons: Sequence[ArrayLike], colors: ArrayLike,
+def weighted_blended_oit(polygons: Sequence[ArrayLike] | np.ndarray, colors: ArrayLike,
                          shape: Sequence[int], *, background: ArrayLike = (1.0, 1.0, 1.0),
                          depth_range: tuple[float, float] = (-1.0, 1.0)
                          ) -> NDArray[np.float64]:

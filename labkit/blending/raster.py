@@ -183,7 +183,7 @@ def coverage_union(alpha1: ArrayLike, alpha2: ArrayLike) -> NDArray[np.float64]:
     return np.asarray(a1 + a2 - a1 * a2)
 
 
-def _polygons3(polygons: Sequence[ArrayLike]) -> list[NDArray[np.float64]]:
+def _polygons3(polygons: Sequence[ArrayLike] | np.ndarray) -> list[NDArray[np.float64]]:
     if isinstance(polygons, np.ndarray) and polygons.ndim == 3:
         polygons = list(polygons)
     out = []
@@ -195,7 +195,7 @@ def _polygons3(polygons: Sequence[ArrayLike]) -> list[NDArray[np.float64]]:
     return out
 
 
-def back_to_front(polygons: Sequence[ArrayLike]) -> NDArray[np.int64]:
+def back_to_front(polygons: Sequence[ArrayLike] | np.ndarray) -> NDArray[np.int64]:
     """Return the drawing order that paints far polygons first: by decreasing mean z.
 
     In OpenGL's normalised device coordinates the eye looks along +z, so a larger z is
@@ -248,7 +248,8 @@ def _fragments(poly: NDArray, height: int, width: int) -> tuple[NDArray, NDArray
     return inside, depth
 
 
-def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: Sequence[int],
+def composite_polygons(polygons: Sequence[ArrayLike] | np.ndarray, colors: ArrayLike,
+                       shape: Sequence[int],
                        *, background: ArrayLike = (1.0, 1.0, 1.0), mode: str = "sorted"
                        ) -> NDArray[np.float64]:
     """Render convex polygons with straight-alpha colours onto an opaque background.
@@ -337,7 +338,7 @@ def composite_polygons(polygons: Sequence[ArrayLike], colors: ArrayLike, shape: 
             image = np.where(valid, mixed, image)
         return image
     zbuf = np.full((height, width), np.inf)
-    passes = [range(len(polys))]
+    passes: list[Sequence[int]] = [range(len(polys))]
     if mode == "depth read-only":
         opaque = [k for k in range(len(polys)) if rgba[k, 3] >= 1.0]
         passes = [opaque, [k for k in range(len(polys)) if k not in opaque]]

@@ -51,12 +51,13 @@ def colourize(counts: ArrayLike, magnitude2: ArrayLike | None = None, *,
     """
     check_choice("colouring", colouring, COLOURINGS)
     counts = as_finite_array("counts", counts)
+    steps = 0  # the count that means "inside", which "smooth" and "grey" read
     if colouring in ("smooth", "grey"):
         if max_iter is None:
             raise ValueError(f"max_iter must be given for colouring {colouring!r}; got None")
-        max_iter = check_int("max_iter", max_iter, minimum=1)
+        steps = check_int("max_iter", max_iter, minimum=1)
     if colouring == "grey":
-        grey = np.clip(counts / max_iter, 0.0, 1.0)
+        grey = np.clip(counts / steps, 0.0, 1.0)
         return _to_uint8(np.stack([grey] * 3, axis=-1))
     if magnitude2 is None:
         raise ValueError(f"magnitude2 must be given for colouring {colouring!r}; got None")
@@ -65,7 +66,7 @@ def colourize(counts: ArrayLike, magnitude2: ArrayLike | None = None, *,
         raise ValueError(f"magnitude2 must have the shape of counts {counts.shape}; got "
                          f"{m.shape}")
     if colouring == "smooth":
-        return _to_uint8(_smooth_palette(counts, m, max_iter))
+        return _to_uint8(_smooth_palette(counts, m, steps))
     v = np.minimum(m, 1.0)
     if colouring == "mandelbrot2":
         rgb = [v, 0.5 * np.sin(3.0 * np.pi * v) + 1.0, 0.5 * np.cos(19.0 * np.pi * v) + 1.0]

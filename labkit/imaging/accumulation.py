@@ -55,7 +55,7 @@ def accumulate(frames: Sequence[ArrayLike] | ArrayLike,
             raise ValueError(f"frames must all have one shape; frames[0] is {images[0].shape}"
                              f" but frames[{i}] is {image.shape}")
     if rendered:
-        return np.sum(images, axis=0, dtype=np.uint32) / (255.0 * len(images))
+        return np.asarray(np.sum(images, axis=0, dtype=np.uint32) / (255.0 * len(images)))
     if weights is None:
         w = np.full(len(images), 1.0 / len(images))
     else:

@@ -79,7 +79,7 @@ def shift(img: ArrayLike, dx: int, dy: int) -> NDArray[np.float64]:
     return image[rows][:, cols]
 
 
-def _shifts(image: NDArray[np.float64], reach: int) -> dict[tuple[int, int], NDArray]:
+def _shifts(image: NDArray[np.floating], reach: int) -> dict[tuple[int, int], NDArray]:
     """All shifted copies within `reach`, keyed by (dx, dy), from one padded array."""
     pad = [(reach, reach), (reach, reach)] + [(0, 0)] * (image.ndim - 2)
     padded = np.pad(image, pad, mode="edge")

@@ -96,7 +96,8 @@ class AntialiasScene(Scene):
 
     def update(self, **_: Any) -> None:
         """Move the line's quad to the current angle and width."""
-        self.line.points[:] = self._world(self._line_polygon())
+        points = self.line.points  # pyvista_ndarray: its __setitem__ marks VTK's array modified
+        points[:] = self._world(self._line_polygon())  # type: ignore[index]  # pyvista's stubs omit slices
         self.line.Modified()
 
     def coverage(self, *, samples: int | None = None) -> np.ndarray:

@@ -92,7 +92,7 @@ class TranslucencyScene(Scene):
             stage="fragment", tag="//VTK::Light::Impl", code="blending_oit_opaque.frag")],
             uniforms={"oitPass": 0})]
         self.meshes: dict[str, Any] = {}
-        self.actors: dict[tuple[str, bool], Any] = {}
+        self.actors: dict[tuple[str, bool | str], Any] = {}
         for name, faces, colors in (("cube", CUBE_FACES, CUBE_COLORS),
                                     ("two quads", QUAD_FACES, QUAD_COLORS)):
             self.meshes[name] = mesh = quads(faces, colors)

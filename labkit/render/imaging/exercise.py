@@ -83,16 +83,19 @@ class SobelShaderScene(StudentShader, Scene):
 
     def update(self, *, image: str, gain: float, **_: Any) -> None:
         """Bind the chosen image's texture (one upload an image) and set the gain."""
+        texture_pass = self._pass
+        assert texture_pass is not None, "open() makes the pass before the first update"
         if image != self._image:
             width, height = self.size
             if image not in self._textures:  # one texture an image, in this window
                 self._textures[image] = float_texture(_picture(image, width, height))
-            self._pass.set_texture("image", self._textures[image])
+            texture_pass.set_texture("image", self._textures[image])
             self._image = image
-        self._pass.set_uniforms(gain=float(gain))
+        texture_pass.set_uniforms(gain=float(gain))
 
     def drawn_size(self, size: tuple[int, int]) -> None:
         """Frame the quad one texel a pixel for the viewport drawn next."""
+        assert self._pass is not None, "open() makes the pass before anything is drawn"
         self._pass.frame_viewport(size)
 
     def close(self) -> None:
