@@ -58,7 +58,7 @@ IMAGE_NAMES = ("brick", "camera", "coins", "gravel", "grass", "moon", "text")
 
 
 def square_heights(size: int = 257, height: float = 1.0) -> NDArray[np.float64]:
-    """The lecture's height map: zeros with a raised centred square.
+    """Return the lecture's height map: zeros with a raised centred square.
 
     For the default 257×257 array the square is ``d[i, j] = height`` for i, j in
     [64, 192), as in ``bumpMap.js`` (texSize 256: from texSize/4 to 3·texSize/4).
@@ -136,7 +136,7 @@ def height_gradient(d: ArrayLike, spacing: float = 1.0, *, difference: str = "ba
 
 def height_to_normals(d: ArrayLike, spacing: float = 1.0, *, difference: str = "backward"
                       ) -> NDArray[np.float64]:
-    """Unit normals of the surface z = d[row, col]: normalise (−∂d/∂x, −∂d/∂y, 1).
+    """Return unit normals of the surface z = d[row, col]: normalise (−∂d/∂x, −∂d/∂y, 1).
 
     Parameters
     ----------
@@ -202,7 +202,7 @@ def decode_normals(rgb: ArrayLike) -> NDArray[np.float64]:
 
 def diffuse_tangent_space(N: ArrayLike, L: ArrayLike, kd: float = 0.7
                           ) -> NDArray[np.float64]:
-    """The bump shader's colour: ``kd · max(N · normalize(L), 0)``.
+    """Return the bump shader's colour: ``kd · max(N · normalize(L), 0)``.
 
     Parameters
     ----------

@@ -18,7 +18,7 @@ __all__ = ["sphere_arrays", "square_arrays"]
 
 
 def _quads(rows: int, columns: int, *, flip: bool) -> NDArray[np.int64]:
-    """The quads of a (rows + 1) × (columns + 1) grid of points, row-major."""
+    """Return the quads of a (rows + 1) × (columns + 1) grid of points, row-major."""
     index = np.arange((rows + 1) * (columns + 1)).reshape(rows + 1, columns + 1)
     a, b = index[:-1, :-1].ravel(), index[:-1, 1:].ravel()
     c, d = index[1:, 1:].ravel(), index[1:, :-1].ravel()
@@ -27,7 +27,7 @@ def _quads(rows: int, columns: int, *, flip: bool) -> NDArray[np.int64]:
 
 def square_arrays(cells: int = 1, offset: ArrayLike = (0.0, 0.0, 0.0)
                   ) -> dict[str, NDArray]:
-    """The lecture's unit square in y = 0, as ``cells × cells`` quads, moved by `offset`.
+    """Return the lecture's unit square in y = 0, as ``cells × cells`` quads, moved by `offset`.
 
     The quads wind counter-clockwise seen from +y, so they face up, as their normal
     says (``bumpMap.js`` winds them the other way; its shader never asks). Texture
@@ -60,7 +60,7 @@ def square_arrays(cells: int = 1, offset: ArrayLike = (0.0, 0.0, 0.0)
 
 def sphere_arrays(radius: float = 1.0, longitudes: int = 96, latitudes: int = 48
                   ) -> dict[str, NDArray]:
-    """A latitude–longitude sphere p = r (cos v cos u, cos v sin u, sin v), z up.
+    """Return a latitude–longitude sphere p = r (cos v cos u, cos v sin u, sin v), z up.
 
     Texture coordinates s = u / 2π, t = v / π + ½ (a seam column is duplicated so s
     runs 0 → 1), normals outward, tangents along +s (east).

@@ -10,6 +10,7 @@ texture as the GPU does (nearest texel), and shades it the same way.
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import TypedDict
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -34,11 +35,24 @@ UP = (0.0, 1.0, 0.0)
 HALF_HEIGHT = 0.75  # ortho(-0.75, 0.75, -0.75, 0.75, -5.5, 5.5)
 KD = 0.7  # white light times 0.7 grey material
 RADIANS_PER_FRAME = 0.01  # bumpMap.js: light angle 0.01 t, t += 1 a frame
+
+
+class _Camera(TypedDict):
+    """The keyword arguments of :func:`labkit.render.plotter.place_camera` for a camera."""
+
+    eye: tuple[float, float, float]
+    target: tuple[float, float, float]
+    up: tuple[float, float, float]
+    ortho: float
+    clipping: tuple[float, float]
+
+
 #: The demo's camera as :func:`labkit.render.plotter.place_camera` takes it: lookAt(EYE,
 #: FOCAL_POINT, UP) with ortho(±HALF_HEIGHT). The square lies well inside ortho's ±5.5
 #: depth range; VTK needs a positive near plane.
-LECTURE_CAMERA = {"eye": EYE, "target": FOCAL_POINT, "up": UP, "ortho": HALF_HEIGHT,
-                  "clipping": (0.01, 5.5 + float(np.linalg.norm(np.subtract(EYE, FOCAL_POINT))))}
+LECTURE_CAMERA: _Camera = {
+    "eye": EYE, "target": FOCAL_POINT, "up": UP, "ortho": HALF_HEIGHT,
+    "clipping": (0.01, 5.5 + float(np.linalg.norm(np.subtract(EYE, FOCAL_POINT))))}
 
 #: The square's corners and texture coordinates (s, t) = (x, 1 − z): s runs along the
 #: tangent T = +x and t along the bitangent B = N × T = −z, as the demo's frame says.
@@ -51,7 +65,7 @@ SQUARE_FRAME = tangent_frame([1.0, 0.0, 0.0], [0.0, 0.0, -1.0])
 
 @lru_cache(maxsize=8)
 def square_normal_map(difference: str = "forward") -> NDArray[np.uint8]:
-    """The lecture's normal texture: 256×256 RGB8 from the 257×257 raised square."""
+    """Return the lecture's normal texture: 256×256 RGB8 from the 257×257 raised square."""
     normals = height_to_normals(square_heights(), difference=difference)
     return encode_normals(normals[:256, :256])
 
@@ -59,7 +73,7 @@ def square_normal_map(difference: str = "forward") -> NDArray[np.uint8]:
 
 @lru_cache(maxsize=1)
 def coded_normal_map() -> NDArray[np.uint8]:
-    """The normal texture as ``bumpMap.js`` builds and lays it out, in our texel layout.
+    """Return the normal texture as ``bumpMap.js`` builds and lays it out, in our texel layout.
 
     bumpMap.js stores ``normals[i][j] = (d_ij − d_(i+1)j, d_ij − d_i(j+1), 1)`` with row
     ``i`` uploaded under ``UNPACK_FLIP_Y`` (``i = 0`` at t = 1), runs s along +z and t
@@ -78,7 +92,7 @@ def coded_normal_map() -> NDArray[np.uint8]:
 
 def light_position(theta: float, radius: float = 5.5, height: float = 2.0
                    ) -> NDArray[np.float64]:
-    """The demo's light at angle `theta` (radians): (r sin θ, 2, r cos θ).
+    """Return the demo's light at angle `theta` (radians): (r sin θ, 2, r cos θ).
 
     Examples
     --------
@@ -126,7 +140,7 @@ def square_hit(size: int = 512) -> tuple[NDArray[np.float64], NDArray[np.bool_]]
 
 def shade_square(normal_rgb: ArrayLike, light: ArrayLike, *, size: int = 512,
                  background: float = 1.0, ambient: float = 0.0) -> NDArray[np.uint8]:
-    """The demo's frame computed on the CPU: ``(size, size, 3)`` uint8 grey.
+    """Return the demo's frame computed on the CPU: ``(size, size, 3)`` uint8 grey.
 
     Parameters
     ----------

@@ -1,5 +1,7 @@
-"""Surfaces for bump mapping: Blinn's perturbed normal on a parametric surface p(u, v),
-its tangent frame, the sphere, and the orange's dimples (numpy only).
+"""Surfaces for bump mapping, in numpy only.
+
+Blinn's perturbed normal on a parametric surface p(u, v), its tangent frame, the
+sphere, and the orange's dimples.
 
 Public through :mod:`labkit.bumpmap`, which re-exports everything listed here.
 """
@@ -74,8 +76,9 @@ def perturb_normal(p_u: ArrayLike, p_v: ArrayLike, d_u: ArrayLike, d_v: ArrayLik
 
 
 def tangent_frame(p_u: ArrayLike, p_v: ArrayLike) -> NDArray[np.float64]:
-    """The orthonormal frame (T, B, N) of tangent space: T along p_u, N = unit(p_u × p_v),
-    B = N × T (so T × B = N).
+    """Return the orthonormal frame (T, B, N) of tangent space.
+
+    T runs along p_u, N = unit(p_u × p_v), B = N × T (so T × B = N).
 
     Returns
     -------
@@ -132,7 +135,7 @@ def light_to_tangent_space(p_u: ArrayLike, p_v: ArrayLike, L: ArrayLike
 
 def sphere_patch(u: ArrayLike, v: ArrayLike, radius: float = 1.0
                  ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """The sphere p(u, v) = r (cos v cos u, cos v sin u, sin v) and its derivatives.
+    """Return the sphere p(u, v) = r (cos v cos u, cos v sin u, sin v) and its derivatives.
 
     u is the longitude (radians, texture s = u / 2π), v the latitude in [−π/2, π/2]
     (t = v / π + ½); p_u × p_v points outward.
@@ -224,7 +227,7 @@ def orange_heights(shape: tuple[int, int] = (256, 512), *, count: int = 1500,
 
 def sphere_normal_map(d: ArrayLike, radius: float = 1.0, *, strength: float = 1.0
                       ) -> NDArray[np.float64]:
-    """A tangent-space normal map for a sphere whose (s, t) texture holds heights `d`.
+    """Return a tangent-space normal map for a sphere whose (s, t) texture holds heights `d`.
 
     Each texel's normal is :func:`perturb_normal` of the sphere patch with the slopes of
     ``strength · d`` (central differences, wrapping around in longitude), expressed in

@@ -22,7 +22,7 @@ __all__ = ["terrain_heights", "terrain_normal_map"]
 
 def terrain_heights(size: int = 257, *, relief: float = 24.0, seed: int = 3,
                     roughness: float = 2.0) -> NDArray[np.float64]:
-    """An island's elevations ``(size, size)``, in texel units: 0 at sea, up to `relief`.
+    """Return an island's elevations ``(size, size)``, in texel units: 0 at sea, up to `relief`.
 
     Rows run along +y and columns along +x, as :func:`labkit.bumpmap.height_to_normals`
     reads them; with the default `relief` the steepest slopes are near 60°.
@@ -61,7 +61,7 @@ def terrain_heights(size: int = 257, *, relief: float = 24.0, seed: int = 3,
 
 @lru_cache(maxsize=2)
 def terrain_normal_map(relief: float = 24.0) -> NDArray[np.uint8]:
-    """The terrain's normal texture, 256×256 RGB8, forward differences as bumpMap.js."""
+    """Return the terrain's normal texture, 256×256 RGB8, forward differences as bumpMap.js."""
     heights = terrain_heights(257, relief=relief)
     normals = height_to_normals(heights, difference="forward")
     return encode_normals(normals[:256, :256])

@@ -20,6 +20,7 @@ This module is the package's core; its companions build on it: sphere and lat-lo
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -89,7 +90,7 @@ def reflect(I: ArrayLike, N: ArrayLike) -> NDArray[np.float64]:
 
 
 def reflect_toward_viewer(V: ArrayLike, N: ArrayLike) -> NDArray[np.float64]:
-    """The lecture's form ``R = 2(N·V)N − V`` with `V` pointing *to* the viewer.
+    """Return the lecture's form ``R = 2(N·V)N − V`` with `V` pointing *to* the viewer.
 
     A text copy of the slides that lost its minus signs in transcription reads
     ``R = 2(N·V)N V``. Note ``reflect_toward_viewer(V, N) == reflect(-V, N)``.
@@ -165,7 +166,7 @@ def refract(I: ArrayLike, N: ArrayLike, eta: ArrayLike) -> NDArray[np.float64]:
 
 
 def normal_matrix(M: ArrayLike) -> NDArray[np.float64]:
-    """The matrix that carries normals where `M` carries positions: ``(M₃ₓ₃⁻¹)ᵀ``.
+    """Return the matrix that carries normals where `M` carries positions: ``(M₃ₓ₃⁻¹)ᵀ``.
 
     A normal is not a position: it must stay perpendicular to the surface's tangents.
     Tangents turn with the upper-left 3×3 of `M` (translations move points, not
@@ -284,7 +285,7 @@ def cube_face_uv(R: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.float64],
 
 
 def cube_face_direction(face: ArrayLike, s: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
-    """The direction (not normalised) that :func:`cube_face_uv` maps to ``(face, s, t)``.
+    """Return the direction (not normalised) that :func:`cube_face_uv` maps to ``(face, s, t)``.
 
     Parameters
     ----------
@@ -338,8 +339,8 @@ def cube_faces(faces: Sequence[ArrayLike] | ArrayLike) -> NDArray:
     """
     if isinstance(faces, np.ndarray):
         items = list(faces) if faces.ndim >= 3 else [faces]
-    else:
-        items = list(faces)
+    else:  # not an array: a sequence of faces (anything else fails to iterate)
+        items = list(cast(Sequence[ArrayLike], faces))
     if len(items) != 6:
         raise ValueError(f"faces must hold 6 faces (+x, -x, +y, -y, +z, -z); got {len(items)}")
     arrays = [np.asarray(f) for f in items]

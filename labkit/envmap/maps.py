@@ -73,7 +73,7 @@ def sphere_map_uv(R: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64
 
 
 def sphere_map_direction(s: ArrayLike, t: ArrayLike) -> NDArray[np.float64]:
-    """The unit eye-space direction a sphere map stores at ``(s, t)``; NaN outside the disc.
+    """Return the unit eye-space direction a sphere map stores at ``(s, t)``; NaN outside the disc.
 
     The map is the picture of a mirror ball seen from far along +z: the point
     ``(a, b) = (2s − 1, 2t − 1)`` has normal ``n = (a, b, √(1 − a² − b²))`` and shows
@@ -145,7 +145,7 @@ def latlong_uv(R: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
 
 
 def latlong_direction(u: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
-    """The unit direction at latitude–longitude coordinates ``(u, v)``.
+    """Return the unit direction at latitude–longitude coordinates ``(u, v)``.
 
     Examples
     --------
@@ -162,8 +162,9 @@ def latlong_direction(u: ArrayLike, v: ArrayLike) -> NDArray[np.float64]:
 
 
 def sample_latlong(image: ArrayLike, R: ArrayLike) -> NDArray[np.float64]:
-    """Bilinear look-up of a lat-long `image` ``(H, W[, C])`` in the directions `R`
-    (wrapping around in longitude, clamped at the poles).
+    """Look up a lat-long `image` ``(H, W[, C])`` bilinearly in the directions `R`.
+
+    The look-up wraps around in longitude and is clamped at the poles.
 
     Examples
     --------
@@ -254,7 +255,7 @@ def cube_to_cross(faces: Sequence[ArrayLike] | ArrayLike, *, fill: float = 0) ->
 
 
 def cross_to_cube(cross: ArrayLike) -> NDArray:
-    """The inverse of :func:`cube_to_cross`: six faces from a ``(3n, 4n[, C])`` cross.
+    """Return the inverse of :func:`cube_to_cross`: six faces from a ``(3n, 4n[, C])`` cross.
 
     Examples
     --------

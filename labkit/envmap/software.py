@@ -23,7 +23,7 @@ __all__ = ["look_at", "rotation_xyz", "software_reflection", "tetrahedron_sphere
 
 
 def rotation_xyz(theta: ArrayLike) -> NDArray[np.float64]:
-    """The lecture's modelling rotation ``Rx(θx)·Ry(θy)·Rz(θz)`` (degrees), 3×3.
+    """Return the lecture's modelling rotation ``Rx(θx)·Ry(θy)·Rz(θz)`` (degrees), 3×3.
 
     Examples
     --------
@@ -44,7 +44,7 @@ def rotation_xyz(theta: ArrayLike) -> NDArray[np.float64]:
 
 def look_at(eye: ArrayLike, target: ArrayLike = (0, 0, 0), up: ArrayLike = (0, 1, 0)
             ) -> NDArray[np.float64]:
-    """The 4×4 viewing matrix of a camera at `eye` looking at `target` (like MV.js).
+    """Return the 4×4 viewing matrix of a camera at `eye` looking at `target` (like MV.js).
 
     Examples
     --------
@@ -68,7 +68,7 @@ def look_at(eye: ArrayLike, target: ArrayLike = (0, 0, 0), up: ArrayLike = (0, 1
 
 
 def unit_cube(half: float = 0.5) -> tuple[NDArray, NDArray, NDArray]:
-    """The lecture's cube, corners ±`half`, with flat normals.
+    """Return the lecture's cube, corners ±`half`, with flat normals.
 
     Returns
     -------
@@ -83,7 +83,9 @@ def unit_cube(half: float = 0.5) -> tuple[NDArray, NDArray, NDArray]:
     ((24, 3), (12, 3), 0.5)
     """
     half = check_positive("half", half)
-    vertices, normals, triangles = [], [], []
+    vertices: list[np.ndarray] = []
+    normals: list[np.ndarray] = []
+    triangles: list[tuple[int, int, int]] = []
     for axis in range(3):
         for sign in (1.0, -1.0):
             normal = np.zeros(3)
@@ -100,7 +102,7 @@ def unit_cube(half: float = 0.5) -> tuple[NDArray, NDArray, NDArray]:
 
 
 def tetrahedron_sphere(subdivisions: int = 5) -> tuple[NDArray, NDArray, NDArray]:
-    """A unit sphere made, as in the lecture, by subdividing a tetrahedron.
+    """Return a unit sphere made, as in the lecture, by subdividing a tetrahedron.
 
     Each step splits every triangle into four and pushes the new vertices out to the
     sphere; the normals are the vertex positions (smooth shading).
@@ -151,6 +153,7 @@ def _project(eye_points: NDArray, size: tuple[int, int], ortho: float | None,
     aspect = width / height
     depth = -eye_points[:, 2]
     if view_angle is None:
+        assert ortho is not None  # software_reflection checked it: one of the two is given
         half_h = ortho
         x = eye_points[:, 0] / (half_h * aspect)
         y = eye_points[:, 1] / half_h
@@ -342,8 +345,10 @@ def software_reflection(vertices: ArrayLike, triangles: ArrayLike, normals: Arra
 
 def _next_hit(origin: NDArray, direction: NDArray, world: NDArray, normals: NDArray,
               triangles: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-    """Follow rays to the nearest triangle (Möller–Trumbore, every ray against every
-    triangle). Returns the hit points, interpolated unit normals and which rays hit.
+    """Follow rays to the nearest triangle (Möller–Trumbore).
+
+    Every ray is tested against every triangle. Returns the hit points, interpolated
+    unit normals and which rays hit.
     """
     a, b, c = (world[triangles[:, k]] for k in range(3))
     e1, e2 = b - a, c - a
@@ -373,7 +378,7 @@ def _next_hit(origin: NDArray, direction: NDArray, world: NDArray, normals: NDAr
 
 def _sky(cube: NDArray, view: NDArray, size: tuple[int, int], ortho: float | None,
          view_angle: float | None, sample: Callable[..., NDArray], filter: str) -> NDArray:
-    """The cube map seen along each pixel's ray (world directions)."""
+    """Return the cube map seen along each pixel's ray (world directions)."""
     width, height = size
     ys, xs = np.mgrid[0:height, 0:width]
     x = (xs + 0.5) / width * 2 - 1

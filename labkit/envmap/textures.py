@@ -28,7 +28,7 @@ FACE_COLOURS = ((255, 0, 0), (0, 255, 0), (0, 0, 255), (0, 255, 255), (255, 255,
 
 
 def six_colour_faces() -> NDArray[np.uint8]:
-    """The lecture's cube map: ``(6, 1, 1, 3)`` uint8, one texel a face.
+    """Return the lecture's cube map: ``(6, 1, 1, 3)`` uint8, one texel a face.
 
     Examples
     --------
@@ -67,7 +67,7 @@ def _room(size: int) -> NDArray[np.uint8]:
 
 
 def room_faces(size: int = 128) -> NDArray[np.uint8]:
-    """A labelled room: ``(6, size, size, 3)`` uint8, grid lines and face names.
+    """Return a labelled room: ``(6, size, size, 3)`` uint8, grid lines and face names.
 
     Examples
     --------
@@ -105,7 +105,7 @@ def _sky(height: int) -> NDArray[np.uint8]:
 
 
 def latlong_sky(height: int = 256) -> NDArray[np.uint8]:
-    """A latitude–longitude sky: ``(height, 2·height, 3)`` uint8.
+    """Return a latitude–longitude sky: ``(height, 2·height, 3)`` uint8.
 
     Blue sky above the horizon, brown ground below, coloured posts on the horizon in the
     directions of the room's walls (−z magenta straight ahead in the middle column).

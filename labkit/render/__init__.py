@@ -24,8 +24,10 @@ _WHERE = {
 
 
 def window_class() -> str:
-    """The VTK window class labkit renders with here (e.g. ``vtkOSOpenGLRenderWindow``);
-    raises :class:`labkit.RenderError` with the fix when nothing can render.
+    """Return the VTK window class labkit renders with here.
+
+    That is ``vtkOSOpenGLRenderWindow``, say; raises :class:`labkit.RenderError` with
+    the fix when nothing can render.
     """
     from labkit.render._backend import choose_backend
 

@@ -75,7 +75,7 @@ def available_backends() -> dict[str, bool]:
 
 
 def choose_backend() -> Backend:
-    """The backend labkit will use, honouring ``LABKIT_GL``; raises RenderError if none."""
+    """Return the backend labkit will use, honouring ``LABKIT_GL``; raises RenderError if none."""
     found = available_backends()
     wanted = os.environ.get(_ENV, "").strip().lower()
     if wanted:

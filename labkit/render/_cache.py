@@ -1,5 +1,7 @@
-"""Arrays that cost seconds to make (a photograph's heights, an orange's dimples), kept on
-disk between kernels so a scene's first frame does not pay for them again.
+"""Arrays that are slow to make, kept on disk between kernels.
+
+A photograph's heights or an orange's dimples are made once, so a scene's first frame
+in a later kernel does not pay for them again.
 
 The cache is a folder of ``.npy`` files, ``$LABKIT_CACHE`` or ``~/.cache/labkit``; a
 file's name is a hash of what made it (the arguments, the functions' source, labkit's
@@ -28,16 +30,17 @@ _KEPT: dict[str, tuple[np.ndarray, ...]] = {}
 
 
 def cache_folder() -> Path | None:
-    """Where cached arrays live, or None when ``LABKIT_CACHE=off`` or when there is no
-    home folder to put it in (no ``HOME`` and no passwd entry, as in the grader's
-    sandbox on a minimal system): then every array is computed.
+    """Return the folder cached arrays live in, or None to compute every array.
+
+    None when ``LABKIT_CACHE=off`` or when there is no home folder to put it in (no
+    ``HOME`` and no passwd entry, as in the grader's sandbox on a minimal system).
     """
     setting = os.environ.get("LABKIT_CACHE", "").strip()
     if setting.lower() == "off":
         return None
     if setting:
         return Path(setting)
-    base = os.environ.get("XDG_CACHE_HOME")
+    base: str | Path | None = os.environ.get("XDG_CACHE_HOME")
     if not base:
         try:
             base = Path.home() / ".cache"
@@ -48,10 +51,12 @@ def cache_folder() -> Path | None:
 
 def cached_array(recipe: str, make: Callable[[], np.ndarray], *,
                  code: tuple[Callable, ...] = ()) -> np.ndarray:
-    """`make()`'s array, from the cache when `recipe` (a full description of what
-    `make` computes: the arguments, the versions of the libraries it calls) was made
-    before with the same source of the functions in `code`; the array comes back
-    exactly as made.
+    """Return `make()`'s array, from the cache when it was made before.
+
+    It is read from the cache when `recipe` (a full description of what `make`
+    computes: the arguments, the versions of the libraries it calls) was made before
+    with the same source of the functions in `code`; the array comes back exactly as
+    made.
 
     Examples
     --------
@@ -72,10 +77,11 @@ def cached_array(recipe: str, make: Callable[[], np.ndarray], *,
 
 def kept_arrays(recipe: str, make: Callable[[], tuple[np.ndarray, ...]], *,
                 code: tuple[Any, ...] = ()) -> tuple[np.ndarray, ...]:
-    """The arrays `make()` returns, made once a process and kept on disk between
-    processes as :func:`cached_array` keeps one (one ``.npz`` file); every call returns
-    copies, so a caller may write to them. `code` may name modules as well as functions
-    (their whole source is in the key).
+    """Return the arrays `make()` returns, made once a process and kept on disk.
+
+    They are kept between processes as :func:`cached_array` keeps one (one ``.npz``
+    file); every call returns copies, so a caller may write to them. `code` may name
+    modules as well as functions (their whole source is in the key).
 
     Examples
     --------
@@ -105,7 +111,7 @@ def _sources(code: tuple[Any, ...]) -> str:
 
 
 def _path(recipe: str, code: tuple[Any, ...], suffix: str = ".npy") -> Path | None:
-    """The cache file of `recipe` (None when the cache is off)."""
+    """Return the cache file of `recipe` (None when the cache is off)."""
     from labkit import __version__
 
     folder = cache_folder()
@@ -116,8 +122,10 @@ def _path(recipe: str, code: tuple[Any, ...], suffix: str = ".npy") -> Path | No
 
 
 def _write(path: Path, save: Callable[[Any], None]) -> None:
-    """Write `path` atomically with `save(file)`; a cache that cannot be written is no
-    error (a read-only home computes again next time).
+    """Write `path` atomically with `save(file)`.
+
+    A cache that cannot be written is no error: a read-only home computes again next
+    time.
     """
     try:
         path.parent.mkdir(parents=True, exist_ok=True)

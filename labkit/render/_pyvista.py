@@ -2,8 +2,8 @@
 
 ``pyvista.plotting`` imports ``matplotlib.pyplot`` (for one colour cycle and
 ``ChartMPL``) and ``matplotlib.backends.backend_agg`` (for ``ChartMPL``) when it is
-imported; neither is used to draw a VTK scene, and together they are about a third of a
-fresh kernel's time to its first picture (``benchmarks/bench_kernel.py``).
+imported; neither is used to draw a VTK scene, and together they are a large part of a
+fresh kernel's time to its first picture (``benchmarks/bench_kernel.py`` measures it).
 :func:`import_plotting` imports it with both deferred to their first use: while it
 runs, the two modules are stand-ins, which stay bound in PyVista's modules only
 (``pyvista.plotting.colors.plt``, ``pyvista.plotting.charts.plt`` and
@@ -13,9 +13,9 @@ student code included, imports the real matplotlib as usual, before or after.
 A kernel that imported pyplot before (a notebook that plotted first) imports PyVista as
 usual.
 
-VTK's import hook finds each of its modules' libraries by listing ``vtkmodules/`` twice
-(543 files in VTK 9.7), 0.1–0.2 s for the 36 modules of a first frame;
-:func:`quick_vtk_lookup` looks first for the file Python itself would load.
+VTK's import hook finds each of its modules' libraries by listing ``vtkmodules/`` twice,
+for every module a first frame imports; :func:`quick_vtk_lookup` looks first for the
+file Python itself would load.
 """
 
 from __future__ import annotations
@@ -34,8 +34,9 @@ _AGG = "matplotlib.backends.backend_agg"
 
 
 class DeferredModule(types.ModuleType):
-    """Stands for the module `name`: the first attribute asked of it imports the real
-    module, and every attribute comes from there.
+    """Stand-in for the module `name`, imported at the first attribute asked of it.
+
+    Every attribute then comes from the real module.
     """
 
     def __getattr__(self, attribute: str) -> Any:
@@ -48,8 +49,9 @@ class DeferredModule(types.ModuleType):
 
 
 def _figure_canvas_agg(*args: Any, **kwargs: Any) -> Any:
-    """``matplotlib.backends.backend_agg.FigureCanvasAgg(*args, **kwargs)``, imported
-    when first called (PyVista's ``ChartMPL`` calls it).
+    """Return ``matplotlib.backends.backend_agg.FigureCanvasAgg(*args, **kwargs)``.
+
+    The canvas is imported when first called (PyVista's ``ChartMPL`` calls it).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -57,8 +59,10 @@ def _figure_canvas_agg(*args: Any, **kwargs: Any) -> Any:
 
 
 def quick_vtk_lookup() -> None:
-    """Make VTK's import hook look for ``<module><extension suffix>`` in its package
-    before it lists the package's folder (it still does, when that file is not there).
+    """Make VTK's import hook look for ``<module><extension suffix>`` first.
+
+    It looks in its package before it lists the package's folder (which it still
+    does, when that file is not there).
     """
     import vtkmodules
 
@@ -81,8 +85,9 @@ def quick_vtk_lookup() -> None:
 
 
 def import_plotting() -> types.ModuleType:
-    """``pyvista.plotting``, imported (once a process) with matplotlib's pyplot and Agg
-    canvas deferred to their first use.
+    """Return ``pyvista.plotting``, imported once a process.
+
+    Matplotlib's pyplot and Agg canvas are deferred to their first use.
 
     Examples
     --------

@@ -31,7 +31,8 @@ def raise_for_shader_errors(text: str, *, context: str = "") -> None:
         if _NUMBERED.match(body) and body.startswith("1: "):
             source = body
             continue
-        found = [(int(m["line"]), m["text"].strip()) for m in _MESSAGE.finditer(body)]
+        found: list[tuple[int | None, str]] = [
+            (int(m["line"]), m["text"].strip()) for m in _MESSAGE.finditer(body)]
         messages.extend(found or [(None, body.strip())])
     lines = dict((int(n), code) for n, code in _NUMBERED.findall(source))
     quoted = []

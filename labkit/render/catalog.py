@@ -19,8 +19,9 @@ __all__ = ["lecture_modules", "scene_classes"]
 
 
 def lecture_modules() -> list[ModuleType]:
-    """Every module of the lecture packages under ``labkit.render``, imported, in the
-    order :func:`pkgutil.walk_packages` finds them.
+    """Return every module of the lecture packages under ``labkit.render``, imported.
+
+    They come in the order :func:`pkgutil.walk_packages` finds them.
     """
     import labkit.render as package
 
@@ -35,8 +36,9 @@ def lecture_modules() -> list[ModuleType]:
 
 
 def scene_classes() -> list[type]:
-    """Every public :class:`~labkit.render.scene.Scene` subclass of the lectures, sorted
-    by class name (a class re-exported by a package counts once).
+    """Return every public :class:`~labkit.render.scene.Scene` subclass of the lectures.
+
+    They are sorted by class name; a class re-exported by a package counts once.
     """
     from labkit.render.scene import Scene
 

@@ -29,6 +29,7 @@ class Slider:
 
     @property
     def is_int(self) -> bool:
+        """Whether every number of the slider is an int, so its widget is an IntSlider."""
         values = (self.min, self.max, self.value, self.step if self.step is not None else 1)
         return all(isinstance(v, int) and not isinstance(v, bool) for v in values)
 
@@ -66,7 +67,7 @@ class Button:
     value: Any = TOGGLE
 
     def pressed(self, current: Any) -> Any:
-        """The parameter's value after a press, given its `current` value.
+        """Return the parameter's value after a press, given its `current` value.
 
         Examples
         --------

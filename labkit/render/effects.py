@@ -35,9 +35,11 @@ def _shader_path(name: str) -> Path:
 
 
 def read_shader(name: str | Path) -> str:
-    """Read a shader kept beside its lecture's code: ``read_shader("fractals_escape")``
-    reads ``labkit/render/fractals/shaders/escape.glsl`` (the word before the first
-    underscore names the lecture); a path ending in ``.glsl`` is read as it is.
+    """Read a shader kept beside its lecture's code.
+
+    ``read_shader("fractals_escape")`` reads ``labkit/render/fractals/shaders/escape.glsl``
+    (the word before the first underscore names the lecture); a path ending in
+    ``.glsl`` is read as it is.
     """
     path = Path(name) if str(name).endswith(".glsl") else _shader_path(str(name))
     if not path.is_file():
@@ -51,7 +53,7 @@ _STAGES = ("vertex", "fragment", "geometry")
 
 
 class GLSLEffect:
-    """Shader replacements, uniforms and textures attached to one VTK actor.
+    r"""Shader replacements, uniforms and textures attached to one VTK actor.
 
     Parameters
     ----------
@@ -77,7 +79,7 @@ class GLSLEffect:
     >>> actor = plotter.add_mesh(pv.Sphere(radius=2.0))
     >>> fx = GLSLEffect(actor, replacements=[dict(
     ...     stage="fragment", tag="//VTK::Light::Impl",
-    ...     code="//VTK::Light::Impl\\n fragOutput0 = vec4(tint, 1.0);")],
+    ...     code="//VTK::Light::Impl\n fragOutput0 = vec4(tint, 1.0);")],
     ...     uniforms={"tint": (1.0, 0.5, 0.0)})
     >>> grab(plotter)[16, 16].tolist()
     [255, 128, 0]

@@ -18,8 +18,9 @@ __all__ = ["download", "float_framebuffer_pass"]
 
 
 def float_framebuffer_pass() -> Any:
-    """A ``vtkFramebufferPass`` rendering the usual steps into a Float32 colour texture;
-    set it with ``renderer.SetPass`` and read it with :func:`download`.
+    """Return a ``vtkFramebufferPass`` rendering the usual steps into a Float32 texture.
+
+    Set it with ``renderer.SetPass`` and read it with :func:`download`.
     """
     from vtkmodules.vtkRenderingOpenGL2 import (
         vtkFramebufferPass,

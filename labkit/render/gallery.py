@@ -12,10 +12,13 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from PIL.ImageFont import FreeTypeFont
 
 __all__ = ["Figure", "caption_font", "figure", "figures", "labelled_row", "render_gallery",
            "side_by_side", "stack_rows"]
@@ -23,6 +26,8 @@ __all__ = ["Figure", "caption_font", "figure", "figures", "labelled_row", "rende
 
 @dataclass(frozen=True)
 class Figure:
+    """One gallery figure: its PNG's name, its lecture, the function that draws it."""
+
     filename: str
     lecture: str
     make: Callable[[], np.ndarray]
@@ -49,8 +54,9 @@ def figure(filename: str, *, lecture: str, description: str = ""
 
 
 def figures() -> dict[str, Figure]:
-    """All registered figures, importing every module of the lecture packages under
-    ``labkit.render``.
+    """Return all registered figures, by lecture and file name.
+
+    Every module of the lecture packages under ``labkit.render`` is imported first.
     """
     from labkit.render.catalog import lecture_modules
 
@@ -96,9 +102,11 @@ def render_gallery(outdir: str | Path, *, only: list[str] | None = None,
 
 
 @lru_cache(maxsize=4)
-def caption_font(size: int) -> object:
-    """DejaVu Sans at `size` pixels for captions: Pillow's built-in bitmap font has no
-    Greek (an α came out as a box); matplotlib, a dependency, ships this one.
+def caption_font(size: int) -> FreeTypeFont:
+    """Return DejaVu Sans at `size` pixels for captions.
+
+    Pillow's built-in bitmap font has no Greek (an α comes out as a box); matplotlib, a
+    dependency, ships this one.
     """
     from matplotlib import font_manager
     from PIL import ImageFont
@@ -163,9 +171,7 @@ def labelled_row(images: Sequence[np.ndarray], labels: Sequence[str], *, gap: in
 
 
 def stack_rows(rows: Sequence[np.ndarray], gap: int = 6) -> np.ndarray:
-    """Rows of pictures ``(H, W, 3)`` uint8 one above the other, padded white to the
-    widest.
-    """
+    """Stack rows of pictures ``(H, W, 3)`` uint8, padded white to the widest."""
     width = max(r.shape[1] for r in rows)
     padded = [np.pad(r, ((0, gap), (0, width - r.shape[1]), (0, 0)), constant_values=255)
               for r in rows]

@@ -10,6 +10,7 @@ __all__ = ["main"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``labkit gallery OUTDIR [--only NAME...] [--list]``; return the exit status."""
     parser = argparse.ArgumentParser(prog="labkit gallery",
                                      description="Render every lecture's key figures to PNG.")
     parser.add_argument("outdir", help="folder for the PNG files (created if missing)")

@@ -18,7 +18,7 @@ __all__ = ["polydata"]
 def polydata(points: ArrayLike, polygons: ArrayLike, normals: ArrayLike | None = None, *,
              tangents: ArrayLike | None = None, tcoords: ArrayLike | None = None,
              cell_rgb: ArrayLike | None = None) -> Any:
-    """A ``pyvista.PolyData`` of polygons, with the point and cell data given.
+    """Return a ``pyvista.PolyData`` of polygons, with the point and cell data given.
 
     Parameters
     ----------

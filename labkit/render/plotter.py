@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -11,7 +11,10 @@ from labkit.render._backend import configure
 from labkit.render._shaderlog import raise_for_shader_errors
 from labkit.render._vtklog import drain, errors
 
-__all__ = ["course_theme", "grab", "make_plotter", "place_camera"]
+__all__ = ["Lighting", "course_theme", "grab", "make_plotter", "place_camera"]
+
+#: The lights a plotter can start with (PyVista's names); None leaves it unlit.
+Lighting = Literal["light kit", "three lights"] | None
 
 _ANTI_ALIASING = (False, "msaa", "ssaa", "fxaa")
 #: The multisampling of an ``anti_aliasing="msaa"`` window (llvmpipe's most); a scene
@@ -20,7 +23,7 @@ MSAA_SAMPLES = 4
 
 
 def course_theme() -> Any:
-    """A fixed PyVista theme, so renders do not depend on a user's global theme."""
+    """Return a fixed PyVista theme, so renders do not depend on a user's global theme."""
     import pyvista as pv
 
     theme = pv.themes.DocumentTheme()
@@ -36,8 +39,8 @@ def course_theme() -> Any:
 
 
 def make_plotter(size: tuple[int, int] = (512, 512), *, background: Any = "white",
-                 anti_aliasing: bool | str = False, lighting: str | None = "light kit") -> Any:
-    """An off-screen ``pyvista.Plotter`` with the course's settings.
+                 anti_aliasing: bool | str = False, lighting: Lighting = "light kit") -> Any:
+    """Return an off-screen ``pyvista.Plotter`` with the course's settings.
 
     Parameters
     ----------
@@ -127,8 +130,9 @@ def _check(context: str) -> None:
 
 def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str = "",
          region: tuple[int, int] | None = None) -> np.ndarray:
-    """Render `plotter` and return its pixels, ``(H, W, 3)`` (or 4 with `alpha`) uint8,
-    top row first.
+    """Render `plotter` and return its pixels, top row first.
+
+    The pixels are ``(H, W, 3)`` (or 4 with `alpha`) uint8.
 
     With `raw`, the ``(H, W, 4)`` RGBA pixels as GL keeps them, bottom row first: a
     view of a buffer that the next grab overwrites. For code that reads numbers out of a
@@ -166,8 +170,10 @@ def grab(plotter: Any, *, alpha: bool = False, raw: bool = False, context: str =
 
 
 def _read_back(plotter: Any, channels: int, region: tuple[int, int]) -> np.ndarray:
-    """The back buffer's lower-left `region` as ``(height, width, channels)`` uint8, bottom
-    row first, in a buffer the plotter keeps for the next read.
+    """Return the back buffer's lower-left `region`, bottom row first.
+
+    The pixels are ``(height, width, channels)`` uint8, in a buffer the plotter keeps
+    for the next read.
     """
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkCommonCore import vtkUnsignedCharArray

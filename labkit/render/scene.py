@@ -37,12 +37,15 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Iterator
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
 from labkit._validation import check_int
 from labkit.render.controls import Button, Control, Slider
+
+if TYPE_CHECKING:
+    from labkit.render.plotter import Lighting
 
 __all__ = ["Scene"]
 
@@ -76,7 +79,7 @@ class Scene:
     size: tuple[int, int] = (512, 512)
     background: Any = "white"
     anti_aliasing: bool | str = False
-    lighting: str | None = "light kit"
+    lighting: Lighting = "light kit"
     #: Parameters a mouse drag turns (horizontal, vertical), in degrees, for scenes
     #: that place their camera from sliders (None for an axis the drag leaves alone);
     #: None lets a drag turn the camera itself.

@@ -15,7 +15,7 @@ with `origin`, as ``matplotlib.pyplot.imshow`` does: ``"lower"`` for GL's order,
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -29,7 +29,7 @@ ORIGINS = ("lower", "upper")
 
 
 def _image_data(rows: np.ndarray) -> Any:
-    """A ``vtkImageData`` whose first row is `rows[0]` (t = 0)."""
+    """Return a ``vtkImageData`` whose first row is `rows[0]` (t = 0)."""
     from vtkmodules.util.numpy_support import numpy_to_vtk
     from vtkmodules.vtkCommonCore import VTK_FLOAT, VTK_UNSIGNED_CHAR
     from vtkmodules.vtkCommonDataModel import vtkImageData
@@ -82,7 +82,7 @@ def _settings(texture: Any, *, interpolate: bool, repeat: bool) -> Any:
 
 def texture(array: ArrayLike, *, origin: str, interpolate: bool = False,
             repeat: bool = False) -> Any:
-    """A 2-D ``vtkTexture`` holding `array` texel for texel.
+    """Return a 2-D ``vtkTexture`` holding `array` texel for texel.
 
     Parameters
     ----------
@@ -115,8 +115,9 @@ def texture(array: ArrayLike, *, origin: str, interpolate: bool = False,
 
 
 def replace_texels(texture: Any, array: ArrayLike, *, origin: str) -> None:
-    """Give `texture` (made by :func:`texture`) new texels, of any size; the next render
-    uploads them.
+    """Give `texture` (made by :func:`texture`) new texels, of any size.
+
+    The next render uploads them.
 
     Examples
     --------
@@ -131,7 +132,7 @@ def replace_texels(texture: Any, array: ArrayLike, *, origin: str) -> None:
 
 
 def cube_texture(faces: Sequence[ArrayLike] | ArrayLike, *, interpolate: bool = False) -> Any:
-    """A cube-map ``vtkTexture`` from six uint8 faces in the order +x, −x, +y, −y, +z, −z.
+    """Return a cube-map ``vtkTexture`` from six uint8 faces in the order +x, −x, +y, −y, +z, −z.
 
     Each face's row 0 is t = 0, as ``gl.texImage2D`` receives a face (the convention
     of :mod:`labkit.envmap`). `interpolate` selects linear filtering; the lecture's map
@@ -142,7 +143,8 @@ def cube_texture(faces: Sequence[ArrayLike] | ArrayLike, *, interpolate: bool = 
     >>> cube_texture(np.zeros((6, 2, 2, 3), np.uint8)).GetCubeMap()
     True
     """
-    items = list(faces)
+    # an array iterates over its first axis, a sequence over its faces
+    items = list(cast(Sequence[ArrayLike], faces))
     if len(items) != 6:
         raise ValueError(f"faces must hold 6 faces (+x, -x, +y, -y, +z, -z); got {len(items)}")
     cube = [np.asarray(face) for face in items]

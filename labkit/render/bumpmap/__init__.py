@@ -1,6 +1,7 @@
-"""The scenes of lecture 2, bump maps: the lecture's square, VTK's normal texture, the
-orange, per-vertex against per-fragment lighting, heights from a photograph, and
-bumpMap2's terrain.
+"""Lecture 2's scenes: bump maps on the GPU.
+
+The lecture's square, VTK's normal texture, the orange, per-vertex against
+per-fragment lighting, heights from a photograph, and bumpMap2's terrain.
 
 Every scene turns a light around the surface: ``theta`` (degrees) places it, and the
 play control adds the lecture's 0.01 rad a frame on top, as ``bumpMap.js`` does with

@@ -1,5 +1,6 @@
-"""What the bump-map scenes share: the lecture's camera and shader set-up, and the
-turning light every scene has.
+"""What the bump-map scenes share: the bump shader on a square, and the turning light.
+
+Every scene has the light, and the square scenes the lecture's camera and uniforms.
 """
 
 from __future__ import annotations
@@ -61,5 +62,5 @@ class _TurningLight(Scene):
         self._spin += RADIANS_PER_FRAME * max(0, int(self.params["frame"]) - int(before["frame"]))
 
     def _angle(self, theta: float, **_: Any) -> float:
-        """The light's angle in radians: the slider plus what the played frames added."""
+        """Return the light's angle in radians: the slider plus the played frames' turn."""
         return float(np.radians(theta)) + self._spin

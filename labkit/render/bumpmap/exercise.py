@@ -29,4 +29,5 @@ class BumpShaderScene(StudentShader, BumpSquareScene):
     uniforms = ("normalMap", "frameT", "frameB", "frameN", "diffuseProduct")
 
     def student_effect(self) -> Any:
+        """Return the square's bump effect, the one the student's code replaces."""
         return self.effect

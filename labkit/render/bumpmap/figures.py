@@ -1,5 +1,7 @@
-"""Lecture 2's gallery figures: the lecture's square, per-vertex against per-fragment
-lighting, VTK's normal texture, the orange and bumpMap2's terrain.
+"""Lecture 2's gallery figures.
+
+The lecture's square, per-vertex against per-fragment lighting, VTK's normal texture,
+the orange and bumpMap2's terrain.
 """
 
 from __future__ import annotations

@@ -28,7 +28,7 @@ _FS_DEC = "//VTK::PositionVC::Dec\nin vec3 bumpPositionMC;\n"
 
 
 def grey_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
-    """A texture of values in [0, 1], ``(H, W)`` with row 0 at t = 0, stored as grey RGB8."""
+    """Return a texture of values in [0, 1], ``(H, W)`` with row 0 at t = 0, as grey RGB8."""
     values = as_finite_array("values", values, ndim=2)
     grey = np.round(255 * np.clip(values, 0.0, 1.0)).astype(np.uint8)
     return texture(np.repeat(grey[..., None], 3, axis=-1), origin="lower",
@@ -36,9 +36,11 @@ def grey_texture(values: ArrayLike, *, interpolate: bool = False) -> Any:
 
 
 def triangle_mesh(arrays: dict[str, np.ndarray]) -> Any:
-    """A ``pyvista.PolyData`` of triangles from the quads of
-    :func:`labkit.bumpmap.square_arrays` or :func:`labkit.bumpmap.sphere_arrays`, with
-    their normals and tangents active (the normal-texture path reads both).
+    """Return a ``pyvista.PolyData`` of triangles from the quads of a bump-map mesh.
+
+    `arrays` is :func:`labkit.bumpmap.square_arrays` or
+    :func:`labkit.bumpmap.sphere_arrays`; the normals and tangents are made active (the
+    normal-texture path reads both).
     """
     mesh = polydata(**arrays).triangulate()
     data = mesh.GetPointData()  # triangulate keeps the arrays; make them active again

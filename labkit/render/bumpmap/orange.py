@@ -1,5 +1,6 @@
-"""The slides' orange: a dimple normal map against the same dimples' shading baked into a
-colour texture.
+"""The slides' orange: a dimple normal map against the same dimples baked into a photo.
+
+The photo is a colour texture holding the dimples' shading under one light.
 """
 
 from __future__ import annotations
@@ -52,8 +53,9 @@ def _orange_light(angle: float) -> np.ndarray:
 def _bake_orange(normals: np.ndarray, light: np.ndarray,
                  surface: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                  ) -> np.ndarray:
-    """A photograph of the dimpled peel taken with the light at `light`, as RGB8 texels
-    holding half its colour (see ``bumpmap_photo.frag``).
+    """Return a photograph of the dimpled peel taken with the light at `light`.
+
+    The texels are RGB8 holding half the colour (see ``bumpmap_photo.frag``).
 
     The photo is the orange's colour times the dimples' shading relative to the smooth
     sphere's under that light: lit by the same light on a smooth sphere it gives exactly
@@ -73,8 +75,10 @@ def _bake_orange(normals: np.ndarray, light: np.ndarray,
 
 
 def _orange_surface(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Each texel's point on the sphere, its dimpled normal in world space and the
-    smooth sphere's unit normal (no light yet).
+    """Return each texel's point, dimpled normal and smooth normal on the sphere.
+
+    The dimpled normal is in world space, the smooth one the sphere's unit normal; no
+    light yet.
     """
     height, width = normals.shape[:2]
     u = 2 * np.pi * (np.arange(width) + 0.5) / width
@@ -86,8 +90,10 @@ def _orange_surface(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 class OrangeScene(_TurningLight):
-    """The slides' orange: a dimple normal map (left) against a photograph of the same
-    dimpled peel, taken with the light at ``baked_at`` degrees, on a lit sphere (right).
+    """The slides' orange: a dimple normal map against a photograph of the dimples.
+
+    Left, the normal map; right, a photograph of the same dimpled peel, taken with the
+    light at ``baked_at`` degrees, on a lit sphere.
 
     Both spheres are lit by the same turning light, so on both the terminator moves. On
     the left every dimple follows the light; on the right the dimples keep the light and
@@ -98,10 +104,12 @@ class OrangeScene(_TurningLight):
     size = (1024, 512)
 
     def controls(self) -> list[Control]:
+        """Return the turning light and the angle the photo was taken at."""
         return [*self._light_controls(theta=0.0),
                 Slider("baked_at", 0.0, 360.0, 0.0, step=5.0, description="baked for θ (°)")]
 
     def build(self, plotter: Any) -> None:
+        """Add the bump-mapped sphere and the photographed one, each with its shader."""
         from labkit.render.bumpmap.gpu import attach_bump_shader, triangle_mesh
 
         normals, encoded = _orange_maps(_ORANGE_STRENGTH)
@@ -126,12 +134,13 @@ class OrangeScene(_TurningLight):
             dict(lightPositionMC=_orange_light(0.0), ambientLevel=_ORANGE_AMBIENT,
                  diffuseLevel=_ORANGE_DIFFUSE),
             {"photoMap": self.baked_texture})
-        for actor in (bumped, baked):  # closed surfaces: skip the back half (2× faster)
+        for actor in (bumped, baked):  # closed surfaces: skip the back half
             actor.GetProperty().BackfaceCullingOn()
         self._baked_at = (0.0, 1)  # (baked_at, texel step) of the photo in the texture
         place_camera(plotter, (0, -8, 1.6), up=(0, 0, 1), ortho=1.2, clipping=(1.0, 20.0))
 
     def update(self, *, theta: float, frame: int, baked_at: float, **_: Any) -> None:
+        """Move the light on both spheres; take the photo again if `baked_at` moved."""
         light = _orange_light(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=light)
         self.photo_effect.set_uniforms(lightPositionMC=light)
@@ -140,8 +149,9 @@ class OrangeScene(_TurningLight):
         if (baked_at, step) != self._baked_at:
             normals, surface = self.normals, self._surface
             if step > 1:
-                normals, surface = normals[::step, ::step], tuple(
-                    a[::step, ::step] for a in surface)
+                p, world, smooth = surface
+                normals, surface = normals[::step, ::step], (
+                    p[::step, ::step], world[::step, ::step], smooth[::step, ::step])
             baked = _bake_orange(normals, _orange_light(np.radians(baked_at)), surface)
             replace_texels(self.baked_texture, baked, origin="lower")
             self._baked_at = (baked_at, step)

@@ -27,6 +27,7 @@ class ImageBumpScene(_TurningLight):
     """
 
     def controls(self) -> list[Control]:
+        """Return the turning light, the strength, the image and bump map or emboss."""
         return [*self._light_controls(theta=45.0),
                 Slider("strength", 0.0, 4.0, 1.0, step=0.05, description="strength"),
                 Dropdown("image", bumpmap.IMAGE_NAMES, "brick", description="image"),
@@ -36,6 +37,7 @@ class ImageBumpScene(_TurningLight):
     height_scale = 24.0
 
     def build(self, plotter: Any) -> None:
+        """Add the lecture's square with the brick photograph's maps."""
         from labkit.render.bumpmap.gpu import triangle_mesh
 
         self._textures: dict[str, tuple[Any, Any]] = {}
@@ -46,7 +48,7 @@ class ImageBumpScene(_TurningLight):
         place_camera(plotter, **LECTURE_CAMERA)
 
     def _maps(self, name: str) -> tuple[Any, Any]:
-        """The normal and height textures of one image, made once per scene."""
+        """Return the normal and height textures of one image, made once per scene."""
         from labkit.render.bumpmap.gpu import grey_texture
 
         if name not in self._textures:
@@ -57,6 +59,7 @@ class ImageBumpScene(_TurningLight):
 
     def update(self, *, theta: float, frame: int, strength: float, image: str, mode: str,
                **_: Any) -> None:
+        """Switch the image's maps if it changed, then the light, strength and mode."""
         if image != self._image:
             normal, height = self._maps(image)
             self.effect.set_texture("normalMap", normal).set_texture("heightMap", height)
@@ -68,8 +71,10 @@ class ImageBumpScene(_TurningLight):
 
 
 def _image_maps(name: str, height_scale: float) -> tuple[np.ndarray, np.ndarray]:
-    """The encoded normal map and the heights of image `name`, kept in the process and
-    on disk after the first time (a switch of image then costs its textures only).
+    """Return the encoded normal map and the heights of image `name`.
+
+    Both are kept in the process and on disk after the first time, so a switch of image
+    then costs its textures only.
     """
     import labkit.bumpmap.core
     from labkit.render._cache import kept_arrays
@@ -85,8 +90,10 @@ def _image_maps(name: str, height_scale: float) -> tuple[np.ndarray, np.ndarray]
 
 
 def _image_heights(name: str) -> Any:
-    """:func:`labkit.bumpmap.image_heights` at 256², from labkit's cache after the first
-    time (importing scikit-image's filters and blurring costs seconds).
+    """Return :func:`labkit.bumpmap.image_heights` at 256², cached after the first time.
+
+    Importing scikit-image's filters and blurring is slow; labkit's cache keeps the
+    result on disk.
     """
     from importlib.metadata import version
 

@@ -1,5 +1,7 @@
-"""The lecture's square: the ``bumpMap`` demo, per-vertex against per-fragment lighting, and
-our shader beside VTK's own normal texture.
+"""The lecture's square: the ``bumpMap`` demo and two comparisons on it.
+
+Per-vertex against per-fragment lighting, and our shader beside VTK's own normal
+texture.
 """
 
 from __future__ import annotations
@@ -43,16 +45,18 @@ class BumpSquareScene(_TurningLight):
     """
 
     def controls(self) -> list[Control]:
+        """Return the turning light, the differences' menu and the as-coded toggle."""
         return [*self._light_controls(),
                 Dropdown("difference", _DIFFERENCES, "forward", description="differences"),
                 Toggle("as_coded", False,
                        description="as coded (bumpMap.js's texture layout: a sunken square)")]
 
     def normal_map(self, difference: str, as_coded: bool) -> np.ndarray:
-        """The 256×256 RGB8 normal texture these parameters shade with."""
+        """Return the 256×256 RGB8 normal texture these parameters shade with."""
         return coded_normal_map() if as_coded else square_normal_map(difference)
 
     def build(self, plotter: Any) -> None:
+        """Add the square with our bump shader and a texture for every choice of map."""
         from labkit.render.bumpmap.gpu import triangle_mesh
 
         self.textures = {name: texture(square_normal_map(name), origin="lower")
@@ -64,8 +68,9 @@ class BumpSquareScene(_TurningLight):
         place_camera(plotter, **LECTURE_CAMERA)
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame for the current parameters computed in numpy (no GPU): what
-        :meth:`render` must match.
+        """Return the frame for the current parameters computed in numpy (no GPU).
+
+        It is what :meth:`render` must match.
         """
         self.set(**changes)
         p = self.params
@@ -73,6 +78,7 @@ class BumpSquareScene(_TurningLight):
                             light_position(self._angle(**p)), size=self.size[1])
 
     def update(self, *, theta: float, difference: str, as_coded: bool, **_: Any) -> None:
+        """Move the light and show the chosen normal map."""
         self.light = light_position(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=self.light)
         shown = "as coded" if as_coded else difference
@@ -82,8 +88,10 @@ class BumpSquareScene(_TurningLight):
 
 
 class VertexFragmentScene(_TurningLight):
-    """The same bump lit per vertex (left: shaded at the mesh's vertices on the CPU and
-    interpolated, Gouraud) and per fragment (right: our bump shader).
+    """The same bump lit per vertex (left) and per fragment (right).
+
+    Left, shaded at the mesh's vertices on the CPU and interpolated (Gouraud); right,
+    our bump shader.
 
     With the lecture's single polygon (``cells`` = 1) the per-vertex square shows no
     bump at all; only when the triangles shrink to the texels does it catch up.
@@ -92,10 +100,12 @@ class VertexFragmentScene(_TurningLight):
     size = (1024, 512)
 
     def controls(self) -> list[Control]:
+        """Return the turning light and the per-vertex square's cells per side."""
         return [*self._light_controls(theta=300.0),
                 Dropdown("cells", (1, 16, 64, 256), 64, description="cells per side")]
 
     def build(self, plotter: Any) -> None:
+        """Add a per-vertex square for every cell count, and the per-fragment square."""
         from labkit.render.bumpmap.gpu import triangle_mesh
 
         encoded = square_normal_map("forward")
@@ -114,6 +124,7 @@ class VertexFragmentScene(_TurningLight):
         place_camera(plotter, **LECTURE_CAMERA)
 
     def update(self, *, theta: float, frame: int, cells: int, **_: Any) -> None:
+        """Move the light; shade the chosen per-vertex square's vertices on the CPU."""
         light = light_position(self._angle(theta))
         # the fragment-lit square's model coordinates are the unit square moved by +_SIDE
         self.effect.set_uniforms(lightPositionMC=light + _SIDE)
@@ -142,9 +153,11 @@ class NormalTextureScene(_TurningLight):
     size = (1024, 512)
 
     def controls(self) -> list[Control]:
+        """Return the turning light."""
         return self._light_controls(theta=30.0)
 
     def build(self, plotter: Any) -> None:
+        """Add our square, VTK's normal-textured square and its positional light."""
         import pyvista as pv
 
         from labkit.render.bumpmap.gpu import triangle_mesh
@@ -161,6 +174,7 @@ class NormalTextureScene(_TurningLight):
         place_camera(plotter, **LECTURE_CAMERA)
 
     def update(self, *, theta: float, frame: int, **_: Any) -> None:
+        """Move our shader's light and VTK's to the same place relative to each square."""
         light = light_position(self._angle(theta))
         # the meshes are the unit square moved by ∓_SIDE: model coordinates include it
         self.effect.set_uniforms(lightPositionMC=light - _SIDE)

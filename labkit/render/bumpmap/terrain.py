@@ -45,6 +45,7 @@ class TerrainBumpScene(_TurningLight):
     """
 
     def controls(self) -> list[Control]:
+        """Return the turning light, the eye's two angles and their ±5° buttons."""
         return [*self._light_controls(theta=60.0),
                 Slider("eye_theta", -180.0, 180.0, round(EYE_THETA0, 1), step=0.5,
                        description="eye θ (°)"),
@@ -55,13 +56,14 @@ class TerrainBumpScene(_TurningLight):
                 Button("φ −5°", "eye_phi", _nudge(-5.0))]
 
     def eye(self) -> np.ndarray:
-        """The eye's position for the current ``eye_theta`` and ``eye_phi``."""
+        """Return the eye's position for the current ``eye_theta`` and ``eye_phi``."""
         theta, phi = np.radians(self.params["eye_theta"]), np.radians(self.params["eye_phi"])
         direction = np.array([np.cos(phi) * np.sin(theta), np.sin(phi),
                               np.cos(phi) * np.cos(theta)])
         return np.asarray(FOCAL_POINT) + _RADIUS * direction
 
     def build(self, plotter: Any) -> None:
+        """Add the square with the terrain's normal map and bumpMap2's ambient term."""
         from labkit.render.bumpmap.gpu import triangle_mesh
 
         actor = plotter.add_mesh(triangle_mesh(square_arrays()), color="white")
@@ -69,6 +71,7 @@ class TerrainBumpScene(_TurningLight):
         self.effect.set_uniforms(ambientProduct=TERRAIN_AMBIENT)
 
     def update(self, *, theta: float, **_: Any) -> None:
+        """Move the light, and the camera to the eye's angles."""
         self.light = light_position(self._angle(theta))
         self.effect.set_uniforms(lightPositionMC=self.light)
         far = 5.5 + _RADIUS
@@ -78,8 +81,9 @@ class TerrainBumpScene(_TurningLight):
                      clipping=(0.01, far))
 
     def cpu_render(self, **changes: Any) -> np.ndarray:
-        """The frame at the lecture's view (eye (2, 2, 2)) for the current light, in
-        numpy: ``(H, W, 3)`` uint8.
+        """Return the frame at the lecture's view for the current light, in numpy.
+
+        The view is the lecture's eye (2, 2, 2); the frame ``(H, W, 3)`` uint8.
         """
         self.set(**changes)
         angle = self._angle(**self.params)
@@ -87,8 +91,10 @@ class TerrainBumpScene(_TurningLight):
                              ambient=TERRAIN_AMBIENT)
 
     def texel_grey(self, s: float, t: float) -> int:
-        """The grey (0..255) of the texel at texture coordinates (s, t) for the current
-        light: what every view shows there, the eye's position notwithstanding.
+        """Return the grey (0..255) of the texel at (s, t) for the current light.
+
+        Every view shows that grey there, wherever the eye is: diffuse light does not
+        depend on it.
         """
         angle = self._angle(**self.params)
         normals = bumpmap.decode_normals(terrain_normal_map())

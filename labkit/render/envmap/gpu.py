@@ -1,9 +1,10 @@
 """Lecture 1's rendering pieces: cube-map textures, mirror actors, a skybox, cameras.
 
 The mirror shader (``shaders/envmap_mirror.frag.glsl``) is our own GLSL ``reflect``
-plus a cube-map look-up, not VTK's image-based lighting (which costs 40–67 s a frame in
-software). The modelling matrix goes to the shader as a uniform as well as to the actor,
-so that the "as coded" normal matrix of Angel's example code can differ from the correct one.
+plus a cube-map look-up, not VTK's image-based lighting (far too slow in software: see
+``labkit/render/README.md``). The modelling matrix goes to the shader as a uniform as
+well as to the actor, so that the "as coded" normal matrix of Angel's example code can
+differ from the correct one.
 """
 
 from __future__ import annotations
