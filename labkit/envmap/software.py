@@ -1,6 +1,6 @@
 """The CPU "software reflection": what a perfect mirror shows, computed in numpy.
 
-Re-exported by :mod:`labkit.envmap`. It is the reference the GPU renders of
+Re-exported by :mod:`labkit.envmap`. It is the CPU twin the GPU renders of
 :mod:`labkit.render.envmap` are checked against, and the place a student's own
 ``reflect`` and ``sample_cube`` plug in. It rasterises the triangles with a depth
 buffer, interpolates position and normal per pixel (perspective-correct) and, like the

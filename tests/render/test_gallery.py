@@ -20,6 +20,12 @@ def test_every_figure_is_registered_once_and_named_by_lecture() -> None:
         assert name.endswith(".png") and fig.lecture.isdigit() and len(fig.lecture) == 2
 
 
+def test_every_figure_is_made_in_its_lectures_figures_module() -> None:
+    for name, fig in gallery.figures().items():
+        module = fig.make.__module__
+        assert module.startswith("labkit.render.") and module.endswith(".figures"), (name, module)
+
+
 def test_blank_figures_are_an_error() -> None:
     with pytest.raises(ValueError, match="is blank"):
         gallery._check_image("white.png", np.full((8, 8, 3), 255, np.uint8))
