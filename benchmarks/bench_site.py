@@ -4,8 +4,11 @@ One build of the site by ``docs/build.py`` into a temporary folder, as ``bash .c
 and ``tests/docs/test_site.py`` do it; its rows come from the build's own log: executing the
 six student copies, rendering the gallery, ``sphinx-build``, and the whole. Then
 ``tests/docs/test_site.py`` on that site (``LABKIT_SITE``): the browser's share. The whole
-build is measured against executing the lectures in the same build, the part nbmake
-pays too. The targets come from CI's budget: the whole run must stay under 20 minutes
+build is measured against executing the lectures in the same build. That execution is
+also CI's check that every student copy runs top to bottom (``.ci/test`` runs no nbmake
+over them beside it); a row times that check as nbmake would run it (``labkit assign``,
+then ``pytest --nbmake`` over the six copies), against the site's executing: the time
+the build saves CI. The targets come from CI's budget: the whole run must stay under 20 minutes
 and took about 14 before the site, so the build may take 4 minutes and build and
 browser checks together 6. The site's size has a target too: 50 MB, small enough for
 any static host. One run each (a build is minutes); skipped in ``--quick``. On a
@@ -77,12 +80,26 @@ def rows(quick: bool = False) -> list[Row]:
              str(REPO / "tests" / "docs" / "test_site.py")], cwd=REPO, capture_output=True,
             text=True, timeout=1800, env=dict(os.environ, LABKIT_SITE=str(site)))
         browser_wall = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)  # the build's and checks'
+
+        start = time.perf_counter()
+        course = Path(folder) / "course"
+        subprocess.run([sys.executable, "-m", "labkit", "assign", "--quiet",
+                        str(REPO / "notebooks"), str(course)], cwd=REPO, check=True,
+                       capture_output=True, timeout=600)
+        nbmake = subprocess.run(
+            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbmake",
+             "--nbmake-timeout=300", *map(str, sorted(course.glob("*/student")))],
+            cwd=REPO, capture_output=True, text=True, timeout=1800)
+        nbmake_wall = time.perf_counter() - start
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     passed = _PASSED.search(checked.stdout)
     verdict = (f"{passed.group(1)} passed" if checked.returncode == 0 and passed
                else f"FAILED (exit {checked.returncode})")
     lectures = sum(executed)
+    nbmade = _PASSED.search(nbmake.stdout)
+    nbmake_verdict = (f"{nbmade.group(1)} passed" if nbmake.returncode == 0 and nbmade
+                      else f"FAILED (exit {nbmake.returncode})")
     return [
         Row(f"site: executing the {len(executed)} student copies (nbclient)", lectures),
         Row(f"site: rendering the gallery's {figures} figures", float(gallery)),
@@ -93,6 +110,8 @@ def rows(quick: bool = False) -> list[Row]:
         Row("site: CI's cost, build + browser checks", build_wall + browser_wall,
             target=CI_TARGET_S),
         Row("site: their CPU time, every process (user + sys)", cpu),
+        Row(f"student copies: assign + nbmake ({nbmake_verdict}), saved by the build's run",
+            nbmake_wall, baseline=lectures, baseline_name="site's executing"),
         Row(f"site: size ({files} files)", float(megabytes), unit=" MB",
             target=SIZE_TARGET_MB),
     ]

@@ -11,7 +11,11 @@ The site is Sphinx with myst-nb (the lectures), the PyData theme and numpydoc (t
    ``labkit.solution_or_reference`` and so shows labkit's reference at work. A shader
    exercise left as its stub would draw its "not yet" stripes; for the site a first
    cell, executed but not published, has ``labkit.shader_scene`` run labkit's reference
-   shader instead (its source is not shown, only its picture). A live view's output keeps
+   shader instead (its source is not shown, only its picture), after the stub went
+   through what a student's run does with it (its check, its first frame; their words
+   are not printed). This execution follows nbmake's rule (300 s a cell, an error stops
+   the build unless its cell is tagged ``raises-exception``), so it is also CI's check
+   that every student copy runs top to bottom (``.ci/test``). A live view's output keeps
    the still frame it carries beside the widget; the widget itself, which needs a
    kernel, is dropped.
    ``feedback.ipynb``, the site's own page of what a wrong answer gets, is executed
@@ -73,6 +77,9 @@ MATHJAX_SKIP = ("localization", "extensions/a11y/mathmaps", "jax/output/SVG")
 #: Run first in every lecture, and removed before the page is made (see the module doc).
 PRELUDE = '''\
 def _labkit_site():
+    import contextlib
+    import io
+
     import labkit.grading
     from labkit.grading.shader_exercise import is_stub
     from labkit.grading.registry import get_exercise
@@ -83,6 +90,16 @@ def _labkit_site():
         exercise = get_exercise(exercise_id)
         if exercise.glsl is None or not is_stub(source):
             return checked(exercise_id, source)
+        # First what a student's first run does with the stub (its check, then the
+        # view's first frame of the stripes), its words kept off the page, so that this
+        # execution is also the student copy's run-all check; then the reference.
+        with contextlib.redirect_stdout(io.StringIO()), \
+                contextlib.redirect_stderr(io.StringIO()):
+            stub = checked(exercise_id, source)
+            try:
+                stub.render()
+            finally:
+                stub.close()
         print(f"labkit: {exercise_id} is not written yet, so this view runs labkit's "
               "reference shader.")
         return exercise.glsl.scene(exercise.glsl.solution)
