@@ -119,6 +119,10 @@ class SiteError(RuntimeError):
 
 
 def log(message: str) -> None:
+    """Print one line of the build's log, ``site: <message>``.
+
+    ``benchmarks/bench_site.py`` reads its rows from these lines.
+    """
     print(f"site: {message}", flush=True)
 
 
@@ -127,8 +131,11 @@ def log(message: str) -> None:
 
 @dataclass
 class Lecture:
-    """One executed lecture: its file name, its title (the first heading) and how long its
-    execution took."""
+    """One executed lecture, for the lectures' page and the gallery.
+
+    It holds the lecture's file name, its title (the first heading) and how long its
+    execution took.
+    """
 
     name: str
     title: str
@@ -136,16 +143,21 @@ class Lecture:
 
     @property
     def doc(self) -> str:
+        """The lecture's Sphinx document name, ``lectures/<stem>``."""
         return f"lectures/{Path(self.name).stem}"
 
     @property
     def number(self) -> str:
+        """The lecture's two-digit number, as the gallery's figures name their lecture."""
         return self.name[:2]
 
 
 def student_copies(into: Path) -> list[Path]:
-    """``labkit assign notebooks INTO``; returns the student copies it wrote, one per
-    lecture (``INTO/<lecture>/student/<lecture>.ipynb``), in the lectures' order."""
+    """Run ``labkit assign notebooks INTO`` and return the student copies it wrote.
+
+    One copy per lecture (``INTO/<lecture>/student/<lecture>.ipynb``), in the lectures'
+    order; a copy missing or left over stops the build.
+    """
     done = subprocess.run([sys.executable, "-m", "labkit", "assign", "--quiet",
                            str(NOTEBOOKS), str(into)], capture_output=True, text=True)
     if done.returncode != 0:
@@ -178,6 +190,7 @@ def keep_stills(notebook: Any, name: str) -> None:
 
 
 def title_of(notebook: Any, name: str) -> str:
+    """Return the notebook's first level-1 heading, its page title; stop the build without one."""
     for cell in notebook.cells:
         if cell.cell_type == "markdown":
             for line in cell.source.splitlines():
@@ -187,9 +200,11 @@ def title_of(notebook: Any, name: str) -> str:
 
 
 def execute(path: Path, into: Path, *, timeout: float) -> tuple[Any, float]:
-    """Execute the notebook `path` in its folder (as nbmake does), the prelude first, and
-    write it with its outputs (the prelude removed, the stills kept) to `into`; returns
-    the notebook and the seconds it took."""
+    """Execute the notebook `path` in its folder (as nbmake does), the prelude first.
+
+    The notebook is written with its outputs (the prelude removed, the stills kept) to
+    `into`; returns the notebook and the seconds it took.
+    """
     import nbformat
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError
@@ -267,9 +282,11 @@ PRIVATE = ("labkit.grading.exercises",)
 
 
 def public_modules() -> list[str]:
-    """The packages first, then every other module none of whose dotted parts starts
-    with an underscore, in the order :func:`pkgutil.walk_packages` finds them (those
-    under :data:`PRIVATE` left out)."""
+    """List the modules the API reference documents, the packages first.
+
+    Then every other module none of whose dotted parts starts with an underscore, in the
+    order :func:`pkgutil.walk_packages` finds them (those under :data:`PRIVATE` left out).
+    """
     import labkit
 
     found = [info.name for info in pkgutil.walk_packages(labkit.__path__, prefix="labkit.")
@@ -287,8 +304,10 @@ def _directive(obj: Any) -> str:
 
 
 def _first_paragraph(module: Any, name: str) -> str:
-    """A function's or a class's first docstring paragraph, on one line (a constant's
-    docstring, if any, is a comment autodoc reads: its entry below shows it)."""
+    """Return a function's or a class's first docstring paragraph, on one line.
+
+    A constant's docstring, if any, is a comment autodoc reads: its entry below shows it.
+    """
     obj = getattr(module, name)
     if not (inspect.isclass(obj) or callable(obj)):
         return "(constant)"
@@ -303,8 +322,9 @@ def _summary(module: Any) -> str:
 
 
 def api_pages(into: Path) -> list[tuple[str, int]]:
-    """Write one page per module into `into` and the index; returns (module, names
-    documented there) in order.
+    """Write one page per module into `into`, and the index.
+
+    Returns (module, names documented there), in order.
 
     A name is documented once, on the first page whose module exports it (by
     ``__all__``); a later module exporting the same object under the same name links
@@ -398,6 +418,7 @@ def copy_mathjax(into: Path) -> int:
 
 
 def lectures_page(lectures: list[Lecture], thumbnails: dict[str, str]) -> str:
+    """Return the lectures' index page (MyST): one card per lecture, with its thumbnail."""
     lines = ["# The lectures", "",
              "Six notebooks, executed as a student's copy runs before any exercise is "
              "solved: each demo that needs an exercise shows labkit's reference at work, "
@@ -420,8 +441,11 @@ def lectures_page(lectures: list[Lecture], thumbnails: dict[str, str]) -> str:
 
 def stage(src: Path, timeout: float, *, reuse: bool = False
           ) -> tuple[list[Lecture], list[tuple[str, int]]]:
-    """Lay out Sphinx's source folder in `src` (`reuse`: keep the lectures executed by
-    the previous build there instead of executing them again)."""
+    """Lay out Sphinx's source folder in `src`.
+
+    With `reuse`, the lectures executed by the previous build there are kept instead of
+    executed again.
+    """
     kept = None
     if reuse:
         info = src / "_build_info.json"
@@ -470,14 +494,15 @@ def stage(src: Path, timeout: float, *, reuse: bool = False
 
 
 def known_warnings() -> list[re.Pattern[str]]:
-    """The patterns of docs/known-warnings.txt (comments and blank lines skipped)."""
+    """Read the patterns of docs/known-warnings.txt (comments and blank lines skipped)."""
     lines = (DOCS / "known-warnings.txt").read_text().splitlines()
     return [re.compile(line) for line in lines if line.strip() and not line.startswith("#")]
 
 
 def sphinx(work: Path, out: Path) -> None:
-    """Run sphinx-build on ``work/src`` and move the site to `out`; any warning not in
-    docs/known-warnings.txt fails the build.
+    """Run sphinx-build on ``work/src`` and move the site to `out`.
+
+    Any warning not in docs/known-warnings.txt fails the build.
 
     Sphinx writes into ``work/html`` (myst-nb keeps copies of the outputs' pictures
     beside that folder, in ``work/jupyter_execute``), so a failed build leaves `out` as
@@ -515,11 +540,13 @@ def sphinx(work: Path, out: Path) -> None:
 
 
 def folder_size(folder: Path) -> tuple[int, int]:
+    """Return the number of files under `folder` and their bytes."""
     files = [p for p in folder.rglob("*") if p.is_file()]
     return len(files), sum(p.stat().st_size for p in files)
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Build the site (``python docs/build.py [OUT]``); returns the exit status."""
     parser = argparse.ArgumentParser(prog="python docs/build.py",
                                      description="Build the course website.")
     parser.add_argument("out", nargs="?", default=str(REPO / "build" / "site"),

@@ -1,5 +1,7 @@
-"""Sphinx's configuration of the course website (``docs/build.py`` lays out the sources
-and runs Sphinx; ``docs/about.md`` says how and why)."""
+"""Sphinx's configuration of the course website.
+
+``docs/build.py`` lays out the sources and runs Sphinx; ``docs/about.md`` says how and why.
+"""
 
 from __future__ import annotations
 
@@ -97,8 +99,11 @@ html_sidebars = {page: [] for page in ("index", "gallery", "lectures/index", "fe
 
 
 def _drop_type_docstring(app, what, name, obj, options, lines) -> None:
-    """A constant has no docstring of its own, so autodoc shows its type's (``str``'s,
-    ``ndarray``'s): keep a ``#:`` comment, drop the type's text."""
+    """Drop the docstring autodoc borrows from a constant's type.
+
+    A constant has no docstring of its own, so autodoc shows its type's (``str``'s,
+    ``ndarray``'s): keep a ``#:`` comment, drop the type's text.
+    """
     if what not in ("data", "attribute") or not lines:
         return
     # what attribute lookup finds on an instance with no docstring: its type's
@@ -109,5 +114,5 @@ def _drop_type_docstring(app, what, name, obj, options, lines) -> None:
 
 
 def setup(app) -> None:
-    # before numpydoc (priority 500) rewrites the lines
+    """Connect the site's docstring hook to Sphinx (before numpydoc, priority 500)."""
     app.connect("autodoc-process-docstring", _drop_type_docstring, priority=100)
