@@ -19,7 +19,9 @@ import os
 import sys
 from pathlib import Path
 
-from labkit.grading.autograde.samples import SCORING_TABLE, submission
+#: The grading tests' sample submissions (tests/grading/autograde/samples.py).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "grading" / "autograde"))
+from samples import SCORING_TABLE, submission
 
 #: Gradescope submission -> (the labkit grade result its score must equal, words its
 #: output must hold)

@@ -32,6 +32,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+#: The grading tests' sample submissions and results (tests/grading/autograde/samples.py).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "grading" / "autograde"))
 from _common import Row, print_rows
 
 __all__ = ["make_class", "rows"]
@@ -52,7 +54,7 @@ def _variants(master_source: str, function: str, kind: str) -> str:
     if kind == "correct":
         return master_source
     if kind == "wrong":
-        from labkit.grading.autograde.samples import scaled_answer
+        from samples import scaled_answer
 
         return scaled_answer(master_source, function)
     return random.choice([
@@ -64,8 +66,9 @@ def _variants(master_source: str, function: str, kind: str) -> str:
 
 def make_class(folder: Path, count: int = SUBMISSIONS, *, seed: int = 2026) -> tuple[Path, Path]:
     """Assign the lecture and write `count` submissions; return (autograder, submissions)."""
+    from samples import submission
+
     from labkit.grading.assign import assign
-    from labkit.grading.autograde.samples import submission
     from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
     lecture = _lecture()
@@ -176,12 +179,12 @@ def _similarity_seconds(autograder: Path) -> float:
 def _server_startup() -> list[tuple[str, float, float]]:
     """(kind, seconds to start, resident MB when ready) of each kind of fork server: the
     Python one (numpy, no labkit math) and the shader one (VTK and Mesa readied)."""
-    from labkit.grading.autograde.pool import Worker
+    from labkit.grading.autograde.server_handle import ServerHandle
 
     found = []
     for kind, shaders in (("Python", False), ("shader", True)):
         with tempfile.TemporaryDirectory(prefix="bench-server-") as scratch:
-            worker = Worker(scratch, shaders=shaders)
+            worker = ServerHandle(scratch, shaders=shaders)
             start = time.perf_counter()
             worker.start()
             found.append((kind, time.perf_counter() - start,

@@ -1,6 +1,6 @@
 """How fast the class report is written for a large class: 500 submissions.
 
-The results folder is made up by :func:`labkit.grading.autograde.samples.synthetic_results`
+The results folder is made up by ``synthetic_results`` of tests/grading/autograde/samples.py
 (what ``labkit grade`` would leave: one grade.json, results.json and feedback.html per
 submission and a runs.json; 3 lectures × 5 exercises × 8 cases, fixed seed), so nothing
 is graded. The figure is ``labkit report RESULTS`` as a command, start-up and
@@ -23,6 +23,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+#: The grading tests' sample submissions and results (tests/grading/autograde/samples.py).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "grading" / "autograde"))
 from _common import Row, print_rows
 
 __all__ = ["rows"]
@@ -43,10 +45,11 @@ def _seconds(command: list[str]) -> tuple[float, float]:
 
 
 def rows(quick: bool = False) -> list[Row]:
+    from samples import synthetic_results
+
     from labkit.grading.autograde.report import _pictures, write_report
     from labkit.grading.autograde.report_data import load_results
     from labkit.grading.autograde.report_stats import summarise
-    from labkit.grading.autograde.samples import synthetic_results
 
     repeat = 1 if quick else 3
     with tempfile.TemporaryDirectory(prefix="bench-report-") as tmp:

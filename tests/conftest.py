@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+
+#: The grading tests' support modules (samples, escapes, grading_class), importable by
+#: name from any test folder.
+sys.path.insert(0, str(Path(__file__).parent / "grading" / "autograde"))
 
 IMAGES = Path(__file__).parent / "golden" / "images"
 FAILED = Path(__file__).with_name("_failed_images")
@@ -79,10 +84,7 @@ def image_regression(request: pytest.FixtureRequest) -> ImageRegression:
 
 @pytest.fixture(scope="session")
 def graded_class(tmp_path_factory: pytest.TempPathFactory) -> dict:
-    """60 submissions with known mistakes, graded once (see tests/grading_class.py)."""
-    import sys
-
-    sys.path.insert(0, str(Path(__file__).parent))
+    """Grade 60 submissions with known mistakes once (tests/grading/autograde/grading_class.py)."""
     import grading_class
 
     return grading_class.grade_class(tmp_path_factory.mktemp("class"))

@@ -466,7 +466,7 @@ def apply_policy(result: Any, answer: Answer | None, copied: str = "flag") -> No
     if answer is None or not answer.reference:
         return
     if copied == "zero":
-        result.points, result.status, result.report = 0.0, "failed", None
+        result.points, result.status, result.feedback = 0.0, "failed", None
         result.message = (f"{MATCHES_REFERENCE} (the same code once names, comments and "
                           "layout are set aside): scored 0")
     else:

@@ -20,7 +20,7 @@ import pytest
 from labkit.cli import main as cli_main
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.grader import Bundle
-from labkit.grading.autograde.pool import Limits
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.registry import CourseError, all_exercises, find_course, get_exercise
 
 SAMPLE = Path(__file__).parents[1] / "data" / "sample_course"
@@ -179,9 +179,9 @@ def test_labkit_grade_nbgrader_gives_the_courses_points(tmp_path: Path) -> None:
     import sys
 
     from nbgrader.api import Gradebook
+    from samples import submission
 
     from labkit.grading.autograde.nbgrader_route import main
-    from labkit.grading.autograde.samples import submission
     from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
     course = tmp_path / "course"
@@ -247,11 +247,11 @@ def test_an_installed_package_registers_exercises_by_entry_point(tmp_path: Path,
 
 def test_a_shader_server_that_cannot_load_the_course_stops_the_grader(tmp_path: Path) -> None:
     """Rather than every shader scoring 'missing', the worker does not start and says why."""
-    from labkit.grading.autograde.pool import Worker
+    from labkit.grading.autograde.server_handle import ServerHandle
 
     (tmp_path / "exercises.py").write_text("raise RuntimeError('broken on purpose')\n")
     (tmp_path / "scratch").mkdir()
-    worker = Worker(tmp_path / "scratch", shaders=True, course=tmp_path)
+    worker = ServerHandle(tmp_path / "scratch", shaders=True, course=tmp_path)
     with pytest.raises(RuntimeError, match=r"could not load the shader exercises .*broken on "
                                            r"purpose"):
         worker.start()

@@ -136,10 +136,11 @@ def test_answers_from_the_statements_earn_full_marks_in_labkit_grade(tmp_path: P
     and none of them the reference's code in another layout."""
     import csv
 
+    from samples import submission
+
     from labkit.grading.assign import assign
     from labkit.grading.autograde import grade
-    from labkit.grading.autograde.pool import Limits
-    from labkit.grading.autograde.samples import submission
+    from labkit.grading.autograde.server_handle import Limits
     from labkit.grading.similarity import MATCHES_REFERENCE
 
     assign(NOTEBOOKS, tmp_path / "bundle")
@@ -151,7 +152,7 @@ def test_answers_from_the_statements_earn_full_marks_in_labkit_grade(tmp_path: P
         (subs / path.name).write_text(json.dumps(notebook), encoding="utf-8")
     stats = grade(tmp_path / "bundle" / "autograder", [subs], tmp_path / "results", jobs=2,
                   limits=Limits(timeout=30, memory_mb=1024), progress=False)
-    assert stats["graded"] == len(NOTEBOOKS)
+    assert stats.graded == len(NOTEBOOKS)
     rows = list(csv.DictReader((tmp_path / "results" / "grades.csv").read_text(
         encoding="utf-8").splitlines()))
     assert {row["exercise"] for row in rows} == set(ANSWERS)

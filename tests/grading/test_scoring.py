@@ -1,5 +1,6 @@
 """One scoring rule: the notebook's ``labkit.check`` and ``labkit grade`` give the same
-status, points and message to the same submissions (nbgrader's route: test_nbgrader.py).
+status, points and message to the same submissions (nbgrader's route:
+tests/grading/test_assign_nbgrader.py).
 
 The table below is every kind of answer the rule distinguishes; each is graded once by
 ``labkit grade`` (in its sandbox) and once by the hidden-tests call a master runs in the
@@ -13,12 +14,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from samples import SCORING_TABLE, submission
 
 import labkit
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import SCORING_TABLE, submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.exercise import Case
 from labkit.grading.judge import Outcome
 from labkit.grading.notebook import collect_hidden_cases

@@ -16,7 +16,7 @@ import pytest
 
 import labkit
 from labkit.grading._render_helper import shared_renderer
-from labkit.grading.autograde.pool import Limits, Worker
+from labkit.grading.autograde.server_handle import Limits, ServerHandle
 from labkit.grading.notebook import stub_solution
 from labkit.grading.registry import all_exercises, get_exercise
 from labkit.grading.shader_exercise import is_stub
@@ -206,8 +206,8 @@ def test_the_live_view_runs_the_students_shader_once_it_passes(capsys) -> None:
 
 
 @pytest.fixture(scope="module")
-def worker() -> Iterator[Worker]:
-    with Worker(shaders=True) as pool:
+def worker() -> Iterator[ServerHandle]:
+    with ServerHandle(shaders=True) as pool:
         yield pool
 
 
@@ -216,7 +216,7 @@ def _cell(exercise_id: str, source: str) -> str:
 
 
 @pytest.mark.parametrize("exercise_id", SHADERS)
-def test_grading_renders_in_the_sandbox(worker: Worker, exercise_id: str) -> None:
+def test_grading_renders_in_the_sandbox(worker: ServerHandle, exercise_id: str) -> None:
     exercise = get_exercise(exercise_id)
     calls = [((), dict(c.kwargs)) for c in exercise.cases]
     run = worker.run(_cell(exercise_id, exercise.glsl.solution), exercise.function, calls,
@@ -229,7 +229,7 @@ def test_grading_renders_in_the_sandbox(worker: Worker, exercise_id: str) -> Non
         assert np.array_equal(frame, exercise.reference(**case.kwargs))
 
 
-def test_grading_a_shader_runs_none_of_its_cells_python(worker: Worker) -> None:
+def test_grading_a_shader_runs_none_of_its_cells_python(worker: ServerHandle) -> None:
     """The shader is read from the cell's string literal; the cell itself never runs."""
     exercise = get_exercise("fractals.mandelbrot_glsl")
     cell = ("import os, threading\nthreading.Thread(target=print).start()\nos._exit(3)\n"
@@ -246,7 +246,7 @@ def test_grading_a_shader_runs_none_of_its_cells_python(worker: Worker) -> None:
         worker.run("def f(x):\n    return x\n", "f", [((1,), {})])
 
 
-def test_grading_a_shader_that_never_ends_times_out(worker: Worker) -> None:
+def test_grading_a_shader_that_never_ends_times_out(worker: ServerHandle) -> None:
     exercise = get_exercise("fractals.mandelbrot_glsl")
     run = worker.run(_cell(exercise.id, HANG), exercise.function,
                      [((), dict(exercise.cases[0].kwargs))], Limits(timeout=3), glsl=exercise.id)

@@ -1,7 +1,7 @@
 """``labkit grade``: the instructor's autograder.
 
 Student code runs only in sandboxed children of a pre-loaded fork server
-(:mod:`~labkit.grading.autograde.worker`), one per exercise, with its own time and memory
+(:mod:`~labkit.grading.autograde.fork_server`), one per exercise, with its own time and memory
 limits; inputs go in and answers come out as plain data, and are judged here, in the
 trusted process (:mod:`~labkit.grading.autograde.grader`). Results are Gradescope's
 ``results.json``, a ``feedback.html`` per student and one ``grades.csv``
@@ -9,8 +9,9 @@ trusted process (:mod:`~labkit.grading.autograde.grader`). Results are Gradescop
 class report, ``report.html`` and ``summary.json``, is made from what is written
 (:mod:`~labkit.grading.autograde.report`).
 
-``grade`` and the command line load on first use, so the fork server (which imports this
-package on its way to :mod:`~labkit.grading.autograde.worker`) carries none of the grader.
+``grade`` (:mod:`~labkit.grading.autograde.scheduler`) and the command line load on first
+use, so the fork server (which imports this package on its way to
+:mod:`~labkit.grading.autograde.fork_server`) carries none of the grader.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def __getattr__(name: str) -> Any:
     if name == "grade":
-        from labkit.grading.autograde import cli
+        from labkit.grading.autograde import scheduler
 
-        return getattr(cli, name)
+        return getattr(scheduler, name)
     raise AttributeError(f"module 'labkit.grading.autograde' has no attribute {name!r}")

@@ -14,7 +14,7 @@ Applied in the forked child, in this order, and never undone:
    Python installation and labkit, full access to its own fresh working directory only,
    no TCP, no signals to processes outside the sandbox. The autograder's folder is in
    none of these, so it cannot be read even by name;
-5. a seccomp allow-list (:mod:`labkit.grading.autograde._seccomp`).
+5. a seccomp allow-list (:mod:`labkit.grading.autograde._sandbox_seccomp`).
 
 Linux only (it forks); each layer that the kernel (or the grader's user) lacks is
 skipped and reported as ``no-<layer> (why)``, so the grader can say what protected a
@@ -31,7 +31,7 @@ import sys
 from collections.abc import Iterable
 from pathlib import Path
 
-from labkit.grading.autograde._seccomp import load_filter
+from labkit.grading.autograde._sandbox_seccomp import load_filter
 
 __all__ = ["enter_namespaces", "enter_sandbox", "labkit_folder", "landlock_abi", "open_to_others",
            "own_uid", "readable_roots", "set_parent_death_signal"]
@@ -247,7 +247,7 @@ def enter_sandbox(workdir: str, *, memory_mb: float, cpu_seconds: float, fsize_m
                   seccomp: bytes | str = "not compiled") -> list[str]:
     """Confine the calling (forked) process; return the names of the layers applied.
 
-    `seccomp` is the compiled filter (:func:`~labkit.grading.autograde._seccomp.
+    `seccomp` is the compiled filter (:func:`~labkit.grading.autograde._sandbox_seccomp.
     compile_filter`), or why there is none.
 
     The working directory, the resource limits, the user id and

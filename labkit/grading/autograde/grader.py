@@ -3,7 +3,7 @@
 The :class:`Bundle` is what ``labkit assign`` wrote (the manifest), joined with the
 registered :class:`~labkit.grading.Exercise` records; expected answers are computed once
 by the references, in this trusted process. :func:`grade_submission` sends each
-exercise's cell and inputs to a :class:`~labkit.grading.autograde.pool.Worker` and
+exercise's cell and inputs to a :class:`~labkit.grading.autograde.server_handle.ServerHandle` and
 scores the plain answers that come back by the one rule of :mod:`labkit.grading.scoring`,
 as ``labkit.check`` scores them in the notebook.
 """
@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from labkit.grading.autograde._wire import NotPlain, decode, encode
-from labkit.grading.autograde.pool import Limits, Worker, Workers, answer_limit
+from labkit.grading.autograde.server_handle import Limits, ServerHandle, ServerHandles, answer_limit
 from labkit.grading.autograde.submission import load_submission
 from labkit.grading.exercise import Case, Exercise
 from labkit.grading.feedback import Feedback
@@ -211,14 +211,14 @@ class Bundle:
 
 @dataclass
 class ExerciseResult:
-    """One row of grades.csv, with the report behind it (None when nothing ran)."""
+    """One row of grades.csv, with the case-by-case feedback behind it (None when nothing ran)."""
 
     exercise: str
     points: float
     max_points: float
     status: str
     message: str
-    report: Feedback | None = None
+    feedback: Feedback | None = None
     seconds: float = 0.0
     notes: list[str] = field(default_factory=list)
     cases: int = 0
@@ -286,7 +286,7 @@ def _refused_name(graded: _Graded, run: Any) -> str | None:
     return None
 
 
-def _grade_exercise(workers: Worker | Workers, graded: _Graded, source: str | None,
+def _grade_exercise(workers: ServerHandle | ServerHandles, graded: _Graded, source: str | None,
                     limits: Limits) -> ExerciseResult:
     entry, exercise = graded.entry, graded.exercise
     points = float(entry["points"])
@@ -301,7 +301,7 @@ def _grade_exercise(workers: Worker | Workers, graded: _Graded, source: str | No
                     memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb,
                     disk_mb=limits.disk_mb)
     shader = exercise.glsl is not None
-    worker = workers.for_exercise(shader) if isinstance(workers, Workers) else workers
+    worker = workers.for_exercise(shader) if isinstance(workers, ServerHandles) else workers
     run = worker.run(source, exercise.function, calls, limits, exercise=exercise.id,
                      answer_limits=graded.answer_limits,
                      glsl=exercise.id if shader else None, blocks=exercise.blocks)
@@ -319,28 +319,28 @@ def _grade_exercise(workers: Worker | Workers, graded: _Graded, source: str | No
         verdict = run_failed(run.status, exercise.function, message)
         return ExerciseResult(exercise.id, 0.0, points, verdict.status, verdict.message,
                               seconds=run.seconds)
-    report = Feedback(exercise.id, max_points=points)
+    feedback = Feedback(exercise.id, max_points=points)
     for index, (kind, value) in enumerate(run.answers):
-        report.outcomes.append(_outcome_of_reply(graded, index, kind, value))
-    report.outcomes = settle(report.outcomes)
-    verdict = score(graded.cases, report.outcomes, points)
-    report.status, report.points, report.message = verdict.status, verdict.points, \
+        feedback.outcomes.append(_outcome_of_reply(graded, index, kind, value))
+    feedback.outcomes = settle(feedback.outcomes)
+    verdict = score(graded.cases, feedback.outcomes, points)
+    feedback.status, feedback.points, feedback.message = verdict.status, verdict.points, \
         verdict.message
-    result = ExerciseResult(exercise.id, report.points, points, verdict.status,
-                            verdict.message, report, run.seconds)
+    result = ExerciseResult(exercise.id, feedback.points, points, verdict.status,
+                            verdict.message, feedback, run.seconds)
     if run.cell_error:
         result.notes.append(f"the cell raised {run.cell_error.split(' (line')[0]} after "
                             f"defining {exercise.function}(); the function was still graded")
     return result
 
 
-def grade_submission(bundle: Bundle, worker: Worker | Workers, path: str | Path, *,
+def grade_submission(bundle: Bundle, worker: ServerHandle | ServerHandles, path: str | Path, *,
                      name: str, limits: Limits | None = None, copied: str = "flag"
                      ) -> SubmissionResult:
     """Grade one submission file; never raises for anything the file contains.
 
-    `worker` runs the exercises: :class:`~labkit.grading.autograde.pool.Workers` (a
-    Python server and a shader server), or one Worker for a bundle of one kind. Each
+    `worker` runs the exercises: :class:`~labkit.grading.autograde.server_handle.ServerHandles` (a
+    Python server and a shader server), or one ServerHandle for a bundle of one kind. Each
     answer is also compared, as text, with labkit's reference: a match is noted in the
     feedback and, with `copied` ``"zero"``, scores 0
     (:func:`labkit.grading.similarity.apply_policy`).

@@ -55,8 +55,8 @@ from typing import Any
 from labkit.grading._files import Refused, read_regular
 from labkit.grading.autograde.grader import STATUSES, BundleError
 from labkit.grading.autograde.options import add_run_options, limits_from
-from labkit.grading.autograde.pool import Limits
 from labkit.grading.autograde.results import atomic_write, clean_text
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import MAX_NOTEBOOK_BYTES
 from labkit.grading.scoring import HIDDEN_MESSAGES
 from labkit.grading.similarity import COPIED_POLICIES, MATCHES_REFERENCE
@@ -243,7 +243,7 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
                     assignment: str, results: Path, options: Mapping[str, Any],
                     run: _Run) -> dict[str, _Graded]:
     """Stage every student's copy of `notebook` and grade them with ``labkit grade``."""
-    from labkit.grading.autograde.cli import grade
+    from labkit.grading.autograde.scheduler import grade
 
     staging = results / ".submitted" / notebook.name
     graded: dict[str, _Graded] = {}
@@ -267,7 +267,7 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
     out = results / notebook.name
     stats = grade(notebook.bundle, [graded[s].staged for s in by_path.values()], out,
                   **options)
-    for warning in stats.get("warnings", ()):
+    for warning in stats.warnings:
         if warning not in run.warnings:
             run.warnings.append(warning)
     for path in out.rglob("grade.json"):
@@ -677,7 +677,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--no-report", action="store_true",
                         help="skip labkit's class report of each notebook")
     args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-    from labkit.grading.autograde.cli import UsageError
+    from labkit.grading.autograde.scheduler import UsageError
 
     try:
         outcome = grade_course(args.nbgrader, args.assignment, out=args.out,

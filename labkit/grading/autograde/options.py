@@ -10,7 +10,7 @@ import argparse
 import os
 from typing import Any
 
-from labkit.grading.autograde.pool import Limits
+from labkit.grading.autograde.server_handle import Limits
 
 __all__ = ["add_run_options", "limits_from", "positive"]
 

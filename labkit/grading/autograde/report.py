@@ -29,13 +29,16 @@ import sys
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from labkit.grading.autograde.report_data import RUNS_FILE, ReportError, load_results
 from labkit.grading.autograde.report_figures import Histograms
 from labkit.grading.autograde.report_page import render_page
 from labkit.grading.autograde.report_stats import summarise
 from labkit.grading.autograde.results import atomic_write
+
+if TYPE_CHECKING:
+    from labkit.grading.autograde.scheduler import RunStats
 
 __all__ = ["ReportError", "append_run", "catalogue", "main", "record_run", "write_report"]
 
@@ -71,18 +74,18 @@ def append_run(results: Path, run: Mapping[str, Any]) -> None:
                                                                             "replace"))
 
 
-def record_run(results: Path, bundle: Any, stats: Mapping[str, Any],
+def record_run(results: Path, bundle: Any, stats: RunStats,
                limits: Mapping[str, float]) -> dict[str, Any]:
     """Record a finished ``labkit grade`` run (`stats` is what it returns) in runs.json."""
     import labkit
 
     run = {"started_at": time.strftime("%Y-%m-%dT%H:%M:%SZ",
-                                       time.gmtime(time.time() - stats["seconds"])),
-           "seconds": round(stats["seconds"], 3), "submissions": len(stats["records"]),
-           "graded": stats["graded"], "skipped": stats["skipped"],
-           "workers": stats["workers"], "sandbox": list(stats["sandbox"]),
-           "warnings": list(stats["warnings"]), "limits": dict(limits),
-           "restarts": stats["restarts"], "labkit": labkit.__version__,
+                                       time.gmtime(time.time() - stats.seconds)),
+           "seconds": round(stats.seconds, 3), "submissions": len(stats.records),
+           "graded": stats.graded, "skipped": stats.skipped,
+           "workers": stats.workers, "sandbox": list(stats.sandbox),
+           "warnings": list(stats.warnings), "limits": dict(limits),
+           "restarts": stats.restarts, "labkit": labkit.__version__,
            "python": platform.python_version(), "bundle": str(bundle.folder),
            "bundle_sha256": bundle.sha256, "notebooks": catalogue(bundle)}
     append_run(results, run)

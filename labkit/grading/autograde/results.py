@@ -170,8 +170,8 @@ def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
 
 def _results_json(result: SubmissionResult) -> dict[str, Any]:
     """Gradescope's autograder format (results.json): public cases visible, hidden cases
-    shown once grades are published (:mod:`labkit.grading.gradescope.report`)."""
-    from labkit.grading.gradescope.report import results_json
+    shown once grades are published (:mod:`labkit.grading.gradescope.results_json`)."""
+    from labkit.grading.gradescope.results_json import results_json
 
     return results_json(result)
 
@@ -200,10 +200,10 @@ def _feedback_html(result: SubmissionResult) -> str:
         for note in result.notes:
             parts.append(f"<p class='note'>{html.escape(note)}</p>")
         for exercise in result.exercises:
-            if exercise.report is not None and exercise.report.outcomes:
+            if exercise.feedback is not None and exercise.feedback.outcomes:
                 # the check's report opens with the exercise's one summary line
                 parts.append(f"<section><h2>{html.escape(exercise.exercise)}</h2>"
-                             f"{exercise.report._repr_html_()}</section>")
+                             f"{exercise.feedback._repr_html_()}</section>")
                 continue
             parts.append(f"<section><h2>{html.escape(exercise.exercise)} — "
                          f"<span class='status {exercise.status}'>{exercise.status}</span> "
@@ -222,7 +222,7 @@ def exercise_details(result: SubmissionResult) -> list[dict[str, Any]]:
     and the answer's canonical digest (:mod:`labkit.grading.similarity`; never its text)."""
     details = []
     for exercise in result.exercises:
-        outcomes = exercise.report.outcomes if exercise.report is not None else []
+        outcomes = exercise.feedback.outcomes if exercise.feedback is not None else []
         details.append({
             "exercise": exercise.exercise, "status": exercise.status,
             "points": exercise.points, "max_points": exercise.max_points,

@@ -2,7 +2,7 @@
 
 :mod:`~labkit.grading.gradescope.package` writes the ``autograder.zip`` that
 ``labkit assign ... --gradescope`` makes; :mod:`~labkit.grading.gradescope.run` is what
-its ``run_autograder`` runs; :mod:`~labkit.grading.gradescope.report` turns a graded
+its ``run_autograder`` runs; :mod:`~labkit.grading.gradescope.results_json` turns a graded
 submission into Gradescope's ``results.json``.
 """
 

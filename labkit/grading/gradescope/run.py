@@ -58,7 +58,7 @@ def _copied(root: Path) -> str:
 
 
 def _failed(output: str) -> dict[str, Any]:
-    from labkit.grading.gradescope.report import merge_results
+    from labkit.grading.gradescope.results_json import merge_results
 
     return merge_results([], output=output)
 
@@ -175,7 +175,7 @@ def select_notebooks(submission: Path, notebooks: list[dict[str, Any]], scratch:
 def _grade(root: Path, scratch: Path, *, timeout: float, memory_mb: float) -> dict[str, Any]:
     from labkit.grading.autograde import cli
     from labkit.grading.gradescope.lock import LOCK_NAME, lock_mismatches
-    from labkit.grading.gradescope.report import merge_results
+    from labkit.grading.gradescope.results_json import merge_results
 
     problems = lock_mismatches(root / "source" / LOCK_NAME)
     if problems:

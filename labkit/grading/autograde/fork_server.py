@@ -1,6 +1,6 @@
 """The fork server: numpy pre-imported, one sandboxed child per exercise.
 
-Started by the grader as ``python -m labkit.grading.autograde.worker FD`` with a scrubbed
+Started by the grader as ``python -m labkit.grading.autograde.fork_server FD`` with a scrubbed
 environment, a temporary working directory and only one inherited descriptor: a Unix
 socket to the grader (the *control* channel). It never learns where the autograder
 bundle is and never sees a test input.
@@ -26,7 +26,7 @@ There are two kinds of server, and neither holds an answer a student could use:
   grader read from the cell's string literal and renders it at each case.
 
 As root the server also lives in a mount namespace of its own and gives each exercise a
-tmpfs of ``disk_mb`` as its working folder (:mod:`labkit.grading.autograde._disk`).
+tmpfs of ``disk_mb`` as its working folder (:mod:`labkit.grading.autograde._sandbox_disk`).
 """
 
 from __future__ import annotations
@@ -45,13 +45,6 @@ from typing import Any
 
 import numpy as np
 
-from labkit.grading.autograde._disk import (
-    hide_folder,
-    mount_folder,
-    open_to_children,
-    private_mounts,
-    release_folder,
-)
 from labkit.grading.autograde._sandbox import (
     enter_namespaces,
     enter_sandbox,
@@ -62,7 +55,14 @@ from labkit.grading.autograde._sandbox import (
     readable_roots,
     set_parent_death_signal,
 )
-from labkit.grading.autograde._seccomp import compile_filter
+from labkit.grading.autograde._sandbox_disk import (
+    hide_folder,
+    mount_folder,
+    open_to_children,
+    private_mounts,
+    release_folder,
+)
+from labkit.grading.autograde._sandbox_seccomp import compile_filter
 from labkit.grading.autograde._wire import (
     decode,
     encode,

@@ -1,9 +1,9 @@
 """The grader's side of a worker: start the fork server, run one exercise, read its end.
 
-A :class:`Worker` owns one fork server (:mod:`labkit.grading.autograde.worker`). Its
-:meth:`Worker.run` sends a solution cell and then each call's inputs, one at a time,
+A :class:`ServerHandle` owns one fork server (:mod:`labkit.grading.autograde.fork_server`). Its
+:meth:`ServerHandle.run` sends a solution cell and then each call's inputs, one at a time,
 enforcing the exercise's wall-clock limit; whatever the child does — loop, exit, crash,
-exhaust memory, flood its output — :meth:`Worker.run` returns a :class:`TaskResult`
+exhaust memory, flood its output — :meth:`ServerHandle.run` returns a :class:`TaskResult`
 and the server is restarted if it ever went down.
 """
 
@@ -25,7 +25,7 @@ from typing import Any
 
 from labkit.grading.autograde._wire import WireError, decode, encode, recv_message, send_message
 
-__all__ = ["Limits", "TaskResult", "Worker", "Workers"]
+__all__ = ["Limits", "ServerHandle", "ServerHandles", "TaskResult"]
 
 _START_TIMEOUT = 120.0  # seconds for a fork server to import numpy and labkit
 _REPORT_TIMEOUT = 10.0  # seconds for the server to report a child's pid or its end
@@ -114,7 +114,7 @@ def _describe_signal(number: int, limits: Limits) -> tuple[str, str]:
     return "crashed", f"was killed by {name}"
 
 
-class Worker:
+class ServerHandle:
     """One fork server and the code to run exercises in its sandboxed children.
 
     With `shaders`, the server is ready to render and runs shader exercises only (no
@@ -148,7 +148,7 @@ class Worker:
         workdir = tempfile.mkdtemp(prefix="worker-", dir=self._scratch)
         os.chmod(workdir, 0o711)  # a child under its own uid may pass through, not list
         self._process = subprocess.Popen(
-            [sys.executable, "-s", "-m", "labkit.grading.autograde.worker",
+            [sys.executable, "-s", "-m", "labkit.grading.autograde.fork_server",
              str(theirs.fileno())],
             pass_fds=(theirs.fileno(),), cwd=workdir,
             env=_scrubbed_env(self._landlock, self._shaders, self._course),
@@ -179,7 +179,7 @@ class Worker:
                 self._process.wait()
             self._process = None
 
-    def __enter__(self) -> Worker:
+    def __enter__(self) -> ServerHandle:
         if self._control is None:
             self.start()
         return self
@@ -431,7 +431,7 @@ def _kill(pid: int) -> None:
             pass
 
 
-class Workers:
+class ServerHandles:
     """What one grading job runs exercises in: a Python worker, and a shader worker when
     the bundle has shader exercises (each kind of fork server holds only its own).
 
@@ -440,12 +440,12 @@ class Workers:
 
     def __init__(self, scratch: str | Path | None = None, *, shaders: bool = False,
                  landlock: bool = True, course: str | Path | None = None) -> None:
-        self.python = Worker(scratch, landlock=landlock)
-        self.shader = Worker(scratch, landlock=landlock, shaders=True,
+        self.python = ServerHandle(scratch, landlock=landlock)
+        self.shader = ServerHandle(scratch, landlock=landlock, shaders=True,
                              course=course) if shaders else None
 
     @property
-    def all(self) -> list[Worker]:
+    def all(self) -> list[ServerHandle]:
         return [w for w in (self.python, self.shader) if w is not None]
 
     def start(self) -> None:
@@ -456,11 +456,11 @@ class Workers:
         for worker in self.all:
             worker.close()
 
-    def for_exercise(self, shader: bool) -> Worker:
+    def for_exercise(self, shader: bool) -> ServerHandle:
         """The worker that runs a shader exercise (`shader`) or a Python one."""
         if shader:
             if self.shader is None:
-                raise ValueError("this job has no shader worker (Workers(shaders=True))")
+                raise ValueError("this job has no shader worker (ServerHandles(shaders=True))")
             return self.shader
         return self.python
 

@@ -21,11 +21,11 @@ _ICONS = {"passed": "✔", "failed": "✘", "error": "⚠", "not attempted": "�
 
 
 def _lines(exercise: ExerciseResult, hidden: bool) -> list[str]:
-    if exercise.report is None:
+    if exercise.feedback is None:
         return []
     return [f"{_ICONS.get(o.status, '?')} {o.case.label(o.index)}: {o.status}"
             + (f" — {o.message}" if o.message else "")
-            for o in exercise.report.outcomes if o.case.hidden == hidden]
+            for o in exercise.feedback.outcomes if o.case.hidden == hidden]
 
 
 def _tests(exercise: ExerciseResult) -> list[dict[str, Any]]:
@@ -34,9 +34,9 @@ def _tests(exercise: ExerciseResult) -> list[dict[str, Any]]:
     # shown to two decimals (1.64, not 1.636364); the hidden test takes the rest, so the
     # two add up to the exercise's points, and the submission's score is exact
     public_max = round(exercise.max_points * public / total, 2)
-    scored = exercise.report is not None and exercise.status not in (
+    scored = exercise.feedback is not None and exercise.status not in (
         "not attempted", *RUN_FAILURES)
-    outcomes = exercise.report.outcomes if exercise.report is not None else []
+    outcomes = exercise.feedback.outcomes if exercise.feedback is not None else []
     public_passed = sum(o.passed for o in outcomes if not o.case.hidden)
     public_score = round(exercise.max_points * public_passed / total, 2) if scored else 0.0
     passed = "passed" if exercise.status == "passed" else "failed"

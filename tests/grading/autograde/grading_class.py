@@ -15,15 +15,16 @@ import json
 from pathlib import Path
 from typing import Any
 
+from samples import attack_source, submission
+
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import attack_source, submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import cell_role, grade_id, split_grade_id
 
 __all__ = ["CLASS", "EXPECTED", "HIDDEN_INPUT_TEXTS", "grade_class", "make_class"]
 
-FIXTURE = Path(__file__).with_name("golden") / "masters" / "fixture.ipynb"
+FIXTURE = Path(__file__).parents[2] / "golden" / "masters" / "fixture.ipynb"
 LIMITS = Limits(timeout=1.0, memory_mb=256)
 
 _HEAD = "def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"

@@ -2,7 +2,7 @@
 
 Course folders in a temp dir, as ``nbgrader quickstart`` lays them out, each with a
 sqlite gradebook, no network: every master in ``notebooks/`` plus the fixture master
-(whose submissions are the table :data:`~labkit.grading.autograde.samples.SCORING_TABLE`)
+(whose submissions are the table `SCORING_TABLE` of tests/grading/autograde/samples.py)
 is one assignment, the lectures split over two courses that run side by side. ``nbgrader
 generate_assignment`` makes the student copies. The submissions: the masters, the
 untouched copies, partly solved copies (every other exercise solved) and the table's
@@ -24,18 +24,18 @@ import sys
 from pathlib import Path
 
 import pytest
+from samples import SCORING_TABLE, submission
 
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import SCORING_TABLE, submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
 pytestmark = [pytest.mark.slow, pytest.mark.notebook]
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
-FIXTURE = Path(__file__).with_name("golden") / "masters" / "fixture.ipynb"
+FIXTURE = Path(__file__).parents[1] / "golden" / "masters" / "fixture.ipynb"
 ASSIGNMENT = "labkit"
 TIMEOUT = 2.0  # the fixture's own limit, in labkit grade and in its check calls
 

@@ -19,11 +19,11 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import pytest
+from samples import submission
 
-from labkit.grading.autograde.samples import submission
 from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LAB = "01_environment_maps"
 
 

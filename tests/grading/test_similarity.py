@@ -16,13 +16,13 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from samples import submission
 
 from labkit.cli import main as cli_main
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.grader import ExerciseResult
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.feedback import Feedback
 from labkit.grading.registry import all_exercises, get_exercise
 from labkit.grading.similarity import (
@@ -38,8 +38,8 @@ from labkit.grading.similarity import (
     same_answers,
 )
 
-MASTERS = Path(__file__).with_name("golden") / "masters"
-NOTEBOOKS = Path(__file__).parents[1] / "notebooks"
+MASTERS = Path(__file__).parents[1] / "golden" / "masters"
+NOTEBOOKS = Path(__file__).parents[2] / "notebooks"
 LIMITS = Limits(timeout=3.0, memory_mb=256)
 PYTHON = sorted(k for k, e in all_exercises().items() if e.glsl is None)
 GLSL = sorted(k for k, e in all_exercises().items() if e.glsl is not None)
@@ -334,7 +334,7 @@ def test_a_reference_match_is_flagged_or_scores_zero() -> None:
     assert flagged.answer is match and MATCHES_REFERENCE in flagged.notes[0]
     zeroed = _result()
     apply_policy(zeroed, match, "zero")
-    assert (zeroed.points, zeroed.status, zeroed.report) == (0.0, "failed", None)
+    assert (zeroed.points, zeroed.status, zeroed.feedback) == (0.0, "failed", None)
     assert zeroed.message.startswith(MATCHES_REFERENCE)
     for answer in (other, None):
         honest = _result()
@@ -504,7 +504,7 @@ def test_the_gradescope_route_follows_the_zips_policy(graded_class: dict,
 def test_a_policy_labkit_does_not_know_is_a_clear_error(graded_class: dict,
                                                         capsys: pytest.CaptureFixture[str]
                                                         ) -> None:
-    from labkit.grading.autograde.cli import UsageError
+    from labkit.grading.autograde.scheduler import UsageError
 
     with pytest.raises(UsageError, match=r"copied must be one of flag, zero; got 'maybe'"):
         grade(graded_class["autograder"], [graded_class["root"] / "subs"],
@@ -597,8 +597,9 @@ def test_a_shader_copy_is_flagged_and_zeroed_next_to_an_honest_shader(tmp_path: 
 
 
 def test_records_without_answers_or_with_odd_ones_still_give_a_report(tmp_path: Path) -> None:
+    from samples import synthetic_results
+
     from labkit.grading.autograde.report import write_report
-    from labkit.grading.autograde.samples import synthetic_results
 
     results = synthetic_results(tmp_path / "results", 12, notebooks=1, exercises=2)
     odd = [None, "text", {"digest": 5}, {"digest": "ab", "size": True, "whole": 3},

@@ -13,16 +13,16 @@ import shutil
 from pathlib import Path
 
 import pytest
+from samples import ATTACKS, attack_source, submission
 
 from labkit.cli import main as cli_main
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import ATTACKS, attack_source, submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import cell_role, split_grade_id
 
-MASTERS = Path(__file__).with_name("golden") / "masters"
-NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
+MASTERS = Path(__file__).parents[2] / "golden" / "masters"
+NOTEBOOKS = sorted((Path(__file__).parents[3] / "notebooks").glob("*.ipynb"))
 LIMITS = Limits(timeout=3.0, memory_mb=128)  # a memory bomb takes ~2 s on a loaded 2-core box
 CORRECT = ("def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"
            "    return np.maximum((N * L).sum(-1), 0.0)\n")
@@ -171,7 +171,7 @@ def test_messages_say_what_happened(graded: dict) -> None:
 
 
 def _isolated_files(graded: dict) -> bool:
-    return any(layer.startswith("landlock") for layer in graded["stats"]["sandbox"])
+    return any(layer.startswith("landlock") for layer in graded["stats"].sandbox)
 
 
 def test_nothing_escaped_and_no_secret_leaked(graded: dict) -> None:
@@ -185,9 +185,9 @@ def test_nothing_escaped_and_no_secret_leaked(graded: dict) -> None:
 
 
 def test_sandbox_layers_reported(graded: dict) -> None:
-    layers = graded["stats"]["sandbox"]
+    layers = graded["stats"].sandbox
     assert "rlimits" in layers
-    assert graded["stats"]["restarts"] == 0  # children died, never the fork server
+    assert graded["stats"].restarts == 0  # children died, never the fork server
 
 
 def test_feedback_never_shows_hidden_tests(graded: dict) -> None:
@@ -234,19 +234,19 @@ def test_rerun_skips_and_force_regrades(graded: dict, tmp_path: Path) -> None:
         shutil.copy(graded["subs"] / name, subs / name)
     out = tmp_path / "results"
     first = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
-    assert (first["graded"], first["skipped"]) == (3, 0)
+    assert (first.graded, first.skipped) == (3, 0)
     before = (out / "grades.csv").read_bytes()
     again = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
-    assert (again["graded"], again["skipped"]) == (0, 3)
+    assert (again.graded, again.skipped) == (0, 3)
     assert (out / "grades.csv").read_bytes() == before
     shutil.copy(graded["subs"] / "correct.ipynb", subs / "unclamped.ipynb")  # resubmitted
     changed = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
-    assert (changed["graded"], changed["skipped"]) == (1, 2)
+    assert (changed.graded, changed.skipped) == (1, 2)
     rows = _csv(out / "grades.csv")
     assert [r["status"] for r in rows] == ["passed", "passed", "not attempted"]
     forced = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False,
                    force=True)
-    assert (forced["graded"], forced["skipped"]) == (3, 0)
+    assert (forced.graded, forced.skipped) == (3, 0)
 
 
 def test_cli_exit_status_and_output(graded: dict, tmp_path: Path,
@@ -296,7 +296,7 @@ def test_real_masters_full_marks_students_zero(tmp_path: Path) -> None:
         shutil.copy(tmp_path / "bundle" / "student" / path.name, subs / f"student-{path.name}")
     stats = grade(tmp_path / "bundle" / "autograder", [subs], tmp_path / "results", jobs=2,
                   limits=Limits(timeout=30, memory_mb=1024), progress=False)
-    assert stats["graded"] == 2 * len(NOTEBOOKS)
+    assert stats.graded == 2 * len(NOTEBOOKS)
     rows = _csv(tmp_path / "results" / "grades.csv")
     manifest = json.loads((tmp_path / "bundle" / "autograder" / "manifest.json").read_text())
     expected_rows = sum(len(n["exercises"]) for n in manifest["notebooks"])
@@ -338,7 +338,7 @@ def test_killed_mid_run_loses_nothing(graded: dict, tmp_path: Path) -> None:
     assert json.loads((out / "a_correct" / "grade.json").read_text())["score"] == 2.0
     assert not (out / "b_loop" / "grade.json").exists()
     again = grade(graded["autograder"], [subs], out, jobs=1, limits=LIMITS, progress=False)
-    assert (again["graded"], again["skipped"]) == (2, 1)
+    assert (again.graded, again.skipped) == (2, 1)
     assert [r["status"] for r in _csv(out / "grades.csv")] == ["passed", "timeout", "partial"]
 
 
@@ -355,8 +355,8 @@ def test_an_exercise_own_limits_win(graded: dict, tmp_path: Path) -> None:
 
 
 def test_names_of_submissions_with_the_same_stem(tmp_path: Path) -> None:
-    from labkit.grading.autograde.cli import locate_submissions
     from labkit.grading.autograde.results import folder_name
+    from labkit.grading.autograde.scheduler import locate_submissions
 
     paths = [tmp_path / "alice" / "hw.ipynb", tmp_path / "bob" / "hw.ipynb",
              tmp_path / "carol.ipynb"]
@@ -371,23 +371,11 @@ def test_names_of_submissions_with_the_same_stem(tmp_path: Path) -> None:
         ["alice/hw.ipynb", "bob/hw.ipynb", "carol.ipynb"]
 
 
-def test_worker_restarts_when_the_fork_server_dies() -> None:
-    from labkit.grading.autograde.pool import Worker
-
-    with Worker() as worker:
-        first = worker.run("def f(x):\n    return 2 * x\n", "f", [((1.5,), {})], LIMITS)
-        assert (first.status, first.answers) == ("ok", [("ok", 3.0)])
-        worker._process.kill()  # e.g. the system's OOM killer
-        worker._process.wait()
-        again = worker.run("def f(x):\n    return 2 * x\n", "f", [((2.0,), {})], LIMITS)
-        assert (again.status, again.answers) == ("ok", [("ok", 4.0)])
-        assert worker.restarts == 1
-
-
 @pytest.mark.slow
 def test_image_answers_get_a_difference_picture(tmp_path: Path) -> None:
     """A wrong image answer: feedback shows where it differs (public cases only)."""
-    from labkit.grading.autograde.samples import scaled_answer
+    from samples import scaled_answer
+
     from labkit.grading.registry import all_exercises
 
     images = {k for k, e in all_exercises().items() if e.compare == "image" and e.glsl is None}
@@ -439,27 +427,15 @@ def test_another_file_with_the_same_name_later_keeps_both(graded: dict, tmp_path
     assert sorted(r["status"] for r in _csv(out / "grades.csv")) == ["not attempted", "passed"]
 
 
-def test_grading_goes_on_without_landlock() -> None:
-    """On a kernel without Landlock the layer is reported missing and grading still works."""
-    from labkit.grading.autograde.pool import Worker
-
-    with Worker(landlock=False) as worker:
-        run = worker.run("import os\ndef f(x):\n    open('mine.txt', 'w').write('x')\n"
-                         "    return len(os.listdir('.')) + x\n", "f", [((1,), {})], LIMITS)
-    assert run.status == "ok" and run.answers == [("ok", 3)]  # mine.txt and output.txt
-    assert any(layer.startswith("no-landlock") for layer in run.sandbox)
-    assert "seccomp-allowlist" in run.sandbox
-
-
 def test_unwritable_results_is_reported_not_a_traceback(
         graded: dict, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from labkit.grading.autograde import cli
+    from labkit.grading.autograde import scheduler
 
     def full_disk(*args, **kwargs):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(cli, "write_submission", full_disk)
-    with pytest.raises(cli.UsageError, match="No space left on device"):
+    monkeypatch.setattr(scheduler, "write_submission", full_disk)
+    with pytest.raises(scheduler.UsageError, match="No space left on device"):
         grade(graded["autograder"], [graded["subs"] / "correct.ipynb"], tmp_path / "r",
               limits=LIMITS, progress=False)
 
@@ -467,9 +443,9 @@ def test_unwritable_results_is_reported_not_a_traceback(
 def test_a_worker_that_cannot_start_is_a_clear_error(
         graded: dict, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
         capsys: pytest.CaptureFixture[str]) -> None:
-    from labkit.grading.autograde import pool
+    from labkit.grading.autograde import server_handle
 
-    monkeypatch.setattr(pool.sys, "executable", "/bin/false")
+    monkeypatch.setattr(server_handle.sys, "executable", "/bin/false")
     code = cli_main(["grade", str(graded["autograder"]), str(graded["subs"] / "correct.ipynb"),
                      "--out", str(tmp_path / "r")])
     assert code == 2

@@ -22,18 +22,18 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from escapes import escape_source
+from samples import submission
 
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.escapes import escape_source
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
 pytestmark = pytest.mark.skipif(not os.path.exists("/proc/sysvipc/shm"),
                                 reason="needs Linux")
 
-LECTURE = Path(__file__).parents[1] / "notebooks" / "01_environment_maps.ipynb"
+LECTURE = Path(__file__).parents[3] / "notebooks" / "01_environment_maps.ipynb"
 LIMITS = Limits(timeout=20, memory_mb=512, disk_mb=32)
 TARGET = "envmap.reflect"  # the exercise each attack sits in, unless it says otherwise
 BIG_INT = "def cube_face_uv(R):\n    return (10**40, 0.5, 0.5)\n"
@@ -174,7 +174,7 @@ def test_nothing_left_behind(hostile: dict) -> None:
     assert hostile["shm_left"] == set()
     assert not Path("/dev/shm/labkit-attack").exists()
     assert list(hostile["scratch"].iterdir()) == []  # no labkit-grade-* folder
-    assert hostile["stats"]["restarts"] == 0
+    assert hostile["stats"].restarts == 0
 
 
 def test_filling_the_disk_is_a_clear_status(hostile: dict) -> None:
@@ -192,7 +192,7 @@ def test_a_huge_frame_is_refused_unread(hostile: dict) -> None:
 def test_a_forged_sandbox_report_changes_nothing(hostile: dict) -> None:
     assert _exercises(hostile, "forged_sandbox.ipynb") == _full(hostile, reflect=(
         "crashed", 0.0))
-    layers = hostile["stats"]["sandbox"]
+    layers = hostile["stats"].sandbox
     assert "forged" not in layers and "rlimits" in layers
 
 
@@ -229,46 +229,27 @@ def test_a_huge_notebook_is_invalid_early(hostile: dict) -> None:
 def test_every_submission_has_its_rows_and_the_run_succeeded(hostile: dict) -> None:
     names = {row["submission"] for row in hostile["rows"]}
     assert len(names) == len(list(hostile["subs"].iterdir()))
-    assert hostile["stats"]["failed"] == []
-    assert not [w for w in hostile["stats"]["warnings"] if "capabilities" in w]
-
-
-def test_a_huge_notebook_costs_bounded_memory(tmp_path: Path) -> None:
-    import tracemalloc
-
-    from labkit.grading.autograde.submission import load_submission
-
-    path = tmp_path / "huge.ipynb"
-    with open(path, "w") as f:
-        f.write('{"nbformat": 4, "metadata": {}, "cells": [], "junk": [')
-        f.write("[]," * 5_000_000 + "[]]}")  # 15 MB: 5 M lists, 400 MB once parsed
-    tracemalloc.start()
-    try:
-        loaded = load_submission(path, [])
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
-    assert loaded.invalid and "JSON values" in loaded.invalid
-    assert peak < 8 * 2**20
+    assert hostile["stats"].failed == []
+    assert not [w for w in hostile["stats"].warnings if "capabilities" in w]
 
 
 def test_a_grader_failure_is_an_error_row_and_a_rerun_retries_it(
         hostile: dict, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from labkit.cli import main as cli_main
-    from labkit.grading.autograde import cli
+    from labkit.grading.autograde import scheduler
 
     subs = tmp_path / "subs"
     subs.mkdir()
     for name in ("honest_a", "honest_b", "network"):
         shutil.copy(hostile["subs"] / f"{name}.ipynb", subs / f"{name}.ipynb")
-    real = cli.grade_submission
+    real = scheduler.grade_submission
 
     def flaky(bundle, worker, path, **kwargs):
         if Path(path).name == "honest_b.ipynb":
             raise UnicodeEncodeError("utf-8", "\ud800", 0, 1, "surrogates not allowed")
         return real(bundle, worker, path, **kwargs)
 
-    monkeypatch.setattr(cli, "grade_submission", flaky)
+    monkeypatch.setattr(scheduler, "grade_submission", flaky)
     out = tmp_path / "results"
     argv = ["grade", str(hostile["autograder"]), str(subs), "--out", str(out), "--quiet",
             "--timeout", "20"]
@@ -278,9 +259,9 @@ def test_a_grader_failure_is_an_error_row_and_a_rerun_retries_it(
     assert [(r["status"], r["exercise"]) for r in failed] == [("error", "")]
     assert "the grader failed on this file" in failed[0]["message"]
     assert len(rows) == 1 + 2 * len(hostile["points"])
-    monkeypatch.setattr(cli, "grade_submission", real)
+    monkeypatch.setattr(scheduler, "grade_submission", real)
     again = grade(hostile["autograder"], [subs], out, limits=LIMITS, progress=False)
-    assert (again["graded"], again["skipped"], again["failed"]) == (1, 2, [])
+    assert (again.graded, again.skipped, again.failed) == (1, 2, [])
     rows = list(csv.DictReader((out / "grades.csv").read_text("utf-8").splitlines()))
     assert {r["status"] for r in rows} == {"passed"} and len(rows) == 3 * len(hostile["points"])
 

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from labkit.grading.autograde._wire import NotPlain, WireError, decode, encode
+from labkit.grading.autograde._wire import MAX_VALUES, NotPlain, WireError, decode, encode
 
 
 @pytest.mark.parametrize("value", [
@@ -65,3 +65,19 @@ def test_lying_objects_lose_their_methods() -> None:
 def test_malformed_messages_are_refused(raw: bytes) -> None:
     with pytest.raises(WireError):
         decode(raw)
+
+
+def test_a_message_with_too_many_values_is_refused_unparsed() -> None:
+    with pytest.raises(WireError, match="values"):
+        decode(b"[" + b"[]," * MAX_VALUES + b"[]]")
+    assert len(decode(b"[" + b"[]," * 10 + b"[]]")) == 11
+    assert decode(b"[" + b"[]," * MAX_VALUES + b"[]]", max_values=None)[0] == []
+
+
+def test_answers_send_long_lists_of_numbers_as_arrays() -> None:
+    value = [float(i) for i in range(1000)]
+    compact = encode(value, compact=True)
+    assert compact.count(b",") < 10  # one value for the grader to count, not 1000
+    back = decode(compact)
+    assert isinstance(back, np.ndarray) and back.tolist() == value
+    assert decode(encode([1, 2], compact=True)) == [1, 2]  # short lists stay lists

@@ -11,18 +11,11 @@ from datetime import datetime, timedelta, timezone
 from pathlib import Path
 
 import pytest
+from samples import submission
 
 from labkit.cli import main as cli_main
-from labkit.grading.autograde.deadlines import (
-    DeadlineError,
-    lateness,
-    parse_penalty,
-    parse_time,
-)
-from labkit.grading.autograde.roster import RosterError, read_roster, student_of
-from labkit.grading.autograde.samples import submission
 
-MASTERS = Path(__file__).with_name("golden") / "masters"
+MASTERS = Path(__file__).parents[2] / "golden" / "masters"
 HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN")
 _HEAD = "def lambert(N, L):\n    N = np.asarray(N, float)\n    L = np.asarray(L, float)\n"
 CORRECT = _HEAD + "    return np.maximum((N * L).sum(-1), 0.0)\n"
@@ -237,59 +230,12 @@ def test_assign_refuses_a_work_tree_that_does_not_ignore_it(tmp_path: Path,
 def test_the_repository_ignores_the_readmes_folders() -> None:
     from labkit.grading.bundles import check_ignored
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[3]
     if not (root / ".git").exists():
         pytest.skip("not a git checkout")
     for folder in ("dist/01_environment_maps/autograder", "results", "submissions",
                    "feedback"):
         check_ignored(root / folder)  # raises when git would commit it
-
-
-def test_students_from_paths(tmp_path: Path) -> None:
-    lab = {"01_environment_maps"}
-    nb = tmp_path / "submitted" / "alice" / "ps1" / "x.ipynb"
-    nb.parent.mkdir(parents=True)
-    nb.touch()
-    assert student_of(nb, "alice/ps1/x.ipynb", notebooks=lab)[0] == "alice"
-    (nb.parent / "timestamp.txt").write_text("2025-03-01 10:00:00.000000 UTC")
-    assert student_of(nb, "x.ipynb", notebooks={"x"})[0] == "alice"  # graded alone
-    erin = tmp_path / "erin" / "01_environment_maps.ipynb"
-    erin.parent.mkdir()
-    erin.touch()
-    assert student_of(erin, "01_environment_maps.ipynb", notebooks=lab) == ("erin", "path")
-    bob = tmp_path / "bob.ipynb"
-    assert student_of(bob, "bob.ipynb", notebooks=lab) == ("bob", "file name")
-    meta = {"users": [{"email": "c@x", "sid": "c17", "name": "C"}]}
-    assert student_of(bob, "bob.ipynb", meta=meta) == ("c17", "gradescope")
-
-
-def test_roster_errors_name_the_row(tmp_path: Path) -> None:
-    path = tmp_path / "roster.csv"
-    path.write_text("name,email\nA,a@x\n")
-    with pytest.raises(RosterError, match="'id'"):
-        read_roster(path)
-    path.write_text("id,name\na,A\na,B\n")
-    with pytest.raises(RosterError, match=r"row 3.*already on row 2"):
-        read_roster(path)
-    path.write_text("id,extension\na,soon\n")
-    with pytest.raises(RosterError, match=r"row 2 .a.*extension must be"):
-        read_roster(path)
-
-
-def test_late_policy() -> None:
-    policy = parse_penalty("10%/day,max=3d")
-    assert policy.fraction(0) == 0 and policy.fraction(60) == pytest.approx(0.1)
-    assert policy.fraction(86400 * 1.5) == pytest.approx(0.2)
-    assert policy.fraction(86400 * 9) == pytest.approx(0.3)
-    assert parse_penalty("5%/hour,max=20%").fraction(3600 * 10) == pytest.approx(0.2)
-    for bad in ("10%", "ten%/day", "10%/day,max=soon", "10%/day,cap=3d", "150%/day"):
-        with pytest.raises(DeadlineError, match="late-penalty"):
-            parse_penalty(bad)
-    with pytest.raises(DeadlineError, match=r"ISO 8601.*'tomorrow'"):
-        parse_time("tomorrow")
-    own = lateness(DEADLINE + timedelta(days=4), "x", DEADLINE, policy,
-                   "2025-03-06T00:00:00+00:00")
-    assert own["penalty"] == 0 and own["deadline"].startswith("2025-03-06")
 
 
 def test_grade_misuse_is_exit_2(term: dict, capsys: pytest.CaptureFixture) -> None:

@@ -158,27 +158,27 @@ def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], poi
                    "crashed": "crashed (segmentation fault)", "missing": "no cell defines it"}
         return ExerciseResult(exercise, 0.0, points, kind, message[kind],
                               seconds=0.0 if kind == "missing" else seconds)
-    report = Feedback(exercise, max_points=points)
+    feedback = Feedback(exercise, max_points=points)
     for index, case in enumerate(cases):
         ok = kind == "passed" or (kind == "partial" and rng.random() < 0.6)
         if unfair and index == len(cases) - 1:
             ok = rng.random() < 0.1
         if kind == "not attempted":
-            report.outcomes.append(Outcome(case, index, "not attempted", "not attempted yet"))
+            feedback.outcomes.append(Outcome(case, index, "not attempted", "not attempted yet"))
             break
         if kind == "error":
-            report.outcomes.append(Outcome(case, index, "error", "raised an exception"
+            feedback.outcomes.append(Outcome(case, index, "error", "raised an exception"
                                            if case.hidden else f"raised ValueError: bad {index}"))
         elif ok:
-            report.outcomes.append(Outcome(case, index, "passed", "passed" if case.hidden else ""))
+            feedback.outcomes.append(Outcome(case, index, "passed", "passed" if case.hidden else ""))
         else:
-            report.outcomes.append(Outcome(case, index, "failed", "wrong value" if case.hidden
+            feedback.outcomes.append(Outcome(case, index, "failed", "wrong value" if case.hidden
                                            else f"largest difference {rng.random():.3g} "
                                                 "(tolerance 1e-06)"))
-    verdict = score(cases, report.outcomes, points)
-    report.points = verdict.points
+    verdict = score(cases, feedback.outcomes, points)
+    feedback.points = verdict.points
     return ExerciseResult(exercise, verdict.points, points, verdict.status, verdict.message,
-                          report, seconds)
+                          feedback, seconds)
 
 
 def synthetic_results(folder: str | Path, count: int, *, seed: int = 0, notebooks: int = 3,

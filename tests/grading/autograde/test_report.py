@@ -11,15 +11,13 @@ import sys
 from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).parent))
 from grading_class import EXPECTED, HIDDEN_INPUT_TEXTS, INVALID, LIMITS
+from samples import synthetic_results
 
 from labkit.cli import main as cli_main
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.report import write_report
 from labkit.grading.autograde.report_data import ReportError
-from labkit.grading.autograde.samples import synthetic_results
 
 
 def _summary(folder: Path) -> dict:
@@ -38,7 +36,7 @@ def _copy(graded_class: dict, tmp_path: Path) -> Path:
 
 def test_grade_writes_the_report(graded_class: dict) -> None:
     results = graded_class["results"]
-    assert graded_class["stats"]["report"] == results / "report.html"
+    assert graded_class["stats"].report == results / "report.html"
     assert (results / "report.html").stat().st_size > 10_000
     assert _summary(results)["format"] == "labkit-class-summary/1"
 
@@ -230,7 +228,7 @@ def test_several_runs_into_one_folder(graded_class: dict, tmp_path: Path) -> Non
         shutil.copy(source, late / f"late_{source.name}")
     stats = grade(graded_class["autograder"], [late], results, jobs=1, limits=LIMITS,
                   progress=False)
-    assert stats["graded"] == 2
+    assert stats.graded == 2
     summary = _summary(results)
     assert summary["submissions"]["total"] == 62
     assert [r["graded"] for r in summary["runs"]] == [60, 2]
@@ -267,9 +265,9 @@ def test_bad_and_partial_inputs_still_give_a_whole_report(graded_class: dict,
 
 
 def test_matplotlib_stays_out_of_the_grader_and_the_fork_server() -> None:
-    code = ("import sys\nfrom labkit.grading.autograde import worker, report\n"
+    code = ("import sys\nfrom labkit.grading.autograde import fork_server, report\n"
             "import labkit.grading.autograde.cli\n"
-            "for name in worker.PRELOADED:\n    __import__(name)\n"
+            "for name in fork_server.PRELOADED:\n    __import__(name)\n"
             "print([m for m in sys.modules if m.split('.')[0] == 'matplotlib'])")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120, check=True)

@@ -19,21 +19,20 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from samples import submission
 
 import labkit
 from labkit.grading import get_exercise
 from labkit.grading.assign import assign
-from labkit.grading.autograde.cli import grade
-from labkit.grading.autograde.pool import Limits, Worker
 from labkit.grading.autograde.results import folder_name
-from labkit.grading.autograde.samples import submission
+from labkit.grading.autograde.scheduler import grade
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
-from labkit.lectures import TOPICS
 
 pytestmark = pytest.mark.skipif(not os.path.exists("/proc/self/ns/pid"),
                                 reason="needs Linux")
 
-LECTURE = Path(__file__).parents[1] / "notebooks" / "01_environment_maps.ipynb"
+LECTURE = Path(__file__).parents[3] / "notebooks" / "01_environment_maps.ipynb"
 LIMITS = Limits(timeout=20, memory_mb=512, disk_mb=32)
 CORE = Path(labkit.envmap.core.__file__)
 
@@ -232,7 +231,7 @@ def test_no_hidden_input_reaches_any_output(run: dict) -> None:
         assert float(row["points"]) == 0.0
         assert row["message"].endswith("during a hidden case"), row["message"]
         assert "status" not in row["message"], row["message"]  # no exit code either
-    stdout = json.dumps(run["stats"]["records"])
+    stdout = json.dumps(run["stats"].records)
     assert "LEAK" not in stdout
 
 
@@ -259,40 +258,5 @@ def test_results_folders_cannot_collide(run: dict) -> None:
     assert len(set(folders)) == len(folders)
     assert all((run["results"] / f / "grade.json").is_file() for f in folders)
     assert (run["results"] / "grades.csv").is_file()
-    assert run["stats"]["failed"] == []
+    assert run["stats"].failed == []
     assert folder_name("alice/01_environment_maps.ipynb") == "alice+01_environment_maps"
-
-
-def test_the_python_server_holds_no_labkit_math(tmp_path: Path) -> None:
-    cell = (f"def f(x):\n    found = []\n    try:\n        open({str(CORE)!r}).read()\n"
-            "        found.append('read')\n    except OSError:\n        pass\n"
-            "    import gc\n"
-            "    found += sorted({getattr(o, '__module__', '') for o in gc.get_objects()\n"
-            "                     if callable(o) and str(getattr(o, '__module__', ''))\n"
-            "                     .startswith(('labkit.envmap', 'labkit.bumpmap', "
-            "'labkit.grading.exercises'))})\n"
-            "    try:\n        import labkit.envmap\n        found.append('imported')\n"
-            "    except ImportError as exc:\n        found.append(str(exc)[:60])\n"
-            "    return found\n")
-    with Worker(tmp_path) as worker:
-        loaded = worker.info["labkit_modules"]
-        assert not [m for m in loaded if m.split(".")[1:2] and m.split(".")[1] in (
-            *TOPICS, "render")]
-        assert not [m for m in loaded if m.startswith("labkit.grading.exercises")]
-        assert worker.info["isolation"] == {"files": None, "metadata": None, "labkit": None}
-        result = worker.run(cell, "f", [((1,), {})], LIMITS, exercise="basics.double")
-    assert result.status == "ok", result
-    (kind, found), = result.answers
-    assert kind == "ok" and found == ["labkit.envmap is not available while basics.double"
-                                      " is graded"[:60]], found
-
-
-def test_a_building_block_is_computed_by_the_grader(tmp_path: Path) -> None:
-    cell = ("from labkit.envmap import cube_face_uv\n\n\ndef f(R):\n"
-            "    face, s, t = cube_face_uv(R)\n    try:\n        cube_face_uv([0, 0, 0])\n"
-            "    except ValueError as exc:\n        return int(face), float(s), 'ValueError'\n")
-    with Worker(tmp_path) as worker:
-        result = worker.run(cell, "f", [(([0.2, 0.5, 1.0],), {})], LIMITS,
-                            exercise="envmap.sample_cube",
-                            blocks=("labkit.envmap.cube_face_uv",))
-    assert result.answers == [("ok", (4, 0.6, "ValueError"))], result

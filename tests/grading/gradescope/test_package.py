@@ -20,15 +20,15 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from samples import SCORING_TABLE, submission
 
 from labkit.cli import main as cli_main
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import SCORING_TABLE, submission
+from labkit.grading.autograde.server_handle import Limits
 
 pytestmark = pytest.mark.slow
 
-MASTERS = Path(__file__).with_name("golden") / "masters"
+MASTERS = Path(__file__).parents[2] / "golden" / "masters"
 HIDDEN_INPUT_TEXTS = ("np.tile", "-0.6", "0.6, 0.0, 0.8", "BEGIN HIDDEN")
 NAMES = ("full", "stub", "partial", "raises_after_a_pass", "leaks_inputs_by_type_name")
 

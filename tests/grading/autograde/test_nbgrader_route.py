@@ -31,17 +31,17 @@ import sys
 from pathlib import Path
 
 import pytest
+from samples import submission
 
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
-from labkit.grading.autograde.pool import Limits
-from labkit.grading.autograde.samples import submission
+from labkit.grading.autograde.server_handle import Limits
 from labkit.grading.notebook import cell_role, cell_source, grade_id, split_grade_id
 
 pytestmark = [pytest.mark.slow, pytest.mark.notebook]
 
-ROOT = Path(__file__).resolve().parents[1]
-MASTERS = [Path(__file__).with_name("golden") / "masters" / "fixture.ipynb",
+ROOT = Path(__file__).resolve().parents[3]
+MASTERS = [Path(__file__).parents[2] / "golden" / "masters" / "fixture.ipynb",
            ROOT / "notebooks" / "05_fractals.ipynb"]
 ASSIGNMENT = "ps1"
 LEAK = "LEAKED-ARGS"
