@@ -170,7 +170,8 @@ def _synthetic_exercise(rng: random.Random, exercise: str, cases: list[Any], poi
             feedback.outcomes.append(Outcome(case, index, "error", "raised an exception"
                                            if case.hidden else f"raised ValueError: bad {index}"))
         elif ok:
-            feedback.outcomes.append(Outcome(case, index, "passed", "passed" if case.hidden else ""))
+            feedback.outcomes.append(Outcome(case, index, "passed",
+                                             "passed" if case.hidden else ""))
         else:
             feedback.outcomes.append(Outcome(case, index, "failed", "wrong value" if case.hidden
                                            else f"largest difference {rng.random():.3g} "
