@@ -62,8 +62,11 @@ _BUILTINS = frozenset(dir(builtins))
 
 @dataclass(frozen=True)
 class Answer:
-    """An answer in canonical form: `digest` names it, `size` counts its parts (AST
-    nodes for Python, tokens for GLSL), `reference` says whether it equals labkit's."""
+    """An answer in canonical form.
+
+    `digest` names it, `size` counts its parts (AST nodes for Python, tokens for GLSL),
+    `reference` says whether it equals labkit's.
+    """
 
     digest: str
     size: int
@@ -73,7 +76,7 @@ class Answer:
     whole: str = ""
 
     def record(self) -> dict[str, Any]:
-        """What grade.json keeps (digests alone, never the student's text)."""
+        """Return what grade.json keeps (digests alone, never the student's text)."""
         return {"digest": self.digest, "whole": self.whole, "size": self.size,
                 "reference": self.reference}
 
@@ -105,8 +108,10 @@ def _plain_body(body: list[ast.stmt]) -> list[ast.stmt]:
 
 
 def _stripped_nodes(root: ast.AST) -> list[ast.AST]:
-    """Every node under `root`, breadth first, once docstrings and annotations are gone
-    (removed before their names are seen, so they take no place in the renaming)."""
+    """Yield every node under `root`, breadth first, without docstrings and annotations.
+
+    They are removed before their names are seen, so they take no place in the renaming.
+    """
     nodes, todo = [], deque([root])
     while todo:
         node = todo.popleft()
@@ -144,8 +149,10 @@ def _bound(nodes: list[ast.AST]) -> set[str]:
 
 
 def _rename(nodes: list[ast.AST]) -> None:
-    """Rename, in order of appearance, every name but the builtins the code does not
-    bind itself (``len`` stays ``len``; an argument called ``filter`` is renamed)."""
+    """Rename, in order of appearance, every name but the builtins left unbound.
+
+    ``len`` stays ``len``; an argument called ``filter`` is renamed.
+    """
     bound = _bound(nodes)
     names: dict[str, str] = {}
 
@@ -170,7 +177,7 @@ def _rename(nodes: list[ast.AST]) -> None:
 
 
 def _is_stub(function: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
-    """A body that does nothing yet: ``pass``, ``...`` or ``raise NotImplementedError``."""
+    """Tell whether a body does nothing yet: ``pass``, ``...`` or ``raise NotImplementedError``."""
     body = [s for s in function.body
             if not (isinstance(s, ast.Expr) and isinstance(s.value, ast.Constant))]
     if len(body) > 1:
@@ -197,8 +204,10 @@ def _function_in(source: str, function: str | None
 
 
 def _helpers(tree: ast.Module, function: ast.stmt) -> list[ast.stmt]:
-    """The cell's top-level definitions `function` reaches by name (functions, classes,
-    assigned constants), and those they reach, in the order they are first reached."""
+    """List the cell's top-level definitions `function` reaches by name, in order reached.
+
+    Functions, classes and assigned constants, and those they reach in turn.
+    """
     defined: dict[str, ast.stmt] = {}
     for statement in tree.body:
         if isinstance(statement, _DEFINITIONS):
@@ -229,7 +238,7 @@ def _canonical(statements: list[ast.stmt]) -> tuple[str, int] | None:
 
 def normalise_python(source: str, function: str | None, *, helpers: bool = False
                      ) -> tuple[str, int] | None:
-    """The canonical text of `function` defined at the top of `source`, and its size.
+    r"""Return the canonical text of `function` defined at the top of `source`, and its size.
 
     `function` None takes the first function (a reference's source); None comes back
     when `source` does not parse, defines no such function, or only has the stub. With
@@ -238,19 +247,19 @@ def normalise_python(source: str, function: str | None, *, helpers: bool = False
 
     Examples
     --------
-    >>> a = normalise_python("def f(x, y: float):\\n    '''Doc.'''\\n"
-    ...                      "    s = x + 0x10  # comment\\n    return np.maximum(s, 1.)", "f")
+    >>> a = normalise_python("def f(x, y: float):\n    '''Doc.'''\n"
+    ...                      "    s = x + 0x10  # comment\n    return np.maximum(s, 1.)", "f")
     >>> print(a[0])
     def _0(_1, _2):
         _3 = _1 + 16
         return _4.maximum(_3, 1.0)
-    >>> b = normalise_python("def f(a, b):\\n    total = a + 16\\n"
+    >>> b = normalise_python("def f(a, b):\n    total = a + 16\n"
     ...                      "    return numpy.maximum(total, 1.0)", "f")
     >>> a == b
     True
-    >>> normalise_python("def f(x):\\n    raise NotImplementedError('write f')", "f") is None
+    >>> normalise_python("def f(x):\n    raise NotImplementedError('write f')", "f") is None
     True
-    >>> cell = "K = 2\\ndef g(x):\\n    return K * x\\ndef f(x):\\n    return g(x)"
+    >>> cell = "K = 2\ndef g(x):\n    return K * x\ndef f(x):\n    return g(x)"
     >>> print(normalise_python(cell, "f", helpers=True)[0])
     def _0(_3):
         return _1(_3)
@@ -308,8 +317,11 @@ def _glsl_tokens(text: str) -> list[tuple[str, str]]:
 
 
 def _declared(tokens: list[tuple[str, str]]) -> list[str]:
-    """The names `tokens` declare: after a type (``vec3 R``, ``float a, b``), after
-    ``struct``, and the functions and parameters, in order of declaration."""
+    """List the names `tokens` declare, in order of declaration.
+
+    After a type (``vec3 R``, ``float a, b``), after ``struct``, and the functions and
+    parameters.
+    """
     structs = {tokens[i + 1][1] for i in range(len(tokens) - 1)
                if tokens[i] == ("name", "struct") and tokens[i + 1][0] == "name"}
 
@@ -345,17 +357,17 @@ def _declared(tokens: list[tuple[str, str]]) -> list[str]:
     return list(declared)
 
 
-def normalise_glsl(text: str) -> tuple[str, int] | None:
-    """The canonical text of GLSL source `text`, and its number of tokens.
+def normalise_glsl(text: str | None) -> tuple[str, int] | None:
+    r"""Return the canonical text of GLSL source `text`, and its number of tokens.
 
     Examples
     --------
-    >>> a = normalise_glsl("vec3 mirror(vec3 P) {\\n  // why\\n  vec3 I = P - 2.*eye;\\n"
-    ...                    "  return texture(actortexture, I).rgb;\\n}")
+    >>> a = normalise_glsl("vec3 mirror(vec3 P) {\n  // why\n  vec3 I = P - 2.*eye;\n"
+    ...                    "  return texture(actortexture, I).rgb;\n}")
     >>> print(a[0])
     vec3 _0 ( vec3 _1 ) { vec3 _2 = _1 - 2.0 * eye ; return texture ( actortexture , _2 ) . rgb ; }
-    >>> b = normalise_glsl("vec3 mirror(vec3 pos)\\n{ /* mine */ vec3 inc = pos - 2.0f * eye;"
-    ...                    "\\n  return texture(actortexture, inc).rgb; }")
+    >>> b = normalise_glsl("vec3 mirror(vec3 pos)\n{ /* mine */ vec3 inc = pos - 2.0f * eye;"
+    ...                    "\n  return texture(actortexture, inc).rgb; }")
     >>> a == b
     True
     """
@@ -371,12 +383,14 @@ def normalise_glsl(text: str) -> tuple[str, int] | None:
 
 
 def cell_literal(source: str, name: str) -> str | None:
-    """The string literal a cell assigns to `name` at its top level (the last such), read
-    from its syntax tree; None when the cell does not parse or computes the string.
+    r"""Return the string literal a cell assigns to `name` at its top level (the last such).
+
+    It is read from the cell's syntax tree; None when the cell does not parse or computes
+    the string.
 
     Examples
     --------
-    >>> cell_literal("x = 1\\nmirror_glsl = 'vec3 mirror() {}'", "mirror_glsl")
+    >>> cell_literal("x = 1\nmirror_glsl = 'vec3 mirror() {}'", "mirror_glsl")
     'vec3 mirror() {}'
     >>> cell_literal('mirror_glsl = "vec3 " + "m"', "mirror_glsl") is None
     True
@@ -405,9 +419,11 @@ def _normalised(exercise: Any, source: str | None, *, reference: bool = False
 
 
 def reference_answer(exercise: Any) -> Answer | None:
-    """labkit's reference of `exercise` in canonical form (computed once per exercise):
-    the solution GLSL of a shader exercise, the reference function's own source
-    otherwise; None when that source cannot be read."""
+    """Return labkit's reference of `exercise` in canonical form (computed once).
+
+    The solution GLSL of a shader exercise, the reference function's own source otherwise;
+    None when that source cannot be read.
+    """
     key = (exercise.id, exercise.glsl.solution if exercise.glsl is not None else
            exercise.reference)  # an exercise made again (in a test) is its own
     if key not in _REFERENCES:
@@ -425,10 +441,12 @@ def reference_answer(exercise: Any) -> Answer | None:
 
 
 def answer_of(exercise: Any, cell_source: str | None) -> Answer | None:
-    """The student's answer to `exercise` in the cell `cell_source` (never run), in
-    canonical form and compared with labkit's reference; None when there is none to
-    compare (no cell, the stub, a cell that does not parse or computes its shader, one
-    longer than :data:`MAX_ANSWER_CHARS`)."""
+    """Return the student's answer to `exercise` in canonical form (the cell never runs).
+
+    It is compared with labkit's reference; None when there is none to compare (no cell, the
+    stub, a cell that does not parse or computes its shader, one longer than
+    :data:`MAX_ANSWER_CHARS`).
+    """
     whole, helped = "", None
     if cell_source is not None and len(cell_source) > MAX_ANSWER_CHARS:
         return None
@@ -452,8 +470,10 @@ def answer_of(exercise: Any, cell_source: str | None) -> Answer | None:
 
 
 def apply_policy(result: Any, answer: Answer | None, copied: str = "flag") -> None:
-    """Record `answer` on the grader's `result` (an ``ExerciseResult``) and act on a
-    reference match: a note in its feedback, and with `copied` ``"zero"`` no points.
+    """Record `answer` on the grader's `result` and act on a reference match.
+
+    `result` is an ``ExerciseResult``; a match gets a note in its feedback and, with
+    `copied` ``"zero"``, no points.
 
     Raises
     ------
@@ -476,7 +496,9 @@ def apply_policy(result: Any, answer: Answer | None, copied: str = "flag") -> No
 
 def same_answers(answers: Mapping[str, Answer | None] | Iterable[tuple[str, Answer | None]],
                  *, key: Callable[[str], Any] = str) -> list[dict[str, Any]]:
-    """Groups of two or more students whose answers are the same, largest answers first.
+    """Return the groups of two or more students whose answers are the same.
+
+    Largest answers first.
 
     Examples
     --------

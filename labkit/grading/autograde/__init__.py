@@ -23,9 +23,12 @@ __all__ = ["grade", "main"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``labkit grade ...``: with ``--nbgrader`` an nbgrader course
-    (:mod:`~labkit.grading.autograde.nbgrader_route`), else a bundle and submissions
-    (:mod:`~labkit.grading.autograde.cli`)."""
+    """Run ``labkit grade ...``: an nbgrader course or a bundle and submissions.
+
+    With ``--nbgrader`` the course is graded by
+    :mod:`~labkit.grading.autograde.nbgrader_route`, else the bundle and submissions by
+    :mod:`~labkit.grading.autograde.cli`.
+    """
     import sys
 
     arguments = list(sys.argv[1:] if argv is None else argv)

@@ -61,7 +61,7 @@ if sys.platform.startswith("linux"):
 
 
 def landlock_abi() -> int:
-    """The kernel's Landlock ABI version, 0 where Landlock is missing or disabled.
+    """Return the kernel's Landlock ABI version, 0 where Landlock is missing or disabled.
 
     ``LABKIT_GRADE_NO_LANDLOCK=1`` in the fork server's environment also gives 0 (the
     tests use it to check that grading degrades gracefully on such kernels).
@@ -76,16 +76,19 @@ def landlock_abi() -> int:
 
 
 def labkit_folder() -> str:
-    """The folder of labkit's package (its modules, references included)."""
+    """Return the folder of labkit's package (its modules, references included)."""
     import labkit
 
     return os.path.realpath(Path(labkit.__file__).parent)
 
 
 def readable_roots(*, hide_labkit: bool = True) -> list[str]:
-    """The folders (and files) a sandboxed worker may read: the Python installation,
-    without labkit's own package when `hide_labkit` (where labkit is installed inside the
-    installation, the folders around it are listed one by one instead)."""
+    """List the folders (and files) a sandboxed child may read.
+
+    That is the Python installation, without labkit's own package when `hide_labkit` (where
+    labkit is installed inside the installation, the folders around it are listed one by one
+    instead).
+    """
     roots = {sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix, "/usr",
              "/lib", "/lib64", "/etc/ld.so.cache", "/etc/localtime"}
     if not hide_labkit:
@@ -100,8 +103,11 @@ def readable_roots(*, hide_labkit: bool = True) -> list[str]:
 
 
 def _without(roots: list[str], hidden: str) -> list[str]:
-    """`roots` with `hidden` left out: a root that holds it is replaced by what lies
-    beside each folder on the way down to it (Landlock can only allow, never deny)."""
+    """Return `roots` with `hidden` left out.
+
+    A root that holds it is replaced by what lies beside each folder on the way down to it
+    (Landlock can only allow, never deny).
+    """
     kept: set[str] = set()
     for root in roots:
         if hidden == root:
@@ -135,8 +141,9 @@ def _set_limits(memory_mb: float, cpu_seconds: float, fsize_mb: float) -> None:
 
 
 def own_uid(readable: Iterable[str], key: int) -> tuple[int | None, str]:
-    """The user id this fork server's children take (made of `key`, unique on the
-    machine while the server runs), or None and why not.
+    """Return the user id this fork server's children take, or None and why not.
+
+    It is made of `key`, unique on the machine while the server runs.
 
     Only root can change user; the folders student code reads must then be readable by
     any user (a Python installation normally is).
@@ -150,8 +157,11 @@ def own_uid(readable: Iterable[str], key: int) -> tuple[int | None, str]:
 
 
 def open_to_others(path: str) -> bool:
-    """Whether any user can read `path`: every folder above it searchable by others
-    (``/root`` usually is not, and a Python installed under it then is not either)."""
+    """Tell whether any user can read `path`.
+
+    Every folder above it must be searchable by others (``/root`` usually is not, and a
+    Python installed under it then is not either).
+    """
     path = os.path.realpath(path)
     try:
         mode = os.stat(path).st_mode

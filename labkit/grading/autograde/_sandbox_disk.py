@@ -65,8 +65,10 @@ _MS_RDONLY, _MS_BIND = 0x1, 0x1000
 
 
 def hide_folder(path: str) -> str | None:
-    """Lay an empty read-only tmpfs over `path` (in this mount namespace); None, or why
-    not. The server has imported what it needs from there already."""
+    """Lay an empty read-only tmpfs over `path` (in this mount namespace); None, or why not.
+
+    The server has imported what it needs from there already.
+    """
     if _libc.mount(b"labkit-hidden", os.fsencode(path), b"tmpfs",
                    _MS_RDONLY | _MS_NOSUID | _MS_NODEV, b"size=4k,nr_inodes=2,mode=0555") != 0:
         return os.strerror(ctypes.get_errno())

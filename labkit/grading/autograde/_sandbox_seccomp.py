@@ -18,7 +18,7 @@ child's user owns.
 
 The filter is built with `pyseccomp <https://pypi.org/project/pyseccomp/>`_ (ctypes
 over the system's ``libseccomp.so.2``), which knows each machine's system-call numbers,
-once in the fork server (:func:`compile_filter`, ~70 ms); each child loads the compiled
+once in the fork server (:func:`compile_filter`); each child loads the compiled
 program with one ``prctl`` (:func:`load_filter`).
 """
 
@@ -83,8 +83,9 @@ _PR_SET_SECCOMP, _SECCOMP_MODE_FILTER = 22, 2
 
 
 def compile_filter(me: int | None) -> bytes:
-    """The filter as a BPF program, for a process whose id is `me` (None: unknown, and
-    then it may not signal itself either).
+    """Compile the filter as a BPF program for the process whose id is `me`.
+
+    `me` None means unknown, and then the process may not signal itself either.
 
     Raises
     ------
@@ -142,8 +143,10 @@ class _SockFprog(ctypes.Structure):
 
 
 def load_filter(program: bytes) -> None:
-    """Load a program from :func:`compile_filter` into the calling process, for good
-    (``no_new_privs`` must already be set)."""
+    """Load a program from :func:`compile_filter` into the calling process, for good.
+
+    ``no_new_privs`` must already be set.
+    """
     buffer = ctypes.create_string_buffer(program, len(program))
     prog = _SockFprog(len(program) // 8, ctypes.cast(buffer, ctypes.c_void_p))
     libc = ctypes.CDLL(None, use_errno=True)

@@ -20,9 +20,12 @@ __all__ = ["main"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``labkit grade ...``; 0 when every submission was graded, 1 when some could not be
-    (their rows say why: a grader failure a rerun retries, or a file that is no notebook
-    of the assignment), 2 for misuse."""
+    """Run ``labkit grade ...`` and return its exit status.
+
+    0 when every submission was graded, 1 when some could not be (their rows say why: a
+    grader failure a rerun retries, or a file that is no notebook of the assignment), 2 for
+    misuse.
+    """
     parser = argparse.ArgumentParser(
         prog="labkit grade",
         description="Grade student notebooks against what 'labkit assign' wrote to "

@@ -41,7 +41,7 @@ class DeadlineError(ValueError):
 
 
 def parse_time(text: str, what: str = "deadline") -> datetime:
-    """An ISO 8601 time (``2025-03-01T23:59:00+01:00``; ``Z`` for UTC; no zone: UTC).
+    """Parse an ISO 8601 time (``2025-03-01T23:59:00+01:00``; ``Z`` for UTC; no zone: UTC).
 
     Raises
     ------
@@ -69,7 +69,7 @@ def _duration(text: str) -> float | None:
 
 
 def parse_extension(text: str) -> float | datetime:
-    """A roster's ``extension``: seconds added to the deadline, or a deadline of its own."""
+    """Parse a roster's ``extension``: seconds added to the deadline, or a deadline of its own."""
     seconds = _duration(text)
     if seconds is not None:
         return seconds
@@ -82,8 +82,10 @@ def parse_extension(text: str) -> float | datetime:
 
 @dataclass(frozen=True)
 class LatePolicy:
-    """`rate` of the raw points per started `unit` seconds late, up to `max_units` units
-    and a penalty of at most `max_fraction`."""
+    """Charge `rate` of the raw points per started `unit` seconds late.
+
+    At most `max_units` units count, and the penalty is at most `max_fraction`.
+    """
 
     rate: float
     unit: float
@@ -92,7 +94,7 @@ class LatePolicy:
     text: str = ""
 
     def fraction(self, late_seconds: float) -> float:
-        """The share of the raw points lateness of `late_seconds` costs."""
+        """Return the share of the raw points lateness of `late_seconds` costs."""
         if late_seconds <= 0:
             return 0.0
         units = min(math.ceil(late_seconds / self.unit), self.max_units)
@@ -140,7 +142,7 @@ def parse_penalty(text: str) -> LatePolicy:
 
 
 def _nbgrader_timestamp(text: str) -> datetime | None:
-    """nbgrader's ``timestamp.txt``: ``2025-03-01 22:58:23.948203 UTC`` (or ISO)."""
+    """Parse nbgrader's ``timestamp.txt``: ``2025-03-01 22:58:23.948203 UTC`` (or ISO)."""
     text = text.strip()
     try:
         return parse_time(text.replace(" ", "T", 1) if " " in text else text, "timestamp")
@@ -184,7 +186,7 @@ def _iso(moment: datetime) -> str:
 
 def lateness(submitted: datetime | None, source: str, deadline: datetime,
              policy: LatePolicy | None, extension: str = "") -> dict[str, Any]:
-    """What grade.json records about a submission's lateness.
+    """Return what grade.json records about a submission's lateness.
 
     Keys: ``submitted_at``, ``source``, ``deadline`` (the one that applies, the
     extension included), ``extension``, ``late_seconds`` (0 when on time), ``policy``

@@ -190,8 +190,10 @@ _ENDED: Any = object()  # the cell ended the run
 
 
 def _run_cell(sock: socket.socket, task: dict[str, Any]) -> Any:
-    """Put the stand-in labkit in place, run the student's cell and report what it
-    defined; the function it defined, or :data:`_ENDED`."""
+    """Put the stand-in labkit in place, run the student's cell, report what it defined.
+
+    Returns the function it defined, or :data:`_ENDED`.
+    """
 
     def call_block(block: str, args: tuple, kwargs: dict) -> tuple[str, Any]:
         _send(sock, {"block": block, "call": [args, kwargs]})
@@ -218,8 +220,10 @@ def _run_cell(sock: socket.socket, task: dict[str, Any]) -> Any:
 
 
 def _shader(exercise_id: str, source: Any) -> Any:
-    """The student's GLSL bound to the exercise's renderer (None if not a string): a
-    shader server's child, where no student Python runs."""
+    """Bind the student's GLSL to the exercise's renderer (None if not a string).
+
+    This runs in a shader server's child, where no student Python runs.
+    """
     from labkit.grading.shader_exercise import student_function
 
     if not isinstance(source, str) or exercise_id not in _SHADER_EXERCISES:
@@ -243,10 +247,13 @@ def _prepare_rendering() -> str:
 def _isolation(abi: int, uid: int | None, seccomp: bytes | str, hidden: str | None,
                mounts: str | None, shaders: bool, *, closed: bool = False
                ) -> dict[str, str | None]:
-    """For each thing a child must not do, None when a layer stops it, else what is
-    missing and how to get it (``labkit grade`` refuses to start on such a machine unless
-    told to accept a weaker sandbox). `closed`: labkit's folder is closed to the
-    children's user (a disposable container may make it so, e.g. Gradescope's)."""
+    """Name, for each thing a child must not do, what is missing to stop it.
+
+    None where a layer stops it, else what is missing and how to get it (``labkit grade``
+    refuses to start on such a machine unless told to accept a weaker sandbox). `closed`:
+    labkit's folder is closed to the children's user (a disposable container may make it
+    so, e.g. Gradescope's).
+    """
     landlock = abi > 0
     filtered = not isinstance(seccomp, str)
     why_uid = "run labkit grade as root (each child then has a user id of its own)"
@@ -276,6 +283,7 @@ def _exit_report(status: int, usage: Any) -> dict[str, Any]:
 
 def _await_child(pid: int, control: socket.socket, limit: float) -> bool:
     """Wait until the child ends; kill it past `limit` s or when the grader says so.
+
     False if the grader went away.
 
     The grader enforces the time limit itself (it asks for the kill); the limit here is
@@ -412,7 +420,7 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
 
 
 def main(fd: int) -> None:
-    """The server's process: namespaces first (root), then :func:`serve`.
+    """Run the server's process: namespaces first (root), then :func:`serve`.
 
     In its own network, IPC, mount and process-id namespaces, the server forks once:
     the child is process 1 of the new namespace and serves; this process waits for it.

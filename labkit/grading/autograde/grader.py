@@ -72,8 +72,10 @@ class _Graded:
 
     @property
     def stub_frame(self) -> Any:
-        """A shader exercise's stub frame at its first case (None for Python): a first
-        answer equal to it is the untouched stub."""
+        """Render a shader exercise's stub frame at its first case (None for Python).
+
+        A first answer equal to it is the untouched stub.
+        """
         if self.exercise.glsl is None:
             return None
         with self._lock:
@@ -110,8 +112,11 @@ class _Graded:
 
 
 def _prepare(graded: _Graded) -> None:
-    """Compute the expected answers and encode the inputs now: a case the reference
-    cannot answer, or whose inputs are not plain data, is the instructor's to fix."""
+    """Compute the expected answers and encode the inputs now.
+
+    A case the reference cannot answer, or whose inputs are not plain data, is the
+    instructor's to fix.
+    """
     for index, case in enumerate(graded.cases):
         where = f"{graded.exercise.id}, {case.label(index)}"
         try:
@@ -180,9 +185,11 @@ class Bundle:
                 self.exercises[entry["id"]] = graded
 
     def _course(self) -> Path | None:
-        """The bundle's copy of the course's exercises module (``course/``), its files
-        checked against the manifest's sha256; None when it carries none. The grader
-        loads exercises from here only, never from where it happens to run."""
+        """Return the bundle's copy of the course's exercises module (``course/``).
+
+        Its files are checked against the manifest's sha256; None when it carries none.
+        The grader loads exercises from here only, never from where it happens to run.
+        """
         listed = self.manifest.get("course")
         if not listed:
             return None
@@ -227,6 +234,7 @@ class ExerciseResult:
     answer: Any = None
 
     def __post_init__(self) -> None:
+        """Round the run time to 0.1 s: a run's time says no more than that."""
         self.seconds = round(self.seconds, 1)  # a run's time says no more than this
 
 
@@ -248,6 +256,7 @@ class SubmissionResult:
 
     @property
     def points(self) -> float:
+        """Sum the points of the submission's exercises."""
         return sum(e.points for e in self.exercises)
 
 
@@ -274,8 +283,11 @@ def _outcome_of_reply(graded: _Graded, index: int, kind: str, value: Any) -> Out
 
 
 def _refused_name(graded: _Graded, run: Any) -> str | None:
-    """The labkit name the solution reached for beyond its building blocks, as the
-    cell or a public case met the refusal (a hidden case's text is never read)."""
+    """Return the labkit name the solution reached for beyond its building blocks.
+
+    It is read where the cell or a public case met the refusal (a hidden case's text is
+    never read).
+    """
     texts = [run.cell_error or ""] + [str(value) for (kind, value), case in
                                       zip(run.answers, graded.cases, strict=False)
                                       if kind == "error" and not case.hidden]
@@ -354,16 +366,16 @@ def grade_submission(bundle: Bundle, worker: ServerHandle | ServerHandles, path:
         result.seconds = round(time.monotonic() - started, 1)
         return result
     notebook = submission.notebook
+    assert notebook is not None  # a valid submission always has its notebook
     result.notebook = notebook["name"]
     result.max_points = bundle.max_points(notebook)
     result.notes = list(submission.notes)
     for entry in notebook["exercises"]:
         graded = bundle.exercises[entry["id"]]
         located = submission.cells.get(entry["id"])
-        exercise_result = _grade_exercise(worker, graded, located.source if located else None,
-                                          limits)
-        apply_policy(exercise_result, answer_of(graded.exercise, located and located.source),
-                     copied)
+        source = located.source if located else None
+        exercise_result = _grade_exercise(worker, graded, source, limits)
+        apply_policy(exercise_result, answer_of(graded.exercise, source), copied)
         exercise_result.cases, exercise_result.hidden_cases = len(graded.cases), \
             graded.hidden_count
         exercise_result.notes[:0] = submission.exercise_notes.get(entry["id"], [])

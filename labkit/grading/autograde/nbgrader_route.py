@@ -81,8 +81,10 @@ _SANITIZERS = ("ClearOutput", "DeduplicateIds", "OverwriteKernelspec", "Overwrit
 
 
 class NbgraderError(ValueError):
-    """The course cannot be graded as asked (no gradebook entry, no master, ...): the
-    message says what to fix."""
+    """The course cannot be graded as asked: the message says what to fix.
+
+    For example no gradebook entry, or no master.
+    """
 
 
 @dataclass
@@ -122,8 +124,11 @@ def _require_nbgrader() -> None:
 
 
 def _course(course_dir: Path) -> tuple[Any, Any]:
-    """The course's nbgrader configuration (its nbgrader_config.py) and CourseDirectory,
-    rooted at `course_dir` whatever the file says."""
+    """Return the course's nbgrader configuration and CourseDirectory.
+
+    The configuration is its nbgrader_config.py, rooted at `course_dir` whatever the file
+    says.
+    """
     from nbgrader.coursedir import CourseDirectory
     from traitlets.config import Config
     from traitlets.config.loader import PyFileConfigLoader
@@ -149,8 +154,10 @@ def _sqlite_file(db_url: str) -> Path | None:
 
 
 def _students(coursedir: Any, assignment: str, wanted: Sequence[str] | None) -> list[str]:
-    """The students with a submitted/<student>/<assignment>/ folder, as nbgrader finds
-    them (its directory structure, hidden names skipped)."""
+    """List the students with a submitted/<student>/<assignment>/ folder.
+
+    They are found as nbgrader finds them (its directory structure, hidden names skipped).
+    """
     import glob
 
     pattern = coursedir.format_path(coursedir.submitted_directory, "*", assignment)
@@ -177,8 +184,10 @@ def _students(coursedir: Any, assignment: str, wanted: Sequence[str] | None) -> 
 def _bundles(coursedir: Any, assignment: str, names: Sequence[str],
              gradebook_cells: Mapping[str, Mapping[str, float]], folder: Path,
              warn: Any) -> list[_Notebook]:
-    """One labkit bundle per notebook, from the masters in source/<assignment>/; checked
-    against the grade cells nbgrader recorded for them."""
+    """Make one labkit bundle per notebook from the masters in source/<assignment>/.
+
+    Each is checked against the grade cells nbgrader recorded for them.
+    """
     from labkit._errors import AssignError
     from labkit.grading.assign import assign
 
@@ -224,9 +233,11 @@ def _bundles(coursedir: Any, assignment: str, names: Sequence[str],
 
 
 def _copy_regular(source: Path, target: Path, limit: int) -> str | None:
-    """Copy `source` to `target` if it is a regular file of at most `limit` bytes
-    (:func:`labkit.grading._files.read_regular`: opened without following a link);
-    otherwise say why not."""
+    """Copy `source` to `target` if it is a regular file of at most `limit` bytes.
+
+    It is read by :func:`labkit.grading._files.read_regular` (opened without following a
+    link); otherwise this says why not.
+    """
     try:
         data = read_regular(source, limit)
     except Refused as refused:
@@ -265,8 +276,8 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
     if not by_path:
         return graded
     out = results / notebook.name
-    stats = grade(notebook.bundle, [graded[s].staged for s in by_path.values()], out,
-                  **options)
+    to_grade = [path for s in by_path.values() if (path := graded[s].staged) is not None]
+    stats = grade(notebook.bundle, to_grade, out, **options)
     for warning in stats.warnings:
         if warning not in run.warnings:
             run.warnings.append(warning)
@@ -278,12 +289,12 @@ def _grade_notebook(notebook: _Notebook, students: Sequence[str], coursedir: Any
         # staged files are named after their students, all in one folder: the file's
         # name says whose record it is, whether the record keeps its path whole or not
         where = record.get("path") if isinstance(record, dict) else None
-        student = by_path.get(clean_text(os.path.basename(where))) \
+        owner = by_path.get(clean_text(os.path.basename(where))) \
             if isinstance(where, str) else None
-        earlier = graded[student].record if student is not None else None
-        if student is not None and (earlier is None or str(record.get("graded_at", "")) >=
-                                    str(earlier.get("graded_at", ""))):
-            graded[student].record = record  # the latest, should a renamed folder linger
+        earlier = graded[owner].record if owner is not None else None
+        if owner is not None and (earlier is None or str(record.get("graded_at", "")) >=
+                                  str(earlier.get("graded_at", ""))):
+            graded[owner].record = record  # the latest, should a renamed folder linger
     for student, item in graded.items():
         if item.staged is not None and (item.record is None or item.record.get("error")):
             run.failed.append(f"{student}/{notebook.name}")
@@ -345,7 +356,7 @@ def _case_lines(detail: Mapping[str, Any] | None, hidden: bool) -> list[str]:
 
 
 def _verdict_output(summary: str, lines: Sequence[str], status: str) -> dict[str, Any]:
-    """A display_data output: the summary and the case lines, as text and as HTML."""
+    """Return a display_data output: the summary and the case lines, as text and as HTML."""
     items = "".join(f"<li>{html.escape(line)}</li>" for line in lines)
     page = (f"<div class='labkit-feedback {status.replace(' ', '-')}'><b>"
             f"{html.escape(summary)}</b><ul>{items}</ul><p>Graded by labkit grade in its "
@@ -373,13 +384,16 @@ def _preprocess(classes: Iterable[str], nb: Any, resources: dict[str, Any], conf
 
 def _autograded(notebook: _Notebook, student: str, item: _Graded, coursedir: Any,
                 config: Any, assignment: str, log: logging.Logger) -> None:
-    """Write autograded/<student>/<assignment>/<notebook>.ipynb: the sanitized submission
-    with labkit's verdicts as the check and hidden cells' outputs; note solution cells
-    left as released ("No response.") in the gradebook."""
+    """Write autograded/<student>/<assignment>/<notebook>.ipynb.
+
+    It is the sanitized submission with labkit's verdicts as the check and hidden cells'
+    outputs; solution cells left as released ("No response.") are noted in the gradebook.
+    """
     import nbformat
     from nbgrader import utils
     from nbgrader.api import Gradebook
 
+    assert item.staged is not None  # only a staged notebook is written back
     text = item.staged.read_text(encoding="utf-8", errors="replace")
     nb = nbformat.reads(text, as_version=4)
     resources = {"nbgrader": {"notebook": notebook.name, "assignment": assignment,
@@ -432,10 +446,12 @@ def _autograded(notebook: _Notebook, student: str, item: _Graded, coursedir: Any
 
 def _record_grades(notebook: _Notebook, student: str, assignment: str, item: _Graded,
                    gradebook: Any) -> None:
-    """Each grade cell's auto_score, as nbgrader's SaveAutoGrades sets it, from labkit's
-    rows: a notebook not handed in scores 0, as under ``nbgrader autograde``; a refused
-    or unreadable one scores 0 and is flagged for review; one the grader could not grade
-    has no score yet (flagged; a rerun grades it)."""
+    """Set each grade cell's auto_score from labkit's rows, as nbgrader's SaveAutoGrades does.
+
+    A notebook not handed in scores 0, as under ``nbgrader autograde``; a refused or
+    unreadable one scores 0 and is flagged for review; one the grader could not grade has no
+    score yet (flagged; a rerun grades it).
+    """
     from nbgrader.api import GradeCell
 
     submitted = gradebook.find_submission_notebook(notebook.name, assignment, student)
@@ -476,7 +492,7 @@ def _flag(notebook: _Notebook, student: str, assignment: str, coursedir: Any) ->
 
 def _late_penalty(notebook: _Notebook, student: str, assignment: str, coursedir: Any,
                   config: Any, log: logging.Logger) -> None:
-    """nbgrader's own late-penalty step (its plugin, as the course configures it)."""
+    """Apply nbgrader's own late-penalty step (its plugin, as the course configures it)."""
     import nbformat
 
     resources = {"nbgrader": {"notebook": notebook.name, "assignment": assignment,
@@ -485,7 +501,7 @@ def _late_penalty(notebook: _Notebook, student: str, assignment: str, coursedir:
 
 
 def _timestamp(folder: Path, warn: Any) -> Any:
-    """The submission time in `folder`/timestamp.txt, as nbgrader reads it, or None."""
+    """Return the submission time in `folder`/timestamp.txt, as nbgrader reads it, or None."""
     from nbgrader.utils import parse_utc
 
     path = folder / "timestamp.txt"
@@ -640,8 +656,11 @@ def grade_course(course_dir: str | Path, assignment: str, *, out: str | Path | N
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``labkit grade --nbgrader COURSE_DIR ASSIGNMENT``; 0 when every submission was
-    graded, 1 when some could not be (a rerun retries them), 2 for misuse."""
+    """Run ``labkit grade --nbgrader COURSE_DIR ASSIGNMENT`` and return its exit status.
+
+    0 when every submission was graded, 1 when some could not be (a rerun retries them), 2
+    for misuse.
+    """
     parser = argparse.ArgumentParser(
         prog="labkit grade --nbgrader",
         usage="labkit grade --nbgrader COURSE_DIR ASSIGNMENT [options]",

@@ -16,7 +16,7 @@ __all__ = ["add_run_options", "limits_from", "positive"]
 
 
 def positive(kind: type) -> Any:
-    """An argparse type: a number of `kind` above 0, or an error that says so.
+    """Return an argparse type: a number of `kind` above 0, or an error that says so.
 
     Examples
     --------
@@ -54,5 +54,5 @@ def add_run_options(parser: argparse.ArgumentParser) -> None:
 
 
 def limits_from(args: argparse.Namespace) -> Limits:
-    """The per-exercise limits the options of :func:`add_run_options` asked for."""
+    """Return the per-exercise limits the options of :func:`add_run_options` asked for."""
     return Limits(timeout=args.timeout, memory_mb=args.memory, disk_mb=args.disk)

@@ -36,6 +36,7 @@ class Progress:
         self._last_draw = 0.0
 
     def line(self) -> str:
+        """Return the bar as one line: count, rate and time left."""
         elapsed = max(time.monotonic() - self._start, 1e-9)
         rate = (self.done - self._first) / elapsed
         left = self.total - self.done
@@ -46,6 +47,7 @@ class Progress:
         return f"[{bar}] {self.done}/{self.total}  {rate:.1f}/s  {eta}"
 
     def advance(self, count: int = 1) -> None:
+        """Count `count` more done and redraw (a terminal at most 10 times a second)."""
         self.done += count
         if not self.enabled:
             return
@@ -63,6 +65,7 @@ class Progress:
             self.stream.flush()
 
     def finish(self) -> None:
+        """End the bar's line on a terminal."""
         if self.enabled and self._tty:
             self.stream.write("\r" + self.line() + "\n")
             self.stream.flush()

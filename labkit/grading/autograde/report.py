@@ -46,8 +46,10 @@ _TOTAL_BINS = 20
 
 
 def catalogue(bundle: Any) -> list[dict[str, Any]]:
-    """A bundle's notebooks, exercises and case labels, as runs.json records them (a
-    hidden case by its label alone: "hidden case 2")."""
+    """List a bundle's notebooks, exercises and case labels as runs.json records them.
+
+    A hidden case appears by its label alone ("hidden case 2").
+    """
     return [{"name": notebook["name"], "total_points": notebook.get("total_points"),
              "exercises": [{"id": entry["id"], "points": float(entry["points"]),
                             "cases": [{"name": case.label(index), "hidden": case.hidden}
@@ -126,9 +128,11 @@ def _shown(value: Any) -> str:
 
 def hidden_inputs(runs: Sequence[Mapping[str, Any]], limit: int = 240
                   ) -> dict[str, dict[str, str]]:
-    """Exercise id -> hidden case label -> its input, read from the bundle of the latest
-    run whose bundle is still there (empty when none is): for the instructor's page
-    only, never for feedback or summary.json."""
+    """Map exercise id -> hidden case label -> its input, read from the bundle.
+
+    The bundle is that of the latest run whose bundle is still there (empty when none is);
+    for the instructor's page only, never for feedback or summary.json.
+    """
     from labkit.grading.autograde.grader import Bundle
 
     for run in reversed(list(runs)):

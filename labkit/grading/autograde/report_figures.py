@@ -35,7 +35,7 @@ class Histograms:
         self._bars: Any = None
 
     def _axes(self) -> tuple[Any, Any]:
-        """The one axes and its bars (made once: making axes costs more than drawing)."""
+        """Return the one axes and its bars (made once: making axes costs more than drawing)."""
         if self._figure is None:
             from matplotlib.backends.backend_agg import FigureCanvasAgg
             from matplotlib.collections import PolyCollection
@@ -54,7 +54,7 @@ class Histograms:
 
     def points(self, counts: Sequence[tuple[float, int]], max_points: float, *,
                step: float | None = None) -> str:
-        """A bar per points value reached, coloured from red (0) to green (full marks).
+        """Draw a bar per points value reached, coloured from red (0) to green (full marks).
 
         Parameters
         ----------

@@ -96,8 +96,11 @@ def _rate(part: int, whole: int, *, low: float = -1.0) -> str:
 
 def _exercise(exercise: Mapping[str, Any], image: str | None,
               inputs: Mapping[str, str] | None = None) -> str:
-    """One exercise's card. `inputs`: the hidden cases' inputs, from the bundle (this page
-    is the instructor's; feedback never shows them)."""
+    """One exercise's card.
+
+    `inputs`: the hidden cases' inputs, from the bundle (this page is the instructor's;
+    feedback never shows them).
+    """
     inputs = inputs or {}
     name = exercise["id"]
     counts, total = exercise["outcomes"], exercise["submissions"]
@@ -168,8 +171,11 @@ def _students(summary: Mapping[str, Any]) -> str:
 
 
 def _similarity(exercises: list[Mapping[str, Any]]) -> str:
-    """Per exercise: the answers equal to labkit's reference, then the groups of students
-    whose answers are the same once names, comments, layout and literals are normalised."""
+    """Write per exercise the answers equal to labkit's reference, then the groups.
+
+    A group is the students whose answers are the same once names, comments, layout and
+    literals are normalised.
+    """
     parts = ["<p class='muted'>Each answer (a Python function, or a shader's text) is "
              "compared with labkit's reference and with every other answer after normalising "
              "names, comments, layout and the way literals are written. Short answers "
@@ -231,8 +237,11 @@ def _runs(runs: list[Mapping[str, Any]]) -> str:
 
 def render_page(summary: Mapping[str, Any], images: Mapping[str, str],
                 inputs: Mapping[str, Mapping[str, str]] | None = None) -> str:
-    """The report page from :func:`~labkit.grading.autograde.report_stats.summarise`'s
-    figures and the histograms (``"exercise:<id>"`` and ``"notebook:<name>"`` keys)."""
+    """Render the class report's page.
+
+    From :func:`~labkit.grading.autograde.report_stats.summarise`'s figures and the
+    histograms (``"exercise:<id>"`` and ``"notebook:<name>"`` keys).
+    """
     counts = summary["submissions"]
     digest = base64.b64encode(hashlib.sha256(_SCRIPT.encode()).digest()).decode()
     policy = (f"default-src 'none'; img-src data:; style-src 'unsafe-inline'; "

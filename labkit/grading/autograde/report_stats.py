@@ -69,7 +69,7 @@ def normalise(message: str) -> str:
 
 
 def outcome_of(record: ExerciseRecord) -> str:
-    """The :data:`OUTCOMES` entry of one exercise record (an unknown status is its own)."""
+    """Return the :data:`OUTCOMES` entry of one exercise record (an unknown status is its own)."""
     if record.status in ("failed", "not attempted") and (
             record.message.startswith("not attempted")
             or (record.cases and record.cases[0]["status"] == "not attempted")):
@@ -95,7 +95,7 @@ def _failures_of(record: ExerciseRecord, outcome: str) -> list[tuple[str, str]]:
 
 
 def _display(key: str, numbers: list[list[str]]) -> str:
-    """The grouping key with each number slot filled: the number, or the range seen."""
+    """Return the grouping key with each number slot filled: the number, or the range seen."""
     parts = key.split(_SLOT)
     text = parts[0]
     for slot, part in enumerate(parts[1:]):
@@ -195,8 +195,10 @@ def _exercise(exercise_id: str, entry: dict[str, Any], students: list[StudentRec
 
 
 def _similarity(exercise_id: str, students: list[StudentRecord]) -> dict[str, Any]:
-    """Which answers match labkit's reference, and the groups of students with the same
-    answer (the stub and a missing cell are no answer to compare)."""
+    """Find which answers match labkit's reference, and the groups of the same answer.
+
+    The stub and a missing cell are no answer to compare.
+    """
     answers, unrecorded = {}, 0
     for student in students:
         record = student.exercises.get(exercise_id)
@@ -250,8 +252,11 @@ def _missing(exercises: list[dict[str, Any]], ungradable: int) -> list[str]:
 
 
 def _late(student: StudentRecord) -> dict[str, Any] | None:
-    """The lateness the report shows: seconds late, the penalty's share and points, the
-    points after it (the raw points stay ``points``)."""
+    """Return the lateness the report shows.
+
+    Seconds late, the penalty's share and points, and the points after it (the raw points
+    stay ``points``).
+    """
     late = student.late
     if not late:
         return None

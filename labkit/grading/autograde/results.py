@@ -34,15 +34,17 @@ _TEMPORARY = (".results.json.", ".feedback.html.", ".grade.json.", ".grades.csv.
 
 
 def clean_text(text: object) -> str:
-    """`text` as a string any file can hold: what UTF-8 cannot encode (a lone surrogate
-    from a student's message, a file name that is not UTF-8) is written as an escape.
+    r"""Return `text` as a string any file can hold.
+
+    What UTF-8 cannot encode (a lone surrogate from a student's message, a file name that is
+    not UTF-8) is written as an escape.
 
     Examples
     --------
-    >>> clean_text("caf\\u00e9 \\ud800")
-    'café \\\\ud800'
-    >>> clean_text(os.fsdecode(b"caf\\xe9.ipynb"))  # a Latin-1 file name
-    'caf\\\\xe9.ipynb'
+    >>> clean_text("caf\u00e9 \ud800")
+    'café \\ud800'
+    >>> clean_text(os.fsdecode(b"caf\xe9.ipynb"))  # a Latin-1 file name
+    'caf\\xe9.ipynb'
     """
     text = str(text)
     try:  # a file name's undecodable bytes come back as themselves, then escaped
@@ -107,8 +109,10 @@ def _escape_char(char: str) -> str:
 
 
 def folder_name(relative: str) -> str:
-    """The results folder of the submission found at `relative` (a path relative to the
-    folder it was found in, with ``/``): distinct paths get distinct folders.
+    """Name the results folder of the submission found at `relative`.
+
+    `relative` is a path relative to the folder it was found in, with ``/``; distinct paths
+    get distinct folders.
 
     Letters of any script, digits and ``_.-`` stay; ``/`` becomes ``+``; every other
     character is written ``%XX`` per UTF-8 byte (``%`` and ``+`` too), so the mapping is
@@ -155,7 +159,7 @@ def _format_points(value: float) -> str:
 
 
 def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
-    """The grades.csv rows of one submission."""
+    """Return the grades.csv rows of one submission."""
     if result.error or result.invalid:
         rows = [{"submission": result.name, "exercise": "", "points": "0",
                  "max_points": _format_points(result.max_points),
@@ -169,8 +173,11 @@ def rows_of(result: SubmissionResult) -> list[dict[str, str]]:
 
 
 def _results_json(result: SubmissionResult) -> dict[str, Any]:
-    """Gradescope's autograder format (results.json): public cases visible, hidden cases
-    shown once grades are published (:mod:`labkit.grading.gradescope.results_json`)."""
+    """Write Gradescope's autograder format (results.json).
+
+    Public cases are visible, hidden cases shown once grades are published
+    (:mod:`labkit.grading.gradescope.results_json`).
+    """
     from labkit.grading.gradescope.results_json import results_json
 
     return results_json(result)
@@ -193,7 +200,7 @@ def _feedback_html(result: SubmissionResult) -> str:
              f"</title><style>{_STYLE}</style></head><body><h1>{title}</h1>"]
     if result.error or result.invalid:
         parts.append(f"<p class='status'>This file could not be graded: "
-                     f"{html.escape(result.error or result.invalid)}</p>")
+                     f"{html.escape(str(result.error or result.invalid))}</p>")
     else:
         parts.append(f"<p class='status'>Score: {_shown_points(result.points)} / "
                      f"{_shown_points(result.max_points)}</p>")
@@ -217,9 +224,12 @@ def _feedback_html(result: SubmissionResult) -> str:
 
 
 def exercise_details(result: SubmissionResult) -> list[dict[str, Any]]:
-    """Per exercise what the class report needs: status, points, seconds, each case's
-    verdict, with the message feedback shows (never a case's inputs or expected value),
-    and the answer's canonical digest (:mod:`labkit.grading.similarity`; never its text)."""
+    """List per exercise what the class report needs.
+
+    Status, points, seconds, each case's verdict with the message feedback shows (never a
+    case's inputs or expected value), and the answer's canonical digest
+    (:mod:`labkit.grading.similarity`; never its text).
+    """
     details = []
     for exercise in result.exercises:
         outcomes = exercise.feedback.outcomes if exercise.feedback is not None else []
@@ -254,7 +264,7 @@ def write_submission(folder: Path, result: SubmissionResult, fingerprint_: str) 
 
 
 def done_rows(folder: Path, fingerprint_: str) -> dict[str, Any] | None:
-    """The grade.json record of an already graded submission, if its fingerprint matches."""
+    """Return the grade.json record of an already graded submission, if its fingerprint matches."""
     try:
         record = json.loads((folder / "grade.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):

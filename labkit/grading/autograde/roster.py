@@ -50,14 +50,13 @@ class Student:
     extra: Mapping[str, str] = field(default_factory=dict)
 
     def get(self, column: str) -> str:
-        """The value of `column` (one of :data:`COLUMNS`), ``""`` when absent."""
+        """Return the value of `column` (one of :data:`COLUMNS`), ``""`` when absent."""
         if column in ("id", "name", "email", "extension"):
             return getattr(self, column)
         return self.extra.get(column, "")
 
     def names(self) -> tuple[str, str]:
-        """(first name, last name): the roster's columns, else `name` split at its last
-        space."""
+        """(first name, last name): the roster's columns, else `name` split at its last space."""
         first, last = self.get("first_name"), self.get("last_name")
         if first or last:
             return first, last
@@ -73,23 +72,31 @@ class Roster:
     source: str = ""
 
     def __post_init__(self) -> None:
+        """Index the students by id."""
         object.__setattr__(self, "_by_id", {s.id: s for s in self.students})
 
     def get(self, student_id: str) -> Student | None:
+        """Return the student with id `student_id`, or None."""
         return self._by_id.get(student_id)  # type: ignore[attr-defined]
 
     def __contains__(self, student_id: object) -> bool:
+        """Tell whether a student has id `student_id`."""
         return student_id in self._by_id  # type: ignore[attr-defined]
 
     def __iter__(self) -> Iterator[Student]:
+        """Iterate over the students in the roster's order."""
         return iter(self.students)
 
     def __len__(self) -> int:
+        """Count the students."""
         return len(self.students)
 
     def match(self, path: Path) -> Student | None:
-        """The one student whose id is a folder of `path`, its name or a ``_``-part of its
-        name (nearest first); None when none or several match."""
+        """Return the one student whose id matches `path`; None when none or several match.
+
+        The id may be a folder of `path`, its name or a ``_``-part of its name (nearest
+        first).
+        """
         candidates = [path.stem, *(p for p in reversed(path.parent.parts))]
         for candidate in candidates:
             student = self.get(candidate)
@@ -156,8 +163,10 @@ def read_roster(path: str | Path) -> Roster:
 
 
 def gradescope_metadata(path: Path) -> dict[str, Any] | None:
-    """Gradescope's ``submission_metadata.json`` for the file at `path` (in its folder or
-    up to three above), or None."""
+    """Read Gradescope's ``submission_metadata.json`` for the file at `path`, or None.
+
+    It is looked for in the file's folder or up to three above.
+    """
     folder = path.resolve().parent
     for candidate in (folder, *list(folder.parents)[:3]):
         meta = candidate / "submission_metadata.json"
@@ -216,7 +225,7 @@ def student_of(path: Path, relative: str, *, notebooks: Iterable[str] = (),
 
 
 def duplicates(pairs: Sequence[tuple[str, str]]) -> dict[str, list[str]]:
-    """The students of (student, submission) `pairs` who have several submissions."""
+    """Return the students of (student, submission) `pairs` who have several submissions."""
     by: dict[str, list[str]] = {}
     for student, name in pairs:
         by.setdefault(student, []).append(name)

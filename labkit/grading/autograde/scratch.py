@@ -59,8 +59,10 @@ def remove_stale(parent: str | Path | None = None) -> list[Path]:
 
 @contextmanager
 def scratch_folder() -> Iterator[Path]:
-    """A fresh scratch folder, locked while in use, removed afterwards (after the stale
-    ones of earlier runs)."""
+    """Make a fresh scratch folder, locked while in use and removed afterwards.
+
+    The stale ones of earlier runs are removed first.
+    """
     remove_stale()
     folder = Path(tempfile.mkdtemp(prefix=PREFIX))
     handle = os.open(folder / _LOCK, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o600)

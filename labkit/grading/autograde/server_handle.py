@@ -30,15 +30,18 @@ __all__ = ["Limits", "ServerHandle", "ServerHandles", "TaskResult"]
 _START_TIMEOUT = 120.0  # seconds for a fork server to import numpy and labkit
 _REPORT_TIMEOUT = 10.0  # seconds for the server to report a child's pid or its end
 _MAX_ANSWER = 128 * 2**20  # bytes: a bigger answer is refused, not read
-_MAX_REPLY = 64 * 2**10  # bytes: the sandbox's report, the cell's reply, an error
+_MAX_REPLY = 64 * 2**10  # bytes: the sandbox's list of layers, the cell's reply, an error
 _MAX_BLOCK_CALLS = 10_000  # building-block calls an exercise's run may make, at most
 _MAX_BLOCK_ARGS = 8 * 2**20  # bytes: the inputs of one building-block call
 
 
 @dataclass(frozen=True)
 class Limits:
-    """Per-exercise limits: wall-clock `timeout` (s), `memory_mb`, largest file
-    `fsize_mb`, and `disk_mb` in total in its working folder."""
+    """Per-exercise limits.
+
+    Wall-clock `timeout` (s), `memory_mb`, largest file `fsize_mb`, and `disk_mb` in total
+    in its working folder.
+    """
 
     timeout: float = 10.0
     memory_mb: float = 512.0
@@ -47,9 +50,11 @@ class Limits:
 
 
 def answer_limit(expected: Any) -> int:
-    """The most bytes the grader reads for an answer to a case whose reference answer is
-    `expected`: 16 times its size as a message (a float64 image for a uint8 one is 8
-    times), plus 64 KB for a message."""
+    """Return the most bytes the grader reads for an answer to a case.
+
+    `expected` is the reference answer: 16 times its size as a message (a float64 image for
+    a uint8 one is 8 times), plus 64 KB for a message.
+    """
     return min(16 * len(encode(expected)) + _MAX_REPLY, _MAX_ANSWER)
 
 
@@ -180,11 +185,13 @@ class ServerHandle:
             self._process = None
 
     def __enter__(self) -> ServerHandle:
+        """Start the fork server unless it runs already."""
         if self._control is None:
             self.start()
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Stop the fork server; remove the scratch folder if it is this handle's own."""
         self.close()
         if self._own_scratch:
             shutil.rmtree(self._scratch, ignore_errors=True)
@@ -236,8 +243,8 @@ class ServerHandle:
             try:
                 request = {"memory_mb": limits.memory_mb, "fsize_mb": limits.fsize_mb,
                            "cpu_seconds": limits.timeout, "disk_mb": limits.disk_mb}
-                send_message(self._control, encode(request), fds=[theirs.fileno()])
-                pid = decode(recv_message(self._control,
+                send_message(self._channel(), encode(request), fds=[theirs.fileno()])
+                pid = decode(recv_message(self._channel(),
                                           deadline=time.monotonic() + _REPORT_TIMEOUT))["pid"]
                 break
             except (OSError, EOFError, TimeoutError, WireError, KeyError, TypeError) as exc:
@@ -270,10 +277,17 @@ class ServerHandle:
                 "'labkit grade --disk MB' changes it)")
         return result
 
+    def _channel(self) -> socket.socket:
+        """Return the control socket of the running fork server (OSError when none runs)."""
+        if self._control is None:
+            raise OSError("the fork server is not running")
+        return self._control
+
     def _read_end(self) -> dict[str, Any]:
-        """The fork server's report of how the last child ended (restart it if silent)."""
+        """Read how the last child ended, as its fork server tells (restart a silent server)."""
         try:
-            end = decode(recv_message(self._control, deadline=time.monotonic() + _REPORT_TIMEOUT))
+            end = decode(recv_message(self._channel(),
+                                      deadline=time.monotonic() + _REPORT_TIMEOUT))
         except (OSError, EOFError, TimeoutError, WireError):
             self.restarts += 1
             self.start()
@@ -283,13 +297,16 @@ class ServerHandle:
         return end
 
     def _kill(self, pid: int) -> None:
-        """End the running child: through its server when `pid` is in the server's
-        process-id namespace (the number means another process here), else directly."""
+        """End the running child.
+
+        Through its server when `pid` is in the server's process-id namespace (the number
+        means another process here), else directly.
+        """
         if not self.info.get("pid_namespace"):
             _kill(pid)
             return
         try:
-            send_message(self._control, encode({"kill": pid}))
+            send_message(self._channel(), encode({"kill": pid}))
         except OSError:
             pass  # the server is gone, and its namespace with it
 
@@ -378,12 +395,14 @@ class _Blocks:
         self.calls = 0
 
     def frame_limit(self, answer_limit: int) -> int:
-        """The most bytes read for the next message: an answer, or a block's inputs."""
+        """Return the most bytes read for the next message: an answer, or a block's inputs."""
         return max(answer_limit, _MAX_BLOCK_ARGS) if self.functions else answer_limit
 
     def answer(self, name: Any, call: Any) -> bytes:
-        """The reply to one building-block call (its value, or its error by the name
-        of the builtin exception it is)."""
+        """Answer one building-block call with its value, or its error.
+
+        An error is sent as the name of the builtin exception it is.
+        """
         self.calls += 1
         if self.calls > _MAX_BLOCK_CALLS:
             raise WireError(f"called labkit's building blocks more than {_MAX_BLOCK_CALLS} "
@@ -432,8 +451,10 @@ def _kill(pid: int) -> None:
 
 
 class ServerHandles:
-    """What one grading job runs exercises in: a Python worker, and a shader worker when
-    the bundle has shader exercises (each kind of fork server holds only its own).
+    """One grading job's fork servers: a Python one, and a shader one when needed.
+
+    The shader server is started when the bundle has shader exercises; each kind of fork
+    server holds only its own.
 
     The statistics are the two servers' together.
     """
@@ -446,18 +467,21 @@ class ServerHandles:
 
     @property
     def all(self) -> list[ServerHandle]:
+        """List the job's handles: the Python one, then the shader one if any."""
         return [w for w in (self.python, self.shader) if w is not None]
 
     def start(self) -> None:
+        """Start every fork server of the job."""
         for worker in self.all:
             worker.start()
 
     def close(self) -> None:
+        """Stop every fork server of the job."""
         for worker in self.all:
             worker.close()
 
     def for_exercise(self, shader: bool) -> ServerHandle:
-        """The worker that runs a shader exercise (`shader`) or a Python one."""
+        """Return the handle that runs a shader exercise (`shader`) or a Python one."""
         if shader:
             if self.shader is None:
                 raise ValueError("this job has no shader worker (ServerHandles(shaders=True))")
@@ -465,7 +489,7 @@ class ServerHandles:
         return self.python
 
     def isolation_problems(self) -> list[str]:
-        """What no layer stops on this machine, as the servers found (empty: all held)."""
+        """Return what no layer stops on this machine, as the servers found (empty: all held)."""
         found: dict[str, None] = {}
         for worker in self.all:
             for problem in (worker.info.get("isolation") or {}).values():
@@ -475,10 +499,12 @@ class ServerHandles:
 
     @property
     def restarts(self) -> int:
+        """Count the restarts of the job's fork servers."""
         return sum(w.restarts for w in self.all)
 
     @property
     def peak_child_kb(self) -> int:
+        """Return the largest peak memory of any exercise process of the job."""
         return max(w.peak_child_kb for w in self.all)
 
     @property
@@ -488,6 +514,7 @@ class ServerHandles:
 
     @property
     def sandbox_seen(self) -> dict[str, None]:
+        """Return every layer any child of the job reported, in order."""
         seen: dict[str, None] = {}
         for worker in self.all:
             seen.update(worker.sandbox_seen)

@@ -28,7 +28,8 @@ __all__ = ["MAX_VALUES", "Located", "Submission", "count_values", "load_submissi
 
 #: The most JSON values (counted by their separators) a notebook may hold: about 25 MB
 #: of Python objects at worst. Cells, sources and ordinary outputs (a picture is one
-#: string) stay far below; 95 MB of nested lists would have taken 2.6 GB to parse.
+#: string) stay far below; nested lists cost many times their size once parsed, so the
+#: values are counted before anything is parsed.
 MAX_VALUES = 400_000
 _CHUNK = 1 << 20
 
@@ -44,8 +45,10 @@ class Located:
 
 @dataclass
 class Submission:
-    """A parsed submission. `invalid` says why it cannot be graded (then nothing else is
-    set)."""
+    """A parsed submission.
+
+    `invalid` says why it cannot be graded (then nothing else is set).
+    """
 
     path: Path
     invalid: str | None = None
@@ -125,8 +128,10 @@ def _check_locked(cells: Sequence[Mapping[str, Any]], notebook: Mapping[str, Any
 
 
 def count_values(path: str | Path, stop: int = MAX_VALUES) -> int:
-    """How many JSON values the file holds at most (its ``,``, ``[`` and ``{``), read
-    in 1 MB pieces and stopped past `stop`: bounded memory whatever the file."""
+    """Count at most how many JSON values the file holds (its ``,``, ``[`` and ``{``).
+
+    It is read in 1 MB pieces and stopped past `stop`: bounded memory whatever the file.
+    """
     count = 0
     with open(path, "rb") as f:
         while count <= stop and (chunk := f.read(_CHUNK)):

@@ -93,7 +93,7 @@ class Term:
                     "--student ID")
 
     def folder(self, path: Path, name: str) -> str:
-        """The results folder of the submission at `path` (found as `name`)."""
+        """Return the results folder of the submission at `path` (found as `name`)."""
         who, how = self.students[path]
         if how in ("path", "file name"):
             return folder_name(name)
@@ -112,8 +112,10 @@ class Term:
 
     def settle(self, results: Path, plan: Sequence[tuple[Path, str, str]],
                records: dict[str, dict[str, Any]]) -> list[str]:
-        """Record student and lateness in each planned grade.json; remove the earlier
-        folders of the same students and notebooks. Returns the folders removed."""
+        """Record student and lateness in each planned grade.json; return the folders removed.
+
+        The earlier folders of the same students and notebooks are removed.
+        """
         mine: dict[str, set[str | None]] = {}
         for path, _, folder in plan:
             target = results / folder / "grade.json"

@@ -33,7 +33,7 @@ RENDERS_OR_GRADES = ("numpy", "vtk", "pyvista", "scikit-image", "scipy", "pillow
 
 
 def _normal(name: str) -> str:
-    """A distribution name as pip compares them (PEP 503)."""
+    """Return a distribution name as pip compares them (PEP 503)."""
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
@@ -65,7 +65,7 @@ def _closure(root: str) -> dict[str, str]:
 
 
 def lock_text() -> str:
-    """The lock of this environment: labkit's dependencies, pinned as installed here."""
+    """Return the lock of this environment: labkit's dependencies, pinned as installed here."""
     pins = _closure("labkit")
     python = ".".join(map(str, sys.version_info[:2]))
     head = ["# The packages labkit's Gradescope grader was built with, written by",
@@ -76,11 +76,11 @@ def lock_text() -> str:
 
 
 def parse_lock(text: str) -> dict[str, str]:
-    """``{name: version}`` from a lock's ``name==version`` lines.
+    r"""``{name: version}`` from a lock's ``name==version`` lines.
 
     Examples
     --------
-    >>> parse_lock("# a comment\\nNumPy==2.1.0\\nscikit_image==0.25.0\\n")
+    >>> parse_lock("# a comment\nNumPy==2.1.0\nscikit_image==0.25.0\n")
     {'numpy': '2.1.0', 'scikit-image': '0.25.0'}
     """
     pins = {}
@@ -97,8 +97,9 @@ def parse_lock(text: str) -> dict[str, str]:
 
 
 def lock_mismatches(lock: str | Path) -> list[str]:
-    """How this environment differs from the lock file `lock`, in the packages of
-    :data:`RENDERS_OR_GRADES` the lock pins; empty when it holds them all as pinned.
+    """List how this environment differs from the lock file `lock`; empty when it matches.
+
+    Only the packages of :data:`RENDERS_OR_GRADES` the lock pins are compared.
 
     A missing or unreadable lock is a mismatch too: the grader cannot say what it is.
     """

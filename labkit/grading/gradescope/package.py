@@ -42,7 +42,7 @@ _EXECUTABLE = ("setup.sh", "run_autograder")
 
 
 def checkout_root() -> Path:
-    """The labkit source checkout this labkit runs from.
+    """Return the labkit source checkout this labkit runs from.
 
     Raises
     ------

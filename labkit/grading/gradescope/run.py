@@ -1,5 +1,7 @@
-"""``run_autograder``'s work: grade ``ROOT/submission`` with ``labkit grade`` and write
-``ROOT/results/results.json`` in Gradescope's format.
+"""``run_autograder``'s work: grade a Gradescope submission with ``labkit grade``.
+
+It grades ``ROOT/submission`` and writes ``ROOT/results/results.json`` in Gradescope's
+format.
 
 ``ROOT`` is ``/autograder`` on Gradescope (``AUTOGRADER_ROOT`` moves it); the bundle is
 ``ROOT/source/autograder``, where the zip unpacked, and ``ROOT/source/grading.json`` says
@@ -46,7 +48,7 @@ def _write(results: Path, data: dict[str, Any]) -> None:
 
 
 def _copied(root: Path) -> str:
-    """``--copied`` as the zip's grading.json says (``"flag"`` when it says nothing)."""
+    """Return ``--copied`` as the zip's grading.json says (``"flag"`` when it says nothing)."""
     from labkit.grading.similarity import COPIED_POLICIES
 
     try:
@@ -64,7 +66,7 @@ def _failed(output: str) -> dict[str, Any]:
 
 
 def _size(count: int) -> str:
-    """A byte count for people (decimal units).
+    """Return a byte count for people (decimal units).
 
     >>> _size(5_180), _size(104_857_600)
     ('5.2 kB', '105 MB')
@@ -73,9 +75,11 @@ def _size(count: int) -> str:
 
 
 def _read_capped(path: Path, cap: int) -> bytes | str:
-    """The bytes of the regular file `path`, or why it is not read
-    (:func:`labkit.grading._files.read_regular`: no link followed, no device or pipe
-    opened, never more than `cap` + 1 bytes read)."""
+    """Read the regular file `path`, or say why it is not read.
+
+    By :func:`labkit.grading._files.read_regular`: no link followed, no device or pipe
+    opened, never more than `cap` + 1 bytes read.
+    """
     try:
         return read_regular(path, cap)
     except Refused as refused:
@@ -89,8 +93,10 @@ def _read_capped(path: Path, cap: int) -> bytes | str:
 
 
 def _candidates(folder: Path) -> tuple[list[Path], list[str]]:
-    """The ``.ipynb`` regular files under `folder` (links never followed), shallowest
-    first, and a note for each ``.ipynb`` entry that is not one."""
+    """List the ``.ipynb`` regular files under `folder`, shallowest first.
+
+    Links are never followed; each ``.ipynb`` entry that is not a regular file gets a note.
+    """
     found, notes = [], []
     for top, dirs, files in os.walk(folder):  # does not descend into linked folders
         here = Path(top)
@@ -113,7 +119,7 @@ def _candidates(folder: Path) -> tuple[list[Path], list[str]]:
 
 def _which(name: str, data: bytes, notebooks: list[dict[str, Any]], scratch: Path
            ) -> str | None:
-    """The bundle notebook a submitted file is: by its name, else by what it holds."""
+    """Return the bundle notebook a submitted file is: by its name, else by what it holds."""
     stem = name[:-len(".ipynb")]
     names = [entry["name"] for entry in notebooks]
     if stem in names:
@@ -138,9 +144,10 @@ def _which(name: str, data: bytes, notebooks: list[dict[str, Any]], scratch: Pat
 
 def select_notebooks(submission: Path, notebooks: list[dict[str, Any]], scratch: Path, *,
                      cap: int = MAX_NOTEBOOK_BYTES) -> tuple[list[Path], list[str]]:
-    """Copy the notebooks to grade from `submission` into `scratch`; return the copies
-    (``scratch/<bundle notebook>.ipynb``, one per notebook of the bundle at most) and the
-    notes on what was left out and why.
+    """Copy the notebooks to grade from `submission` into `scratch`.
+
+    Returns the copies (``scratch/<bundle notebook>.ipynb``, one per notebook of the bundle
+    at most) and the notes on what was left out and why.
 
     A file named as the bundle's notebook wins; then the shallowest, then the first by
     path. Nothing is read from a link, a device or a pipe, nor past `cap` bytes.
@@ -205,10 +212,12 @@ def _grade(root: Path, scratch: Path, *, timeout: float, memory_mb: float) -> di
 
 
 def close_labkit_to_children() -> bool:
-    """In Gradescope's container (root, thrown away after one submission): make labkit's
-    installed package readable by root alone, so that a sandboxed child, which runs
-    under a user id of its own, cannot read labkit's references even where the container
-    allows neither Landlock nor a mount namespace. True when done."""
+    """Make labkit's installed package readable by root alone, in Gradescope's container.
+
+    The container runs as root and is thrown away after one submission; a sandboxed child,
+    which runs under a user id of its own, then cannot read labkit's references even where
+    the container allows neither Landlock nor a mount namespace. True when done.
+    """
     import labkit
 
     if os.geteuid() != 0:

@@ -189,7 +189,7 @@ def test_a_huge_frame_is_refused_unread(hostile: dict) -> None:
     assert "over the limit" in hostile["by"][("huge_frame.ipynb", TARGET)]["message"]
 
 
-def test_a_forged_sandbox_report_changes_nothing(hostile: dict) -> None:
+def test_a_forged_layer_list_changes_nothing(hostile: dict) -> None:
     assert _exercises(hostile, "forged_sandbox.ipynb") == _full(hostile, reflect=(
         "crashed", 0.0))
     layers = hostile["stats"].sandbox

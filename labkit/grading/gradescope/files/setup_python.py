@@ -19,6 +19,7 @@ from pathlib import Path
 
 
 def main() -> int:
+    """Install the wheel into the venv under the lock's constraints; return the exit status."""
     here = Path(__file__).resolve().parent
     root = Path(os.environ.get("AUTOGRADER_ROOT", "/autograder"))
     wheels = sorted(here.glob("labkit-*.whl"))
