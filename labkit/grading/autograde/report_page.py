@@ -22,7 +22,7 @@ from labkit.grading.similarity import MATCHES_REFERENCE as _MATCHES
 __all__ = ["render_page"]
 
 _SYMBOLS = {"passed": "✔", "partial": "◐", "failed": "✘", "not attempted": "…", "error": "⚠",
-            "timed out": "◴", "crashed": "✖", "out of memory": "M", "missing": "∅",
+            "timeout": "◴", "crashed": "✖", "memory": "M", "missing": "∅",
             "no result": "?"}
 _STYLE = (
     "body{font-family:system-ui,sans-serif;max-width:70em;margin:1.5em auto;padding:0 1em;"

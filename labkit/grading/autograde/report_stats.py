@@ -40,15 +40,15 @@ from labkit.grading.similarity import Answer, same_answers
 __all__ = ["OUTCOMES", "SUMMARY_FORMAT", "normalise", "outcome_of", "summarise"]
 
 #: The ``format`` field of summary.json.
-SUMMARY_FORMAT = "labkit-class-summary/1"
+SUMMARY_FORMAT = "labkit-class-summary/2"
 
-#: An exercise's outcome for one submission, in the report's order. "error": its code
-#: raised on every case (or the cell did not run); "missing": the notebook has no cell
-#: defining the function; "no result": the notebook should have it but the record lacks
-#: it (graded with an older bundle).
-OUTCOMES = ("passed", "partial", "failed", "not attempted", "error", "timed out", "crashed",
-            "out of memory", "missing", "no result")
-_OUTCOME_OF_STATUS = {"timeout": "timed out", "memory": "out of memory"}
+#: An exercise's outcome for one submission, in the report's order: a status of
+#: grades.csv (:data:`~labkit.grading.autograde.grader.STATUSES`), by the same word, or
+#: "no result". "error": its code raised on every case (or the cell did not run);
+#: "missing": the notebook has no cell defining the function; "no result": the notebook
+#: should have it but the record lacks it (graded with an older bundle).
+OUTCOMES = ("passed", "partial", "failed", "not attempted", "error", "timeout", "crashed",
+            "memory", "missing", "no result")
 _TOP_FAILURES = 8
 _NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?(?!\w)")
 _SLOT = "\ue000"  # where a number was, in a grouping key
@@ -74,7 +74,7 @@ def outcome_of(record: ExerciseRecord) -> str:
             record.message.startswith("not attempted")
             or (record.cases and record.cases[0]["status"] == "not attempted")):
         return "not attempted"
-    return _OUTCOME_OF_STATUS.get(record.status, record.status or "no result")
+    return record.status or "no result"
 
 
 def _shown(case: dict[str, Any]) -> str:

@@ -58,7 +58,7 @@ INVALID = {"empty.ipynb": b"", "broken_json.ipynb": b'{"cells": [',
 EXPECTED = {
     "basics.lambert": {
         "outcomes": {"passed": 27, "partial": 17, "not attempted": 6, "error": 3,
-                     "timed out": 2, "crashed": 2},
+                     "timeout": 2, "crashed": 2},
         # case -> (passed, ran): 47 ran the cases (the hangs and exits did not return)
         "cases": {"light straight above": (44, 47), "light behind the surface": (33, 47),
                   "two normals at once": (38, 47), "hidden case 1": (44, 47),

@@ -38,7 +38,7 @@ def test_grade_writes_the_report(graded_class: dict) -> None:
     results = graded_class["results"]
     assert graded_class["stats"].report == results / "report.html"
     assert (results / "report.html").stat().st_size > 10_000
-    assert _summary(results)["format"] == "labkit-class-summary/1"
+    assert _summary(results)["format"] == "labkit-class-summary/2"
 
 
 def test_summary_counts_the_known_mistakes(graded_class: dict) -> None:
