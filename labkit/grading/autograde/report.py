@@ -29,7 +29,7 @@ import sys
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from labkit.grading.autograde.report_data import RUNS_FILE, ReportError, load_results
 from labkit.grading.autograde.report_figures import Histograms
@@ -37,12 +37,50 @@ from labkit.grading.autograde.report_page import render_page
 from labkit.grading.autograde.report_stats import summarise
 from labkit.grading.autograde.results import atomic_write
 
-if TYPE_CHECKING:
-    from labkit.grading.autograde.scheduler import RunStats
-
-__all__ = ["ReportError", "append_run", "catalogue", "main", "record_run", "write_report"]
+__all__ = ["ReportError", "RunFigures", "append_run", "catalogue", "main", "record_run",
+           "write_report"]
 
 _TOTAL_BINS = 20
+
+
+class RunFigures(Protocol):
+    """What runs.json records of a finished run: the scheduler's ``RunStats`` has these.
+
+    Declared here, not imported, so that the class report does not import the scheduler
+    that calls it.
+    """
+
+    @property
+    def seconds(self) -> float:
+        """Wall time of the grading."""
+
+    @property
+    def records(self) -> Sequence[Any]:
+        """Each planned submission's record."""
+
+    @property
+    def graded(self) -> int:
+        """Submissions graded by the run."""
+
+    @property
+    def skipped(self) -> int:
+        """Submissions left as an earlier run graded them."""
+
+    @property
+    def workers(self) -> int:
+        """Jobs that ran."""
+
+    @property
+    def sandbox(self) -> Sequence[str]:
+        """The sandbox layers the children reported."""
+
+    @property
+    def warnings(self) -> Sequence[str]:
+        """What the instructor was warned of."""
+
+    @property
+    def restarts(self) -> int:
+        """Fork servers started again."""
 
 
 def catalogue(bundle: Any) -> list[dict[str, Any]]:
@@ -76,9 +114,9 @@ def append_run(results: Path, run: Mapping[str, Any]) -> None:
                                                                             "replace"))
 
 
-def record_run(results: Path, bundle: Any, stats: RunStats,
+def record_run(results: Path, bundle: Any, stats: RunFigures,
                limits: Mapping[str, float]) -> dict[str, Any]:
-    """Record a finished ``labkit grade`` run (`stats` is what it returns) in runs.json."""
+    """Record a finished ``labkit grade`` run in runs.json (`stats`: what it returns)."""
     import labkit
 
     run = {"started_at": time.strftime("%Y-%m-%dT%H:%M:%SZ",
