@@ -1,4 +1,4 @@
-"""The limits a sandboxed worker process puts on itself before it runs student code.
+"""The limits a sandboxed child puts on itself before it runs student code.
 
 Applied in the forked child, in this order, and never undone:
 

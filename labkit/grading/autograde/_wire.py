@@ -1,11 +1,11 @@
 """Plain data over a pipe: JSON with tagged numpy arrays, length-prefixed. Never pickle.
 
-What crosses between the trusted grader and the sandboxed worker is numbers, strings,
+What crosses between the trusted grader and the sandboxed child is numbers, strings,
 None, booleans, lists, tuples, dicts with string keys and numeric numpy arrays. Anything
 else a student's function returns is sent as ``{"__object__": "<type name>"}`` — the
 grader sees a type name, never an object whose methods could lie about its value.
 
-The worker's side is student-controlled (its code can reach the socket and write raw
+The child's side is student-controlled (its code can reach the socket and write raw
 frames), so the grader reads at most `limit` bytes per message (what the answer can be)
 and :func:`decode` refuses a message with more than :data:`MAX_VALUES` JSON values
 before parsing it: decoding costs memory and time in proportion to the bytes read.

@@ -298,7 +298,7 @@ def _refused_name(graded: _Graded, run: Any) -> str | None:
     return None
 
 
-def _grade_exercise(workers: ServerHandle | ServerHandles, graded: _Graded, source: str | None,
+def _grade_exercise(servers: ServerHandle | ServerHandles, graded: _Graded, source: str | None,
                     limits: Limits) -> ExerciseResult:
     entry, exercise = graded.entry, graded.exercise
     points = float(entry["points"])
@@ -313,8 +313,8 @@ def _grade_exercise(workers: ServerHandle | ServerHandles, graded: _Graded, sour
                     memory_mb=own.get("memory_mb", limits.memory_mb), fsize_mb=limits.fsize_mb,
                     disk_mb=limits.disk_mb)
     shader = exercise.glsl is not None
-    worker = workers.for_exercise(shader) if isinstance(workers, ServerHandles) else workers
-    run = worker.run(source, exercise.function, calls, limits, exercise=exercise.id,
+    server = servers.for_exercise(shader) if isinstance(servers, ServerHandles) else servers
+    run = server.run(source, exercise.function, calls, limits, exercise=exercise.id,
                      answer_limits=graded.answer_limits,
                      glsl=exercise.id if shader else None, blocks=exercise.blocks)
     refused = None if shader else _refused_name(graded, run)
@@ -346,13 +346,14 @@ def _grade_exercise(workers: ServerHandle | ServerHandles, graded: _Graded, sour
     return result
 
 
-def grade_submission(bundle: Bundle, worker: ServerHandle | ServerHandles, path: str | Path, *,
+def grade_submission(bundle: Bundle, servers: ServerHandle | ServerHandles, path: str | Path, *,
                      name: str, limits: Limits | None = None, copied: str = "flag"
                      ) -> SubmissionResult:
     """Grade one submission file; never raises for anything the file contains.
 
-    `worker` runs the exercises: :class:`~labkit.grading.autograde.server_handle.ServerHandles` (a
-    Python server and a shader server), or one ServerHandle for a bundle of one kind. Each
+    `servers` run the exercises: one job's
+    :class:`~labkit.grading.autograde.server_handle.ServerHandles` (a Python server and a
+    shader server), or one ServerHandle for a bundle of one kind. Each
     answer is also compared, as text, with labkit's reference: a match is noted in the
     feedback and, with `copied` ``"zero"``, scores 0
     (:func:`labkit.grading.similarity.apply_policy`).
@@ -374,7 +375,7 @@ def grade_submission(bundle: Bundle, worker: ServerHandle | ServerHandles, path:
         graded = bundle.exercises[entry["id"]]
         located = submission.cells.get(entry["id"])
         source = located.source if located else None
-        exercise_result = _grade_exercise(worker, graded, source, limits)
+        exercise_result = _grade_exercise(servers, graded, source, limits)
         apply_policy(exercise_result, answer_of(graded.exercise, source), copied)
         exercise_result.cases, exercise_result.hidden_cases = len(graded.cases), \
             graded.hidden_count

@@ -1,7 +1,7 @@
 """The class report's pictures: PNG histograms, inlined as ``data:`` URIs.
 
 matplotlib is imported on the first picture, never at import time: the grader's fork
-server imports this package on its way to the worker and must not carry it. Figures are
+server imports this package on its way to its own module and must not carry it. Figures are
 drawn on matplotlib's Agg canvas directly (no pyplot, so no global state and no GUI
 backend is chosen), one small figure and its axes reused for every picture.
 """

@@ -1,4 +1,4 @@
-"""The grader's side of a worker: start the fork server, run one exercise, read its end.
+"""The grader's handle on one fork server: start it, run one exercise, read how it ended.
 
 A :class:`ServerHandle` owns one fork server (:mod:`labkit.grading.autograde.fork_server`). Its
 :meth:`ServerHandle.run` sends a solution cell and then each call's inputs, one at a time,
@@ -91,7 +91,7 @@ def _scrubbed_env(landlock: bool = True, shaders: bool = False,
            "NUMEXPR_NUM_THREADS": "1", "VECLIB_MAXIMUM_THREADS": "1"}
     if not landlock:
         env["LABKIT_GRADE_NO_LANDLOCK"] = "1"
-    if shaders:  # the server loads VTK and readies Mesa (worker._prepare_rendering)
+    if shaders:  # the server loads VTK and readies Mesa (fork_server._prepare_rendering)
         env["LABKIT_GRADE_SHADERS"] = "1"
         # and the shader exercises of the bundle's course, if any (never guessed); a
         # Python server loads no exercise at all
@@ -211,7 +211,7 @@ class ServerHandle:
         process computes when it asks; the answer to call ``i`` may be at most
         ``answer_limits[i]`` bytes.
 
-        `glsl` names a shader exercise (a worker made with ``shaders=True``): `source` is
+        `glsl` names a shader exercise (a handle made with ``shaders=True``): `source` is
         the cell, and `function` the name of its GLSL string, which is read here from
         the cell's string literal (:func:`~labkit.grading.shader_exercise.shader_literal`); the
         child renders that text and runs none of the cell's Python.
@@ -472,13 +472,13 @@ class ServerHandles:
 
     def start(self) -> None:
         """Start every fork server of the job."""
-        for worker in self.all:
-            worker.start()
+        for handle in self.all:
+            handle.start()
 
     def close(self) -> None:
         """Stop every fork server of the job."""
-        for worker in self.all:
-            worker.close()
+        for handle in self.all:
+            handle.close()
 
     def for_exercise(self, shader: bool) -> ServerHandle:
         """Return the handle that runs a shader exercise (`shader`) or a Python one."""
@@ -491,8 +491,8 @@ class ServerHandles:
     def isolation_problems(self) -> list[str]:
         """Return what no layer stops on this machine, as the servers found (empty: all held)."""
         found: dict[str, None] = {}
-        for worker in self.all:
-            for problem in (worker.info.get("isolation") or {}).values():
+        for handle in self.all:
+            for problem in (handle.info.get("isolation") or {}).values():
                 if problem:
                     found.setdefault(str(problem))
         return list(found)
@@ -516,6 +516,6 @@ class ServerHandles:
     def sandbox_seen(self) -> dict[str, None]:
         """Return every layer any child of the job reported, in order."""
         seen: dict[str, None] = {}
-        for worker in self.all:
-            seen.update(worker.sandbox_seen)
+        for handle in self.all:
+            seen.update(handle.sandbox_seen)
         return seen
