@@ -20,9 +20,13 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
+
+#: What a key may hold the source of: functions, classes or whole modules.
+SourceCode = Callable[..., Any] | ModuleType
 
 __all__ = ["cache_folder", "cached_array", "kept_arrays"]
 
@@ -50,13 +54,13 @@ def cache_folder() -> Path | None:
 
 
 def cached_array(recipe: str, make: Callable[[], np.ndarray], *,
-                 code: tuple[Callable, ...] = ()) -> np.ndarray:
+                 code: tuple[SourceCode, ...] = ()) -> np.ndarray:
     """Return `make()`'s array, from the cache when it was made before.
 
     It is read from the cache when `recipe` (a full description of what `make`
     computes: the arguments, the versions of the libraries it calls) was made before
-    with the same source of the functions in `code`; the array comes back exactly as
-    made.
+    with the same source of the functions, classes or modules in `code`; the array
+    comes back exactly as made.
 
     Examples
     --------
@@ -76,7 +80,7 @@ def cached_array(recipe: str, make: Callable[[], np.ndarray], *,
 
 
 def kept_arrays(recipe: str, make: Callable[[], tuple[np.ndarray, ...]], *,
-                code: tuple[Any, ...] = ()) -> tuple[np.ndarray, ...]:
+                code: tuple[SourceCode, ...] = ()) -> tuple[np.ndarray, ...]:
     """Return the arrays `make()` returns, made once a process and kept on disk.
 
     They are kept between processes as :func:`cached_array` keeps one (one ``.npz``
@@ -106,11 +110,11 @@ def kept_arrays(recipe: str, make: Callable[[], tuple[np.ndarray, ...]], *,
     return tuple(a.copy() for a in _KEPT[key])
 
 
-def _sources(code: tuple[Any, ...]) -> str:
+def _sources(code: tuple[SourceCode, ...]) -> str:
     return "\n".join(inspect.getsource(item) for item in code)
 
 
-def _path(recipe: str, code: tuple[Any, ...], suffix: str = ".npy") -> Path | None:
+def _path(recipe: str, code: tuple[SourceCode, ...], suffix: str = ".npy") -> Path | None:
     """Return the cache file of `recipe` (None when the cache is off)."""
     from labkit import __version__
 
