@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-#: The grading tests' support modules (samples, escapes, grading_class), importable by
-#: name from any test folder.
+#: The grading tests' support modules (samples, escapes, grading_class, term_class),
+#: importable by name from any test folder.
 sys.path.insert(0, str(Path(__file__).parent / "grading" / "autograde"))
 
 IMAGES = Path(__file__).parent / "golden" / "images"
@@ -88,6 +88,14 @@ def graded_class(tmp_path_factory: pytest.TempPathFactory) -> dict:
     import grading_class
 
     return grading_class.grade_class(tmp_path_factory.mktemp("class"))
+
+
+@pytest.fixture(scope="session")
+def term(tmp_path_factory: pytest.TempPathFactory) -> dict:
+    """Grade the instructor's term once (tests/grading/autograde/term_class.py)."""
+    import term_class
+
+    return term_class.grade_term(tmp_path_factory.mktemp("term"))
 
 
 @pytest.fixture(scope="session")
