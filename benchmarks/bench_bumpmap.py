@@ -3,7 +3,7 @@
 For each bump-map scene, the first frame of a live view (window, shader compile, normal
 maps) and the median per-update time of a drag across its main slider, render plus JPEG,
 as a student sees it (``LiveView(threaded=False)`` so every move renders). The lecture
-demo's θ drag at 512² has the issue's target, 40 ms; its baseline is the same frame
+demo's θ drag at 512² has a target of 40 ms; its baseline is the same frame
 shaded in numpy (``BumpSquareScene.cpu_render``), measured in the same run. Without
 ``--quick`` the notebook's nbmake time closes the table (target 30 s).
 

@@ -4,7 +4,7 @@ For each environment-map scene: the first frame of a live view (window, shader c
 cube-map upload; VTK's own start-up, paid once per kernel, is its own row) and the
 median per-update time of a drag across its main slider,
 render plus JPEG, as a student sees it (``LiveView(threaded=False)`` so every move
-renders). Targets from the issue: first frame < 1 s, update ≤ 40 ms at 512². The
+renders). The targets: first frame < 1 s, update ≤ 40 ms at 512². The
 baseline of the lecture demos is the same frame computed on the CPU by
 ``labkit.envmap.software_reflection`` in the same run. Without ``--quick`` the
 notebook's nbmake time closes the table (target 30 s).

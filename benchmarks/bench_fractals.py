@@ -1,6 +1,6 @@
 """Lecture 5's performance argument, measured: the per-pixel loop, numpy and the shader.
 
-The issue's figures, all from one run: at 1000² × 100 iterations around (−0.5, 0) with
+Every figure from one run: at 1000² × 100 iterations around (−0.5, 0) with
 size 1 (a view mostly inside the set, so nearly every pixel runs all 100 iterations),
 the GLSL shader against numpy (target ≥ 10×) and numpy against the lecture's per-pixel
 Python loop (target ≥ 20×). The loop is timed on a smaller grid of the same view and

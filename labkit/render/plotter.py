@@ -102,7 +102,8 @@ def place_camera(plotter: Any, eye: Any, target: Any = (0.0, 0.0, 0.0),
     clipping : (float, float), optional
         Near and far distances; VTK picks them from the scene if None.
     """
-    # VTK's own calls: PyVista's camera properties cost about 0.3 ms a call
+    # VTK's own calls: PyVista's camera properties cost far more a call, and a live view
+    # moves the camera on every frame
     camera = plotter.renderer.GetActiveCamera()
     camera.SetPosition(*(float(v) for v in eye))
     camera.SetFocalPoint(*(float(v) for v in target))

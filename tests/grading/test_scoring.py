@@ -81,7 +81,7 @@ def test_the_notebook_and_labkit_grade_agree(bundle: dict, name: str) -> None:
 
 
 def test_a_hidden_case_never_shows_what_the_student_controls(bundle: dict) -> None:
-    """Issue 12, item 8: an exception's type name carried the hidden inputs out."""
+    """An exception's type name must not carry a hidden case's inputs out."""
     page = (bundle["root"] / "results" / "leaks_inputs_by_type_name" /
             "feedback.html").read_text("utf-8")
     data = (bundle["root"] / "results" / "leaks_inputs_by_type_name" /

@@ -83,7 +83,7 @@ class AntialiasScene(Scene):
 
         self.line = pv.PolyData(self._world(self._line_polygon()), [4, 0, 1, 2, 3])
         triangle = pv.PolyData(self._world(self.triangle()), [3, 0, 1, 2])
-        for mesh in (self.line, triangle):  # black, unlit: VTK's own actors (add_mesh: ms)
+        for mesh in (self.line, triangle):  # black, unlit: plain VTK actors (add_mesh costs more)
             mapper = vtkPolyDataMapper()
             mapper.SetInputData(mesh)
             actor = vtkActor()

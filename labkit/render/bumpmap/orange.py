@@ -23,8 +23,8 @@ __all__ = ["OrangeScene"]
 
 @lru_cache(maxsize=4)
 def _orange_maps(strength: float) -> tuple[np.ndarray, np.ndarray]:
-    # 900 dart-thrown dimples cost seconds, their normals a third of a second more: made
-    # once, then read from labkit's cache
+    # 900 dart-thrown dimples and their normals are slow to make: made once, then read
+    # from labkit's cache
     from labkit.bumpmap import core, surfaces
     from labkit.render._cache import cached_array, kept_arrays
 

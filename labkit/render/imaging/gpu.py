@@ -56,8 +56,8 @@ _GL_BLEND = 0x0BE2
 _SNIPPET_TAG = "//VTK::TCoord::Impl"
 
 
-#: The VTK classes used here, by module: ``import vtk`` would load all of VTK (half a
-#: second more than these).
+#: The VTK classes used here, by module: ``import vtk`` would load all of VTK, which a
+#: kernel's first frame would wait for.
 _VTK_NAMES = {
     "vtkCommonCore": ("VTK_DOUBLE",),
     "vtkCommonDataModel": ("vtkImageData",),
