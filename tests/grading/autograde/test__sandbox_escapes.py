@@ -84,8 +84,7 @@ def udp_listener() -> Iterator[socket.socket]:
 
 @pytest.fixture(scope="session")
 def hostile(tmp_path_factory: pytest.TempPathFactory, udp_listener: socket.socket) -> dict:
-    if not LECTURE.exists():
-        pytest.skip("lecture 1 is not written yet")
+    assert LECTURE.is_file(), f"the hostile submissions are lecture 1's: {LECTURE} is missing"
     root = tmp_path_factory.mktemp("hostile")
     assign(LECTURE, root / "bundle")
     autograder = root / "bundle" / "autograder"

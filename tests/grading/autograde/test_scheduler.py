@@ -6,20 +6,24 @@ tests then read its grades.csv, results.json and feedback.html.
 
 from __future__ import annotations
 
+import base64
 import csv
+import io
 import json
 import os
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
+from PIL import Image
 from samples import ATTACKS, attack_source, submission
 
 from labkit.cli import main as cli_main
 from labkit.grading.assign import assign
 from labkit.grading.autograde import grade
 from labkit.grading.autograde.server_handle import Limits
-from labkit.grading.notebook import cell_role, split_grade_id
+from labkit.grading.notebook import cell_role
 
 MASTERS = Path(__file__).parents[2] / "golden" / "masters"
 NOTEBOOKS = sorted((Path(__file__).parents[3] / "notebooks").glob("*.ipynb"))
@@ -286,8 +290,7 @@ def test_cli_exit_status_and_output(graded: dict, tmp_path: Path,
 @pytest.mark.slow
 def test_real_masters_full_marks_students_zero(tmp_path: Path) -> None:
     """Every master in notebooks/ scores full marks; its untouched student copy zero."""
-    if not NOTEBOOKS:
-        pytest.skip("no master notebooks yet")
+    assert NOTEBOOKS, "notebooks/ holds no master notebook"
     assign(NOTEBOOKS, tmp_path / "bundle")
     subs = tmp_path / "subs"
     subs.mkdir()
@@ -371,33 +374,107 @@ def test_names_of_submissions_with_the_same_stem(tmp_path: Path) -> None:
         ["alice/hw.ipynb", "bob/hw.ipynb", "carol.ipynb"]
 
 
+#: A course's own exercise compared as an image: `tint` multiplies an RGB image by a colour.
+TINT_EXERCISES = '''\
+"""A course's own exercise whose answers are compared as images."""
+
+import numpy as np
+
+from labkit.grading import Case, Exercise
+
+
+def _tint(image, colour):
+    """The reference: each pixel of an RGB image in [0, 1] times the colour, channel by channel."""
+    image = np.asarray(image, dtype=float)
+    if image.ndim != 3 or image.shape[-1] != 3:
+        raise ValueError(f"image must be (H, W, 3); got shape {image.shape}")
+    return image * np.asarray(colour, dtype=float)
+
+
+#: a grey ramp, black on the left to white on the right
+RAMP = np.repeat(np.repeat(np.linspace(0.0, 1.0, 16)[None, :, None], 12, axis=0), 3, axis=2)
+
+EXERCISES = [
+    Exercise(
+        "mycourse.tint",
+        reference=_tint,
+        points=2.0,
+        compare="image",
+        pixel_tolerance=2 / 255,
+        pixel_fraction=0.99,
+        hint="Multiply every pixel by the colour; numpy broadcasts the last axis.",
+        cases=(
+            Case((RAMP, (1.0, 0.5, 0.25)), name="a ramp tinted orange"),
+            Case((RAMP[:4, :4], (0.0, 1.0, 1.0)), name="a corner tinted cyan"),
+        ),
+    ),
+]
+'''
+TINT_SOLUTION = ("def tint(image, colour):\n    ### BEGIN SOLUTION\n"
+                 "    return np.asarray(image, float) * np.asarray(colour, float)\n"
+                 "    ### END SOLUTION")
+TINT_HIDDEN = ("### BEGIN HIDDEN TESTS\nlabkit.check(\"mycourse.tint\", tint, hidden=True, "
+               "cases=[\n    labkit.Case((np.full((8, 8, 3), 0.5), (0.2, 0.4, 0.6))),\n])\n"
+               "### END HIDDEN TESTS")
+
+
+def _image_course(root: Path) -> Path:
+    """Make the course as an instructor does: ``labkit new-exercise``, then its files filled in.
+
+    The declaration (reference, public cases, ``compare="image"``) goes to
+    ``exercises.py``; the solution and hidden cases to the notebook's cells; returns the
+    notebooks folder.
+    """
+    notebook = root / "mycourse" / "notebooks" / "week1.ipynb"
+    assert cli_main(["new-exercise", "mycourse.tint", "--notebook", str(notebook),
+                     "--points", "2"]) == 0
+    (root / "mycourse" / "exercises.py").write_text(TINT_EXERCISES, encoding="utf-8")
+    master = json.loads(notebook.read_text("utf-8"))
+    cells = {c["metadata"]["nbgrader"]["grade_id"]: c for c in master["cells"]
+             if "nbgrader" in c["metadata"]}
+    cells["mycourse-tint"]["source"] = TINT_SOLUTION
+    cells["mycourse-tint-hidden"]["source"] = TINT_HIDDEN
+    _write(notebook, master)
+    return notebook.parent
+
+
 @pytest.mark.slow
 def test_image_answers_get_a_difference_picture(tmp_path: Path) -> None:
-    """A wrong image answer: feedback shows where it differs (public cases only)."""
+    """A wrong image answer: feedback shows where it differs (public cases only).
+
+    The exercise is a course's own Python exercise compared as an image, bundled by
+    ``labkit assign``; beside the wrong answer an honest one gets full marks and no
+    difference picture.
+    """
     from samples import scaled_answer
 
-    from labkit.grading.registry import all_exercises
-
-    images = {k for k, e in all_exercises().items() if e.compare == "image" and e.glsl is None}
-    found = [(p, c) for p in NOTEBOOKS for c in json.loads(p.read_text("utf-8"))["cells"]
-             if cell_role(c) == "solution"
-             and split_grade_id(c["metadata"]["nbgrader"]["grade_id"])[0] in images]
-    if not found:
-        pytest.skip("no master has an image exercise yet")
-    path, cell = found[0]
-    exercise_id = split_grade_id(cell["metadata"]["nbgrader"]["grade_id"])[0]
-    function = exercise_id.partition(".")[2]
-    source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
-    assign(path, tmp_path / "bundle")
-    student = json.loads((tmp_path / "bundle" / "student" / path.name).read_text("utf-8"))
-    _write(tmp_path / "wrong.ipynb",
-           submission(student, {exercise_id: scaled_answer(source, function)}))
-    grade(tmp_path / "bundle" / "autograder", [tmp_path / "wrong.ipynb"], tmp_path / "r",
+    notebooks = _image_course(tmp_path)
+    assert cli_main(["assign", str(notebooks), str(tmp_path / "out"), "--quiet"]) == 0
+    bundle = tmp_path / "out" / "week1"
+    manifest = json.loads((bundle / "autograder" / "manifest.json").read_text("utf-8"))
+    assert [e["id"] for e in manifest["notebooks"][0]["exercises"]] == ["mycourse.tint"]
+    student = json.loads((bundle / "student" / "week1.ipynb").read_text("utf-8"))
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    _write(subs / "wrong.ipynb",
+           submission(student, {"mycourse.tint": scaled_answer(TINT_SOLUTION, "tint")}))
+    _write(subs / "honest.ipynb", submission(student, {"mycourse.tint": TINT_SOLUTION}))
+    grade(bundle / "autograder", [subs], tmp_path / "r", jobs=1,
           limits=Limits(timeout=30, memory_mb=1024), progress=False)
-    row = next(r for r in _csv(tmp_path / "r" / "grades.csv") if r["exercise"] == exercise_id)
-    assert row["status"] in ("failed", "partial"), row
+    rows = {r["submission"]: r for r in _csv(tmp_path / "r" / "grades.csv")
+            if r["exercise"] == "mycourse.tint"}
+    assert rows["wrong.ipynb"]["status"] in ("failed", "partial"), rows
+    assert float(rows["wrong.ipynb"]["points"]) < 2.0, rows
+    assert (rows["honest.ipynb"]["status"], float(rows["honest.ipynb"]["points"])) == \
+        ("passed", 2.0), rows
     page = (tmp_path / "r" / "wrong" / "feedback.html").read_text("utf-8")
     assert "class='labkit-diff'" in page and "data:image/png;base64," in page
+    # the first case's picture: the ramp's 16 x 12 pixels, every one off by 0.05 or more (red)
+    encoded = page.split("class='labkit-diff' src='data:image/png;base64,", 1)[1].split("'")[0]
+    picture = np.asarray(Image.open(io.BytesIO(base64.b64decode(encoded))))
+    assert picture.shape == (12, 16, 3) and (picture[..., 0] == 255).all()
+    honest = (tmp_path / "r" / "honest" / "feedback.html").read_text("utf-8")
+    assert "labkit-diff" not in honest and "data:image/png;base64," not in honest
 
 
 def test_a_hidden_case_the_reference_cannot_answer_is_misuse(
