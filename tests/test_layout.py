@@ -243,3 +243,104 @@ def test_the_one_list_of_lectures_matches_the_tree() -> None:
     pyproject = (repo / "pyproject.toml").read_text(encoding="utf-8")
     assert f'"labkit/{{{",".join(LECTURES)}}}/__init__.py"' in pyproject
     assert f'"labkit/render/{{{",".join(TOPICS)}}}/__init__.py"' in pyproject
+
+
+TESTS = ROOT.parent / "tests"
+#: Test folders for what is not a labkit module, and the folder of the repository each
+#: one tests (``project``: README.md, CONTRIBUTING.md, .ci/, pyproject.toml, these rules).
+OUTSIDE_THE_PACKAGE = {"notebooks": "notebooks", "docs": "docs", "deploy": "deploy",
+                       "benchmarks": "benchmarks", "project": "."}
+
+
+def _misplaced_test(relative: Path) -> str | None:
+    """Why the test file at `relative` (under tests/) is not found by a module's name, or
+    None when it is: ``tests/<folders>/test_<module>[_<aspect>].py`` mirrors
+    ``labkit/<folders>/<module>.py`` (a private ``_module`` is tested as ``test_module``)."""
+    folders, stem = relative.parts[:-1], relative.stem.removeprefix("test_")
+    if not folders:
+        return "directly in tests/: put it in the folder of the module it tests"
+    if folders[0] in OUTSIDE_THE_PACKAGE:
+        if not (ROOT.parent / OUTSIDE_THE_PACKAGE[folders[0]]).is_dir():
+            return f"tests {OUTSIDE_THE_PACKAGE[folders[0]]}/, which the repository lacks"
+        return None
+    package = ROOT.joinpath(*folders)
+    if not (package / "__init__.py").is_file():
+        return f"labkit/{'/'.join(folders)} is not a package of labkit"
+    names = {path.stem.lstrip("_") for path in package.glob("*.py")} - {"init"}
+    names |= {path.name for path in package.iterdir() if (path / "__init__.py").is_file()}
+    if any(stem == name or stem.startswith(name + "_") for name in names):
+        return None
+    return f"names no module of labkit/{'/'.join(folders)} ({', '.join(sorted(names))})"
+
+
+def test_the_misplaced_test_rule_can_fail() -> None:
+    # Scenario names, a missing folder and a file at the top are refused; module names,
+    # a module with an aspect, and the folders outside the package are accepted.
+    assert _misplaced_test(Path("grading/autograde/test_grade_hostile.py"))
+    assert _misplaced_test(Path("test_grade.py"))
+    assert _misplaced_test(Path("nowhere/test_thing.py"))
+    assert _misplaced_test(Path("grading/test_scoring.py")) is None
+    assert _misplaced_test(Path("grading/test_scoring_hidden_cases.py")) is None
+    assert _misplaced_test(Path("render/test_scene.py")) is None
+    assert _misplaced_test(Path("notebooks/test_anything.py")) is None
+
+
+def test_tests_mirror_the_package() -> None:
+    """A module's tests are found by its name (tests/grading/test_scoring.py tests
+    labkit/grading/scoring.py); tests of the notebooks, the docs, the deployment, the
+    benchmarks and the project's own files have a folder each."""
+    bad = [f"tests/{path.relative_to(TESTS)}: {why}"
+           for path in sorted(TESTS.rglob("test_*.py"))
+           if (why := _misplaced_test(path.relative_to(TESTS)))]
+    assert not bad, "\n".join(bad)
+
+
+_CLOCKS = {"perf_counter", "monotonic", "time", "perf_counter_ns", "monotonic_ns"}
+
+
+def _reads_the_clock(node: ast.AST) -> bool:
+    return any(isinstance(call, ast.Call) and isinstance(call.func, ast.Attribute)
+               and call.func.attr in _CLOCKS and isinstance(call.func.value, ast.Name)
+               and call.func.value.id == "time" for call in ast.walk(node))
+
+
+def _timed_assertions(source: str) -> list[int]:
+    """Lines of ``assert`` statements that compare a duration measured on the machine
+    with a number (``taking = time.perf_counter() - start; assert taking < 0.6``). A
+    deadline that only bounds a wait (``time.monotonic() < deadline``) is not one."""
+    tree = ast.parse(source)
+    durations = {target.id for node in ast.walk(tree) if isinstance(node, ast.Assign)
+                 and isinstance(node.value, ast.BinOp) and isinstance(node.value.op, ast.Sub)
+                 and _reads_the_clock(node.value)
+                 for target in node.targets if isinstance(target, ast.Name)}
+    lines = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Assert):
+            continue
+        for compare in (n for n in ast.walk(node.test) if isinstance(n, ast.Compare)):
+            sides = [compare.left, *compare.comparators]
+            numbers = [s for s in sides if isinstance(s, ast.Constant)
+                       and isinstance(s.value, int | float)]
+            measured = [s for s in sides if any(
+                (isinstance(n, ast.Name) and n.id in durations)
+                or (isinstance(n, ast.BinOp) and isinstance(n.op, ast.Sub) and _reads_the_clock(n))
+                for n in ast.walk(s))]
+            if numbers and measured:
+                lines.append(node.lineno)
+    return lines
+
+
+def test_the_timed_assertion_rule_can_fail() -> None:
+    assert _timed_assertions("start = time.perf_counter()\nwork()\n"
+                             "taking = time.perf_counter() - start\nassert taking < 0.6\n") == [4]
+    assert _timed_assertions("t0 = time.monotonic()\nassert time.monotonic() - t0 < 2\n") == [2]
+    assert not _timed_assertions("deadline = time.monotonic() + 5\n"
+                                 "assert time.monotonic() < deadline, 'never came'\n")
+
+
+def test_no_test_asserts_a_time_on_the_machine() -> None:
+    """Timings live in benchmarks/, as ratios against a baseline run beside them; a test
+    that asserts one fails on a busy machine and passes on a quiet one for no reason."""
+    bad = [f"tests/{path.relative_to(TESTS)}:{line}" for path in sorted(TESTS.rglob("*.py"))
+           for line in _timed_assertions(path.read_text(encoding="utf-8"))]
+    assert not bad, "\n".join(bad)
