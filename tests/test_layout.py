@@ -255,33 +255,38 @@ OUTSIDE_THE_PACKAGE = {"notebooks": "notebooks", "docs": "docs", "deploy": "depl
 def _misplaced_test(relative: Path) -> str | None:
     """Why the test file at `relative` (under tests/) is not found by a module's name, or
     None when it is: ``tests/<folders>/test_<module>[_<aspect>].py`` mirrors
-    ``labkit/<folders>/<module>.py`` (a private ``_module`` is tested as ``test_module``)."""
+    ``labkit/<folders>/<module>.py`` (a private ``_module`` as ``test__module`` or
+    ``test_module``; labkit's top-level modules have their tests at the top of tests/)."""
     folders, stem = relative.parts[:-1], relative.stem.removeprefix("test_")
-    if not folders:
-        return "directly in tests/: put it in the folder of the module it tests"
-    if folders[0] in OUTSIDE_THE_PACKAGE:
+    if folders and folders[0] in OUTSIDE_THE_PACKAGE:
         if not (ROOT.parent / OUTSIDE_THE_PACKAGE[folders[0]]).is_dir():
             return f"tests {OUTSIDE_THE_PACKAGE[folders[0]]}/, which the repository lacks"
         return None
     package = ROOT.joinpath(*folders)
     if not (package / "__init__.py").is_file():
         return f"labkit/{'/'.join(folders)} is not a package of labkit"
-    names = {path.stem.lstrip("_") for path in package.glob("*.py")} - {"init"}
+    modules = [path.stem for path in package.glob("*.py") if not path.stem.startswith("__")]
+    names = {*modules, *(module.lstrip("_") for module in modules)}
     names |= {path.name for path in package.iterdir() if (path / "__init__.py").is_file()}
     if any(stem == name or stem.startswith(name + "_") for name in names):
         return None
-    return f"names no module of labkit/{'/'.join(folders)} ({', '.join(sorted(names))})"
+    where = "/".join(("labkit", *folders))
+    return f"names no module of {where} ({', '.join(sorted(names))})"
 
 
 def test_the_misplaced_test_rule_can_fail() -> None:
-    # Scenario names, a missing folder and a file at the top are refused; module names,
+    # Scenario names, a missing folder and a file at the top naming no module are refused; module names,
     # a module with an aspect, and the folders outside the package are accepted.
     assert _misplaced_test(Path("grading/autograde/test_grade_hostile.py"))
     assert _misplaced_test(Path("test_grade.py"))
+    assert _misplaced_test(Path("test_layout.py"))
     assert _misplaced_test(Path("nowhere/test_thing.py"))
     assert _misplaced_test(Path("grading/test_scoring.py")) is None
     assert _misplaced_test(Path("grading/test_scoring_hidden_cases.py")) is None
     assert _misplaced_test(Path("render/test_scene.py")) is None
+    assert _misplaced_test(Path("render/test__cache.py")) is None
+    assert _misplaced_test(Path("render/test_cache.py")) is None
+    assert _misplaced_test(Path("test_cli.py")) is None
     assert _misplaced_test(Path("notebooks/test_anything.py")) is None
 
 
