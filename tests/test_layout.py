@@ -275,8 +275,9 @@ def _misplaced_test(relative: Path) -> str | None:
 
 
 def test_the_misplaced_test_rule_can_fail() -> None:
-    # Scenario names, a missing folder and a file at the top naming no module are refused; module names,
-    # a module with an aspect, and the folders outside the package are accepted.
+    # Scenario names, a missing folder and a file at the top naming no module are
+    # refused; module names, a module with an aspect and the folders outside the
+    # package are accepted.
     assert _misplaced_test(Path("grading/autograde/test_grade_hostile.py"))
     assert _misplaced_test(Path("test_grade.py"))
     assert _misplaced_test(Path("test_layout.py"))
