@@ -75,6 +75,7 @@ def test_top_level_is_the_course_layout() -> None:
     tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True,
                              check=True).stdout.split()
     top = {path.split("/")[0] for path in tracked}
-    assert top == {".ci", ".dockerignore", ".gitignore", "README.md", "benchmarks", "data",
+    assert top == {".ci", ".dockerignore", ".gitignore", "CONTRIBUTING.md", "README.md",
+                   "benchmarks", "data",
                    "deploy", "docs", "environment.yml", "labkit", "notebooks",
                    "pyproject.toml", "tests"}

@@ -19,7 +19,7 @@ import pytest
 
 from labkit.lectures import LECTURES, NOTEBOOKS, TOPICS
 
-ROOT = Path(__file__).resolve().parents[1] / "labkit"
+ROOT = Path(__file__).resolve().parents[2] / "labkit"
 RENDER_LECTURES = TOPICS
 #: What the lecture packages may import besides numpy, the standard library and their own
 #: package: the shared validation and errors.
