@@ -65,8 +65,8 @@ PACKAGES = ("labkit", "labkit.basics", "labkit.envmap", "labkit.bumpmap", "labki
             "labkit.grading")
 
 #: The README files the guides include, copied into the source folder under _repo/.
-INCLUDED = ("README.md", "labkit/README.md", "labkit/render/README.md", "notebooks/README.md",
-            "labkit/grading/autograde/README.md")
+INCLUDED = ("README.md", "CONTRIBUTING.md", "labkit/README.md", "labkit/render/README.md",
+            "notebooks/README.md", "labkit/grading/autograde/README.md")
 
 #: From jupyter-server-mathjax's MathJax 2: its one combined configuration (TeX in,
 #: HTML-CSS out, with the menus) and the STIX web fonts it draws with. Left out: the
