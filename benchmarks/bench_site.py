@@ -4,11 +4,10 @@ One build of the site by ``docs/build.py`` into a temporary folder, as ``bash .c
 and ``tests/docs/test_site.py`` do it; its rows come from the build's own log: executing the
 six student copies, rendering the gallery, ``sphinx-build``, and the whole. Then
 ``tests/docs/test_site.py`` on that site (``LABKIT_SITE``): the browser's share. The whole
-build is measured against executing the lectures in the same build. That execution is
-also CI's check that every student copy runs top to bottom (``.ci/test`` runs no nbmake
-over them beside it); a row times that check as nbmake would run it (``labkit assign``,
-then ``pytest --nbmake`` over the six copies), against the site's executing: the time
-the build saves CI. The targets come from CI's budget: the whole run must stay under 20 minutes
+build is measured against executing the lectures in the same build. A row times CI's
+other run of the same copies, under nbmake (``labkit assign``, then ``pytest --nbmake``
+over the six copies, as ``.ci/test`` does after pytest), against the site's executing:
+what each costs CI. The targets come from CI's budget: the whole run must stay under 20 minutes
 and took about 14 before the site, so the build may take 4 minutes and build and
 browser checks together 6. The site's size has a target too: 50 MB, small enough for
 any static host. One run each (a build is minutes); skipped in ``--quick``. On a
@@ -110,7 +109,7 @@ def rows(quick: bool = False) -> list[Row]:
         Row("site: CI's cost, build + browser checks", build_wall + browser_wall,
             target=CI_TARGET_S),
         Row("site: their CPU time, every process (user + sys)", cpu),
-        Row(f"student copies: assign + nbmake ({nbmake_verdict}), saved by the build's run",
+        Row(f"student copies: assign + nbmake ({nbmake_verdict}), CI's run of them",
             nbmake_wall, baseline=lectures, baseline_name="site's executing"),
         Row(f"site: size ({files} files)", float(megabytes), unit=" MB",
             target=SIZE_TARGET_MB),

@@ -2,7 +2,7 @@
 
 Each master runs here top to bottom once, by nbmake's rule (nbclient, 300 s a cell, an
 error fails the run unless its cell is tagged ``raises-exception``); this is the masters'
-run in CI (the student copies run in the site's build, ``.ci/test``). A live view's saved
+run in CI (``.ci/test`` gives nbmake only the student copies). A live view's saved
 output is a widget; on GitHub, nbviewer, an exported HTML page or a
 JupyterLab without widget state there is no kernel to draw it. Each notebook is executed
 here with nbclient, as a student's Run All would, and every widget output must carry an
