@@ -45,7 +45,7 @@ def test_the_guide_has_commands_for_every_route() -> None:
 
 
 def test_every_command_of_the_guide_runs(tmp_path: Path) -> None:
-    pytest.importorskip("nbgrader")
+    import nbgrader  # noqa: F401  (the dev extra has it: its absence fails, not skips)
     script = ["set -euo pipefail"]
     for kind, text in _steps():
         if kind == "run":

@@ -107,7 +107,7 @@ def _course(folder: Path) -> Path:
 
 @pytest.fixture(scope="module")
 def course(tmp_path_factory: pytest.TempPathFactory) -> dict:
-    pytest.importorskip("nbgrader")
+    import nbgrader  # noqa: F401  (the dev extra has it: its absence fails, not skips)
     root = tmp_path_factory.mktemp("nbgrader")
     # Two courses run side by side (2 cores): lectures split between them, each with its
     # own gradebook; the fixture master, whose submissions are small, goes with the first.

@@ -173,7 +173,6 @@ def test_labkit_grade_nbgrader_gives_the_courses_points(tmp_path: Path) -> None:
     """An nbgrader course whose folder holds the sample's exercises.py: labkit grade
     --nbgrader finds them from the masters in source/ and fills the gradebook with the
     course's points."""
-    pytest.importorskip("nbgrader")
     import os
     import subprocess
     import sys

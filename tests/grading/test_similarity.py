@@ -520,7 +520,6 @@ def test_a_policy_labkit_does_not_know_is_a_clear_error(graded_class: dict,
 def test_the_nbgrader_route_follows_copied_zero(tmp_path: Path) -> None:
     """``labkit grade --nbgrader … --copied zero``: the gradebook holds 0 for labkit's
     reference renamed, full marks for an honest answer."""
-    pytest.importorskip("nbgrader")
     import os
     import subprocess
     import sys

@@ -20,8 +20,12 @@ from labkit.widgets._transport import live_image_class
 
 pytestmark = pytest.mark.render
 
-needs_anywidget = pytest.mark.skipif(live_image_class() is None,
-                                     reason="anywidget is not installed")
+
+
+def test_the_live_picture_is_the_anywidget() -> None:
+    # anywidget is a dependency of labkit: without it the view falls back to
+    # ipywidgets.Image, and the tests below would test the fallback.
+    assert live_image_class() is not None
 
 
 class Grey(Scene):
@@ -50,7 +54,6 @@ def _move(view: LiveView, name: str, value) -> None:
     view._message(view.image, {"control": name, "value": value}, [])
 
 
-@needs_anywidget
 def test_the_picture_forwards_the_sliders_and_play() -> None:
     view = LiveView(Grey(), threaded=False)
     try:
@@ -64,7 +67,6 @@ def test_the_picture_forwards_the_sliders_and_play() -> None:
         view.close()
 
 
-@needs_anywidget
 def test_a_forwarded_move_renders_and_the_sliders_own_message_does_not_again() -> None:
     view = LiveView(Grey(), threaded=False)
     try:
@@ -80,7 +82,6 @@ def test_a_forwarded_move_renders_and_the_sliders_own_message_does_not_again() -
         view.close()
 
 
-@needs_anywidget
 def test_every_move_is_answered_by_a_frame_or_a_message() -> None:
     view = LiveView(Grey(), threaded=False)
     answers = []
@@ -98,7 +99,6 @@ def test_every_move_is_answered_by_a_frame_or_a_message() -> None:
         view.close()
 
 
-@needs_anywidget
 @pytest.mark.parametrize(("name", "sent", "held"), [
     ("level", 300, 255), ("level", -4.6, 0), ("level", 17.6, 18), ("gain", 1, 1.0),
     ("gain", 9.0, 2.0), ("scale", 50.0, 10.0), ("frame", 3.0, 3),
@@ -113,7 +113,6 @@ def test_a_forwarded_move_is_held_as_its_widget_would(name, sent, held) -> None:
         view.close()
 
 
-@needs_anywidget
 @pytest.mark.parametrize("content", [
     None, "level", [1, 2], {}, {"control": "nope", "value": 3}, {"control": "level"},
     {"control": "level", "value": "12"}, {"control": "level", "value": True},
@@ -130,7 +129,6 @@ def test_other_messages_change_nothing(content) -> None:
         view.close()
 
 
-@needs_anywidget
 def test_a_burst_of_moves_ends_on_the_last_one_without_a_frame_each() -> None:
     view = LiveView(Grey())
     try:
