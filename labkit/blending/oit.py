@@ -6,7 +6,7 @@ blending; this is the same arithmetic per pixel, the twin the GPU version is che
 against. Like the GPU version it is an *approximation* of the sorted result: exact for
 one layer, close when the weights separate the layers, off by a few levels otherwise.
 
-Reference: M. McGuire and L. Bavoil, "Weighted Blended Order-Independent
+The paper: M. McGuire and L. Bavoil, "Weighted Blended Order-Independent
 Transparency", Journal of Computer Graphics Techniques 2(2), 2013: the accumulation
 ``Σ w·α·C`` and ``Σ w·α`` (blend ONE, ONE), the revealage ``Π (1 − α)`` (blend ZERO,
 ONE_MINUS_SRC_COLOR), the resolve ``C = (Σ w α C / Σ w α)(1 − Π) + background · Π``,

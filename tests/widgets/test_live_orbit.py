@@ -105,21 +105,21 @@ def _kernel_state(notebook: LabPage, folder: Path, *, camera_rotation: int = STA
                   table_rotation: int | None = None) -> dict:
     """The kernel's side, read in the notebook's own kernel: both views' frames (each
     brought up to date), their sliders and scenes, the drags and values the scenes were
-    given, and reference frames drawn in fresh scenes: one at `camera_rotation` given
-    the same drags as the camera view's scene (``camera_ref``) and one at
-    `table_rotation` (``table_ref``)."""
+    given, and frames drawn in fresh scenes: one at `camera_rotation` given
+    the same drags as the camera view's scene (``camera_fresh``) and one at
+    `table_rotation` (``table_fresh``)."""
     path = folder / "kernel_state.npz"
     lines = [
         "import numpy as np",
-        "_refs = {}",
+        "_fresh = {}",
         f"with LitScene(rotation={camera_rotation}) as _scene:",
         "    for _move in orbits['camera']:",
         "        _scene.orbit(*_move)",
-        "    _refs['camera_ref'] = _scene.render()",
+        "    _fresh['camera_fresh'] = _scene.render()",
     ]
     if table_rotation is not None:
         lines += ["with LitScene() as _scene:",
-                  f"    _refs['table_ref'] = _scene.render(rotation={table_rotation})"]
+                  f"    _fresh['table_fresh'] = _scene.render(rotation={table_rotation})"]
     lines += [
         f"np.savez({str(path)!r}, camera=camera.frame(), table=table.frame(),",
         "         camera_slider=camera.controls['rotation'].value,",
@@ -127,7 +127,7 @@ def _kernel_state(notebook: LabPage, folder: Path, *, camera_rotation: int = STA
         "         table_slider=table.controls['rotation'].value,",
         "         table_scene=table.scene.params['rotation'],",
         "         drawn=np.array(drawn), camera_orbits=np.array(orbits['camera']),",
-        "         table_orbits=np.array(orbits['table']), **_refs)",
+        "         table_orbits=np.array(orbits['table']), **_fresh)",
     ]
     notebook.run_code(CHECK_CELL, "\n".join(lines))
     with np.load(path) as data:
@@ -167,7 +167,7 @@ def _check_camera_orbit(camera, before: np.ndarray, state: dict, figures: dict) 
     image = camera.locator("img.labkit-live-image").first
     _, error = wait_picture(image, state["camera"])
     figures.update(camera_error=error, camera_from_before=_mean_error(before, state["camera"]),
-                   camera_from_ref=_mean_error(state["camera"], state["camera_ref"]))
+                   camera_from_fresh=_mean_error(state["camera"], state["camera_fresh"]))
     moves = state["camera_orbits"].reshape(-1, 2)
     figures.update(camera_moves=len(moves), camera_drag=moves.sum(axis=0).tolist())
     assert figures["camera_drag"] == [DRAG_PX, 0], (
@@ -175,8 +175,8 @@ def _check_camera_orbit(camera, before: np.ndarray, state: dict, figures: dict) 
         f"not the drag of ({DRAG_PX}, 0) px made on the picture")
     assert int(state["camera_slider"]) == START == int(state["camera_scene"]), (
         "a camera orbit moved the rotation slider", state["camera_slider"])
-    assert figures["camera_from_ref"] <= EXACT_ERROR, (
-        f"the kernel's frame after a {DRAG_PX} px drag is {figures['camera_from_ref']:.2f} "
+    assert figures["camera_from_fresh"] <= EXACT_ERROR, (
+        f"the kernel's frame after a {DRAG_PX} px drag is {figures['camera_from_fresh']:.2f} "
         "from a fresh scene given the same mouse moves")
     assert figures["camera_from_before"] > 4 * JPEG_MEAN_ERROR + 1, (
         f"the drag hardly turned the camera ({figures['camera_from_before']:.2f})")
@@ -192,7 +192,7 @@ def _check_turntable(tables: list, expected: int, state: dict, figures: dict,
     `expected`; `since`: the number of frames it had drawn before a drag on the
     picture, whose values are checked to go one way (None: no such drag)."""
     figures.update(table_slider=int(state["table_slider"]), expected=expected,
-                   table_from_ref=_mean_error(state["table"], state["table_ref"]))
+                   table_from_fresh=_mean_error(state["table"], state["table_fresh"]))
     assert int(state["table_slider"]) == int(state["table_scene"]) == expected, (
         f"the slider holds {state['table_slider']} and the scene {state['table_scene']}; "
         f"they should hold {expected}")
@@ -201,7 +201,7 @@ def _check_turntable(tables: list, expected: int, state: dict, figures: dict,
         steps = np.diff(drawn)
         assert drawn and (np.all(steps >= 0) or np.all(steps <= 0)), (
             f"the values drawn during the drag went back and forth: {drawn}")
-    assert figures["table_from_ref"] <= EXACT_ERROR, figures["table_from_ref"]
+    assert figures["table_from_fresh"] <= EXACT_ERROR, figures["table_from_fresh"]
     for tab, table in enumerate(tables):
         image = table.locator("img.labkit-live-image").first
         _, error = wait_picture(image, state["table"])
@@ -307,14 +307,14 @@ def _drag_slider_and_check(notebook: LabPage, folder: Path, camera, to_fraction:
     _, error = wait_picture(image, state["camera"])
     figures = {"slider_value": value, "slider_error": error,
                "slider_from_before": _mean_error(before, state["camera"]),
-               "slider_from_ref": _mean_error(state["camera"], state["camera_ref"])}
+               "slider_from_fresh": _mean_error(state["camera"], state["camera_fresh"])}
     camera.screenshot(path=str(artifacts / "camera_after_slider.png"))
     (artifacts / "slider.json").write_text(json.dumps(figures, indent=2))
     assert value != START
     assert int(state["camera_slider"]) == value == int(state["camera_scene"]), (
         f"the page's slider reads {value}, the kernel's holds {state['camera_slider']} "
         f"and its scene {state['camera_scene']}")
-    assert figures["slider_from_ref"] <= EXACT_ERROR, figures
+    assert figures["slider_from_fresh"] <= EXACT_ERROR, figures
     # (the cube looks the same every 90°: the drag ends about 45° off)
     assert figures["slider_from_before"] > 4 * error + 1, (
         "the frames before and after the slider's move are too alike to tell apart", figures)

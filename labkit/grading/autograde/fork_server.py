@@ -271,14 +271,15 @@ def _isolation(abi: int, uid: int | None, seccomp: bytes | str, hidden: str | No
     }
 
 
-def _exit_report(status: int, usage: Any) -> dict[str, Any]:
-    report: dict[str, Any] = {"maxrss_kb": int(usage.ru_maxrss),
-                              "cpu_seconds": usage.ru_utime + usage.ru_stime}
+def _child_end(status: int, usage: Any) -> dict[str, Any]:
+    """Return how a child ended, the message its handle reads: memory, CPU, signal or code."""
+    end: dict[str, Any] = {"maxrss_kb": int(usage.ru_maxrss),
+                           "cpu_seconds": usage.ru_utime + usage.ru_stime}
     if os.WIFSIGNALED(status):
-        report["signal"] = os.WTERMSIG(status)
+        end["signal"] = os.WTERMSIG(status)
     else:
-        report["code"] = os.waitstatus_to_exitcode(status)
-    return report
+        end["code"] = os.waitstatus_to_exitcode(status)
+    return end
 
 
 def _await_child(pid: int, control: socket.socket, limit: float) -> bool:
@@ -414,9 +415,9 @@ def serve(control: socket.socket, namespaces: str = "no-namespaces (not asked fo
             return  # the grader is gone: so are the child and this server
         _, status, usage = os.wait4(pid, 0)
         _kill_group(pid)  # anything it left behind
-        report = _exit_report(status, usage)
-        report["disk_full"] = release_folder(workdir, quota)
-        send_message(control, encode(report))
+        end = _child_end(status, usage)
+        end["disk_full"] = release_folder(workdir, quota)
+        send_message(control, encode(end))
 
 
 def main(fd: int) -> None:
