@@ -189,9 +189,9 @@ def slider_changes_picture(view: Any, slider: str | None, to_fraction: float,
 
 
 # A continuous drag at a real mouse's rate, dispatched from the page (playwright's own
-# mouse.move costs ~70 ms a call): mousedown on the handle's touch area, mousemove and
-# mouseup on the document, where noUiSlider listens. A MutationObserver notes each new
-# picture (the image widget sets a new blob URL per frame).
+# mouse.move is too slow a call to keep that rate): mousedown on the handle's touch
+# area, mousemove and mouseup on the document, where noUiSlider listens. A
+# MutationObserver notes each new picture (the image widget sets a new blob URL per frame).
 _DRAG_JS = """async ([box, seconds, rate, from, to]) => {
   const img = box.closest('.labkit-live-view').querySelector('img.labkit-live-image');
   const handle = box.querySelector('.noUi-touch-area') || box.querySelector('.noUi-handle');

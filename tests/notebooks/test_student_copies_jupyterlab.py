@@ -102,7 +102,7 @@ def drive_notebook(lab: servers.Server, browser, name: str, *, slider: str, to: 
         readout = figures["readout"]
         # the latency is recorded with the timings; its target (≤ 2 s) is judged in
         # benchmarks/bench_browser.py, against a baseline of the same run: on a loaded
-        # machine a test would fail for the load, not the code (2.7 s at a load of 6)
+        # machine a test would fail for the load, not the code
         assert fraction > 0, (f"{name}: moving {slider!r} to {readout} changed no pixel "
                               f"within {SLIDER_LATENCY_S + 3:.0f} s")
 
