@@ -390,7 +390,7 @@ class _CaseCollector:
         self.calls.append((exercise_id, tuple(cases or ())))
 
 
-class _Placeholder:
+class _FunctionStandIn:
     """The student's function while hidden cases are collected; never called."""
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
@@ -418,7 +418,7 @@ def collect_hidden_cases(source: str, exercise_id: str, function: str) -> tuple[
     """
     collector = _CaseCollector()
     namespace: dict[str, Any] = {"np": np, "numpy": np, "labkit": collector,
-                                 function: _Placeholder(), "__name__": "__hidden__"}
+                                 function: _FunctionStandIn(), "__name__": "__hidden__"}
     try:
         exec(compile(source, f"<hidden tests of {exercise_id}>", "exec"), namespace)
     except Exception as exc:
