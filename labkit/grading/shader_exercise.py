@@ -22,6 +22,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from labkit.grading import _syntax
+
 __all__ = ["GLSL", "ShaderLiteralError", "is_stub", "is_stub_frame", "reference_of",
            "shader_literal", "student_function"]
 
@@ -277,7 +279,7 @@ def shader_literal(source: str, name: str) -> str:
         raise ShaderLiteralError(f"the cell must be text of at most {MAX_CELL_CHARS} "
                                  "characters")
     try:
-        tree = ast.parse(source)
+        tree = _syntax.parse(source)
     except (SyntaxError, ValueError) as exc:
         line = getattr(exc, "lineno", None)
         raise ShaderLiteralError(f"the cell does not parse as Python (line {line}: "

@@ -40,6 +40,8 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from labkit.grading import _syntax
+
 __all__ = ["COPIED_POLICIES", "MATCHES_REFERENCE", "MAX_ANSWER_CHARS", "Answer", "answer_of",
            "apply_policy", "cell_literal", "normalise_glsl", "normalise_python",
            "reference_answer", "same_answers"]
@@ -193,7 +195,7 @@ def _is_stub(function: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
 def _function_in(source: str, function: str | None
                  ) -> tuple[ast.Module, ast.FunctionDef | ast.AsyncFunctionDef] | None:
     try:
-        tree = ast.parse(source)
+        tree = _syntax.parse(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return None
     defined = [s for s in tree.body if isinstance(s, (ast.FunctionDef, ast.AsyncFunctionDef))
