@@ -30,6 +30,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+# every test here needs nbgrader (the dev extra has it): its absence fails, never skips
+import nbgrader  # noqa: F401
 import pytest
 from samples import submission
 
@@ -92,7 +94,6 @@ def _grades(course: Path) -> dict[tuple[str, str, str], float | None]:
 
 @pytest.fixture(scope="module")
 def course(tmp_path_factory: pytest.TempPathFactory) -> dict:
-    import nbgrader  # noqa: F401  (the dev extra has it: its absence fails, not skips)
     root = tmp_path_factory.mktemp("nbgrader-route")
     course = root / "course"
     (course / "source" / ASSIGNMENT).mkdir(parents=True)
@@ -325,8 +326,6 @@ def test_feedback_and_export_work_and_show_no_hidden_input(course: dict) -> None
 
 
 def test_misuse_is_told_plainly(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
-    import nbgrader  # noqa: F401  (the dev extra has it: its absence fails, not skips)
-
     from labkit.grading.autograde import main
 
     assert main(["--nbgrader", str(tmp_path / "nowhere"), ASSIGNMENT]) == 2
@@ -373,7 +372,6 @@ def test_labkit_assigns_copies_are_graded_right_too(tmp_path: Path) -> None:
     """A copy from 'labkit assign' (no hidden-tests cells) scores by labkit's grade here:
     the hidden tests come from source/, not from the copy (nbgrader autograde would
     score it 0)."""
-    import nbgrader  # noqa: F401  (the dev extra has it: its absence fails, not skips)
     course = tmp_path / "course"
     (course / "source" / ASSIGNMENT).mkdir(parents=True)
     (course / "nbgrader_config.py").write_text(
